@@ -1,0 +1,7 @@
+# Small pieces every other folder uses: the injectable clock, SHA-256, status macros.
+add_library(stitchlab_common
+  clock.cc
+  sha256.cc
+)
+target_link_libraries(stitchlab_common PUBLIC absl::status absl::statusor absl::strings
+  absl::time absl::synchronization OpenSSL::Crypto)

@@ -1,0 +1,207 @@
+#include "proto/spec_validator.h"
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "absl/strings/str_cat.h"
+
+namespace stitchlab {
+namespace {
+
+using v1::JobKind;
+
+// Collects the first error found; later checks are no-ops once one failed.
+class Checker {
+ public:
+  void Require(bool ok, const std::string& field, const std::string& message) {
+    if (!error_ && !ok) error_ = FieldError{field, message};
+  }
+  void Int(int64_t value, int64_t lo, int64_t hi, const std::string& field) {
+    Require(value >= lo && value <= hi, field,
+            absl::StrCat("must be in [", lo, ", ", hi, "], got ", value));
+  }
+  void Real(double value, double lo, double hi, const std::string& field) {
+    Require(std::isfinite(value) && value >= lo && value <= hi, field,
+            absl::StrCat("must be a finite number in [", lo, ", ", hi, "], got ", value));
+  }
+  std::optional<FieldError> error() const { return error_; }
+
+ private:
+  std::optional<FieldError> error_;
+};
+
+void CheckCollect(const v1::CollectConfig& c, Checker& k) {
+  k.Require(c.task().kind() != v1::TASK_KIND_UNSPECIFIED, "task.kind",
+            "required (maze, maze_gc, block_stack, well_plate, lights, didactic)");
+  const v1::MazeConfig& m = c.task().maze();
+  k.Require(m.size() == 0 || (m.size() >= 2 && m.size() <= 64), "task.maze.size",
+            absl::StrCat("must be in [2, 64] (0 = default 5), got ", m.size()));
+  k.Int(m.episode_steps(), 0, 1'000'000, "task.maze.episode_steps");
+  k.Int(m.kill_after_steps(), 0, 1'000'000, "task.maze.kill_after_steps");
+  k.Real(m.action_noise(), 0, 1, "task.maze.action_noise");
+  k.Real(m.max_step(), 0, 1, "task.maze.max_step");
+  k.Int(c.task().episode_steps(), 0, 1'000'000, "task.episode_steps");
+  k.Int(c.count(), 1, 1'000'000, "count");
+}
+
+void CheckModel(const v1::ModelConfig& m, Checker& k) {
+  k.Require(m.architecture() != v1::ARCHITECTURE_UNSPECIFIED, "model.architecture",
+            "required (eqnet, unet, dit)");
+  k.Int(m.time_embedding_dim(), 0, 4096, "model.time_embedding_dim");
+  k.Require(m.time_embedding_dim() % 2 == 0, "model.time_embedding_dim",
+            "must be even (sinusoidal embedding)");
+  const v1::EqNetConfig& e = m.eqnet();
+  k.Int(e.channels(), 0, 4096, "model.eqnet.channels");
+  k.Int(e.depth(), 0, 1000, "model.eqnet.depth");
+  k.Int(e.kernel_expansion_rate(), 0, 1000, "model.eqnet.kernel_expansion_rate");
+  k.Int(e.base_kernel(), 0, 255, "model.eqnet.base_kernel");
+  k.Require(e.base_kernel() == 0 || e.base_kernel() % 2 == 1, "model.eqnet.base_kernel",
+            absl::StrCat("must be odd (same-length convolution), got ", e.base_kernel()));
+  const v1::UNetConfig& u = m.unet();
+  k.Int(u.model_dim(), 0, 4096, "model.unet.model_dim");
+  k.Int(u.dim_mults_size(), 0, 8, "model.unet.dim_mults");
+  for (int i = 0; i < u.dim_mults_size(); ++i) {
+    k.Int(u.dim_mults(i), 1, 64, absl::StrCat("model.unet.dim_mults[", i, "]"));
+  }
+  k.Int(u.kernel_size(), 0, 255, "model.unet.kernel_size");
+  k.Require(u.kernel_size() == 0 || u.kernel_size() % 2 == 1, "model.unet.kernel_size",
+            absl::StrCat("must be odd, got ", u.kernel_size()));
+  const v1::DiTConfig& d = m.dit();
+  k.Int(d.d_model(), 0, 8192, "model.dit.d_model");
+  k.Int(d.depth(), 0, 256, "model.dit.depth");
+  k.Int(d.heads(), 0, 256, "model.dit.heads");
+  const int d_model = d.d_model() == 0 ? 256 : d.d_model();
+  const int heads = d.heads() == 0 ? 4 : d.heads();
+  k.Require(heads <= 0 || d_model % heads == 0, "model.dit.heads",
+            absl::StrCat("must divide d_model ", d_model, ", got ", heads));
+}
+
+void CheckTrain(const v1::TrainSpec& s, Checker& k) {
+  CheckModel(s.model(), k);
+  k.Int(s.diffusion().train_steps(), 0, 100'000, "diffusion.train_steps");
+  const v1::TrainConfig& t = s.train();
+  k.Int(t.steps(), 1, 100'000'000, "train.steps");
+  k.Int(t.batch_size(), 0, 65'536, "train.batch_size");
+  k.Real(t.learning_rate(), 0, 1, "train.learning_rate");
+  k.Real(t.weight_decay(), 0, 1, "train.weight_decay");
+  k.Real(t.grad_clip(), 0, 1e6, "train.grad_clip");
+  k.Real(t.ema_rate(), 0, 0.999999, "train.ema_rate");
+  k.Int(t.horizon(), 0, 100'000, "train.horizon");
+  k.Int(t.skip(), 0, 10'000, "train.skip");
+  k.Int(t.checkpoint_every(), 0, 100'000'000, "train.checkpoint_every");
+  k.Int(t.keep_checkpoints(), 0, 1000, "train.keep_checkpoints");
+  k.Int(t.threads(), 0, 256, "train.threads");
+  if (s.model().architecture() == v1::ARCHITECTURE_UNET) {
+    k.Require(t.horizon() % 8 == 0, "train.horizon",
+              absl::StrCat("must be divisible by 8 for the U-Net, got ", t.horizon()));
+  }
+}
+
+void CheckSample(const v1::SampleConfig& s, Checker& k) {
+  k.Int(s.steps(), 0, 100'000, "steps");
+  k.Real(s.temperature(), 0, 100, "temperature");
+  k.Int(s.count(), 1, 1'000'000, "count");
+  k.Int(s.batch_size(), 0, 65'536, "batch_size");
+}
+
+void CheckAnalyze(const v1::AnalysisConfig& a, Checker& k) {
+  k.Require(a.receptive_field() || a.shift_equivariance(), "receptive_field",
+            "an analysis needs receptive_field or shift_equivariance (or both)");
+  k.Int(a.samples(), 0, 10'000, "samples");
+  k.Int(a.steps(), 0, 100'000, "steps");
+  k.Real(a.patch_variance(), 0, 1e6, "patch_variance");
+  k.Int(a.patch_width(), 0, 100'000, "patch_width");
+  k.Int(a.shift(), 0, 100'000, "shift");
+}
+
+void CheckProbe(const v1::ProbeConfig& p, Checker& k) {
+  k.Real(p.sleep_seconds(), 0, 86'400, "sleep_seconds");
+  k.Int(p.steps(), 0, 1'000'000, "steps");
+  k.Int(p.blob_bytes(), 0, 64 << 20, "blob_bytes");
+  k.Int(p.fail_attempts(), 0, 100, "fail_attempts");
+}
+
+std::string ErrorText(const FieldError& e) { return absl::StrCat(e.field, ": ", e.message); }
+
+}  // namespace
+
+v1::JobKind KindOf(const v1::JobSpec& spec) {
+  switch (spec.spec_case()) {
+    case v1::JobSpec::kCollect: return v1::JOB_KIND_COLLECT;
+    case v1::JobSpec::kTrain: return v1::JOB_KIND_TRAIN;
+    case v1::JobSpec::kSample: return v1::JOB_KIND_SAMPLE;
+    case v1::JobSpec::kAnalyze: return v1::JOB_KIND_ANALYZE;
+    case v1::JobSpec::kProbe: return v1::JOB_KIND_PROBE;
+    case v1::JobSpec::SPEC_NOT_SET: break;
+  }
+  return v1::JOB_KIND_UNSPECIFIED;
+}
+
+std::optional<FieldError> ValidateJobSpec(const v1::JobSpec& spec) {
+  Checker k;
+  switch (spec.spec_case()) {
+    case v1::JobSpec::kCollect: CheckCollect(spec.collect().collect(), k); break;
+    case v1::JobSpec::kTrain: CheckTrain(spec.train(), k); break;
+    case v1::JobSpec::kSample: CheckSample(spec.sample().sample(), k); break;
+    case v1::JobSpec::kAnalyze: CheckAnalyze(spec.analyze().analysis(), k); break;
+    case v1::JobSpec::kProbe: CheckProbe(spec.probe().probe(), k); break;
+    case v1::JobSpec::SPEC_NOT_SET:
+      k.Require(false, "kind", "required (collect, train, sample, analyze, probe)");
+  }
+  return k.error();
+}
+
+absl::Status ValidateSweepSpec(const v1::SweepSpec& sweep) {
+  if (sweep.name().empty()) return absl::InvalidArgumentError("name: required");
+  if (sweep.trials_size() == 0) return absl::InvalidArgumentError("trials: a sweep needs one");
+  if (sweep.trials_size() > kMaxTrialsPerSweep) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("trials: at most ", kMaxTrialsPerSweep, ", got ", sweep.trials_size()));
+  }
+  for (const v1::TrialSpec& trial : sweep.trials()) {
+    const std::string where = absl::StrCat("trial ", trial.index());
+    if (trial.stages_size() == 0 || trial.stages_size() > kMaxStagesPerTrial) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          where, ": stages: must number 1 to ", kMaxStagesPerTrial, ", got ", trial.stages_size()));
+    }
+    std::map<std::string, JobKind> earlier;
+    for (const v1::StageSpec& stage : trial.stages()) {
+      const std::string at = absl::StrCat(where, ", stage ", stage.name());
+      if (stage.name().empty()) return absl::InvalidArgumentError(where + ": stage name required");
+      if (earlier.count(stage.name())) {
+        return absl::InvalidArgumentError(at + ": stage name used twice");
+      }
+      if (auto error = ValidateJobSpec(stage.spec())) {
+        return absl::InvalidArgumentError(absl::StrCat(at, ": ", ErrorText(*error)));
+      }
+      if (stage.max_attempts() < 0 || stage.max_attempts() > 100) {
+        return absl::InvalidArgumentError(at + ": max_attempts: must be in [0, 100]");
+      }
+      if (stage.priority() < -1000 || stage.priority() > 1000) {
+        return absl::InvalidArgumentError(at + ": priority: must be in [-1000, 1000]");
+      }
+      std::set<JobKind> parent_kinds;
+      for (const std::string& parent : stage.depends_on()) {
+        auto it = earlier.find(parent);
+        if (it == earlier.end()) {
+          return absl::InvalidArgumentError(
+              absl::StrCat(at, ": after: '", parent, "' is not an earlier stage of the trial"));
+        }
+        parent_kinds.insert(it->second);
+      }
+      const JobKind kind = KindOf(stage.spec());
+      if (kind == v1::JOB_KIND_TRAIN && !parent_kinds.count(v1::JOB_KIND_COLLECT)) {
+        return absl::InvalidArgumentError(at + ": after: a train stage needs a collect stage");
+      }
+      if ((kind == v1::JOB_KIND_SAMPLE || kind == v1::JOB_KIND_ANALYZE) &&
+          !parent_kinds.count(v1::JOB_KIND_TRAIN)) {
+        return absl::InvalidArgumentError(at + ": after: this stage needs a train stage");
+      }
+      earlier[stage.name()] = kind;
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace stitchlab

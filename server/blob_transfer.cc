@@ -1,0 +1,79 @@
+#include "server/blob_transfer.h"
+
+#include "absl/strings/str_cat.h"
+#include "common/sha256.h"
+#include "server/auth.h"
+#include "storage/blob_store.h"
+
+namespace stitchlab::server {
+
+grpc::Status SendBlob(storage::Database* db, const std::string& digest,
+                      grpc::ServerWriter<v1::BlobChunk>* writer) {
+  if (!IsSha256Hex(digest)) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        "digest: must be 64 lowercase hex characters (SHA-256)");
+  }
+  storage::BlobStore blobs(db);
+  auto info = db->Read([&] { return blobs.Info(digest); });
+  if (!info.ok()) return ToGrpc(info.status());
+  if (!*info) return grpc::Status(grpc::StatusCode::NOT_FOUND, "blob " + digest + " not found");
+  v1::BlobChunk message;
+  message.set_digest(digest);
+  message.set_total_size((*info)->size);
+  if ((*info)->chunks == 0) {
+    writer->Write(message);
+    return grpc::Status::OK;
+  }
+  for (int64_t i = 0; i < (*info)->chunks; ++i) {
+    // Chunks are immutable once their blob row exists, so reading them in separate snapshots
+    // is safe and keeps the database free for writers between chunks.
+    absl::StatusOr<std::string> chunk = db->Read([&] { return blobs.ReadChunk(digest, i); });
+    if (!chunk.ok()) return ToGrpc(chunk.status());
+    *message.mutable_data() = std::move(*chunk);
+    if (!writer->Write(message)) return grpc::Status(grpc::StatusCode::CANCELLED, "client left");
+    message.clear_digest();
+    message.clear_total_size();
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status ReceiveBlob(storage::Database* db, const Clock* clock, int64_t max_bytes,
+                         grpc::ServerReader<v1::BlobChunk>* reader, v1::PutBlobResponse* response) {
+  v1::BlobChunk message;
+  if (!reader->Read(&message)) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "empty upload: no first message");
+  }
+  const std::string digest = message.digest();
+  const int64_t declared = message.total_size();
+  if (!IsSha256Hex(digest)) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        "digest: the first message must name a SHA-256 (64 lowercase hex)");
+  }
+  if (declared < 0 || declared > max_bytes) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        absl::StrCat("total_size: must be in [0, ", max_bytes, "], got ", declared));
+  }
+  std::string data;
+  data.reserve(static_cast<size_t>(declared));
+  do {
+    if (static_cast<int64_t>(data.size() + message.data().size()) > declared) {
+      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                          absl::StrCat("data: more bytes than the declared total_size ", declared));
+    }
+    data += message.data();
+  } while (reader->Read(&message));
+  if (static_cast<int64_t>(data.size()) != declared) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        absl::StrCat("data: received ", data.size(), " bytes of the declared ",
+                                     declared, " (upload cut short)"));
+  }
+  storage::BlobStore blobs(db);
+  auto put = db->Transaction([&] { return blobs.Put(data, digest, clock->NowMs()); });
+  if (!put.ok()) return ToGrpc(put.status());
+  response->set_digest(put->digest);
+  response->set_size(declared);
+  response->set_already_stored(put->existed);
+  return grpc::Status::OK;
+}
+
+}  // namespace stitchlab::server

@@ -1,0 +1,25 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "common/clock.h"
+#include "stitchlab/v1/service.grpc.pb.h"
+#include "stitchlab/v1/service.pb.h"
+#include "storage/database.h"
+
+namespace stitchlab::server {
+
+inline constexpr int64_t kDefaultMaxBlobBytes = int64_t{4} << 30;
+
+// Streams a stored blob: the first message names the digest and size; chunks are verified as
+// they are read, so corruption ends the stream with DATA_LOSS before bad bytes are sent.
+grpc::Status SendBlob(storage::Database* db, const std::string& digest,
+                      grpc::ServerWriter<v1::BlobChunk>* writer);
+
+// Receives an upload: the first message must declare the digest and total size; the content
+// must match both. Nothing is stored unless the whole blob arrived and verified.
+grpc::Status ReceiveBlob(storage::Database* db, const Clock* clock, int64_t max_bytes,
+                         grpc::ServerReader<v1::BlobChunk>* reader, v1::PutBlobResponse* response);
+
+}  // namespace stitchlab::server

@@ -1,0 +1,178 @@
+#include "server/catalog.h"
+
+#include <algorithm>
+
+#include "common/status_macros.h"
+#include "storage/event_log.h"
+#include "storage/job_store.h"
+#include "storage/metric_store.h"
+#include "storage/result_store.h"
+#include "storage/sweep_store.h"
+#include "storage/worker_store.h"
+
+namespace stitchlab::server {
+
+absl::StatusOr<v1::ListSweepsResponse> Catalog::ListSweeps(int limit) {
+  return db_->Read([&]() -> absl::StatusOr<v1::ListSweepsResponse> {
+    storage::SweepStore sweeps(db_);
+    STITCHLAB_ASSIGN_OR_RETURN(std::vector<int64_t> ids, sweeps.Newest(limit > 0 ? limit : 50));
+    v1::ListSweepsResponse response;
+    for (int64_t id : ids) {
+      STITCHLAB_ASSIGN_OR_RETURN(*response.add_sweeps(), sweeps.Get(id));
+    }
+    return response;
+  });
+}
+
+absl::StatusOr<v1::SweepStatus> Catalog::Status(const std::string& sweep_ref) {
+  return db_->Read([&]() -> absl::StatusOr<v1::SweepStatus> {
+    storage::SweepStore sweeps(db_);
+    storage::JobStore jobs(db_);
+    STITCHLAB_ASSIGN_OR_RETURN(const int64_t id, sweeps.Resolve(sweep_ref));
+    v1::SweepStatus status;
+    STITCHLAB_ASSIGN_OR_RETURN(*status.mutable_sweep(), sweeps.Get(id));
+    STITCHLAB_ASSIGN_OR_RETURN(std::vector<std::string> ids, sweeps.JobIds(id));
+    // ETA: the slowest running job's own estimate plus the waiting jobs at the mean duration of
+    // those finished so far, spread over the workers now busy.
+    double longest_eta = 0, finished_ms = 0;
+    int finished = 0, waiting = 0, running = 0;
+    for (const std::string& job_id : ids) {
+      STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(job_id));
+      switch (job.state()) {
+        case v1::JOB_STATE_LEASED:
+          ++running;
+          longest_eta = std::max(longest_eta, job.progress().eta_seconds());
+          *status.add_active_jobs() = std::move(job);
+          break;
+        case v1::JOB_STATE_FAILED:
+          *status.add_failed_jobs() = std::move(job);
+          break;
+        case v1::JOB_STATE_SUCCEEDED: {
+          STITCHLAB_ASSIGN_OR_RETURN(auto events, storage::EventLog(db_).ForJob(job_id));
+          int64_t leased_at = 0;
+          for (const v1::JobEvent& e : events) {
+            if (e.to_state() == v1::JOB_STATE_LEASED) leased_at = e.unix_ms();
+          }
+          if (leased_at > 0) {
+            finished_ms += static_cast<double>(job.updated_unix_ms() - leased_at);
+            ++finished;
+          }
+          break;
+        }
+        case v1::JOB_STATE_PENDING:
+        case v1::JOB_STATE_READY:
+          ++waiting;
+          break;
+        default:
+          break;
+      }
+    }
+    if (finished > 0 && (waiting > 0 || running > 0)) {
+      const double mean_s = finished_ms / finished / 1000.0;
+      status.set_eta_seconds(longest_eta + mean_s * waiting / std::max(1, running));
+    } else {
+      status.set_eta_seconds(longest_eta);
+    }
+    return status;
+  });
+}
+
+absl::StatusOr<v1::ListJobsResponse> Catalog::ListJobs(const v1::ListJobsRequest& request) {
+  return db_->Read([&]() -> absl::StatusOr<v1::ListJobsResponse> {
+    storage::JobStore jobs(db_);
+    const int limit = request.limit() > 0 ? request.limit() : 1000;
+    std::vector<std::string> ids;
+    if (!request.sweep().ref().empty()) {
+      storage::SweepStore sweeps(db_);
+      STITCHLAB_ASSIGN_OR_RETURN(const int64_t sweep_id, sweeps.Resolve(request.sweep().ref()));
+      STITCHLAB_ASSIGN_OR_RETURN(ids, sweeps.JobIds(sweep_id));
+    } else {
+      for (int s = v1::JOB_STATE_PENDING; s <= v1::JOB_STATE_CANCELLED; ++s) {
+        if (request.state() != v1::JOB_STATE_UNSPECIFIED && request.state() != s) continue;
+        STITCHLAB_ASSIGN_OR_RETURN(auto some, jobs.WithState(static_cast<v1::JobState>(s), limit));
+        ids.insert(ids.end(), some.begin(), some.end());
+      }
+    }
+    v1::ListJobsResponse response;
+    for (const std::string& id : ids) {
+      if (response.jobs_size() >= limit) break;
+      STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(id));
+      if (request.state() != v1::JOB_STATE_UNSPECIFIED && job.state() != request.state()) continue;
+      *response.add_jobs() = std::move(job);
+    }
+    std::sort(response.mutable_jobs()->begin(), response.mutable_jobs()->end(),
+              [](const v1::Job& a, const v1::Job& b) {
+                return a.created_unix_ms() != b.created_unix_ms()
+                           ? a.created_unix_ms() < b.created_unix_ms()
+                           : a.id() < b.id();
+              });
+    return response;
+  });
+}
+
+absl::StatusOr<v1::DescribeJobResponse> Catalog::Describe(const std::string& job_id) {
+  return db_->Read([&]() -> absl::StatusOr<v1::DescribeJobResponse> {
+    storage::JobStore jobs(db_);
+    STITCHLAB_ASSIGN_OR_RETURN(const std::string id, jobs.Resolve(job_id));
+    v1::DescribeJobResponse response;
+    STITCHLAB_ASSIGN_OR_RETURN(*response.mutable_job(), jobs.Get(id));
+    STITCHLAB_ASSIGN_OR_RETURN(auto events, storage::EventLog(db_).ForJob(id));
+    for (auto& e : events) *response.add_events() = std::move(e);
+    STITCHLAB_ASSIGN_OR_RETURN(auto keys, storage::MetricStore(db_).Keys(id));
+    for (auto& k : keys) response.add_metric_keys(std::move(k));
+    STITCHLAB_ASSIGN_OR_RETURN(auto result, storage::ResultStore(db_).Get(id));
+    if (result) *response.mutable_result() = *std::move(result);
+    return response;
+  });
+}
+
+absl::StatusOr<v1::GetMetricsResponse> Catalog::Metrics(const std::string& job_id,
+                                                        const std::string& key) {
+  return db_->Read([&]() -> absl::StatusOr<v1::GetMetricsResponse> {
+    STITCHLAB_ASSIGN_OR_RETURN(const std::string id, storage::JobStore(db_).Resolve(job_id));
+    STITCHLAB_ASSIGN_OR_RETURN(auto points, storage::MetricStore(db_).Series(id, key));
+    v1::GetMetricsResponse response;
+    for (auto& p : points) *response.add_points() = std::move(p);
+    return response;
+  });
+}
+
+absl::StatusOr<v1::QueryResultsResponse> Catalog::Results(const std::string& sweep_ref) {
+  return db_->Read([&]() -> absl::StatusOr<v1::QueryResultsResponse> {
+    storage::SweepStore sweeps(db_);
+    storage::JobStore jobs(db_);
+    storage::ResultStore results(db_);
+    STITCHLAB_ASSIGN_OR_RETURN(const int64_t sweep_id, sweeps.Resolve(sweep_ref));
+    STITCHLAB_ASSIGN_OR_RETURN(std::vector<v1::Trial> trials, sweeps.Trials(sweep_id));
+    v1::QueryResultsResponse response;
+    for (const v1::Trial& trial : trials) {
+      for (const v1::TrialStage& stage : trial.stages()) {
+        STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(stage.job_id()));
+        STITCHLAB_ASSIGN_OR_RETURN(auto result, results.Get(stage.job_id()));
+        if (!result && job.state() != v1::JOB_STATE_FAILED) continue;
+        if (result && result->values().empty()) continue;
+        v1::ResultRow* row = response.add_rows();
+        row->set_sweep_id(sweep_id);
+        row->set_trial_id(trial.id());
+        row->set_trial_index(trial.index());
+        row->mutable_params()->insert(trial.params().begin(), trial.params().end());
+        row->set_stage(stage.stage());
+        row->set_job_id(stage.job_id());
+        row->set_state(job.state());
+        if (result) row->mutable_values()->insert(result->values().begin(), result->values().end());
+      }
+    }
+    return response;
+  });
+}
+
+absl::StatusOr<v1::ListWorkersResponse> Catalog::Workers() {
+  return db_->Read([&]() -> absl::StatusOr<v1::ListWorkersResponse> {
+    STITCHLAB_ASSIGN_OR_RETURN(auto workers, storage::WorkerStore(db_).List());
+    v1::ListWorkersResponse response;
+    for (auto& w : workers) *response.add_workers() = std::move(w);
+    return response;
+  });
+}
+
+}  // namespace stitchlab::server

@@ -1,0 +1,497 @@
+#include "server/scheduler.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "absl/strings/str_cat.h"
+#include "common/status_macros.h"
+#include "proto/job_key.h"
+#include "proto/names.h"
+#include "proto/spec_validator.h"
+#include "storage/blob_store.h"
+#include "storage/event_log.h"
+#include "storage/job_store.h"
+#include "storage/metric_store.h"
+#include "storage/result_store.h"
+#include "storage/sweep_store.h"
+#include "storage/worker_store.h"
+
+namespace stitchlab::server {
+namespace {
+
+bool IsFinal(v1::JobState state) {
+  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
+         state == v1::JOB_STATE_CANCELLED;
+}
+
+int KeepCheckpoints(const v1::Job& job, int fallback) {
+  if (job.spec().has_train() && job.spec().train().train().keep_checkpoints() > 0) {
+    return job.spec().train().train().keep_checkpoints();
+  }
+  return fallback;
+}
+
+}  // namespace
+
+Scheduler::Scheduler(storage::Database* db, const Clock* clock, SchedulerOptions options)
+    : db_(db), clock_(clock), options_(options), jitter_rng_(options.jitter_seed) {}
+
+absl::Status Scheduler::Transition(v1::Job& job, v1::JobState to, const std::string& detail) {
+  v1::JobEvent event;
+  event.set_unix_ms(clock_->NowMs());
+  event.set_job_id(job.id());
+  event.set_from_state(job.state());
+  event.set_to_state(to);
+  event.set_attempt(job.attempt());
+  event.set_detail(detail);
+  job.set_state(to);
+  job.set_updated_unix_ms(event.unix_ms());
+  STITCHLAB_RETURN_IF_ERROR(storage::JobStore(db_).Update(job));
+  return storage::EventLog(db_).Append(event);
+}
+
+absl::StatusOr<v1::JobState> Scheduler::InitialState(const v1::Job& job) {
+  storage::JobStore jobs(db_);
+  for (const std::string& parent_id : job.parent_ids()) {
+    STITCHLAB_ASSIGN_OR_RETURN(v1::Job parent, jobs.Get(parent_id));
+    if (parent.state() != v1::JOB_STATE_SUCCEEDED) return v1::JOB_STATE_PENDING;
+  }
+  return v1::JOB_STATE_READY;
+}
+
+absl::StatusOr<Scheduler::SubmitOutcome> Scheduler::Submit(const v1::SweepSpec& spec) {
+  STITCHLAB_RETURN_IF_ERROR(ValidateSweepSpec(spec));
+  absl::StatusOr<SubmitOutcome> outcome = db_->Transaction([&]() -> absl::StatusOr<SubmitOutcome> {
+    storage::JobStore jobs(db_);
+    storage::SweepStore sweeps(db_);
+    SubmitOutcome out;
+    const int64_t now = clock_->NowMs();
+    STITCHLAB_ASSIGN_OR_RETURN(const int64_t sweep_id, sweeps.InsertSweep(spec, now));
+    std::set<std::string> seen;
+    for (const v1::TrialSpec& trial : spec.trials()) {
+      STITCHLAB_ASSIGN_OR_RETURN(const int64_t trial_id, sweeps.InsertTrial(sweep_id, trial));
+      std::map<std::string, std::string> stage_jobs;
+      for (const v1::StageSpec& stage : trial.stages()) {
+        std::vector<std::string> parents;
+        for (const std::string& dep : stage.depends_on()) parents.push_back(stage_jobs.at(dep));
+        const std::string id = JobKey(stage.spec(), parents);
+        stage_jobs[stage.name()] = id;
+        STITCHLAB_RETURN_IF_ERROR(sweeps.LinkStage(trial_id, stage.name(), id));
+        if (!seen.insert(id).second) continue;
+        STITCHLAB_ASSIGN_OR_RETURN(std::optional<v1::Job> existing, jobs.Find(id));
+        if (existing) {
+          ++out.reused;
+          if (existing->state() == v1::JOB_STATE_FAILED ||
+              existing->state() == v1::JOB_STATE_CANCELLED) {
+            existing->set_attempt(0);
+            existing->set_not_before_unix_ms(0);
+            STITCHLAB_ASSIGN_OR_RETURN(v1::JobState state, InitialState(*existing));
+            STITCHLAB_RETURN_IF_ERROR(Transition(*existing, state, "resubmitted"));
+          }
+          continue;
+        }
+        v1::Job job;
+        job.set_id(id);
+        job.set_kind(KindOf(stage.spec()));
+        *job.mutable_spec() = stage.spec();
+        job.set_priority(stage.priority());
+        job.set_max_attempts(stage.max_attempts() > 0 ? stage.max_attempts()
+                                                      : options_.default_max_attempts);
+        for (const std::string& parent : parents) {
+          if (std::find(job.parent_ids().begin(), job.parent_ids().end(), parent) ==
+              job.parent_ids().end()) {
+            job.add_parent_ids(parent);
+          }
+        }
+        job.set_created_unix_ms(now);
+        job.set_updated_unix_ms(now);
+        STITCHLAB_ASSIGN_OR_RETURN(v1::JobState state, InitialState(job));
+        job.set_state(state);
+        STITCHLAB_RETURN_IF_ERROR(jobs.Insert(job));
+        v1::JobEvent event;
+        event.set_unix_ms(now);
+        event.set_job_id(id);
+        event.set_to_state(state);
+        event.set_detail(absl::StrCat("submitted by sweep ", sweep_id));
+        STITCHLAB_RETURN_IF_ERROR(storage::EventLog(db_).Append(event));
+        ++out.created;
+      }
+    }
+    STITCHLAB_ASSIGN_OR_RETURN(out.sweep, sweeps.Get(sweep_id));
+    return out;
+  });
+  if (outcome.ok()) NotifyChange();
+  return outcome;
+}
+
+absl::StatusOr<v1::ValidateSweepResponse> Scheduler::DryRun(const v1::SweepSpec& spec) {
+  STITCHLAB_RETURN_IF_ERROR(ValidateSweepSpec(spec));
+  return db_->Read([&]() -> absl::StatusOr<v1::ValidateSweepResponse> {
+    storage::JobStore jobs(db_);
+    v1::ValidateSweepResponse response;
+    response.set_trials(spec.trials_size());
+    std::set<std::string> seen;
+    for (const v1::TrialSpec& trial : spec.trials()) {
+      std::map<std::string, std::string> stage_jobs;
+      for (const v1::StageSpec& stage : trial.stages()) {
+        std::vector<std::string> parents;
+        for (const std::string& dep : stage.depends_on()) parents.push_back(stage_jobs.at(dep));
+        const std::string id = JobKey(stage.spec(), parents);
+        stage_jobs[stage.name()] = id;
+        if (!seen.insert(id).second) continue;
+        STITCHLAB_ASSIGN_OR_RETURN(std::optional<v1::Job> existing, jobs.Find(id));
+        if (existing) response.set_jobs_already_stored(response.jobs_already_stored() + 1);
+      }
+    }
+    response.set_distinct_jobs(static_cast<int32_t>(seen.size()));
+    return response;
+  });
+}
+
+absl::StatusOr<std::string> Scheduler::RegisterWorker(const v1::RegisterRequest& request) {
+  return db_->Transaction([&]() -> absl::StatusOr<std::string> {
+    return storage::WorkerStore(db_).Register(request, clock_->NowMs());
+  });
+}
+
+absl::StatusOr<std::optional<v1::LeasedJob>> Scheduler::LeaseInTransaction(
+    const std::string& worker_id, const std::vector<v1::JobKind>& kinds) {
+  storage::JobStore jobs(db_);
+  const int64_t now = clock_->NowMs();
+  STITCHLAB_RETURN_IF_ERROR(storage::WorkerStore(db_).Touch(worker_id, now, ""));
+  STITCHLAB_ASSIGN_OR_RETURN(std::optional<std::string> id, jobs.NextReady(now, kinds));
+  if (!id) return std::nullopt;
+  STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(*id));
+  STITCHLAB_ASSIGN_OR_RETURN(const uint64_t token, jobs.NextLeaseToken());
+  job.set_attempt(job.attempt() + 1);
+  v1::Lease* lease = job.mutable_lease();
+  lease->set_worker_id(worker_id);
+  lease->set_token(token);
+  lease->set_expires_unix_ms(now + options_.lease_ms);
+  job.clear_progress();
+  STITCHLAB_RETURN_IF_ERROR(
+      Transition(job, v1::JOB_STATE_LEASED, absl::StrCat("leased to ", worker_id)));
+  STITCHLAB_RETURN_IF_ERROR(storage::WorkerStore(db_).Touch(worker_id, now, job.id()));
+  v1::LeasedJob leased;
+  for (const std::string& parent_id : job.parent_ids()) {
+    STITCHLAB_ASSIGN_OR_RETURN(v1::Job parent, jobs.Get(parent_id));
+    for (const auto& [name, digest] : parent.outputs()) leased.mutable_inputs()->insert({name, digest});
+  }
+  leased.set_resume_checkpoint(job.latest_checkpoint());
+  *leased.mutable_job() = std::move(job);
+  return leased;
+}
+
+absl::StatusOr<std::optional<v1::LeasedJob>> Scheduler::Lease(
+    const std::string& worker_id, const std::vector<v1::JobKind>& kinds) {
+  auto leased = db_->Transaction([&] { return LeaseInTransaction(worker_id, kinds); });
+  if (leased.ok() && leased->has_value()) NotifyChange();
+  return leased;
+}
+
+absl::StatusOr<std::optional<v1::LeasedJob>> Scheduler::LeaseWait(
+    const std::string& worker_id, const std::vector<v1::JobKind>& kinds, absl::Duration wait) {
+  const absl::Time deadline = absl::Now() + wait;
+  for (;;) {
+    const uint64_t seen = ChangeVersion();
+    STITCHLAB_ASSIGN_OR_RETURN(std::optional<v1::LeasedJob> leased, Lease(worker_id, kinds));
+    if (leased || absl::Now() >= deadline) return leased;
+    // Backoff timers expire without a state change, so wake at least every 200 ms.
+    WaitForChange(seen, std::min(deadline - absl::Now(), absl::Milliseconds(200)));
+  }
+}
+
+absl::StatusOr<v1::Job> Scheduler::HeldJob(const std::string& job_id, uint64_t token) {
+  STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, storage::JobStore(db_).Get(job_id));
+  if (job.lease().token() != token) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("job ", job_id, ": lease token ", token,
+                     " is not the current lease; this attempt was superseded"));
+  }
+  if (job.state() != v1::JOB_STATE_LEASED) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("job ", job_id, ": not leased (", StateName(job.state()), ")"));
+  }
+  if (job.lease().expires_unix_ms() < clock_->NowMs()) {
+    return absl::FailedPreconditionError(absl::StrCat("job ", job_id, ": lease expired"));
+  }
+  return job;
+}
+
+absl::StatusOr<Scheduler::HeartbeatOutcome> Scheduler::Heartbeat(const std::string& worker_id,
+                                                                 const std::string& job_id,
+                                                                 uint64_t token,
+                                                                 const v1::Progress& progress) {
+  return db_->Transaction([&]() -> absl::StatusOr<HeartbeatOutcome> {
+    const int64_t now = clock_->NowMs();
+    STITCHLAB_RETURN_IF_ERROR(storage::WorkerStore(db_).Touch(worker_id, now, job_id));
+    STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, storage::JobStore(db_).Get(job_id));
+    if (job.state() == v1::JOB_STATE_CANCELLED && job.lease().token() == token) {
+      return HeartbeatOutcome{true, 0};
+    }
+    STITCHLAB_ASSIGN_OR_RETURN(job, HeldJob(job_id, token));
+    job.mutable_lease()->set_expires_unix_ms(now + options_.lease_ms);
+    *job.mutable_progress() = progress;
+    job.set_updated_unix_ms(now);
+    STITCHLAB_RETURN_IF_ERROR(storage::JobStore(db_).Update(job));
+    NotifyChange();
+    return HeartbeatOutcome{false, job.lease().expires_unix_ms()};
+  });
+}
+
+absl::StatusOr<int> Scheduler::ReportMetrics(const std::string& job_id, uint64_t token,
+                                             const std::vector<v1::MetricPoint>& points) {
+  for (const v1::MetricPoint& p : points) {
+    if (p.key().empty() || p.key().size() > 200) {
+      return absl::InvalidArgumentError("points.key: must be 1 to 200 characters");
+    }
+    if (!std::isfinite(p.value())) {
+      return absl::InvalidArgumentError(absl::StrCat("points.value: ", p.key(), " at step ",
+                                                     p.step(), " is not finite"));
+    }
+  }
+  return db_->Transaction([&]() -> absl::StatusOr<int> {
+    STITCHLAB_RETURN_IF_ERROR(HeldJob(job_id, token).status());
+    return storage::MetricStore(db_).Append(job_id, points);
+  });
+}
+
+absl::StatusOr<int> Scheduler::SaveCheckpoint(const std::string& job_id, uint64_t token,
+                                              int64_t step, const std::string& digest) {
+  return db_->Transaction([&]() -> absl::StatusOr<int> {
+    STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, HeldJob(job_id, token));
+    STITCHLAB_ASSIGN_OR_RETURN(auto info, storage::BlobStore(db_).Info(digest));
+    if (!info) return absl::InvalidArgumentError(absl::StrCat("digest: blob ", digest, " not stored"));
+    const int keep = KeepCheckpoints(job, options_.default_keep_checkpoints);
+    STITCHLAB_RETURN_IF_ERROR(storage::JobStore(db_).AddCheckpoint(job_id, step, digest, keep));
+    return keep;
+  });
+}
+
+absl::Status Scheduler::PromoteChildren(const std::string& job_id) {
+  storage::JobStore jobs(db_);
+  STITCHLAB_ASSIGN_OR_RETURN(std::vector<std::string> children, jobs.ChildIds(job_id));
+  for (const std::string& child_id : children) {
+    STITCHLAB_ASSIGN_OR_RETURN(v1::Job child, jobs.Get(child_id));
+    if (child.state() != v1::JOB_STATE_PENDING) continue;
+    STITCHLAB_ASSIGN_OR_RETURN(v1::JobState state, InitialState(child));
+    if (state == v1::JOB_STATE_READY) {
+      STITCHLAB_RETURN_IF_ERROR(Transition(child, state, "parents succeeded"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status Scheduler::Complete(const std::string& job_id, uint64_t token,
+                                 const std::map<std::string, std::string>& outputs,
+                                 const v1::JobResult& result) {
+  for (const auto& [name, value] : result.values()) {
+    if (!std::isfinite(value)) {
+      return absl::InvalidArgumentError(absl::StrCat("result.values: ", name, " is not finite"));
+    }
+  }
+  absl::Status status = db_->Transaction([&]() -> absl::Status {
+    STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, HeldJob(job_id, token));
+    storage::BlobStore blobs(db_);
+    for (const auto& [name, digest] : outputs) {
+      if (name.empty()) return absl::InvalidArgumentError("outputs: empty output name");
+      STITCHLAB_ASSIGN_OR_RETURN(auto info, blobs.Info(digest));
+      if (!info) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("outputs.", name, ": blob ", digest, " was never uploaded"));
+      }
+    }
+    storage::JobStore jobs(db_);
+    STITCHLAB_RETURN_IF_ERROR(jobs.SetOutputs(job_id, outputs));
+    STITCHLAB_RETURN_IF_ERROR(storage::ResultStore(db_).Put(job_id, result, clock_->NowMs()));
+    job.mutable_lease()->set_expires_unix_ms(0);
+    STITCHLAB_RETURN_IF_ERROR(Transition(job, v1::JOB_STATE_SUCCEEDED,
+                                         absl::StrCat("completed by ", job.lease().worker_id())));
+    storage::WorkerStore workers(db_);
+    STITCHLAB_RETURN_IF_ERROR(workers.Touch(job.lease().worker_id(), clock_->NowMs(), ""));
+    STITCHLAB_RETURN_IF_ERROR(workers.CountDone(job.lease().worker_id()));
+    return PromoteChildren(job_id);
+  });
+  if (status.ok()) NotifyChange();
+  return status;
+}
+
+int64_t Scheduler::BackoffMs(int attempt) {
+  const double exponential = static_cast<double>(options_.backoff_base_ms) *
+                             std::pow(2.0, std::max(0, attempt - 1));
+  const double capped = std::min(exponential, static_cast<double>(options_.backoff_max_ms));
+  absl::MutexLock lock(&jitter_mu_);
+  std::uniform_real_distribution<double> factor(1.0 - options_.backoff_jitter,
+                                                1.0 + options_.backoff_jitter);
+  return static_cast<int64_t>(capped * factor(jitter_rng_));
+}
+
+absl::Status Scheduler::MarkDescendants(const std::string& job_id, v1::JobState to,
+                                        const std::string& detail, int* count) {
+  storage::JobStore jobs(db_);
+  STITCHLAB_ASSIGN_OR_RETURN(std::vector<std::string> children, jobs.ChildIds(job_id));
+  for (const std::string& child_id : children) {
+    STITCHLAB_ASSIGN_OR_RETURN(v1::Job child, jobs.Get(child_id));
+    if (IsFinal(child.state())) continue;
+    child.set_error(detail);
+    STITCHLAB_RETURN_IF_ERROR(Transition(child, to, detail));
+    ++*count;
+    STITCHLAB_RETURN_IF_ERROR(MarkDescendants(child_id, to, detail, count));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<bool> Scheduler::RetryOrFail(v1::Job& job, const std::string& error,
+                                            bool non_retryable) {
+  job.set_error(error);
+  job.mutable_lease()->set_expires_unix_ms(0);
+  if (!non_retryable && job.attempt() < job.max_attempts()) {
+    job.set_not_before_unix_ms(clock_->NowMs() + BackoffMs(job.attempt()));
+    STITCHLAB_RETURN_IF_ERROR(Transition(job, v1::JOB_STATE_READY, "retry after: " + error));
+    return true;
+  }
+  const std::string why = non_retryable ? "non-retryable: " : "attempts exhausted: ";
+  STITCHLAB_RETURN_IF_ERROR(Transition(job, v1::JOB_STATE_FAILED, why + error));
+  int marked = 0;
+  STITCHLAB_RETURN_IF_ERROR(MarkDescendants(job.id(), v1::JOB_STATE_FAILED,
+                                            absl::StrCat("parent ", job.id(), " failed"), &marked));
+  return false;
+}
+
+absl::StatusOr<bool> Scheduler::Fail(const std::string& job_id, uint64_t token,
+                                     const std::string& error, bool non_retryable) {
+  auto retried = db_->Transaction([&]() -> absl::StatusOr<bool> {
+    STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, HeldJob(job_id, token));
+    STITCHLAB_RETURN_IF_ERROR(
+        storage::WorkerStore(db_).Touch(job.lease().worker_id(), clock_->NowMs(), ""));
+    return RetryOrFail(job, error.empty() ? "failed (no reason given)" : error, non_retryable);
+  });
+  if (retried.ok()) NotifyChange();
+  return retried;
+}
+
+absl::StatusOr<int> Scheduler::ReapExpiredLeases() {
+  auto reaped = db_->Transaction([&]() -> absl::StatusOr<int> {
+    storage::JobStore jobs(db_);
+    STITCHLAB_ASSIGN_OR_RETURN(std::vector<std::string> expired,
+                               jobs.ExpiredLeases(clock_->NowMs()));
+    for (const std::string& id : expired) {
+      STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(id));
+      STITCHLAB_RETURN_IF_ERROR(
+          RetryOrFail(job, absl::StrCat("lease of ", job.lease().worker_id(), " expired"), false)
+              .status());
+    }
+    return static_cast<int>(expired.size());
+  });
+  if (reaped.ok() && *reaped > 0) NotifyChange();
+  return reaped;
+}
+
+absl::StatusOr<int> Scheduler::CancelJob(const std::string& job_id) {
+  auto cancelled = db_->Transaction([&]() -> absl::StatusOr<int> {
+    storage::JobStore jobs(db_);
+    STITCHLAB_ASSIGN_OR_RETURN(const std::string id, jobs.Resolve(job_id));
+    STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(id));
+    if (IsFinal(job.state())) return 0;
+    STITCHLAB_RETURN_IF_ERROR(Transition(job, v1::JOB_STATE_CANCELLED, "cancelled by user"));
+    int count = 1;
+    STITCHLAB_RETURN_IF_ERROR(MarkDescendants(
+        id, v1::JOB_STATE_CANCELLED, absl::StrCat("parent ", id, " cancelled"), &count));
+    return count;
+  });
+  if (cancelled.ok()) NotifyChange();
+  return cancelled;
+}
+
+absl::StatusOr<int> Scheduler::CancelSweep(const std::string& sweep_ref) {
+  auto cancelled = db_->Transaction([&]() -> absl::StatusOr<int> {
+    storage::SweepStore sweeps(db_);
+    storage::JobStore jobs(db_);
+    STITCHLAB_ASSIGN_OR_RETURN(const int64_t sweep_id, sweeps.Resolve(sweep_ref));
+    STITCHLAB_RETURN_IF_ERROR(sweeps.SetCancelled(sweep_id));
+    STITCHLAB_ASSIGN_OR_RETURN(std::vector<std::string> ids, sweeps.JobIds(sweep_id));
+    int count = 0;
+    for (const std::string& id : ids) {
+      STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(id));
+      if (IsFinal(job.state())) continue;
+      STITCHLAB_ASSIGN_OR_RETURN(bool shared, sweeps.UsedElsewhere(id, sweep_id));
+      if (shared) continue;  // Another live sweep still needs this work.
+      STITCHLAB_RETURN_IF_ERROR(Transition(job, v1::JOB_STATE_CANCELLED,
+                                           absl::StrCat("sweep ", sweep_id, " cancelled")));
+      ++count;
+    }
+    return count;
+  });
+  if (cancelled.ok()) NotifyChange();
+  return cancelled;
+}
+
+absl::StatusOr<Scheduler::RetryOutcome> Scheduler::Retry(const std::string& job_id) {
+  auto outcome = db_->Transaction([&]() -> absl::StatusOr<RetryOutcome> {
+    storage::JobStore jobs(db_);
+    STITCHLAB_ASSIGN_OR_RETURN(const std::string id, jobs.Resolve(job_id));
+    STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(id));
+    if (job.state() != v1::JOB_STATE_FAILED && job.state() != v1::JOB_STATE_CANCELLED) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "job ", id, " is ", StateName(job.state()), "; only failed or cancelled jobs retry"));
+    }
+    for (const std::string& parent_id : job.parent_ids()) {
+      STITCHLAB_ASSIGN_OR_RETURN(v1::Job parent, jobs.Get(parent_id));
+      if (parent.state() == v1::JOB_STATE_FAILED || parent.state() == v1::JOB_STATE_CANCELLED) {
+        return absl::FailedPreconditionError(
+            absl::StrCat("job ", id, ": parent ", parent_id, " is ", StateName(parent.state()),
+                         "; retry the parent instead"));
+      }
+    }
+    RetryOutcome out;
+    job.set_attempt(0);
+    job.set_not_before_unix_ms(0);
+    STITCHLAB_ASSIGN_OR_RETURN(v1::JobState state, InitialState(job));
+    STITCHLAB_RETURN_IF_ERROR(Transition(job, state, "retried by user"));
+    // Descendants that this job took down wait for it again.
+    std::vector<std::string> frontier = {id};
+    while (!frontier.empty()) {
+      const std::string current = frontier.back();
+      frontier.pop_back();
+      STITCHLAB_ASSIGN_OR_RETURN(std::vector<std::string> children, jobs.ChildIds(current));
+      for (const std::string& child_id : children) {
+        STITCHLAB_ASSIGN_OR_RETURN(v1::Job child, jobs.Get(child_id));
+        if (child.state() != v1::JOB_STATE_FAILED && child.state() != v1::JOB_STATE_CANCELLED) {
+          continue;
+        }
+        child.set_attempt(0);
+        child.set_not_before_unix_ms(0);
+        STITCHLAB_RETURN_IF_ERROR(Transition(child, v1::JOB_STATE_PENDING, "parent retried"));
+        ++out.descendants_reset;
+        frontier.push_back(child_id);
+      }
+    }
+    STITCHLAB_ASSIGN_OR_RETURN(out.job, jobs.Get(id));
+    return out;
+  });
+  if (outcome.ok()) NotifyChange();
+  return outcome;
+}
+
+uint64_t Scheduler::ChangeVersion() {
+  absl::MutexLock lock(&change_mu_);
+  return change_version_;
+}
+
+uint64_t Scheduler::WaitForChange(uint64_t seen, absl::Duration timeout) {
+  absl::MutexLock lock(&change_mu_);
+  const absl::Time deadline = absl::Now() + timeout;
+  while (change_version_ == seen) {
+    if (change_cv_.WaitWithDeadline(&change_mu_, deadline)) break;
+  }
+  return change_version_;
+}
+
+void Scheduler::NotifyChange() {
+  absl::MutexLock lock(&change_mu_);
+  ++change_version_;
+  change_cv_.SignalAll();
+}
+
+}  // namespace stitchlab::server

@@ -1,0 +1,62 @@
+// stitchlabd: the coordinator. Parses flags, starts the Coordinator, waits for SIGINT/SIGTERM.
+#include <csignal>
+#include <cstdio>
+#include <semaphore.h>
+
+#include "CLI/CLI.hpp"
+#include "common/clock.h"
+#include "server/coordinator.h"
+#include "spdlog/spdlog.h"
+
+namespace {
+sem_t g_stop;
+void OnSignal(int) { sem_post(&g_stop); }  // async-signal-safe.
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"stitchlabd: the stitchlab coordinator"};
+  stitchlab::server::CoordinatorOptions options;
+  std::string tokens_path;
+  app.add_option("--db", options.db_path, "SQLite database file (created if missing)")->required();
+  app.add_option("--listen", options.listen, "HOST:PORT to serve on; port 0 picks a free one")
+      ->capture_default_str();
+  app.add_option("--tokens", tokens_path, "file of 'ROLE TOKEN [NAME]' lines")->required();
+  app.add_flag("--allow-remote", options.allow_remote, "listen beyond loopback");
+  app.add_option("--tls-cert", options.tls.cert_path, "PEM server certificate");
+  app.add_option("--tls-key", options.tls.key_path, "PEM server key");
+  app.add_option("--tls-client-ca", options.tls.client_ca_path,
+                 "PEM CA that client certificates must chain to (mutual TLS)");
+  int lease_seconds = 30;
+  app.add_option("--lease-seconds", lease_seconds, "lease length; heartbeats every third of it")
+      ->check(CLI::Range(1, 86'400))
+      ->capture_default_str();
+  app.add_option("--reap-interval-ms", options.reap_interval_ms, "expired-lease scan period")
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  auto tokens = stitchlab::server::TokenTable::Load(tokens_path);
+  if (!tokens.ok()) {
+    std::fprintf(stderr, "stitchlabd: %s\n", std::string(tokens.status().message()).c_str());
+    return 2;
+  }
+  options.tokens = *std::move(tokens);
+  options.scheduler.lease_ms = int64_t{lease_seconds} * 1000;
+  options.scheduler.heartbeat_ms = std::max<int64_t>(100, options.scheduler.lease_ms / 3);
+
+  sem_init(&g_stop, 0, 0);
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  auto coordinator =
+      stitchlab::server::Coordinator::Start(options, stitchlab::SystemClock::Get());
+  if (!coordinator.ok()) {
+    std::fprintf(stderr, "stitchlabd: %s\n", std::string(coordinator.status().message()).c_str());
+    return 1;
+  }
+  spdlog::info("listening on {}", (*coordinator)->address());
+  std::fflush(stdout);
+  while (sem_wait(&g_stop) != 0) {
+  }
+  spdlog::info("shutting down");
+  (*coordinator)->Shutdown();
+  return 0;
+}

@@ -1,0 +1,152 @@
+#include "server/worker_service.h"
+
+#include <map>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "server/blob_transfer.h"
+
+namespace stitchlab::server {
+namespace {
+
+// The longest a Lease call may hold a connection waiting for work.
+constexpr int kMaxLeaseWaitMs = 30'000;
+
+}  // namespace
+
+#define STITCHLAB_ALLOW(context)                       \
+  if (grpc::Status denied = Allow(context); !denied.ok()) return denied
+
+grpc::Status WorkerService::Register(grpc::ServerContext* context,
+                                     const v1::RegisterRequest* request,
+                                     v1::RegisterResponse* response) {
+  STITCHLAB_ALLOW(context);
+  if (request->name().size() > 200 || request->host().size() > 200) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "name/host: at most 200 characters");
+  }
+  if (request->threads() < 0 || request->threads() > 4096) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "threads: must be in [0, 4096]");
+  }
+  absl::StatusOr<std::string> id = scheduler_->RegisterWorker(*request);
+  if (!id.ok()) return ToGrpc(id.status());
+  response->set_worker_id(*id);
+  response->set_lease_ms(static_cast<int32_t>(scheduler_->options().lease_ms));
+  response->set_heartbeat_ms(static_cast<int32_t>(scheduler_->options().heartbeat_ms));
+  return grpc::Status::OK;
+}
+
+grpc::Status WorkerService::LeaseInto(const v1::LeaseRequest& request, v1::LeasedJob* leased,
+                                      bool* found) {
+  if (request.wait_ms() < 0 || request.wait_ms() > kMaxLeaseWaitMs) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        absl::StrCat("wait_ms: must be in [0, ", kMaxLeaseWaitMs, "]"));
+  }
+  std::vector<v1::JobKind> kinds;
+  for (int kind : request.kinds()) {
+    if (!v1::JobKind_IsValid(kind) || kind == v1::JOB_KIND_UNSPECIFIED) {
+      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                          absl::StrCat("kinds: unknown job kind ", kind));
+    }
+    kinds.push_back(static_cast<v1::JobKind>(kind));
+  }
+  absl::StatusOr<std::optional<v1::LeasedJob>> result =
+      request.wait_ms() > 0
+          ? scheduler_->LeaseWait(request.worker_id(), kinds, absl::Milliseconds(request.wait_ms()))
+          : scheduler_->Lease(request.worker_id(), kinds);
+  if (!result.ok()) return ToGrpc(result.status());
+  *found = result->has_value();
+  if (*found) *leased = **std::move(result);
+  return grpc::Status::OK;
+}
+
+grpc::Status WorkerService::Lease(grpc::ServerContext* context, const v1::LeaseRequest* request,
+                                  v1::LeaseResponse* response) {
+  STITCHLAB_ALLOW(context);
+  v1::LeasedJob leased;
+  bool found = false;
+  grpc::Status status = LeaseInto(*request, &leased, &found);
+  if (status.ok() && found) *response->mutable_leased() = std::move(leased);
+  return status;
+}
+
+grpc::Status WorkerService::Heartbeat(grpc::ServerContext* context,
+                                      const v1::HeartbeatRequest* request,
+                                      v1::HeartbeatResponse* response) {
+  STITCHLAB_ALLOW(context);
+  auto outcome = scheduler_->Heartbeat(request->worker_id(), request->job_id(), request->token(),
+                                       request->progress());
+  if (!outcome.ok()) return ToGrpc(outcome.status());
+  response->set_cancel(outcome->cancel);
+  response->set_lease_expires_unix_ms(outcome->lease_expires_ms);
+  return grpc::Status::OK;
+}
+
+grpc::Status WorkerService::ReportMetrics(grpc::ServerContext* context,
+                                          const v1::ReportMetricsRequest* request,
+                                          v1::ReportMetricsResponse* response) {
+  STITCHLAB_ALLOW(context);
+  std::vector<v1::MetricPoint> points(request->points().begin(), request->points().end());
+  absl::StatusOr<int> stored = scheduler_->ReportMetrics(request->job_id(), request->token(), points);
+  if (!stored.ok()) return ToGrpc(stored.status());
+  response->set_stored(*stored);
+  return grpc::Status::OK;
+}
+
+grpc::Status WorkerService::SaveCheckpoint(grpc::ServerContext* context,
+                                           const v1::SaveCheckpointRequest* request,
+                                           v1::SaveCheckpointResponse* response) {
+  STITCHLAB_ALLOW(context);
+  absl::StatusOr<int> kept = scheduler_->SaveCheckpoint(request->job_id(), request->token(),
+                                                        request->step(), request->digest());
+  if (!kept.ok()) return ToGrpc(kept.status());
+  response->set_kept(*kept);
+  return grpc::Status::OK;
+}
+
+grpc::Status WorkerService::PutBlob(grpc::ServerContext* context,
+                                    grpc::ServerReader<v1::BlobChunk>* reader,
+                                    v1::PutBlobResponse* response) {
+  STITCHLAB_ALLOW(context);
+  return ReceiveBlob(db_, clock_, max_blob_bytes_, reader, response);
+}
+
+grpc::Status WorkerService::GetBlob(grpc::ServerContext* context,
+                                    const v1::GetBlobRequest* request,
+                                    grpc::ServerWriter<v1::BlobChunk>* writer) {
+  STITCHLAB_ALLOW(context);
+  return SendBlob(db_, request->digest(), writer);
+}
+
+grpc::Status WorkerService::Complete(grpc::ServerContext* context,
+                                     const v1::CompleteRequest* request,
+                                     v1::CompleteResponse* response) {
+  STITCHLAB_ALLOW(context);
+  std::map<std::string, std::string> outputs(request->outputs().begin(), request->outputs().end());
+  absl::Status done =
+      scheduler_->Complete(request->job_id(), request->token(), outputs, request->result());
+  if (!done.ok()) return ToGrpc(done);
+  if (!request->has_lease_next()) return grpc::Status::OK;
+  bool found = false;
+  v1::LeasedJob next;
+  // The completion is committed whatever happens to the piggybacked lease: a worker whose
+  // lease_next failed learns why from its next plain Lease call.
+  if (LeaseInto(request->lease_next(), &next, &found).ok() && found) {
+    *response->mutable_next() = std::move(next);
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status WorkerService::Fail(grpc::ServerContext* context, const v1::FailRequest* request,
+                                 v1::FailResponse* response) {
+  STITCHLAB_ALLOW(context);
+  if (request->error().size() > 64 * 1024) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "error: at most 64 KiB");
+  }
+  absl::StatusOr<bool> retry = scheduler_->Fail(request->job_id(), request->token(),
+                                                request->error(), request->non_retryable());
+  if (!retry.ok()) return ToGrpc(retry.status());
+  response->set_will_retry(*retry);
+  return grpc::Status::OK;
+}
+
+}  // namespace stitchlab::server

@@ -1,0 +1,92 @@
+#include "storage/blob_store.h"
+
+#include "absl/strings/str_cat.h"
+#include "common/sha256.h"
+#include "common/status_macros.h"
+
+namespace stitchlab::storage {
+
+absl::StatusOr<BlobStore::PutResult> BlobStore::Put(std::string_view data,
+                                                    std::string_view declared_digest,
+                                                    int64_t now_ms) {
+  PutResult result{Sha256Hex(data), false};
+  if (!declared_digest.empty() && declared_digest != result.digest) {
+    return absl::InvalidArgumentError(absl::StrCat("digest: declared ", std::string(declared_digest),
+                                                   " but the content hashes to ", result.digest));
+  }
+  STITCHLAB_ASSIGN_OR_RETURN(std::optional<BlobInfo> existing, Info(result.digest));
+  if (existing) {
+    result.existed = true;
+    return result;
+  }
+  const int64_t size = static_cast<int64_t>(data.size());
+  const int64_t chunks = size == 0 ? 0 : (size + kBlobChunkBytes - 1) / kBlobChunkBytes;
+  STITCHLAB_RETURN_IF_ERROR(
+      db_->Prepare("INSERT INTO blobs (digest, size, chunks, created_ms) VALUES (?,?,?,?)")
+          .Bind(1, result.digest)
+          .Bind(2, size)
+          .Bind(3, chunks)
+          .Bind(4, now_ms)
+          .Run());
+  for (int64_t i = 0; i < chunks; ++i) {
+    std::string_view chunk = data.substr(i * kBlobChunkBytes, kBlobChunkBytes);
+    STITCHLAB_RETURN_IF_ERROR(
+        db_->Prepare(
+               "INSERT INTO blob_chunks (digest, idx, chunk_digest, data) VALUES (?,?,?,?)")
+            .Bind(1, result.digest)
+            .Bind(2, i)
+            .Bind(3, Sha256Hex(chunk))
+            .BindBlob(4, chunk)
+            .Run());
+  }
+  return result;
+}
+
+absl::StatusOr<std::optional<BlobInfo>> BlobStore::Info(const std::string& digest) {
+  Statement query = db_->Prepare("SELECT size, chunks FROM blobs WHERE digest=?");
+  query.Bind(1, digest);
+  STITCHLAB_ASSIGN_OR_RETURN(bool found, query.Step());
+  if (!found) return std::nullopt;
+  return BlobInfo{query.Int(0), query.Int(1)};
+}
+
+absl::StatusOr<std::string> BlobStore::ReadChunk(const std::string& digest, int64_t index) {
+  Statement query =
+      db_->Prepare("SELECT chunk_digest, data FROM blob_chunks WHERE digest=? AND idx=?");
+  query.Bind(1, digest).Bind(2, index);
+  STITCHLAB_ASSIGN_OR_RETURN(bool found, query.Step());
+  if (!found) {
+    return absl::DataLossError(absl::StrCat("blob ", digest, ": chunk ", index, " is missing"));
+  }
+  std::string data = query.Blob(1);
+  if (Sha256Hex(data) != query.Text(0)) {
+    return absl::DataLossError(absl::StrCat("blob ", digest, ": chunk ", index, " is corrupt"));
+  }
+  return data;
+}
+
+absl::StatusOr<std::string> BlobStore::ReadAll(const std::string& digest) {
+  STITCHLAB_ASSIGN_OR_RETURN(std::optional<BlobInfo> info, Info(digest));
+  if (!info) return absl::NotFoundError(absl::StrCat("blob ", digest, " not found"));
+  std::string data;
+  data.reserve(info->size);
+  for (int64_t i = 0; i < info->chunks; ++i) {
+    STITCHLAB_ASSIGN_OR_RETURN(std::string chunk, ReadChunk(digest, i));
+    data += chunk;
+  }
+  if (Sha256Hex(data) != digest) {
+    return absl::DataLossError(absl::StrCat("blob ", digest, ": content does not match digest"));
+  }
+  return data;
+}
+
+absl::StatusOr<int> BlobStore::CollectGarbage(int64_t now_ms, int64_t grace_ms) {
+  Statement query = db_->Prepare(
+      "DELETE FROM blobs WHERE created_ms < ? AND digest NOT IN (SELECT digest FROM job_outputs) "
+      "AND digest NOT IN (SELECT digest FROM job_checkpoints)");
+  query.Bind(1, now_ms - grace_ms);
+  STITCHLAB_RETURN_IF_ERROR(query.Run());
+  return sqlite3_changes(db_->handle());
+}
+
+}  // namespace stitchlab::storage

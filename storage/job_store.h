@@ -1,0 +1,48 @@
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "stitchlab/v1/job.pb.h"
+#include "storage/database.h"
+
+namespace stitchlab::storage {
+
+// The job graph: jobs, their parents, outputs and periodic checkpoints. Stateless over a
+// Database; every method must run inside the caller's Database::Read() or Transaction().
+class JobStore {
+ public:
+  explicit JobStore(Database* db) : db_(db) {}
+
+  absl::Status Insert(const v1::Job& job);
+  // Writes every mutable field of `job` (state, attempt, lease, error, progress, times).
+  absl::Status Update(const v1::Job& job);
+  absl::StatusOr<std::optional<v1::Job>> Find(const std::string& id);
+  absl::StatusOr<v1::Job> Get(const std::string& id);
+  // The full id of the one job whose id starts with `prefix`.
+  absl::StatusOr<std::string> Resolve(const std::string& prefix);
+
+  // The ready job to lease next: highest priority, then oldest; only kinds in `kinds` (empty: any)
+  // and only once its backoff (`not_before`) has passed.
+  absl::StatusOr<std::optional<std::string>> NextReady(int64_t now_ms,
+                                                       const std::vector<v1::JobKind>& kinds);
+  absl::StatusOr<std::vector<std::string>> ExpiredLeases(int64_t now_ms);
+  absl::StatusOr<std::vector<std::string>> ChildIds(const std::string& id);
+  absl::StatusOr<std::vector<std::string>> WithState(v1::JobState state, int limit);
+
+  absl::Status SetOutputs(const std::string& id, const std::map<std::string, std::string>& outputs);
+  // Records a periodic checkpoint and drops all but the newest `keep` of the job.
+  absl::Status AddCheckpoint(const std::string& id, int64_t step, const std::string& digest,
+                             int keep);
+
+  // Hands out fencing tokens; strictly increasing over the life of the database.
+  absl::StatusOr<uint64_t> NextLeaseToken();
+
+ private:
+  Database* db_;
+};
+
+}  // namespace stitchlab::storage

@@ -1,0 +1,163 @@
+#include "storage/sweep_store.h"
+
+#include <cctype>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "common/status_macros.h"
+
+namespace stitchlab::storage {
+
+absl::StatusOr<int64_t> SweepStore::InsertSweep(const v1::SweepSpec& spec, int64_t now_ms) {
+  Statement insert =
+      db_->Prepare("INSERT INTO sweeps (name, spec, created_ms) VALUES (?,?,?) RETURNING id");
+  insert.Bind(1, spec.name()).BindBlob(2, spec.SerializeAsString()).Bind(3, now_ms);
+  STITCHLAB_ASSIGN_OR_RETURN(bool row, insert.Step());
+  if (!row) return absl::InternalError("insert sweep returned no id");
+  return insert.Int(0);
+}
+
+absl::StatusOr<int64_t> SweepStore::InsertTrial(int64_t sweep_id, const v1::TrialSpec& trial) {
+  v1::Trial params;
+  params.mutable_params()->insert(trial.params().begin(), trial.params().end());
+  Statement insert = db_->Prepare(
+      "INSERT INTO trials (sweep_id, idx, params) VALUES (?,?,?) RETURNING id");
+  insert.Bind(1, sweep_id).Bind(2, int64_t{trial.index()}).BindBlob(3, params.SerializeAsString());
+  STITCHLAB_ASSIGN_OR_RETURN(bool row, insert.Step());
+  if (!row) return absl::InternalError("insert trial returned no id");
+  return insert.Int(0);
+}
+
+absl::Status SweepStore::LinkStage(int64_t trial_id, const std::string& stage,
+                                   const std::string& job_id) {
+  return db_->Prepare("INSERT INTO trial_jobs (trial_id, stage, job_id) VALUES (?,?,?)")
+      .Bind(1, trial_id)
+      .Bind(2, stage)
+      .Bind(3, job_id)
+      .Run();
+}
+
+absl::Status SweepStore::SetCancelled(int64_t sweep_id) {
+  return db_->Prepare("UPDATE sweeps SET cancelled=1 WHERE id=?").Bind(1, sweep_id).Run();
+}
+
+absl::StatusOr<int64_t> SweepStore::Resolve(const std::string& ref) {
+  if (ref.empty()) return absl::InvalidArgumentError("sweep: required (an id or a name)");
+  int64_t id = 0;
+  if (absl::SimpleAtoi(ref, &id)) {
+    Statement query = db_->Prepare("SELECT id FROM sweeps WHERE id=?");
+    query.Bind(1, id);
+    STITCHLAB_ASSIGN_OR_RETURN(bool found, query.Step());
+    if (found) return id;
+  }
+  Statement query = db_->Prepare("SELECT id FROM sweeps WHERE name=? ORDER BY id DESC LIMIT 1");
+  query.Bind(1, ref);
+  STITCHLAB_ASSIGN_OR_RETURN(bool found, query.Step());
+  if (!found) return absl::NotFoundError(absl::StrCat("sweep '", ref, "' not found"));
+  return query.Int(0);
+}
+
+absl::StatusOr<v1::Sweep> SweepStore::Get(int64_t sweep_id) {
+  v1::Sweep sweep;
+  {
+    Statement query = db_->Prepare("SELECT name, created_ms, cancelled FROM sweeps WHERE id=?");
+    query.Bind(1, sweep_id);
+    STITCHLAB_ASSIGN_OR_RETURN(bool found, query.Step());
+    if (!found) return absl::NotFoundError(absl::StrCat("sweep ", sweep_id, " not found"));
+    sweep.set_id(sweep_id);
+    sweep.set_name(query.Text(0));
+    sweep.set_created_unix_ms(query.Int(1));
+    sweep.set_cancelled(query.Int(2) != 0);
+  }
+  Statement counts = db_->Prepare(
+      "SELECT j.state, COUNT(*) FROM jobs j WHERE j.id IN (SELECT tj.job_id FROM trial_jobs tj "
+      "JOIN trials t ON t.id = tj.trial_id WHERE t.sweep_id=?) GROUP BY j.state");
+  counts.Bind(1, sweep_id);
+  v1::SweepCounts* c = sweep.mutable_counts();
+  for (;;) {
+    STITCHLAB_ASSIGN_OR_RETURN(bool more, counts.Step());
+    if (!more) break;
+    const int n = static_cast<int>(counts.Int(1));
+    c->set_total(c->total() + n);
+    switch (static_cast<v1::JobState>(counts.Int(0))) {
+      case v1::JOB_STATE_PENDING: c->set_pending(n); break;
+      case v1::JOB_STATE_READY: c->set_ready(n); break;
+      case v1::JOB_STATE_LEASED: c->set_leased(n); break;
+      case v1::JOB_STATE_SUCCEEDED: c->set_succeeded(n); break;
+      case v1::JOB_STATE_FAILED: c->set_failed(n); break;
+      case v1::JOB_STATE_CANCELLED: c->set_cancelled(n); break;
+      default: break;
+    }
+  }
+  sweep.set_done(c->pending() + c->ready() + c->leased() == 0);
+  return sweep;
+}
+
+absl::StatusOr<std::vector<int64_t>> SweepStore::Newest(int limit) {
+  Statement query = db_->Prepare("SELECT id FROM sweeps ORDER BY id DESC LIMIT ?");
+  query.Bind(1, int64_t{limit});
+  std::vector<int64_t> ids;
+  for (;;) {
+    STITCHLAB_ASSIGN_OR_RETURN(bool more, query.Step());
+    if (!more) break;
+    ids.push_back(query.Int(0));
+  }
+  return ids;
+}
+
+absl::StatusOr<std::vector<v1::Trial>> SweepStore::Trials(int64_t sweep_id) {
+  std::vector<v1::Trial> trials;
+  {
+    Statement query =
+        db_->Prepare("SELECT id, idx, params FROM trials WHERE sweep_id=? ORDER BY idx");
+    query.Bind(1, sweep_id);
+    for (;;) {
+      STITCHLAB_ASSIGN_OR_RETURN(bool more, query.Step());
+      if (!more) break;
+      v1::Trial trial;
+      if (!trial.ParseFromString(query.Blob(2))) {
+        return absl::DataLossError(absl::StrCat("trial ", query.Int(0), ": params do not parse"));
+      }
+      trial.set_id(query.Int(0));
+      trial.set_index(static_cast<int32_t>(query.Int(1)));
+      trials.push_back(std::move(trial));
+    }
+  }
+  for (v1::Trial& trial : trials) {
+    Statement stages =
+        db_->Prepare("SELECT stage, job_id FROM trial_jobs WHERE trial_id=? ORDER BY rowid");
+    stages.Bind(1, trial.id());
+    for (;;) {
+      STITCHLAB_ASSIGN_OR_RETURN(bool more, stages.Step());
+      if (!more) break;
+      v1::TrialStage* stage = trial.add_stages();
+      stage->set_stage(stages.Text(0));
+      stage->set_job_id(stages.Text(1));
+    }
+  }
+  return trials;
+}
+
+absl::StatusOr<std::vector<std::string>> SweepStore::JobIds(int64_t sweep_id) {
+  Statement query = db_->Prepare(
+      "SELECT DISTINCT tj.job_id FROM trial_jobs tj JOIN trials t ON t.id = tj.trial_id "
+      "WHERE t.sweep_id=? ORDER BY 1");
+  query.Bind(1, sweep_id);
+  std::vector<std::string> ids;
+  for (;;) {
+    STITCHLAB_ASSIGN_OR_RETURN(bool more, query.Step());
+    if (!more) break;
+    ids.push_back(query.Text(0));
+  }
+  return ids;
+}
+
+absl::StatusOr<bool> SweepStore::UsedElsewhere(const std::string& job_id, int64_t sweep_id) {
+  Statement query = db_->Prepare(
+      "SELECT 1 FROM trial_jobs tj JOIN trials t ON t.id = tj.trial_id JOIN sweeps s ON "
+      "s.id = t.sweep_id WHERE tj.job_id=? AND s.id<>? AND s.cancelled=0 LIMIT 1");
+  query.Bind(1, job_id).Bind(2, sweep_id);
+  return query.Step();
+}
+
+}  // namespace stitchlab::storage

@@ -1,0 +1,38 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "stitchlab/v1/sweep.pb.h"
+#include "storage/database.h"
+
+namespace stitchlab::storage {
+
+// Sweeps, their trials, and which job serves each stage of a trial. A job may serve stages of
+// many trials and sweeps (deduplication). Call inside Database::Read() or Transaction().
+class SweepStore {
+ public:
+  explicit SweepStore(Database* db) : db_(db) {}
+
+  absl::StatusOr<int64_t> InsertSweep(const v1::SweepSpec& spec, int64_t now_ms);
+  absl::StatusOr<int64_t> InsertTrial(int64_t sweep_id, const v1::TrialSpec& trial);
+  absl::Status LinkStage(int64_t trial_id, const std::string& stage, const std::string& job_id);
+  absl::Status SetCancelled(int64_t sweep_id);
+
+  // `ref` is a numeric id or a name (the newest sweep of that name).
+  absl::StatusOr<int64_t> Resolve(const std::string& ref);
+  // The sweep with its job counts by state.
+  absl::StatusOr<v1::Sweep> Get(int64_t sweep_id);
+  absl::StatusOr<std::vector<int64_t>> Newest(int limit);
+  absl::StatusOr<std::vector<v1::Trial>> Trials(int64_t sweep_id);
+  absl::StatusOr<std::vector<std::string>> JobIds(int64_t sweep_id);
+  // True if a sweep other than `sweep_id`, and not cancelled, uses the job.
+  absl::StatusOr<bool> UsedElsewhere(const std::string& job_id, int64_t sweep_id);
+
+ private:
+  Database* db_;
+};
+
+}  // namespace stitchlab::storage

@@ -1,0 +1,28 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "stitchlab/v1/service.pb.h"
+#include "storage/database.h"
+
+namespace stitchlab::storage {
+
+// Registered workers and what they are doing. Call inside Database::Read() or Transaction().
+class WorkerStore {
+ public:
+  explicit WorkerStore(Database* db) : db_(db) {}
+
+  // Assigns a new id ("w-1", "w-2", ...); a restarted worker registers anew.
+  absl::StatusOr<std::string> Register(const v1::RegisterRequest& request, int64_t now_ms);
+  // NOT_FOUND for an id that never registered.
+  absl::Status Touch(const std::string& id, int64_t now_ms, const std::string& current_job);
+  absl::Status CountDone(const std::string& id);
+  absl::StatusOr<std::vector<v1::WorkerInfo>> List();
+
+ private:
+  Database* db_;
+};
+
+}  // namespace stitchlab::storage
