@@ -1,1 +1,30 @@
-# placeholder
+# The user's tool: sweep-file parsing (YAML → SweepSpec), tables, verbs, the demo launcher.
+add_library(stitchlab_sweep
+  sweep_file.cc
+  yaml_to_proto.cc
+)
+target_link_libraries(stitchlab_sweep PUBLIC stitchlab_proto yaml-cpp absl::status absl::statusor
+  absl::strings)
+
+# The demo sweep is a file users can read (docs/sweeps/probe-demo.yaml), compiled into the binary.
+set(DEMO_SWEEP ${PROJECT_SOURCE_DIR}/docs/sweeps/probe-demo.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DEMO_SWEEP})
+file(READ ${DEMO_SWEEP} DEMO_SWEEP_TEXT)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/demo_sweep.inc "R\"yaml(${DEMO_SWEEP_TEXT})yaml\"\n")
+
+add_library(stitchlab_client
+  child_process.cc
+  cli_context.cc
+  demo.cc
+  job_commands.cc
+  progress_view.cc
+  result_filter.cc
+  sweep_commands.cc
+  table.cc
+)
+target_include_directories(stitchlab_client PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(stitchlab_client PUBLIC stitchlab_sweep stitchlab_proto gRPC::grpc++
+  absl::time absl::str_format)
+
+add_executable(stitchlab main.cc)
+target_link_libraries(stitchlab PRIVATE stitchlab_client CLI11::CLI11)

@@ -35,6 +35,8 @@ add_library(stitchlab_proto
   spec_validator.cc
   job_key.cc
   names.cc
+  rpc_client.cc
+  blob_stream.cc
 )
 target_include_directories(stitchlab_proto PUBLIC ${PROTO_GEN_DIR})
 target_link_libraries(stitchlab_proto PUBLIC

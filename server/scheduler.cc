@@ -63,7 +63,6 @@ absl::StatusOr<v1::JobState> Scheduler::InitialState(const v1::Job& job) {
 absl::StatusOr<Scheduler::SubmitOutcome> Scheduler::Submit(const v1::SweepSpec& spec) {
   STITCHLAB_RETURN_IF_ERROR(ValidateSweepSpec(spec));
   absl::StatusOr<SubmitOutcome> outcome = db_->Transaction([&]() -> absl::StatusOr<SubmitOutcome> {
-    storage::JobStore jobs(db_);
     storage::SweepStore sweeps(db_);
     SubmitOutcome out;
     const int64_t now = clock_->NowMs();
@@ -77,45 +76,11 @@ absl::StatusOr<Scheduler::SubmitOutcome> Scheduler::Submit(const v1::SweepSpec& 
         for (const std::string& dep : stage.depends_on()) parents.push_back(stage_jobs.at(dep));
         const std::string id = JobKey(stage.spec(), parents);
         stage_jobs[stage.name()] = id;
+        if (seen.insert(id).second) {
+          STITCHLAB_ASSIGN_OR_RETURN(const bool created, Upsert(stage, id, parents, now));
+          ++(created ? out.created : out.reused);
+        }
         STITCHLAB_RETURN_IF_ERROR(sweeps.LinkStage(trial_id, stage.name(), id));
-        if (!seen.insert(id).second) continue;
-        STITCHLAB_ASSIGN_OR_RETURN(std::optional<v1::Job> existing, jobs.Find(id));
-        if (existing) {
-          ++out.reused;
-          if (existing->state() == v1::JOB_STATE_FAILED ||
-              existing->state() == v1::JOB_STATE_CANCELLED) {
-            existing->set_attempt(0);
-            existing->set_not_before_unix_ms(0);
-            STITCHLAB_ASSIGN_OR_RETURN(v1::JobState state, InitialState(*existing));
-            STITCHLAB_RETURN_IF_ERROR(Transition(*existing, state, "resubmitted"));
-          }
-          continue;
-        }
-        v1::Job job;
-        job.set_id(id);
-        job.set_kind(KindOf(stage.spec()));
-        *job.mutable_spec() = stage.spec();
-        job.set_priority(stage.priority());
-        job.set_max_attempts(stage.max_attempts() > 0 ? stage.max_attempts()
-                                                      : options_.default_max_attempts);
-        for (const std::string& parent : parents) {
-          if (std::find(job.parent_ids().begin(), job.parent_ids().end(), parent) ==
-              job.parent_ids().end()) {
-            job.add_parent_ids(parent);
-          }
-        }
-        job.set_created_unix_ms(now);
-        job.set_updated_unix_ms(now);
-        STITCHLAB_ASSIGN_OR_RETURN(v1::JobState state, InitialState(job));
-        job.set_state(state);
-        STITCHLAB_RETURN_IF_ERROR(jobs.Insert(job));
-        v1::JobEvent event;
-        event.set_unix_ms(now);
-        event.set_job_id(id);
-        event.set_to_state(state);
-        event.set_detail(absl::StrCat("submitted by sweep ", sweep_id));
-        STITCHLAB_RETURN_IF_ERROR(storage::EventLog(db_).Append(event));
-        ++out.created;
       }
     }
     STITCHLAB_ASSIGN_OR_RETURN(out.sweep, sweeps.Get(sweep_id));
@@ -123,6 +88,48 @@ absl::StatusOr<Scheduler::SubmitOutcome> Scheduler::Submit(const v1::SweepSpec& 
   });
   if (outcome.ok()) NotifyChange();
   return outcome;
+}
+
+absl::StatusOr<bool> Scheduler::Upsert(const v1::StageSpec& stage, const std::string& id,
+                                       const std::vector<std::string>& parents, int64_t now) {
+  storage::JobStore jobs(db_);
+  STITCHLAB_ASSIGN_OR_RETURN(std::optional<v1::Job> existing, jobs.Find(id));
+  if (existing) {
+    // Resubmitting work that failed or was cancelled gives it fresh attempts.
+    if (existing->state() == v1::JOB_STATE_FAILED ||
+        existing->state() == v1::JOB_STATE_CANCELLED) {
+      existing->set_attempt(0);
+      existing->set_not_before_unix_ms(0);
+      STITCHLAB_ASSIGN_OR_RETURN(v1::JobState state, InitialState(*existing));
+      STITCHLAB_RETURN_IF_ERROR(Transition(*existing, state, "resubmitted"));
+    }
+    return false;
+  }
+  v1::Job job;
+  job.set_id(id);
+  job.set_kind(KindOf(stage.spec()));
+  *job.mutable_spec() = stage.spec();
+  job.set_priority(stage.priority());
+  job.set_max_attempts(stage.max_attempts() > 0 ? stage.max_attempts()
+                                                : options_.default_max_attempts);
+  for (const std::string& parent : parents) {
+    if (std::find(job.parent_ids().begin(), job.parent_ids().end(), parent) ==
+        job.parent_ids().end()) {
+      job.add_parent_ids(parent);
+    }
+  }
+  job.set_created_unix_ms(now);
+  job.set_updated_unix_ms(now);
+  STITCHLAB_ASSIGN_OR_RETURN(v1::JobState state, InitialState(job));
+  job.set_state(state);
+  STITCHLAB_RETURN_IF_ERROR(jobs.Insert(job));
+  v1::JobEvent event;
+  event.set_unix_ms(now);
+  event.set_job_id(id);
+  event.set_to_state(state);
+  event.set_detail("submitted");
+  STITCHLAB_RETURN_IF_ERROR(storage::EventLog(db_).Append(event));
+  return true;
 }
 
 absl::StatusOr<v1::ValidateSweepResponse> Scheduler::DryRun(const v1::SweepSpec& spec) {
@@ -369,6 +376,21 @@ absl::StatusOr<bool> Scheduler::Fail(const std::string& job_id, uint64_t token,
   });
   if (retried.ok()) NotifyChange();
   return retried;
+}
+
+absl::Status Scheduler::Release(const std::string& job_id, uint64_t token) {
+  absl::Status status = db_->Transaction([&]() -> absl::Status {
+    STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, HeldJob(job_id, token));
+    STITCHLAB_RETURN_IF_ERROR(
+        storage::WorkerStore(db_).Touch(job.lease().worker_id(), clock_->NowMs(), ""));
+    job.set_attempt(std::max(0, job.attempt() - 1));
+    job.set_not_before_unix_ms(0);
+    job.mutable_lease()->set_expires_unix_ms(0);
+    return Transition(job, v1::JOB_STATE_READY,
+                      absl::StrCat("released by ", job.lease().worker_id()));
+  });
+  if (status.ok()) NotifyChange();
+  return status;
 }
 
 absl::StatusOr<int> Scheduler::ReapExpiredLeases() {

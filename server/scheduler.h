@@ -82,6 +82,10 @@ class Scheduler {
   absl::StatusOr<bool> Fail(const std::string& job_id, uint64_t token, const std::string& error,
                             bool non_retryable);
 
+  // The worker gives the job back unfinished (it is shutting down): ready again at once, and
+  // the attempt does not count.
+  absl::Status Release(const std::string& job_id, uint64_t token);
+
   // Returns leases past their expiry to the queue (or fails the job when attempts are spent).
   absl::StatusOr<int> ReapExpiredLeases();
 
@@ -110,6 +114,9 @@ class Scheduler {
   absl::Status MarkDescendants(const std::string& job_id, v1::JobState to,
                                const std::string& detail, int* count);
   absl::StatusOr<v1::JobState> InitialState(const v1::Job& job);
+  // Creates the job of a stage, or revives an existing failed/cancelled one; true if created.
+  absl::StatusOr<bool> Upsert(const v1::StageSpec& stage, const std::string& id,
+                              const std::vector<std::string>& parents, int64_t now);
   absl::Status PromoteChildren(const std::string& job_id);
   int64_t BackoffMs(int attempt);
   void NotifyChange();

@@ -142,6 +142,10 @@ grpc::Status WorkerService::Fail(grpc::ServerContext* context, const v1::FailReq
   if (request->error().size() > 64 * 1024) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "error: at most 64 KiB");
   }
+  if (request->release()) {
+    response->set_will_retry(true);
+    return ToGrpc(scheduler_->Release(request->job_id(), request->token()));
+  }
   absl::StatusOr<bool> retry = scheduler_->Fail(request->job_id(), request->token(),
                                                 request->error(), request->non_retryable());
   if (!retry.ok()) return ToGrpc(retry.status());

@@ -1,0 +1,28 @@
+#pragma once
+
+#include <string>
+
+#include "client/cli_context.h"
+
+namespace stitchlab::client {
+
+// Each verb returns the process exit code: 0 on success, 1 on error (printed to stderr),
+// and for watch, 3 when the sweep ended with failed or cancelled jobs.
+int SweepSubmit(const CliContext& cli, const std::string& file, bool watch);
+int SweepValidate(const CliContext& cli, const std::string& file);
+int SweepList(const CliContext& cli, int limit);
+int SweepStatus(const CliContext& cli, const std::string& sweep);
+int SweepWatch(const CliContext& cli, const std::string& sweep);
+int SweepCancel(const CliContext& cli, const std::string& sweep);
+
+int JobsList(const CliContext& cli, const std::string& sweep, const std::string& state, int limit);
+int JobsDescribe(const CliContext& cli, const std::string& job_id);
+int JobsRetry(const CliContext& cli, const std::string& job_id);
+int JobsCancel(const CliContext& cli, const std::string& job_id);
+int Metrics(const CliContext& cli, const std::string& job_id, const std::string& key);
+int Results(const CliContext& cli, const std::string& sweep, const std::string& filter,
+            const std::string& order_by);
+int BlobGet(const CliContext& cli, const std::string& digest, const std::string& out_path);
+int Workers(const CliContext& cli);
+
+}  // namespace stitchlab::client

@@ -1,0 +1,104 @@
+// stitchlab: the user's command line. Builds the verb tree and dispatches; the verbs live in
+// sweep_commands.cc, job_commands.cc and demo.cc.
+#include <cstdlib>
+
+#include "CLI/CLI.hpp"
+#include "client/commands.h"
+#include "client/demo.h"
+
+namespace {
+std::string Env(const char* name) {
+  const char* value = std::getenv(name);
+  return value ? value : "";
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace stitchlab::client;
+  CLI::App app{"stitchlab: compositional-generalization experiments as a service"};
+  app.require_subcommand(1);
+  CliContext cli;
+  cli.channel.address = Env("STITCHLAB_COORDINATOR");
+  cli.channel.token = Env("STITCHLAB_TOKEN");
+  app.add_option("--coordinator", cli.channel.address, "HOST:PORT (env STITCHLAB_COORDINATOR)");
+  app.add_option("--token", cli.channel.token, "bearer token (env STITCHLAB_TOKEN)");
+  app.add_option("--tls-ca", cli.channel.tls_ca_path, "PEM CA: connect with TLS");
+  app.add_option("--tls-cert", cli.channel.tls_cert_path, "PEM client certificate (mutual TLS)");
+  app.add_option("--tls-key", cli.channel.tls_key_path, "PEM client key (mutual TLS)");
+  app.add_option("--format", cli.format, "output of listings")
+      ->check(CLI::IsMember({"table", "csv", "json"}))
+      ->capture_default_str();
+  int code = 0;
+
+  std::string file, sweep, job, state, filter, order_by, digest, out, key;
+  int limit = 0;
+  bool watch = false;
+
+  CLI::App* sweep_cmd = app.add_subcommand("sweep", "submit and follow sweeps");
+  sweep_cmd->require_subcommand(1);
+  auto* submit = sweep_cmd->add_subcommand("submit", "expand a sweep file and submit it");
+  submit->add_option("FILE", file)->required()->check(CLI::ExistingFile);
+  submit->add_flag("--watch", watch, "follow progress until the sweep ends");
+  submit->callback([&] { code = SweepSubmit(cli, file, watch); });
+  auto* validate = sweep_cmd->add_subcommand("validate", "print the expanded trials; submit nothing");
+  validate->add_option("FILE", file)->required()->check(CLI::ExistingFile);
+  validate->callback([&] { code = SweepValidate(cli, file); });
+  auto* list = sweep_cmd->add_subcommand("list", "the newest sweeps");
+  list->add_option("--limit", limit, "how many")->check(CLI::NonNegativeNumber);
+  list->callback([&] { code = SweepList(cli, limit); });
+  for (const char* verb : {"status", "watch", "cancel"}) {
+    auto* sub = sweep_cmd->add_subcommand(verb, std::string(verb) + " a sweep (id or name)");
+    sub->add_option("SWEEP", sweep)->required();
+    const std::string v = verb;
+    sub->callback([&, v] {
+      code = v == "status" ? SweepStatus(cli, sweep)
+                           : (v == "watch" ? SweepWatch(cli, sweep) : SweepCancel(cli, sweep));
+    });
+  }
+
+  CLI::App* jobs_cmd = app.add_subcommand("jobs", "inspect and steer jobs");
+  jobs_cmd->require_subcommand(1);
+  auto* jobs_list = jobs_cmd->add_subcommand("list", "jobs, of one sweep or all");
+  jobs_list->add_option("--sweep", sweep, "sweep id or name");
+  jobs_list->add_option("--state", state, "pending|ready|leased|succeeded|failed|cancelled");
+  jobs_list->add_option("--limit", limit, "how many")->check(CLI::NonNegativeNumber);
+  jobs_list->callback([&] { code = JobsList(cli, sweep, state, limit); });
+  auto* describe = jobs_cmd->add_subcommand("describe", "a job's spec, outputs, result, events");
+  describe->add_option("JOB", job, "id or unique prefix")->required();
+  describe->callback([&] { code = JobsDescribe(cli, job); });
+  auto* retry = jobs_cmd->add_subcommand("retry", "requeue a failed or cancelled job");
+  retry->add_option("JOB", job)->required();
+  retry->callback([&] { code = JobsRetry(cli, job); });
+  auto* cancel = jobs_cmd->add_subcommand("cancel", "cancel a job and its descendants");
+  cancel->add_option("JOB", job)->required();
+  cancel->callback([&] { code = JobsCancel(cli, job); });
+
+  auto* metrics = app.add_subcommand("metrics", "a job's metric series");
+  metrics->add_option("JOB", job)->required();
+  metrics->add_option("--key", key, "one series (default: all)");
+  metrics->callback([&] { code = Metrics(cli, job, key); });
+
+  auto* results = app.add_subcommand("results", "result table of a sweep");
+  results->add_option("SWEEP", sweep)->required();
+  results->add_option("--filter", filter, "e.g. 'train.model.architecture==eqnet, completion>0.9'");
+  results->add_option("--order-by", order_by, "column; prefix '-' for descending");
+  results->callback([&] { code = Results(cli, sweep, filter, order_by); });
+
+  auto* blob = app.add_subcommand("blob", "stored blobs");
+  blob->require_subcommand(1);
+  auto* blob_get = blob->add_subcommand("get", "download and verify a blob");
+  blob_get->add_option("DIGEST", digest)->required();
+  blob_get->add_option("-o,--output", out, "file to write")->required();
+  blob_get->callback([&] { code = BlobGet(cli, digest, out); });
+
+  app.add_subcommand("workers", "registered workers")->callback([&] { code = Workers(cli); });
+
+  DemoOptions demo;
+  auto* demo_cmd = app.add_subcommand("demo", "run the demo sweep on a local coordinator + worker");
+  demo_cmd->add_option("--dir", demo.dir, "where the database and logs go")->capture_default_str();
+  demo_cmd->add_option("--threads", demo.threads, "worker threads")->check(CLI::Range(1, 256));
+  demo_cmd->callback([&] { code = RunDemo(demo); });
+
+  CLI11_PARSE(app, argc, argv);
+  return code;
+}

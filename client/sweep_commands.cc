@@ -1,0 +1,176 @@
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "absl/strings/str_cat.h"
+#include "client/commands.h"
+#include "client/progress_view.h"
+#include "client/sweep_file.h"
+#include "client/table.h"
+#include "google/protobuf/util/json_util.h"
+#include "proto/names.h"
+
+namespace stitchlab::client {
+namespace {
+
+std::string ToJson(const google::protobuf::Message& message) {
+  std::string json;
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = true;
+  options.preserve_proto_field_names = true;
+  google::protobuf::util::MessageToJsonString(message, &json, options).IgnoreError();
+  return json;
+}
+
+std::string Counts(const v1::SweepCounts& c) {
+  return absl::StrCat(c.succeeded(), "/", c.total(), " succeeded, ", c.failed(), " failed, ",
+                      c.cancelled(), " cancelled, ", c.leased(), " running, ",
+                      c.ready() + c.pending(), " waiting");
+}
+
+}  // namespace
+
+int SweepValidate(const CliContext& cli, const std::string& file) {
+  absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(file);
+  if (!spec.ok()) return ReportError(spec.status());
+  if (cli.format == "json") {
+    std::printf("%s\n", ToJson(*spec).c_str());
+  } else {
+    std::printf("%s", DescribeTrials(*spec).c_str());
+    std::printf("%s: valid, %d trials\n", file.c_str(), spec->trials_size());
+  }
+  return 0;
+}
+
+int SweepSubmit(const CliContext& cli, const std::string& file, bool watch) {
+  absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(file);
+  if (!spec.ok()) return ReportError(spec.status());
+  auto stub = cli.Stub();
+  if (!stub.ok()) return ReportError(stub.status());
+  grpc::ClientContext context;
+  cli.Prepare(&context);
+  v1::SubmitSweepRequest request;
+  *request.mutable_spec() = *std::move(spec);
+  v1::SubmitSweepResponse response;
+  if (absl::Status s = FromGrpc((*stub)->SubmitSweep(&context, request, &response)); !s.ok()) {
+    return ReportError(s);
+  }
+  if (cli.format == "json") {
+    std::printf("%s\n", ToJson(response).c_str());
+  } else {
+    std::printf("sweep %lld (%s): %d trials, %d new jobs, %d reused\n",
+                static_cast<long long>(response.sweep().id()), response.sweep().name().c_str(),
+                request.spec().trials_size(), response.jobs_created(), response.jobs_reused());
+  }
+  std::fflush(stdout);
+  return watch ? SweepWatch(cli, absl::StrCat(response.sweep().id())) : 0;
+}
+
+int SweepList(const CliContext& cli, int limit) {
+  auto stub = cli.Stub();
+  if (!stub.ok()) return ReportError(stub.status());
+  grpc::ClientContext context;
+  cli.Prepare(&context);
+  v1::ListSweepsRequest request;
+  request.set_limit(limit);
+  v1::ListSweepsResponse response;
+  if (absl::Status s = FromGrpc((*stub)->ListSweeps(&context, request, &response)); !s.ok()) {
+    return ReportError(s);
+  }
+  Table table({"id", "name", "jobs", "succeeded", "failed", "running", "waiting", "done"});
+  for (const v1::Sweep& s : response.sweeps()) {
+    const v1::SweepCounts& c = s.counts();
+    table.AddRow({absl::StrCat(s.id()), s.name(), absl::StrCat(c.total()),
+                  absl::StrCat(c.succeeded()), absl::StrCat(c.failed()), absl::StrCat(c.leased()),
+                  absl::StrCat(c.ready() + c.pending()),
+                  s.cancelled() ? "cancelled" : (s.done() ? "yes" : "no")});
+  }
+  std::printf("%s", table.Render(cli.format).c_str());
+  return 0;
+}
+
+int SweepStatus(const CliContext& cli, const std::string& sweep) {
+  auto stub = cli.Stub();
+  if (!stub.ok()) return ReportError(stub.status());
+  grpc::ClientContext context;
+  cli.Prepare(&context);
+  v1::GetSweepStatusRequest request;
+  request.mutable_sweep()->set_ref(sweep);
+  v1::SweepStatus status;
+  if (absl::Status s = FromGrpc((*stub)->GetSweepStatus(&context, request, &status)); !s.ok()) {
+    return ReportError(s);
+  }
+  if (cli.format == "json") {
+    std::printf("%s\n", ToJson(status).c_str());
+    return 0;
+  }
+  std::printf("sweep %lld (%s): %s\n%s\n", static_cast<long long>(status.sweep().id()),
+              status.sweep().name().c_str(), Counts(status.sweep().counts()).c_str(),
+              ProgressLine(status).c_str());
+  for (const v1::Job& job : status.failed_jobs()) {
+    std::printf("failed %s (%s): %s\n", job.id().c_str(), KindName(job.kind()).c_str(),
+                job.error().c_str());
+  }
+  return 0;
+}
+
+int SweepWatch(const CliContext& cli, const std::string& sweep) {
+  auto stub = cli.Stub();
+  if (!stub.ok()) return ReportError(stub.status());
+  grpc::ClientContext context;
+  cli.Prepare(&context, 0);
+  v1::WatchSweepRequest request;
+  request.mutable_sweep()->set_ref(sweep);
+  request.set_interval_ms(1000);
+  auto reader = (*stub)->WatchSweep(&context, request);
+  const bool tty = isatty(fileno(stdout));
+  v1::SweepStatus status;
+  std::string last;
+  bool any = false;
+  while (reader->Read(&status)) {
+    any = true;
+    const std::string line = ProgressLine(status);
+    if (cli.format == "json") {
+      std::printf("{\"succeeded\": %d, \"failed\": %d, \"total\": %d, \"eta_seconds\": %.1f}\n",
+                  status.sweep().counts().succeeded(), status.sweep().counts().failed(),
+                  status.sweep().counts().total(), status.eta_seconds());
+    } else if (tty) {
+      std::printf("\r\033[K%s", line.c_str());
+    } else if (line != last) {
+      std::printf("%s\n", line.c_str());
+    }
+    last = line;
+    std::fflush(stdout);
+  }
+  if (tty && cli.format != "json") std::printf("\n");
+  if (absl::Status s = FromGrpc(reader->Finish()); !s.ok()) return ReportError(s);
+  if (!any) return ReportError(absl::UnavailableError("watch: no status received"));
+  const v1::SweepCounts& c = status.sweep().counts();
+  if (cli.format != "json") {
+    std::printf("sweep %lld %s: %s\n", static_cast<long long>(status.sweep().id()),
+                c.failed() + c.cancelled() > 0 ? "ended with failures" : "succeeded",
+                Counts(c).c_str());
+  }
+  for (const v1::Job& job : status.failed_jobs()) {
+    std::fprintf(stderr, "failed %s (%s): %s\n", job.id().c_str(), KindName(job.kind()).c_str(),
+                 job.error().c_str());
+  }
+  return c.failed() + c.cancelled() > 0 ? 3 : 0;
+}
+
+int SweepCancel(const CliContext& cli, const std::string& sweep) {
+  auto stub = cli.Stub();
+  if (!stub.ok()) return ReportError(stub.status());
+  grpc::ClientContext context;
+  cli.Prepare(&context);
+  v1::CancelSweepRequest request;
+  request.mutable_sweep()->set_ref(sweep);
+  v1::CancelSweepResponse response;
+  if (absl::Status s = FromGrpc((*stub)->CancelSweep(&context, request, &response)); !s.ok()) {
+    return ReportError(s);
+  }
+  std::printf("sweep %s: %d jobs cancelled\n", sweep.c_str(), response.jobs_cancelled());
+  return 0;
+}
+
+}  // namespace stitchlab::client

@@ -1,0 +1,246 @@
+#include "server/scheduler.h"
+
+#include "common/sha256.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "storage/blob_store.h"
+#include "storage/event_log.h"
+#include "storage/job_store.h"
+#include "storage/result_store.h"
+#include "testing/sweeps.h"
+#include "testing/temp_dir.h"
+
+namespace stitchlab::server {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::ProbeStage;
+using testing::Sweep;
+
+class SchedulerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto opened = storage::Database::Open(dir_.File("s.db"));
+    ASSERT_TRUE(opened.ok()) << opened.status();
+    db_ = *std::move(opened);
+    options_.backoff_jitter = 0;  // exact backoff arithmetic in assertions.
+    MakeScheduler();
+    v1::RegisterRequest request;
+    request.set_name("w");
+    worker_ = *scheduler_->RegisterWorker(request);
+  }
+  void MakeScheduler() { scheduler_ = std::make_unique<Scheduler>(db_.get(), &clock_, options_); }
+
+  v1::LeasedJob MustLease() {
+    auto leased = scheduler_->Lease(worker_, {});
+    EXPECT_TRUE(leased.ok()) << leased.status();
+    EXPECT_TRUE(leased->has_value()) << "no job ready";
+    return leased->value_or(v1::LeasedJob());
+  }
+  bool NothingReady() {
+    auto leased = scheduler_->Lease(worker_, {});
+    return leased.ok() && !leased->has_value();
+  }
+  v1::Job Job(const std::string& id) {
+    return *db_->Read([&] { return storage::JobStore(db_.get()).Get(id); });
+  }
+  std::string Blob(const std::string& data) {
+    return db_->Transaction([&] { return storage::BlobStore(db_.get()).Put(data, "", 0); })->digest;
+  }
+  absl::Status Complete(const v1::LeasedJob& l, std::map<std::string, std::string> outputs = {}) {
+    v1::JobResult result;
+    (*result.mutable_values())["value"] = 1;
+    return scheduler_->Complete(l.job().id(), l.job().lease().token(), outputs, result);
+  }
+
+  testing::TempDir dir_;
+  FakeClock clock_;
+  SchedulerOptions options_;
+  std::unique_ptr<storage::Database> db_;
+  std::unique_ptr<Scheduler> scheduler_;
+  std::string worker_;
+};
+
+TEST_F(SchedulerTest, IdenticalWorkIsOneJobAndResubmissionReusesIt) {
+  // Three trials share the same probe: one job.
+  auto first = scheduler_->Submit(Sweep("dedup", {ProbeStage("p", 1)}, 3));
+  ASSERT_TRUE(first.ok()) << first.status();
+  EXPECT_EQ(first->created, 1);
+  EXPECT_EQ(first->sweep.counts().total(), 1);
+  v1::LeasedJob leased = MustLease();
+  ASSERT_TRUE(Complete(leased, {{"probe", Blob("out")}}).ok());
+  auto second = scheduler_->Submit(Sweep("dedup-again", {ProbeStage("p", 1)}));
+  ASSERT_TRUE(second.ok());
+  EXPECT_EQ(second->created, 0);
+  EXPECT_EQ(second->reused, 1);
+  EXPECT_EQ(second->sweep.counts().succeeded(), 1);  // outputs are there already.
+  EXPECT_TRUE(NothingReady());
+}
+
+TEST_F(SchedulerTest, ChildBecomesReadyOnlyWhenParentSucceedsAndGetsItsOutputs) {
+  ASSERT_TRUE(scheduler_->Submit(Sweep("dag", {ProbeStage("a", 1), ProbeStage("b", 2, {"a"})})).ok());
+  v1::LeasedJob parent = MustLease();
+  EXPECT_TRUE(NothingReady());  // b waits for a.
+  const std::string digest = Blob("dataset bytes");
+  ASSERT_TRUE(Complete(parent, {{"dataset", digest}}).ok());
+  v1::LeasedJob child = MustLease();
+  EXPECT_THAT(child.job().parent_ids(), ::testing::ElementsAre(parent.job().id()));
+  EXPECT_EQ(child.inputs().at("dataset"), digest);
+}
+
+TEST_F(SchedulerTest, ExpiredLeaseIsReapedAndStaleTokenIsFenced) {
+  ASSERT_TRUE(scheduler_->Submit(Sweep("lease", {ProbeStage("p", 1)})).ok());
+  v1::LeasedJob first = MustLease();
+  // Heartbeats keep it alive past the original expiry.
+  clock_.AdvanceMs(options_.lease_ms - 1000);
+  ASSERT_TRUE(scheduler_->Heartbeat(worker_, first.job().id(), first.job().lease().token(), {}).ok());
+  clock_.AdvanceMs(options_.lease_ms - 1000);
+  EXPECT_EQ(*scheduler_->ReapExpiredLeases(), 0);
+  // Silence past the lease: reaped, back to ready after the first backoff.
+  clock_.AdvanceMs(2000);
+  EXPECT_EQ(*scheduler_->ReapExpiredLeases(), 1);
+  EXPECT_EQ(Job(first.job().id()).state(), v1::JOB_STATE_READY);
+  EXPECT_TRUE(NothingReady());  // backoff not yet passed.
+  clock_.AdvanceMs(options_.backoff_base_ms);
+  v1::LeasedJob second = MustLease();
+  EXPECT_EQ(second.job().attempt(), 2);
+  EXPECT_GT(second.job().lease().token(), first.job().lease().token());
+  // The presumed-dead first holder wakes up: every write is refused.
+  absl::Status late = Complete(first, {});
+  EXPECT_TRUE(absl::IsFailedPrecondition(late)) << late;
+  EXPECT_THAT(std::string(late.message()), HasSubstr("superseded"));
+  EXPECT_FALSE(scheduler_->Heartbeat(worker_, first.job().id(), first.job().lease().token(), {}).ok());
+  EXPECT_FALSE(scheduler_->ReportMetrics(first.job().id(), first.job().lease().token(), {}).ok());
+  // The current holder's completion stands, with exactly one result.
+  ASSERT_TRUE(Complete(second).ok());
+  EXPECT_EQ(Job(first.job().id()).state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(*db_->Read([&] { return storage::ResultStore(db_.get()).Count(); }), 1);
+}
+
+TEST_F(SchedulerTest, RetriesBackOffExponentiallyThenFailAndTakeDescendantsDown) {
+  ASSERT_TRUE(scheduler_->Submit(
+                  Sweep("retry", {ProbeStage("a", 1, {}, /*max_attempts=*/3), ProbeStage("b", 2, {"a"})}))
+                  .ok());
+  int64_t expected_wait = options_.backoff_base_ms;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    v1::LeasedJob l = MustLease();
+    ASSERT_EQ(l.job().attempt(), attempt);
+    auto retry = scheduler_->Fail(l.job().id(), l.job().lease().token(), "boom", false);
+    ASSERT_TRUE(retry.ok());
+    EXPECT_EQ(*retry, attempt < 3);
+    if (attempt < 3) {
+      EXPECT_EQ(Job(l.job().id()).not_before_unix_ms() - clock_.NowMs(), expected_wait);
+      clock_.AdvanceMs(expected_wait - 1);
+      EXPECT_TRUE(NothingReady());
+      clock_.AdvanceMs(1);
+      expected_wait *= 2;
+    }
+  }
+  auto list = db_->Read([&] { return storage::JobStore(db_.get()).WithState(v1::JOB_STATE_FAILED, 10); });
+  ASSERT_TRUE(list.ok());
+  EXPECT_EQ(list->size(), 2u);  // a exhausted its attempts; b was marked with it.
+}
+
+TEST_F(SchedulerTest, NonRetryableErrorFailsAtOnce) {
+  ASSERT_TRUE(scheduler_->Submit(Sweep("fatal", {ProbeStage("a", 1, {}, 5)})).ok());
+  v1::LeasedJob l = MustLease();
+  auto retry = scheduler_->Fail(l.job().id(), l.job().lease().token(), "bad spec", true);
+  ASSERT_TRUE(retry.ok());
+  EXPECT_FALSE(*retry);
+  v1::Job job = Job(l.job().id());
+  EXPECT_EQ(job.state(), v1::JOB_STATE_FAILED);
+  EXPECT_THAT(job.error(), HasSubstr("bad spec"));
+}
+
+TEST_F(SchedulerTest, CancelStopsRunningJobThroughHeartbeatAndRetryRevivesIt) {
+  ASSERT_TRUE(scheduler_->Submit(Sweep("cancel", {ProbeStage("a", 1), ProbeStage("b", 2, {"a"})})).ok());
+  v1::LeasedJob l = MustLease();
+  auto cancelled = scheduler_->CancelSweep("cancel");
+  ASSERT_TRUE(cancelled.ok());
+  EXPECT_EQ(*cancelled, 2);
+  auto beat = scheduler_->Heartbeat(worker_, l.job().id(), l.job().lease().token(), {});
+  ASSERT_TRUE(beat.ok());
+  EXPECT_TRUE(beat->cancel);
+  EXPECT_FALSE(Complete(l).ok());  // a cancelled job takes no outputs.
+  auto retried = scheduler_->Retry(l.job().id().substr(0, 6));
+  ASSERT_TRUE(retried.ok()) << retried.status();
+  EXPECT_EQ(retried->job.state(), v1::JOB_STATE_READY);
+  EXPECT_EQ(retried->descendants_reset, 1);
+  v1::LeasedJob again = MustLease();
+  EXPECT_EQ(again.job().attempt(), 1);
+}
+
+TEST_F(SchedulerTest, HigherPriorityAndOlderJobsLeaseFirst) {
+  v1::StageSpec low = ProbeStage("low", 1), high = ProbeStage("high", 2);
+  high.set_priority(5);
+  ASSERT_TRUE(scheduler_->Submit(Sweep("prio", {low, high})).ok());
+  clock_.AdvanceMs(10);
+  ASSERT_TRUE(scheduler_->Submit(Sweep("later", {ProbeStage("later", 3)})).ok());
+  EXPECT_EQ(MustLease().job().spec().probe().probe().seed(), 2u);
+  EXPECT_EQ(MustLease().job().spec().probe().probe().seed(), 1u);
+  EXPECT_EQ(MustLease().job().spec().probe().probe().seed(), 3u);
+}
+
+TEST_F(SchedulerTest, ReleaseReturnsJobWithoutSpendingAnAttempt) {
+  ASSERT_TRUE(scheduler_->Submit(Sweep("release", {ProbeStage("a", 1)})).ok());
+  v1::LeasedJob l = MustLease();
+  ASSERT_TRUE(scheduler_->Release(l.job().id(), l.job().lease().token()).ok());
+  EXPECT_EQ(MustLease().job().attempt(), 1);
+}
+
+TEST_F(SchedulerTest, RestartHonoursValidLeasesAndReapsExpiredOnes) {
+  ASSERT_TRUE(scheduler_->Submit(Sweep("restart", {ProbeStage("a", 1), ProbeStage("b", 2)})).ok());
+  v1::LeasedJob a = MustLease();
+  clock_.AdvanceMs(options_.lease_ms / 2);
+  v1::LeasedJob b = MustLease();
+  // "Crash" and restart on the same file after a's lease ran out but b's did not.
+  scheduler_.reset();
+  clock_.AdvanceMs(options_.lease_ms / 2 + 1);
+  MakeScheduler();
+  EXPECT_EQ(*scheduler_->ReapExpiredLeases(), 1);
+  EXPECT_EQ(Job(a.job().id()).state(), v1::JOB_STATE_READY);
+  EXPECT_EQ(Job(b.job().id()).state(), v1::JOB_STATE_LEASED);
+  EXPECT_TRUE(Complete(b).ok());
+}
+
+TEST_F(SchedulerTest, CompletionNamingAnUnknownBlobIsRefusedAndChangesNothing) {
+  ASSERT_TRUE(scheduler_->Submit(Sweep("blob", {ProbeStage("a", 1)})).ok());
+  v1::LeasedJob l = MustLease();
+  absl::Status s = Complete(l, {{"probe", Sha256Hex("never uploaded")}});
+  EXPECT_TRUE(absl::IsInvalidArgument(s));
+  EXPECT_THAT(std::string(s.message()), HasSubstr("outputs.probe"));
+  EXPECT_EQ(Job(l.job().id()).state(), v1::JOB_STATE_LEASED);
+  EXPECT_EQ(*db_->Read([&] { return storage::ResultStore(db_.get()).Count(); }), 0);
+}
+
+TEST_F(SchedulerTest, InvalidSweepIsRefusedBeforeAnythingIsStored) {
+  v1::SweepSpec spec = Sweep("bad", {ProbeStage("a", 1), ProbeStage("b", 2, {"missing"})});
+  auto submitted = scheduler_->Submit(spec);
+  ASSERT_FALSE(submitted.ok());
+  EXPECT_THAT(std::string(submitted.status().message()), HasSubstr("stage b: after: 'missing'"));
+  auto events = db_->Read([&] { return storage::EventLog(db_.get()).Count(); });
+  EXPECT_EQ(*events, 0);
+}
+
+TEST_F(SchedulerTest, CheckpointsKeepTheNewestFewAndSeedTheRetry) {
+  ASSERT_TRUE(scheduler_->Submit(Sweep("ckpt", {ProbeStage("a", 1)})).ok());
+  v1::LeasedJob l = MustLease();
+  for (int step = 1; step <= 5; ++step) {
+    ASSERT_TRUE(scheduler_->SaveCheckpoint(l.job().id(), l.job().lease().token(), step,
+                                           Blob("step " + std::to_string(step)))
+                    .ok());
+  }
+  auto kept = db_->Read([&]() -> absl::StatusOr<int64_t> {
+    storage::Statement q = db_->Prepare("SELECT COUNT(*) FROM job_checkpoints");
+    auto row = q.Step();
+    if (!row.ok()) return row.status();
+    return q.Int(0);
+  });
+  EXPECT_EQ(*kept, options_.default_keep_checkpoints);
+  ASSERT_TRUE(scheduler_->Fail(l.job().id(), l.job().lease().token(), "crash", false).ok());
+  clock_.AdvanceMs(options_.backoff_max_ms);
+  EXPECT_EQ(MustLease().resume_checkpoint(), Sha256Hex("step 5"));
+}
+
+}  // namespace
+}  // namespace stitchlab::server

@@ -1,0 +1,34 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "stitchlab/v1/sweep.pb.h"
+
+namespace stitchlab::testing {
+
+// A probe stage; `seed` makes otherwise identical probes distinct jobs.
+inline v1::StageSpec ProbeStage(const std::string& name, uint64_t seed,
+                                std::vector<std::string> after = {}, int max_attempts = 0) {
+  v1::StageSpec stage;
+  stage.set_name(name);
+  stage.mutable_spec()->mutable_probe()->mutable_probe()->set_seed(seed);
+  for (auto& a : after) stage.add_depends_on(a);
+  stage.set_max_attempts(max_attempts);
+  return stage;
+}
+
+// A sweep of `trials` trials, each holding the given stages.
+inline v1::SweepSpec Sweep(const std::string& name, const std::vector<v1::StageSpec>& stages,
+                           int trials = 1) {
+  v1::SweepSpec spec;
+  spec.set_name(name);
+  for (int t = 0; t < trials; ++t) {
+    v1::TrialSpec* trial = spec.add_trials();
+    trial->set_index(t);
+    for (const auto& s : stages) *trial->add_stages() = s;
+  }
+  return spec;
+}
+
+}  // namespace stitchlab::testing

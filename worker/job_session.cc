@@ -1,0 +1,93 @@
+#include "worker/job_session.h"
+
+#include "absl/strings/str_cat.h"
+#include "spdlog/spdlog.h"
+
+namespace stitchlab::worker {
+
+JobSession::JobSession(WorkerClient* client, std::string worker_id, v1::LeasedJob leased,
+                       int64_t heartbeat_ms, int threads, const std::atomic<bool>* draining)
+    : client_(client),
+      worker_id_(std::move(worker_id)),
+      leased_(std::move(leased)),
+      heartbeat_ms_(heartbeat_ms),
+      threads_(threads),
+      draining_(draining) {
+  heartbeat_ = std::thread([this] { HeartbeatLoop(); });
+}
+
+JobSession::~JobSession() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_heartbeats_ = true;
+  }
+  wake_.notify_all();
+  heartbeat_.join();
+}
+
+void JobSession::HeartbeatLoop() {
+  std::unique_lock<std::mutex> lock(mu_);
+  while (!stop_heartbeats_) {
+    wake_.wait_for(lock, std::chrono::milliseconds(heartbeat_ms_));
+    if (stop_heartbeats_) break;
+    v1::HeartbeatRequest request;
+    request.set_worker_id(worker_id_);
+    request.set_job_id(leased_.job().id());
+    request.set_token(leased_.job().lease().token());
+    *request.mutable_progress() = progress_;
+    lock.unlock();
+    absl::StatusOr<v1::HeartbeatResponse> reply = client_->Heartbeat(request);
+    lock.lock();
+    if (reply.ok()) {
+      if (reply->cancel()) cancelled_ = true;
+    } else if (absl::IsFailedPrecondition(reply.status()) || absl::IsNotFound(reply.status())) {
+      spdlog::warn("job {}: lease lost: {}", leased_.job().id(), reply.status().ToString());
+      lease_lost_ = true;
+    } else {
+      spdlog::warn("job {}: heartbeat failed: {}", leased_.job().id(), reply.status().ToString());
+    }
+  }
+}
+
+absl::StatusOr<std::string> JobSession::FetchInput(const std::string& name) {
+  auto it = leased_.inputs().find(name);
+  if (it == leased_.inputs().end()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("job ", leased_.job().id(), ": no input named '", name, "'"));
+  }
+  return FetchBlob(it->second);
+}
+
+absl::StatusOr<std::string> JobSession::FetchBlob(const std::string& digest) {
+  return client_->GetBlob(digest);
+}
+
+absl::StatusOr<std::string> JobSession::PutBlob(const std::string& data) {
+  return client_->PutBlob(data);
+}
+
+void JobSession::SetProgress(const v1::Progress& progress) {
+  std::lock_guard<std::mutex> lock(mu_);
+  progress_ = progress;
+}
+
+absl::Status JobSession::ReportMetrics(const std::vector<v1::MetricPoint>& points) {
+  v1::ReportMetricsRequest request;
+  request.set_job_id(leased_.job().id());
+  request.set_token(leased_.job().lease().token());
+  for (const v1::MetricPoint& p : points) *request.add_points() = p;
+  return client_->ReportMetrics(request);
+}
+
+absl::Status JobSession::SaveCheckpoint(int64_t step, const std::string& data) {
+  absl::StatusOr<std::string> digest = client_->PutBlob(data);
+  if (!digest.ok()) return digest.status();
+  v1::SaveCheckpointRequest request;
+  request.set_job_id(leased_.job().id());
+  request.set_token(leased_.job().lease().token());
+  request.set_step(step);
+  request.set_digest(*digest);
+  return client_->SaveCheckpoint(request);
+}
+
+}  // namespace stitchlab::worker

@@ -1,0 +1,82 @@
+// stitchlab-worker: leases jobs from a coordinator and runs them until told to stop.
+#include <semaphore.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+#include "CLI/CLI.hpp"
+#include "proto/rpc_client.h"
+#include "spdlog/spdlog.h"
+#include "worker/worker.h"
+
+namespace {
+sem_t g_stop;
+void OnSignal(int) { sem_post(&g_stop); }  // async-signal-safe.
+
+std::string Env(const char* name) {
+  const char* value = std::getenv(name);
+  return value ? value : "";
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"stitchlab-worker: runs stitchlab jobs leased from a coordinator"};
+  stitchlab::ChannelOptions channel;
+  channel.address = Env("STITCHLAB_COORDINATOR");
+  channel.token = Env("STITCHLAB_TOKEN");
+  stitchlab::worker::WorkerOptions options;
+  options.threads = 2;
+  app.add_option("--coordinator", channel.address, "HOST:PORT (env STITCHLAB_COORDINATOR)");
+  app.add_option("--token", channel.token, "worker bearer token (env STITCHLAB_TOKEN)");
+  app.add_option("--threads", options.threads, "threads a job may use")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  app.add_option("--max-jobs", options.max_jobs, "exit after this many jobs (0: no limit)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--idle-exit", options.idle_exit_s, "exit after this many idle seconds (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--name", options.name, "name shown by `stitchlab workers`");
+  app.add_option("--tls-ca", channel.tls_ca_path, "PEM CA of the coordinator's certificate");
+  app.add_option("--tls-cert", channel.tls_cert_path, "PEM client certificate (mutual TLS)");
+  app.add_option("--tls-key", channel.tls_key_path, "PEM client key (mutual TLS)");
+  CLI11_PARSE(app, argc, argv);
+  if (channel.token.empty()) {
+    std::fprintf(stderr, "stitchlab-worker: --token (or STITCHLAB_TOKEN) is required\n");
+    return 2;
+  }
+  char host[256] = {0};
+  gethostname(host, sizeof(host) - 1);
+  options.host = host;
+  if (options.name.empty()) options.name = std::string(host) + ":" + std::to_string(getpid());
+
+  auto made = stitchlab::MakeChannel(channel);
+  if (!made.ok()) {
+    std::fprintf(stderr, "stitchlab-worker: %s\n", std::string(made.status().message()).c_str());
+    return 2;
+  }
+  stitchlab::worker::WorkerClient client(*made, channel.token);
+  auto registry = stitchlab::worker::DefaultRegistry();
+  stitchlab::worker::Worker worker(&client, registry.get(), options);
+
+  sem_init(&g_stop, 0, 0);
+  std::signal(SIGTERM, OnSignal);
+  std::signal(SIGINT, OnSignal);
+  std::thread watcher([&] {
+    while (sem_wait(&g_stop) != 0) {
+    }
+    spdlog::info("signal: draining (no new leases; the running job checkpoints and is released)");
+    worker.Drain();
+  });
+  watcher.detach();
+
+  absl::Status status = worker.Run();
+  if (!status.ok()) {
+    std::fprintf(stderr, "stitchlab-worker: %s\n", status.ToString().c_str());
+    return 1;
+  }
+  spdlog::info("exiting after {} jobs", worker.jobs_done());
+  return 0;
+}
