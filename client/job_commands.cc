@@ -75,13 +75,13 @@ int JobsDescribe(const CliContext& cli, const std::string& job_id) {
   json.preserve_proto_field_names = true;
   if (cli.format == "json") {
     std::string text;
-    google::protobuf::util::MessageToJsonString(response, &text, json).IgnoreError();
+    (void)google::protobuf::util::MessageToJsonString(response, &text, json);
     std::printf("%s\n", text.c_str());
     return 0;
   }
   const v1::Job& job = response.job();
   std::string spec;
-  google::protobuf::util::MessageToJsonString(job.spec(), &spec, json).IgnoreError();
+  (void)google::protobuf::util::MessageToJsonString(job.spec(), &spec, json);
   std::printf("job %s\n  kind      %s\n  state     %s\n  attempt   %d of %d\n  priority  %d\n",
               job.id().c_str(), KindName(job.kind()).c_str(), StateName(job.state()).c_str(),
               job.attempt(), job.max_attempts(), job.priority());

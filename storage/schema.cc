@@ -27,7 +27,7 @@ const std::vector<std::string>& Migrations() {
         created_ms INTEGER NOT NULL, updated_ms INTEGER NOT NULL) WITHOUT ROWID;
       CREATE TABLE trial_jobs (
         trial_id INTEGER NOT NULL REFERENCES trials(id), stage TEXT NOT NULL,
-        job_id TEXT NOT NULL REFERENCES jobs(id), PRIMARY KEY (trial_id, stage)) WITHOUT ROWID;
+        job_id TEXT NOT NULL REFERENCES jobs(id), PRIMARY KEY (trial_id, stage));
       CREATE INDEX trial_jobs_by_job ON trial_jobs(job_id);
       CREATE TABLE job_deps (
         job_id TEXT NOT NULL REFERENCES jobs(id), parent_id TEXT NOT NULL REFERENCES jobs(id),

@@ -26,15 +26,28 @@ JobSession::~JobSession() {
 }
 
 void JobSession::HeartbeatLoop() {
+  // Beats every heartbeat_ms, and sooner (at most once a second) when progress changed, so
+  // watchers see progress live without a beat per training step.
+  const auto progress_gap = std::chrono::milliseconds(std::min<int64_t>(1000, heartbeat_ms_));
+  auto last_beat = std::chrono::steady_clock::now();
   std::unique_lock<std::mutex> lock(mu_);
   while (!stop_heartbeats_) {
-    wake_.wait_for(lock, std::chrono::milliseconds(heartbeat_ms_));
+    wake_.wait_until(lock, last_beat + std::chrono::milliseconds(heartbeat_ms_), [&] {
+      return stop_heartbeats_ ||
+             (progress_dirty_ && std::chrono::steady_clock::now() >= last_beat + progress_gap);
+    });
     if (stop_heartbeats_) break;
+    if (progress_dirty_ && std::chrono::steady_clock::now() < last_beat + progress_gap) {
+      wake_.wait_until(lock, last_beat + progress_gap, [&] { return stop_heartbeats_; });
+      if (stop_heartbeats_) break;
+    }
     v1::HeartbeatRequest request;
     request.set_worker_id(worker_id_);
     request.set_job_id(leased_.job().id());
     request.set_token(leased_.job().lease().token());
     *request.mutable_progress() = progress_;
+    progress_dirty_ = false;
+    last_beat = std::chrono::steady_clock::now();
     lock.unlock();
     absl::StatusOr<v1::HeartbeatResponse> reply = client_->Heartbeat(request);
     lock.lock();
@@ -67,8 +80,12 @@ absl::StatusOr<std::string> JobSession::PutBlob(const std::string& data) {
 }
 
 void JobSession::SetProgress(const v1::Progress& progress) {
-  std::lock_guard<std::mutex> lock(mu_);
-  progress_ = progress;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    progress_ = progress;
+    progress_dirty_ = true;
+  }
+  wake_.notify_all();
 }
 
 absl::Status JobSession::ReportMetrics(const std::vector<v1::MetricPoint>& points) {

@@ -51,6 +51,7 @@ class JobSession final : public JobContext {
   std::condition_variable wake_;
   bool stop_heartbeats_ = false;  // guarded by mu_
   v1::Progress progress_;         // guarded by mu_
+  bool progress_dirty_ = false;   // guarded by mu_: progress_ changed since the last beat.
   std::thread heartbeat_;
 };
 

@@ -1,0 +1,150 @@
+// Multi-process runs: a real stitchlabd and real stitchlab-worker processes on loopback running
+// probe sweeps, with workers killed (SIGKILL) or drained (SIGTERM) mid-job.
+#include <signal.h>
+
+#include <chrono>
+#include <set>
+#include <thread>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "testing/cluster.h"
+#include "testing/sweeps.h"
+
+namespace stitchlab {
+namespace {
+
+using testing::Cluster;
+
+v1::SweepSpec ProbeSweep(const std::string& name, int trials, double seconds, int steps) {
+  v1::StageSpec stage = testing::ProbeStage("probe", 0);
+  v1::ProbeConfig* probe = stage.mutable_spec()->mutable_probe()->mutable_probe();
+  probe->set_sleep_seconds(seconds);
+  probe->set_steps(steps);
+  v1::SweepSpec spec = testing::Sweep(name, {stage}, trials);
+  for (int t = 0; t < trials; ++t) {
+    spec.mutable_trials(t)->mutable_stages(0)->mutable_spec()->mutable_probe()->mutable_probe()
+        ->set_seed(100 + t);
+  }
+  return spec;
+}
+
+void SubmitOrDie(Cluster& cluster, const v1::SweepSpec& spec) {
+  v1::SubmitSweepRequest request;
+  *request.mutable_spec() = spec;
+  v1::SubmitSweepResponse response;
+  grpc::Status s = cluster.user().SubmitSweep(Cluster::UserContext().get(), request, &response);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+}
+
+// Polls until some job of the sweep is leased with progress of at least `min_step`.
+std::optional<v1::Job> AwaitRunningJob(Cluster& cluster, const std::string& sweep, int min_step) {
+  for (int i = 0; i < 600; ++i) {
+    v1::ListJobsRequest request;
+    request.mutable_sweep()->set_ref(sweep);
+    request.set_state(v1::JOB_STATE_LEASED);
+    v1::ListJobsResponse response;
+    if (cluster.user().ListJobs(Cluster::UserContext().get(), request, &response).ok()) {
+      for (const v1::Job& job : response.jobs()) {
+        if (job.progress().step() >= min_step) return job;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return std::nullopt;
+}
+
+std::string WorkerName(Cluster& cluster, const std::string& worker_id) {
+  v1::ListWorkersResponse response;
+  cluster.user().ListWorkers(Cluster::UserContext().get(), {}, &response);
+  for (const auto& w : response.workers()) {
+    if (w.id() == worker_id) return w.name();
+  }
+  return "";
+}
+
+v1::SweepStatus AwaitDone(Cluster& cluster, const std::string& sweep, int timeout_s) {
+  v1::SweepStatus status;
+  for (int i = 0; i < timeout_s * 10; ++i) {
+    v1::GetSweepStatusRequest request;
+    request.mutable_sweep()->set_ref(sweep);
+    if (cluster.user().GetSweepStatus(Cluster::UserContext().get(), request, &status).ok() &&
+        status.sweep().done()) {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return status;
+}
+
+TEST(ClusterTest, KilledWorkersJobIsReleasedResumedAndCountedOnce) {
+  testing::TempDir dir;
+  Cluster cluster(dir);
+  cluster.StartCoordinator(/*lease_seconds=*/2);
+  const size_t a = cluster.StartWorker("worker-a");
+  const size_t b = cluster.StartWorker("worker-b");
+  SubmitOrDie(cluster, ProbeSweep("kill", /*trials=*/4, /*seconds=*/2.0, /*steps=*/10));
+
+  std::optional<v1::Job> victim = AwaitRunningJob(cluster, "kill", /*min_step=*/4);
+  ASSERT_TRUE(victim.has_value()) << "no job reached step 4";
+  const std::string name = WorkerName(cluster, victim->lease().worker_id());
+  ASSERT_FALSE(name.empty());
+  const int completed_steps = static_cast<int>(victim->progress().step());
+  cluster.worker(name == "worker-a" ? a : b).Signal(SIGKILL);
+
+  v1::SweepStatus status = AwaitDone(cluster, "kill", 60);
+  ASSERT_TRUE(status.sweep().done()) << "sweep did not finish";
+  EXPECT_EQ(status.sweep().counts().succeeded(), 4);
+  EXPECT_EQ(status.sweep().counts().failed(), 0);
+
+  v1::QueryResultsRequest query;
+  query.mutable_sweep()->set_ref("kill");
+  v1::QueryResultsResponse results;
+  ASSERT_TRUE(cluster.user().QueryResults(Cluster::UserContext().get(), query, &results).ok());
+  ASSERT_EQ(results.rows_size(), 4);  // exactly one result row per job
+  std::set<std::string> jobs;
+  for (const auto& row : results.rows()) jobs.insert(row.job_id());
+  EXPECT_EQ(jobs.size(), 4u);
+
+  v1::DescribeJobRequest describe;
+  describe.set_job_id(victim->id());
+  v1::DescribeJobResponse described;
+  ASSERT_TRUE(cluster.user().DescribeJob(Cluster::UserContext().get(), describe, &described).ok());
+  EXPECT_EQ(described.job().attempt(), 2);
+  // The retry resumed from the last checkpoint: it redid fewer steps than the first attempt had
+  // completed when it was killed.
+  const double resumed_from = described.result().values().at("resumed_from");
+  EXPECT_GE(resumed_from, completed_steps - 1);
+  EXPECT_LT(described.result().values().at("steps_run"), 10);
+  bool expired = false;
+  for (const auto& e : described.events()) expired |= e.detail().find("expired") != std::string::npos;
+  EXPECT_TRUE(expired);
+}
+
+TEST(ClusterTest, SigtermDrainsWorkerAndReleasesItsJobWithoutSpendingAnAttempt) {
+  testing::TempDir dir;
+  Cluster cluster(dir);
+  cluster.StartCoordinator(/*lease_seconds=*/30);
+  const size_t a = cluster.StartWorker("drained");
+  SubmitOrDie(cluster, ProbeSweep("drain", /*trials=*/1, /*seconds=*/3.0, /*steps=*/10));
+  std::optional<v1::Job> running = AwaitRunningJob(cluster, "drain", /*min_step=*/2);
+  ASSERT_TRUE(running.has_value());
+  cluster.worker(a).Signal(SIGTERM);
+  std::optional<int> code = cluster.worker(a).Wait(10'000);
+  ASSERT_TRUE(code.has_value()) << "worker did not exit after SIGTERM";
+  EXPECT_EQ(*code, 0);
+  // Released at once (no lease expiry wait): a new worker finishes it on attempt 1.
+  cluster.StartWorker("successor");
+  v1::SweepStatus status = AwaitDone(cluster, "drain", 20);
+  ASSERT_TRUE(status.sweep().done());
+  v1::DescribeJobRequest describe;
+  describe.set_job_id(running->id());
+  v1::DescribeJobResponse described;
+  ASSERT_TRUE(cluster.user().DescribeJob(Cluster::UserContext().get(), describe, &described).ok());
+  EXPECT_EQ(described.job().state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(described.job().attempt(), 1);
+  EXPECT_GE(described.result().values().at("resumed_from"), 2);
+}
+
+}  // namespace
+}  // namespace stitchlab

@@ -1,0 +1,72 @@
+#pragma once
+
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/strip.h"
+#include "client/child_process.h"
+#include "gtest/gtest.h"
+#include "proto/rpc_client.h"
+#include "stitchlab/v1/service.grpc.pb.h"
+#include "testing/coordinator_fixture.h"
+#include "testing/temp_dir.h"
+
+namespace stitchlab::testing {
+
+// Real processes on loopback: one stitchlabd and any number of stitchlab-worker processes,
+// built by this tree (paths from the STITCHLABD / STITCHLAB_WORKER compile definitions).
+class Cluster {
+ public:
+  explicit Cluster(const TempDir& dir) : dir_(dir) {}
+
+  void StartCoordinator(int lease_seconds) {
+    std::ofstream(dir_.File("tokens")) << TokensFileText();
+    auto started = client::ChildProcess::Start(
+        {STITCHLABD, "--db", dir_.File("cluster.db"), "--listen", "127.0.0.1:0", "--tokens",
+         dir_.File("tokens"), "--lease-seconds", std::to_string(lease_seconds),
+         "--reap-interval-ms", "200"},
+        dir_.File("stitchlabd.log"));
+    ASSERT_TRUE(started.ok()) << started.status();
+    coordinator_ = std::make_unique<client::ChildProcess>(*std::move(started));
+    auto address = coordinator_->AwaitLogLine("listening on ", 20'000);
+    ASSERT_TRUE(address.ok()) << address.status();
+    address_ = std::string(absl::StripAsciiWhitespace(*address));
+    ChannelOptions channel;
+    channel.address = address_;
+    user_ = v1::UserService::NewStub(*MakeChannel(channel));
+  }
+
+  // Starts a worker named `name`; returns its index in workers().
+  size_t StartWorker(const std::string& name, std::vector<std::string> extra = {}) {
+    std::vector<std::string> argv = {STITCHLAB_WORKER, "--coordinator", address_, "--token",
+                                     kWorkerToken, "--threads", "1", "--name", name};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    auto started = client::ChildProcess::Start(argv, dir_.File(name + ".log"));
+    EXPECT_TRUE(started.ok()) << started.status();
+    workers_.push_back(std::make_unique<client::ChildProcess>(*std::move(started)));
+    return workers_.size() - 1;
+  }
+
+  client::ChildProcess& worker(size_t i) { return *workers_[i]; }
+  client::ChildProcess& coordinator() { return *coordinator_; }
+  v1::UserService::Stub& user() { return *user_; }
+  const std::string& address() const { return address_; }
+
+  static std::unique_ptr<grpc::ClientContext> UserContext() {
+    auto context = std::make_unique<grpc::ClientContext>();
+    PrepareContext(context.get(), kUserToken, 30'000);
+    return context;
+  }
+
+ private:
+  const TempDir& dir_;
+  std::unique_ptr<client::ChildProcess> coordinator_;
+  std::vector<std::unique_ptr<client::ChildProcess>> workers_;
+  std::unique_ptr<v1::UserService::Stub> user_;
+  std::string address_;
+};
+
+}  // namespace stitchlab::testing

@@ -1,0 +1,61 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "gtest/gtest.h"
+#include "proto/rpc_client.h"
+#include "server/coordinator.h"
+#include "stitchlab/v1/service.grpc.pb.h"
+#include "testing/temp_dir.h"
+
+namespace stitchlab::testing {
+
+inline constexpr char kUserToken[] = "user-token-0123456789";
+inline constexpr char kWorkerToken[] = "worker-token-0123456789";
+inline constexpr char kAdminToken[] = "admin-token-0123456789";
+
+inline std::string TokensFileText() {
+  return std::string("user ") + kUserToken + "\nworker " + kWorkerToken + "\nadmin " +
+         kAdminToken + "\n";
+}
+
+// A real coordinator on a loopback port over a fresh SQLite file, with stubs for both services.
+class CoordinatorFixture : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    server::CoordinatorOptions options;
+    options.db_path = dir_.File("coordinator.db");
+    options.tokens = *server::TokenTable::Parse(TokensFileText(), "tokens");
+    options.scheduler.lease_ms = 2000;
+    options.scheduler.heartbeat_ms = 200;
+    options.max_blob_bytes = 64 << 20;
+    Customize(options);
+    auto started = server::Coordinator::Start(std::move(options), SystemClock::Get());
+    ASSERT_TRUE(started.ok()) << started.status();
+    coordinator_ = *std::move(started);
+    ChannelOptions channel;
+    channel.address = coordinator_->address();
+    auto made = MakeChannel(channel);
+    ASSERT_TRUE(made.ok());
+    channel_ = *made;
+    user_ = v1::UserService::NewStub(channel_);
+    worker_ = v1::WorkerService::NewStub(channel_);
+  }
+  virtual void Customize(server::CoordinatorOptions& options) {}
+
+  // A call context carrying `token` (empty: none).
+  static std::unique_ptr<grpc::ClientContext> Context(const std::string& token) {
+    auto context = std::make_unique<grpc::ClientContext>();
+    if (!token.empty()) PrepareContext(context.get(), token, 30'000);
+    return context;
+  }
+
+  TempDir dir_;
+  std::unique_ptr<server::Coordinator> coordinator_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::UserService::Stub> user_;
+  std::unique_ptr<v1::WorkerService::Stub> worker_;
+};
+
+}  // namespace stitchlab::testing
