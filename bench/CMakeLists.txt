@@ -1,1 +1,6 @@
-# placeholder
+# stitchlab-bench: performance goals are checked here, not in timed unit tests.
+add_executable(stitchlab-bench
+  main.cc
+  queue_bench.cc
+)
+target_link_libraries(stitchlab-bench PRIVATE stitchlab_server CLI11::CLI11)

@@ -1,6 +1,10 @@
 # The user's tool: sweep-file parsing (YAML → SweepSpec), tables, verbs, the demo launcher.
 add_library(stitchlab_sweep
+  sweep_draws.cc
+  sweep_expand.cc
   sweep_file.cc
+  sweep_params.cc
+  sweep_stages.cc
   yaml_to_proto.cc
 )
 target_link_libraries(stitchlab_sweep PUBLIC stitchlab_proto yaml-cpp absl::status absl::statusor

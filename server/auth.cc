@@ -73,7 +73,7 @@ std::optional<Role> TokenTable::RoleOf(const std::string& token) const {
   return found;
 }
 
-grpc::Status Authorize(const grpc::ServerContext& context, const TokenTable& tokens,
+grpc::Status Authorize(const grpc::ServerContextBase& context, const TokenTable& tokens,
                        std::initializer_list<Role> allowed) {
   const auto& metadata = context.client_metadata();
   auto it = metadata.find("authorization");

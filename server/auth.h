@@ -31,7 +31,7 @@ class TokenTable {
 // OK when the call carries `authorization: Bearer T` and T's role is one of `allowed` (admin is
 // always allowed). UNAUTHENTICATED without a known token, PERMISSION_DENIED for a wrong role.
 // Tokens never appear in the returned messages.
-grpc::Status Authorize(const grpc::ServerContext& context, const TokenTable& tokens,
+grpc::Status Authorize(const grpc::ServerContextBase& context, const TokenTable& tokens,
                        std::initializer_list<Role> allowed);
 
 // absl::Status → grpc::Status with the same code and message.

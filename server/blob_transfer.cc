@@ -53,22 +53,25 @@ grpc::Status ReceiveBlob(storage::Database* db, const Clock* clock, int64_t max_
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                         absl::StrCat("total_size: must be in [0, ", max_bytes, "], got ", declared));
   }
-  std::string data;
-  data.reserve(static_cast<size_t>(declared));
+  // Keep the received messages' buffers as they are (swapped out, not copied): the store
+  // borrows pieces that are exactly one chunk long.
+  std::vector<std::string> pieces;
+  int64_t received = 0;
   do {
-    if (static_cast<int64_t>(data.size() + message.data().size()) > declared) {
+    received += static_cast<int64_t>(message.data().size());
+    if (received > declared) {
       return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                           absl::StrCat("data: more bytes than the declared total_size ", declared));
     }
-    data += message.data();
+    if (!message.data().empty()) message.mutable_data()->swap(pieces.emplace_back());
   } while (reader->Read(&message));
-  if (static_cast<int64_t>(data.size()) != declared) {
+  if (received != declared) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
-                        absl::StrCat("data: received ", data.size(), " bytes of the declared ",
+                        absl::StrCat("data: received ", received, " bytes of the declared ",
                                      declared, " (upload cut short)"));
   }
   storage::BlobStore blobs(db);
-  auto put = db->Transaction([&] { return blobs.Put(data, digest, clock->NowMs()); });
+  auto put = db->Transaction([&] { return blobs.Put(pieces, digest, clock->NowMs()); });
   if (!put.ok()) return ToGrpc(put.status());
   response->set_digest(put->digest);
   response->set_size(declared);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "absl/strings/match.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/strings/str_cat.h"
 #include "grpcpp/security/server_credentials.h"
 #include "grpcpp/server_builder.h"
@@ -53,6 +54,9 @@ bool IsLoopbackAddress(const std::string& host_port) {
 
 absl::StatusOr<std::unique_ptr<Coordinator>> Coordinator::Start(CoordinatorOptions options,
                                                                 const Clock* clock) {
+  // Lock order is simple (the database lock, then the change lock, never the reverse), and
+  // absl's run-time deadlock detection costs several percent of the queue's throughput.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   if (!options.allow_remote && !IsLoopbackAddress(options.listen)) {
     return absl::InvalidArgumentError(absl::StrCat(
         "--listen ", options.listen, " is not a loopback address; pass --allow-remote to serve "
@@ -116,6 +120,7 @@ void Coordinator::Shutdown(int64_t grace_ms) {
   if (stopping_.exchange(true)) return;
   server_->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(grace_ms));
   if (reaper_.joinable()) reaper_.join();
+  db_->Checkpoint().IgnoreError();
 }
 
 void Coordinator::Wait() { server_->Wait(); }

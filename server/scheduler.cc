@@ -166,11 +166,17 @@ absl::StatusOr<std::optional<v1::LeasedJob>> Scheduler::LeaseInTransaction(
     const std::string& worker_id, const std::vector<v1::JobKind>& kinds) {
   storage::JobStore jobs(db_);
   const int64_t now = clock_->NowMs();
-  STITCHLAB_RETURN_IF_ERROR(storage::WorkerStore(db_).Touch(worker_id, now, ""));
   STITCHLAB_ASSIGN_OR_RETURN(std::optional<std::string> id, jobs.NextReady(now, kinds));
-  if (!id) return std::nullopt;
+  if (!id) {
+    STITCHLAB_RETURN_IF_ERROR(storage::WorkerStore(db_).Touch(worker_id, now, ""));
+    return std::nullopt;
+  }
   STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(*id));
-  STITCHLAB_ASSIGN_OR_RETURN(const uint64_t token, jobs.NextLeaseToken());
+  if (next_token_ == 0) {
+    STITCHLAB_ASSIGN_OR_RETURN(const uint64_t max_token, jobs.MaxLeaseToken());
+    next_token_ = max_token + 1;
+  }
+  const uint64_t token = next_token_++;
   job.set_attempt(job.attempt() + 1);
   v1::Lease* lease = job.mutable_lease();
   lease->set_worker_id(worker_id);
@@ -210,7 +216,7 @@ absl::StatusOr<std::optional<v1::LeasedJob>> Scheduler::LeaseWait(
 }
 
 absl::StatusOr<v1::Job> Scheduler::HeldJob(const std::string& job_id, uint64_t token) {
-  STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, storage::JobStore(db_).Get(job_id));
+  STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, storage::JobStore(db_).GetRow(job_id));
   if (job.lease().token() != token) {
     return absl::FailedPreconditionError(
         absl::StrCat("job ", job_id, ": lease token ", token,
@@ -233,7 +239,7 @@ absl::StatusOr<Scheduler::HeartbeatOutcome> Scheduler::Heartbeat(const std::stri
   return db_->Transaction([&]() -> absl::StatusOr<HeartbeatOutcome> {
     const int64_t now = clock_->NowMs();
     STITCHLAB_RETURN_IF_ERROR(storage::WorkerStore(db_).Touch(worker_id, now, job_id));
-    STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, storage::JobStore(db_).Get(job_id));
+    STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, storage::JobStore(db_).GetRow(job_id));
     if (job.state() == v1::JOB_STATE_CANCELLED && job.lease().token() == token) {
       return HeartbeatOutcome{true, 0};
     }
@@ -290,38 +296,62 @@ absl::Status Scheduler::PromoteChildren(const std::string& job_id) {
   return absl::OkStatus();
 }
 
-absl::Status Scheduler::Complete(const std::string& job_id, uint64_t token,
-                                 const std::map<std::string, std::string>& outputs,
-                                 const v1::JobResult& result) {
+absl::Status Scheduler::CompleteInTransaction(const std::string& job_id, uint64_t token,
+                                              const std::map<std::string, std::string>& outputs,
+                                              const v1::JobResult& result) {
   for (const auto& [name, value] : result.values()) {
     if (!std::isfinite(value)) {
       return absl::InvalidArgumentError(absl::StrCat("result.values: ", name, " is not finite"));
     }
   }
-  absl::Status status = db_->Transaction([&]() -> absl::Status {
-    STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, HeldJob(job_id, token));
-    storage::BlobStore blobs(db_);
-    for (const auto& [name, digest] : outputs) {
-      if (name.empty()) return absl::InvalidArgumentError("outputs: empty output name");
-      STITCHLAB_ASSIGN_OR_RETURN(auto info, blobs.Info(digest));
-      if (!info) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("outputs.", name, ": blob ", digest, " was never uploaded"));
-      }
+  STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, HeldJob(job_id, token));
+  storage::BlobStore blobs(db_);
+  for (const auto& [name, digest] : outputs) {
+    if (name.empty()) return absl::InvalidArgumentError("outputs: empty output name");
+    STITCHLAB_ASSIGN_OR_RETURN(auto info, blobs.Info(digest));
+    if (!info) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("outputs.", name, ": blob ", digest, " was never uploaded"));
     }
-    storage::JobStore jobs(db_);
-    STITCHLAB_RETURN_IF_ERROR(jobs.SetOutputs(job_id, outputs));
-    STITCHLAB_RETURN_IF_ERROR(storage::ResultStore(db_).Put(job_id, result, clock_->NowMs()));
-    job.mutable_lease()->set_expires_unix_ms(0);
-    STITCHLAB_RETURN_IF_ERROR(Transition(job, v1::JOB_STATE_SUCCEEDED,
-                                         absl::StrCat("completed by ", job.lease().worker_id())));
-    storage::WorkerStore workers(db_);
-    STITCHLAB_RETURN_IF_ERROR(workers.Touch(job.lease().worker_id(), clock_->NowMs(), ""));
-    STITCHLAB_RETURN_IF_ERROR(workers.CountDone(job.lease().worker_id()));
-    return PromoteChildren(job_id);
-  });
+  }
+  STITCHLAB_RETURN_IF_ERROR(storage::JobStore(db_).SetOutputs(job_id, outputs));
+  STITCHLAB_RETURN_IF_ERROR(storage::ResultStore(db_).Put(job_id, result, clock_->NowMs()));
+  job.mutable_lease()->set_expires_unix_ms(0);
+  STITCHLAB_RETURN_IF_ERROR(Transition(job, v1::JOB_STATE_SUCCEEDED,
+                                       absl::StrCat("completed by ", job.lease().worker_id())));
+  STITCHLAB_RETURN_IF_ERROR(storage::WorkerStore(db_).Touch(job.lease().worker_id(),
+                                                            clock_->NowMs(), "", 1));
+  return PromoteChildren(job_id);
+}
+
+absl::Status Scheduler::Complete(const std::string& job_id, uint64_t token,
+                                 const std::map<std::string, std::string>& outputs,
+                                 const v1::JobResult& result) {
+  absl::Status status =
+      db_->Transaction([&] { return CompleteInTransaction(job_id, token, outputs, result); });
   if (status.ok()) NotifyChange();
   return status;
+}
+
+absl::StatusOr<std::optional<v1::LeasedJob>> Scheduler::CompleteAndLease(
+    const std::string& job_id, uint64_t token, const std::map<std::string, std::string>& outputs,
+    const v1::JobResult& result, const std::string& worker_id,
+    const std::vector<v1::JobKind>& kinds) {
+  // One transaction (one commit) for both halves; the lease half runs under a savepoint so that
+  // its failure leaves the completion standing.
+  auto next = db_->Transaction([&]() -> absl::StatusOr<std::optional<v1::LeasedJob>> {
+    STITCHLAB_RETURN_IF_ERROR(CompleteInTransaction(job_id, token, outputs, result));
+    STITCHLAB_RETURN_IF_ERROR(db_->Exec("SAVEPOINT lease_next"));
+    absl::StatusOr<std::optional<v1::LeasedJob>> leased = LeaseInTransaction(worker_id, kinds);
+    if (!leased.ok()) {
+      STITCHLAB_RETURN_IF_ERROR(db_->Exec("ROLLBACK TO lease_next"));
+      leased = std::nullopt;
+    }
+    STITCHLAB_RETURN_IF_ERROR(db_->Exec("RELEASE lease_next"));
+    return leased;
+  });
+  if (next.ok()) NotifyChange();
+  return next;
 }
 
 int64_t Scheduler::BackoffMs(int attempt) {

@@ -78,6 +78,12 @@ class Scheduler {
   absl::Status Complete(const std::string& job_id, uint64_t token,
                         const std::map<std::string, std::string>& outputs,
                         const v1::JobResult& result);
+  // Complete, then lease the worker's next job, in one transaction. A failure of the lease half
+  // (e.g. an unknown kind) leaves the completion committed and returns no next job.
+  absl::StatusOr<std::optional<v1::LeasedJob>> CompleteAndLease(
+      const std::string& job_id, uint64_t token, const std::map<std::string, std::string>& outputs,
+      const v1::JobResult& result, const std::string& worker_id,
+      const std::vector<v1::JobKind>& kinds);
   // Returns whether the job will be retried.
   absl::StatusOr<bool> Fail(const std::string& job_id, uint64_t token, const std::string& error,
                             bool non_retryable);
@@ -108,6 +114,9 @@ class Scheduler {
  private:
   absl::Status Transition(v1::Job& job, v1::JobState to, const std::string& detail);
   absl::StatusOr<v1::Job> HeldJob(const std::string& job_id, uint64_t token);
+  absl::Status CompleteInTransaction(const std::string& job_id, uint64_t token,
+                                     const std::map<std::string, std::string>& outputs,
+                                     const v1::JobResult& result);
   absl::StatusOr<std::optional<v1::LeasedJob>> LeaseInTransaction(
       const std::string& worker_id, const std::vector<v1::JobKind>& kinds);
   absl::StatusOr<bool> RetryOrFail(v1::Job& job, const std::string& error, bool non_retryable);
@@ -124,6 +133,10 @@ class Scheduler {
   storage::Database* db_;
   const Clock* clock_;
   const SchedulerOptions options_;
+
+  // The next fencing token; 0 until the first lease seeds it from the database. Guarded by the
+  // Database's lock (only touched inside transactions).
+  uint64_t next_token_ = 0;
 
   absl::Mutex jitter_mu_;
   std::mt19937_64 jitter_rng_ ABSL_GUARDED_BY(jitter_mu_);

@@ -17,10 +17,10 @@ constexpr int kMaxLeaseWaitMs = 30'000;
 #define STITCHLAB_ALLOW(context)                       \
   if (grpc::Status denied = Allow(context); !denied.ok()) return denied
 
-grpc::Status WorkerService::Register(grpc::ServerContext* context,
-                                     const v1::RegisterRequest* request,
-                                     v1::RegisterResponse* response) {
-  STITCHLAB_ALLOW(context);
+grpc::Status WorkerService::DoRegister(const grpc::ServerContextBase& context,
+                                 const v1::RegisterRequest& request_ref, v1::RegisterResponse* response) {
+  STITCHLAB_ALLOW(&context);
+  const v1::RegisterRequest* request = &request_ref;
   if (request->name().size() > 200 || request->host().size() > 200) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "name/host: at most 200 characters");
   }
@@ -35,44 +35,40 @@ grpc::Status WorkerService::Register(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
-grpc::Status WorkerService::LeaseInto(const v1::LeaseRequest& request, v1::LeasedJob* leased,
-                                      bool* found) {
+grpc::Status WorkerService::CheckLeaseRequest(const v1::LeaseRequest& request,
+                                              std::vector<v1::JobKind>* kinds) {
   if (request.wait_ms() < 0 || request.wait_ms() > kMaxLeaseWaitMs) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                         absl::StrCat("wait_ms: must be in [0, ", kMaxLeaseWaitMs, "]"));
   }
-  std::vector<v1::JobKind> kinds;
   for (int kind : request.kinds()) {
     if (!v1::JobKind_IsValid(kind) || kind == v1::JOB_KIND_UNSPECIFIED) {
       return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                           absl::StrCat("kinds: unknown job kind ", kind));
     }
-    kinds.push_back(static_cast<v1::JobKind>(kind));
+    kinds->push_back(static_cast<v1::JobKind>(kind));
   }
-  absl::StatusOr<std::optional<v1::LeasedJob>> result =
-      request.wait_ms() > 0
-          ? scheduler_->LeaseWait(request.worker_id(), kinds, absl::Milliseconds(request.wait_ms()))
-          : scheduler_->Lease(request.worker_id(), kinds);
-  if (!result.ok()) return ToGrpc(result.status());
-  *found = result->has_value();
-  if (*found) *leased = **std::move(result);
   return grpc::Status::OK;
 }
 
 grpc::Status WorkerService::Lease(grpc::ServerContext* context, const v1::LeaseRequest* request,
                                   v1::LeaseResponse* response) {
   STITCHLAB_ALLOW(context);
-  v1::LeasedJob leased;
-  bool found = false;
-  grpc::Status status = LeaseInto(*request, &leased, &found);
-  if (status.ok() && found) *response->mutable_leased() = std::move(leased);
-  return status;
+  std::vector<v1::JobKind> kinds;
+  if (grpc::Status bad = CheckLeaseRequest(*request, &kinds); !bad.ok()) return bad;
+  absl::StatusOr<std::optional<v1::LeasedJob>> leased =
+      request->wait_ms() > 0 ? scheduler_->LeaseWait(request->worker_id(), kinds,
+                                                     absl::Milliseconds(request->wait_ms()))
+                             : scheduler_->Lease(request->worker_id(), kinds);
+  if (!leased.ok()) return ToGrpc(leased.status());
+  if (leased->has_value()) *response->mutable_leased() = **std::move(leased);
+  return grpc::Status::OK;
 }
 
-grpc::Status WorkerService::Heartbeat(grpc::ServerContext* context,
-                                      const v1::HeartbeatRequest* request,
-                                      v1::HeartbeatResponse* response) {
-  STITCHLAB_ALLOW(context);
+grpc::Status WorkerService::DoHeartbeat(const grpc::ServerContextBase& context,
+                                 const v1::HeartbeatRequest& request_ref, v1::HeartbeatResponse* response) {
+  STITCHLAB_ALLOW(&context);
+  const v1::HeartbeatRequest* request = &request_ref;
   auto outcome = scheduler_->Heartbeat(request->worker_id(), request->job_id(), request->token(),
                                        request->progress());
   if (!outcome.ok()) return ToGrpc(outcome.status());
@@ -81,10 +77,10 @@ grpc::Status WorkerService::Heartbeat(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
-grpc::Status WorkerService::ReportMetrics(grpc::ServerContext* context,
-                                          const v1::ReportMetricsRequest* request,
-                                          v1::ReportMetricsResponse* response) {
-  STITCHLAB_ALLOW(context);
+grpc::Status WorkerService::DoReportMetrics(const grpc::ServerContextBase& context,
+                                 const v1::ReportMetricsRequest& request_ref, v1::ReportMetricsResponse* response) {
+  STITCHLAB_ALLOW(&context);
+  const v1::ReportMetricsRequest* request = &request_ref;
   std::vector<v1::MetricPoint> points(request->points().begin(), request->points().end());
   absl::StatusOr<int> stored = scheduler_->ReportMetrics(request->job_id(), request->token(), points);
   if (!stored.ok()) return ToGrpc(stored.status());
@@ -92,10 +88,10 @@ grpc::Status WorkerService::ReportMetrics(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
-grpc::Status WorkerService::SaveCheckpoint(grpc::ServerContext* context,
-                                           const v1::SaveCheckpointRequest* request,
-                                           v1::SaveCheckpointResponse* response) {
-  STITCHLAB_ALLOW(context);
+grpc::Status WorkerService::DoSaveCheckpoint(const grpc::ServerContextBase& context,
+                                 const v1::SaveCheckpointRequest& request_ref, v1::SaveCheckpointResponse* response) {
+  STITCHLAB_ALLOW(&context);
+  const v1::SaveCheckpointRequest* request = &request_ref;
   absl::StatusOr<int> kept = scheduler_->SaveCheckpoint(request->job_id(), request->token(),
                                                         request->step(), request->digest());
   if (!kept.ok()) return ToGrpc(kept.status());
@@ -117,28 +113,29 @@ grpc::Status WorkerService::GetBlob(grpc::ServerContext* context,
   return SendBlob(db_, request->digest(), writer);
 }
 
-grpc::Status WorkerService::Complete(grpc::ServerContext* context,
-                                     const v1::CompleteRequest* request,
-                                     v1::CompleteResponse* response) {
-  STITCHLAB_ALLOW(context);
+grpc::Status WorkerService::DoComplete(const grpc::ServerContextBase& context,
+                                 const v1::CompleteRequest& request_ref, v1::CompleteResponse* response) {
+  STITCHLAB_ALLOW(&context);
+  const v1::CompleteRequest* request = &request_ref;
   std::map<std::string, std::string> outputs(request->outputs().begin(), request->outputs().end());
-  absl::Status done =
-      scheduler_->Complete(request->job_id(), request->token(), outputs, request->result());
-  if (!done.ok()) return ToGrpc(done);
-  if (!request->has_lease_next()) return grpc::Status::OK;
-  bool found = false;
-  v1::LeasedJob next;
-  // The completion is committed whatever happens to the piggybacked lease: a worker whose
-  // lease_next failed learns why from its next plain Lease call.
-  if (LeaseInto(request->lease_next(), &next, &found).ok() && found) {
-    *response->mutable_next() = std::move(next);
+  if (!request->has_lease_next()) {
+    return ToGrpc(
+        scheduler_->Complete(request->job_id(), request->token(), outputs, request->result()));
   }
+  std::vector<v1::JobKind> kinds;
+  if (grpc::Status bad = CheckLeaseRequest(request->lease_next(), &kinds); !bad.ok()) return bad;
+  absl::StatusOr<std::optional<v1::LeasedJob>> next = scheduler_->CompleteAndLease(
+      request->job_id(), request->token(), outputs, request->result(),
+      request->lease_next().worker_id(), kinds);
+  if (!next.ok()) return ToGrpc(next.status());
+  if (next->has_value()) *response->mutable_next() = **std::move(next);
   return grpc::Status::OK;
 }
 
-grpc::Status WorkerService::Fail(grpc::ServerContext* context, const v1::FailRequest* request,
-                                 v1::FailResponse* response) {
-  STITCHLAB_ALLOW(context);
+grpc::Status WorkerService::DoFail(const grpc::ServerContextBase& context,
+                                 const v1::FailRequest& request_ref, v1::FailResponse* response) {
+  STITCHLAB_ALLOW(&context);
+  const v1::FailRequest* request = &request_ref;
   if (request->error().size() > 64 * 1024) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "error: at most 64 KiB");
   }

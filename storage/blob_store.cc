@@ -1,5 +1,7 @@
 #include "storage/blob_store.h"
 
+#include <algorithm>
+
 #include "absl/strings/str_cat.h"
 #include "common/sha256.h"
 #include "common/status_macros.h"
@@ -9,7 +11,48 @@ namespace stitchlab::storage {
 absl::StatusOr<BlobStore::PutResult> BlobStore::Put(std::string_view data,
                                                     std::string_view declared_digest,
                                                     int64_t now_ms) {
-  PutResult result{Sha256Hex(data), false};
+  std::vector<std::string> pieces;
+  for (size_t offset = 0; offset < data.size(); offset += kBlobChunkBytes) {
+    pieces.emplace_back(data.substr(offset, kBlobChunkBytes));
+  }
+  return Put(pieces, declared_digest, now_ms);
+}
+
+absl::StatusOr<BlobStore::PutResult> BlobStore::Put(const std::vector<std::string>& pieces,
+                                                    std::string_view declared_digest,
+                                                    int64_t now_ms) {
+  // Cut the pieces into chunks, borrowing every piece that is already exactly one chunk.
+  std::vector<std::string_view> chunks;
+  std::vector<std::string> joined;  // owns chunks assembled from unaligned pieces.
+  joined.reserve(pieces.size() + 1);
+  std::string pending;
+  for (const std::string& piece : pieces) {
+    std::string_view rest = piece;
+    if (pending.empty() && rest.size() == static_cast<size_t>(kBlobChunkBytes)) {
+      chunks.push_back(rest);
+      continue;
+    }
+    while (!rest.empty()) {
+      const size_t take = std::min(rest.size(), kBlobChunkBytes - pending.size());
+      pending.append(rest.substr(0, take));
+      rest.remove_prefix(take);
+      if (pending.size() == static_cast<size_t>(kBlobChunkBytes)) {
+        chunks.push_back(joined.emplace_back(std::move(pending)));
+        pending.clear();
+      }
+    }
+  }
+  if (!pending.empty()) chunks.push_back(joined.emplace_back(std::move(pending)));
+
+  Sha256 whole;
+  std::vector<std::string> chunk_digests;
+  int64_t size = 0;
+  for (std::string_view chunk : chunks) {
+    whole.Update(chunk);
+    chunk_digests.push_back(Sha256Hex(chunk));
+    size += static_cast<int64_t>(chunk.size());
+  }
+  PutResult result{whole.FinishHex(), false};
   if (!declared_digest.empty() && declared_digest != result.digest) {
     return absl::InvalidArgumentError(absl::StrCat("digest: declared ", std::string(declared_digest),
                                                    " but the content hashes to ", result.digest));
@@ -19,24 +62,21 @@ absl::StatusOr<BlobStore::PutResult> BlobStore::Put(std::string_view data,
     result.existed = true;
     return result;
   }
-  const int64_t size = static_cast<int64_t>(data.size());
-  const int64_t chunks = size == 0 ? 0 : (size + kBlobChunkBytes - 1) / kBlobChunkBytes;
   STITCHLAB_RETURN_IF_ERROR(
       db_->Prepare("INSERT INTO blobs (digest, size, chunks, created_ms) VALUES (?,?,?,?)")
           .Bind(1, result.digest)
           .Bind(2, size)
-          .Bind(3, chunks)
+          .Bind(3, static_cast<int64_t>(chunks.size()))
           .Bind(4, now_ms)
           .Run());
-  for (int64_t i = 0; i < chunks; ++i) {
-    std::string_view chunk = data.substr(i * kBlobChunkBytes, kBlobChunkBytes);
+  for (size_t i = 0; i < chunks.size(); ++i) {
     STITCHLAB_RETURN_IF_ERROR(
         db_->Prepare(
                "INSERT INTO blob_chunks (digest, idx, chunk_digest, data) VALUES (?,?,?,?)")
             .Bind(1, result.digest)
-            .Bind(2, i)
-            .Bind(3, Sha256Hex(chunk))
-            .BindBlob(4, chunk)
+            .Bind(2, static_cast<int64_t>(i))
+            .Bind(3, chunk_digests[i])
+            .BindBlobNoCopy(4, chunks[i])
             .Run());
   }
   return result;

@@ -3,6 +3,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "storage/database.h"
@@ -32,6 +33,10 @@ class BlobStore {
   };
   absl::StatusOr<PutResult> Put(std::string_view data, std::string_view declared_digest,
                                 int64_t now_ms);
+  // The same for a blob that arrived in pieces (an upload stream): pieces of exactly
+  // kBlobChunkBytes are stored as they are, without copying.
+  absl::StatusOr<PutResult> Put(const std::vector<std::string>& pieces,
+                                std::string_view declared_digest, int64_t now_ms);
   absl::StatusOr<std::optional<BlobInfo>> Info(const std::string& digest);
   // Chunk `index` of the blob, verified against its stored hash (DATA_LOSS if it differs).
   absl::StatusOr<std::string> ReadChunk(const std::string& digest, int64_t index);

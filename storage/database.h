@@ -51,6 +51,9 @@ class Database {
   // Runs SQL text that may hold several statements (schema, pragmas).
   absl::Status Exec(const std::string& sql);
 
+  // Copies the write-ahead log into the database file and truncates it (on clean shutdown).
+  absl::Status Checkpoint();
+
   int SchemaVersion() const { return schema_version_; }
   const std::string& path() const { return path_; }
   sqlite3* handle() { return db_; }

@@ -10,6 +10,7 @@
 namespace stitchlab::storage {
 
 // Append-only log of job state changes, written in the same transaction as the change itself.
+// A job's events are numbered 1, 2, ... (JobEvent.seq) in the order they happened.
 // Call inside Database::Read() or Transaction().
 class EventLog {
  public:

@@ -49,7 +49,13 @@ absl::Status JobStore::Update(const v1::Job& job) {
       .Run();
 }
 
-absl::StatusOr<std::optional<v1::Job>> JobStore::Find(const std::string& id) {
+absl::StatusOr<v1::Job> JobStore::GetRow(const std::string& id) {
+  STITCHLAB_ASSIGN_OR_RETURN(std::optional<v1::Job> job, FindRow(id));
+  if (!job) return absl::NotFoundError(absl::StrCat("job ", id, " not found"));
+  return *std::move(job);
+}
+
+absl::StatusOr<std::optional<v1::Job>> JobStore::FindRow(const std::string& id) {
   v1::Job job;
   {
     Statement row = db_->Prepare(
@@ -79,6 +85,13 @@ absl::StatusOr<std::optional<v1::Job>> JobStore::Find(const std::string& id) {
     job.set_created_unix_ms(row.Int(12));
     job.set_updated_unix_ms(row.Int(13));
   }
+  return job;
+}
+
+absl::StatusOr<std::optional<v1::Job>> JobStore::Find(const std::string& id) {
+  STITCHLAB_ASSIGN_OR_RETURN(std::optional<v1::Job> found, FindRow(id));
+  if (!found) return std::nullopt;
+  v1::Job& job = *found;
   {
     Statement parents = db_->Prepare("SELECT parent_id FROM job_deps WHERE job_id=? ORDER BY 1");
     parents.Bind(1, id);
@@ -104,7 +117,7 @@ absl::StatusOr<std::optional<v1::Job>> JobStore::Find(const std::string& id) {
     STITCHLAB_ASSIGN_OR_RETURN(bool found, checkpoint.Step());
     if (found) job.set_latest_checkpoint(checkpoint.Text(0));
   }
-  return job;
+  return found;
 }
 
 absl::StatusOr<v1::Job> JobStore::Get(const std::string& id) {
@@ -137,9 +150,10 @@ absl::StatusOr<std::optional<std::string>> JobStore::NextReady(
   for (v1::JobKind kind : kinds) mask |= int64_t{1} << kind;
   if (mask == 0) mask = ~int64_t{0};
   Statement query = db_->Prepare(
-      "SELECT id FROM jobs WHERE state=? AND not_before_ms<=? AND ((1 << kind) & ?) != 0 "
+      "SELECT id FROM jobs WHERE state = 2 AND not_before_ms<=? AND ((1 << kind) & ?) != 0 "
       "ORDER BY priority DESC, created_ms, id LIMIT 1");
-  query.Bind(1, int64_t{v1::JOB_STATE_READY}).Bind(2, now_ms).Bind(3, mask);
+  static_assert(v1::JOB_STATE_READY == 2, "the partial index jobs_ready names state 2");
+  query.Bind(1, now_ms).Bind(2, mask);
   STITCHLAB_ASSIGN_OR_RETURN(bool found, query.Step());
   if (!found) return std::nullopt;
   return query.Text(0);
@@ -158,8 +172,10 @@ absl::StatusOr<std::vector<std::string>> Column(Statement& query) {
 }  // namespace
 
 absl::StatusOr<std::vector<std::string>> JobStore::ExpiredLeases(int64_t now_ms) {
-  Statement query = db_->Prepare("SELECT id FROM jobs WHERE state=? AND lease_expires_ms<=?");
-  query.Bind(1, int64_t{v1::JOB_STATE_LEASED}).Bind(2, now_ms);
+  Statement query =
+      db_->Prepare("SELECT id FROM jobs WHERE state = 3 AND lease_expires_ms<=? ORDER BY 1");
+  static_assert(v1::JOB_STATE_LEASED == 3, "the partial index jobs_leased names state 3");
+  query.Bind(1, now_ms);
   return Column(query);
 }
 
@@ -205,11 +221,9 @@ absl::Status JobStore::AddCheckpoint(const std::string& id, int64_t step,
       .Run();
 }
 
-absl::StatusOr<uint64_t> JobStore::NextLeaseToken() {
-  Statement query = db_->Prepare(
-      "UPDATE meta SET value = value + 1 WHERE key='next_lease_token' RETURNING value - 1");
-  STITCHLAB_ASSIGN_OR_RETURN(bool found, query.Step());
-  if (!found) return absl::DataLossError("meta.next_lease_token missing");
+absl::StatusOr<uint64_t> JobStore::MaxLeaseToken() {
+  Statement query = db_->Prepare("SELECT COALESCE(MAX(lease_token), 0) FROM jobs");
+  STITCHLAB_RETURN_IF_ERROR(query.Step().status());
   return static_cast<uint64_t>(query.Int(0));
 }
 

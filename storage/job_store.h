@@ -21,6 +21,9 @@ class JobStore {
   // Writes every mutable field of `job` (state, attempt, lease, error, progress, times).
   absl::Status Update(const v1::Job& job);
   absl::StatusOr<std::optional<v1::Job>> Find(const std::string& id);
+  // The job's own row only: no parent ids, outputs or latest checkpoint. Enough to check a
+  // lease and change state (Update writes only row fields), at a quarter of the queries.
+  absl::StatusOr<v1::Job> GetRow(const std::string& id);
   absl::StatusOr<v1::Job> Get(const std::string& id);
   // The full id of the one job whose id starts with `prefix`.
   absl::StatusOr<std::string> Resolve(const std::string& prefix);
@@ -38,10 +41,13 @@ class JobStore {
   absl::Status AddCheckpoint(const std::string& id, int64_t step, const std::string& digest,
                              int keep);
 
-  // Hands out fencing tokens; strictly increasing over the life of the database.
-  absl::StatusOr<uint64_t> NextLeaseToken();
+  // The largest lease token any job holds (0 if none): fencing tokens handed out after a
+  // restart start above it.
+  absl::StatusOr<uint64_t> MaxLeaseToken();
 
  private:
+  absl::StatusOr<std::optional<v1::Job>> FindRow(const std::string& id);
+
   Database* db_;
 };
 

@@ -10,7 +10,7 @@ const std::vector<std::string>& Migrations() {
       // 1: sweeps, the job graph, blobs, metric series, results, workers.
       R"sql(
       CREATE TABLE meta (key TEXT PRIMARY KEY, value INTEGER NOT NULL) WITHOUT ROWID;
-      INSERT INTO meta VALUES ('next_lease_token', 1), ('next_worker', 1);
+      INSERT INTO meta VALUES ('next_worker', 1);
       CREATE TABLE sweeps (
         id INTEGER PRIMARY KEY, name TEXT NOT NULL, spec BLOB NOT NULL,
         created_ms INTEGER NOT NULL, cancelled INTEGER NOT NULL DEFAULT 0);
@@ -53,18 +53,19 @@ const std::vector<std::string>& Migrations() {
         registered_ms INTEGER NOT NULL, last_seen_ms INTEGER NOT NULL,
         current_job TEXT NOT NULL DEFAULT '', jobs_done INTEGER NOT NULL DEFAULT 0) WITHOUT ROWID;
       )sql",
-      // 2: the event log, periodic checkpoints, and the ready-queue index.
+      // 2: the event log, periodic checkpoints, and the queue indexes. Events are clustered by
+      // job (one B-tree, no separate index), and the queue indexes are partial: they hold only
+      // the ready jobs (lease order) and the leased ones (expiry), so finished jobs cost nothing.
       R"sql(
       CREATE TABLE events (
-        seq INTEGER PRIMARY KEY AUTOINCREMENT, ts_ms INTEGER NOT NULL, job_id TEXT NOT NULL,
+        job_id TEXT NOT NULL, seq INTEGER NOT NULL, ts_ms INTEGER NOT NULL,
         from_state INTEGER NOT NULL, to_state INTEGER NOT NULL, attempt INTEGER NOT NULL,
-        detail TEXT NOT NULL);
-      CREATE INDEX events_by_job ON events(job_id, seq);
+        detail TEXT NOT NULL, PRIMARY KEY (job_id, seq)) WITHOUT ROWID;
       CREATE TABLE job_checkpoints (
         job_id TEXT NOT NULL REFERENCES jobs(id), step INTEGER NOT NULL, digest TEXT NOT NULL,
         PRIMARY KEY (job_id, step)) WITHOUT ROWID;
-      CREATE INDEX jobs_ready ON jobs(state, priority DESC, created_ms, id);
-      CREATE INDEX jobs_by_lease ON jobs(state, lease_expires_ms);
+      CREATE INDEX jobs_ready ON jobs(priority DESC, created_ms, id) WHERE state = 2;
+      CREATE INDEX jobs_leased ON jobs(lease_expires_ms) WHERE state = 3;
       )sql",
   };
   return *migrations;

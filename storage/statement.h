@@ -29,6 +29,8 @@ class Statement {
   Statement& Bind(int index, std::string_view text);
   Statement& Bind(int index, const char* text) { return Bind(index, std::string_view(text)); }
   Statement& BindBlob(int index, std::string_view bytes);
+  // Binds without copying: `bytes` must stay valid until the statement has run.
+  Statement& BindBlobNoCopy(int index, std::string_view bytes);
   Statement& BindNull(int index);
 
   // Advances to the next row: true if a row is available, false when done.

@@ -26,21 +26,19 @@ absl::StatusOr<std::string> WorkerStore::Register(const v1::RegisterRequest& req
 }
 
 absl::Status WorkerStore::Touch(const std::string& id, int64_t now_ms,
-                                const std::string& current_job) {
+                                const std::string& current_job, int jobs_finished) {
   STITCHLAB_RETURN_IF_ERROR(
-      db_->Prepare("UPDATE workers SET last_seen_ms=?, current_job=? WHERE id=?")
+      db_->Prepare("UPDATE workers SET last_seen_ms=?, current_job=?, jobs_done=jobs_done+? "
+                   "WHERE id=?")
           .Bind(1, now_ms)
           .Bind(2, current_job)
-          .Bind(3, id)
+          .Bind(3, int64_t{jobs_finished})
+          .Bind(4, id)
           .Run());
   if (sqlite3_changes(db_->handle()) == 0) {
     return absl::NotFoundError(absl::StrCat("worker_id: '", id, "' is not registered"));
   }
   return absl::OkStatus();
-}
-
-absl::Status WorkerStore::CountDone(const std::string& id) {
-  return db_->Prepare("UPDATE workers SET jobs_done = jobs_done + 1 WHERE id=?").Bind(1, id).Run();
 }
 
 absl::StatusOr<std::vector<v1::WorkerInfo>> WorkerStore::List() {

@@ -16,9 +16,10 @@ class WorkerStore {
 
   // Assigns a new id ("w-1", "w-2", ...); a restarted worker registers anew.
   absl::StatusOr<std::string> Register(const v1::RegisterRequest& request, int64_t now_ms);
+  // Records that the worker was seen, what it runs now, and `jobs_finished` more jobs done.
   // NOT_FOUND for an id that never registered.
-  absl::Status Touch(const std::string& id, int64_t now_ms, const std::string& current_job);
-  absl::Status CountDone(const std::string& id);
+  absl::Status Touch(const std::string& id, int64_t now_ms, const std::string& current_job,
+                     int jobs_finished = 0);
   absl::StatusOr<std::vector<v1::WorkerInfo>> List();
 
  private:

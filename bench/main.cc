@@ -1,0 +1,17 @@
+// stitchlab-bench: performance figures printed as medians. `stitchlab-bench queue`.
+#include "CLI/CLI.hpp"
+#include "bench/queue_bench.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"stitchlab-bench: benchmarks"};
+  app.require_subcommand(1);
+  stitchlab::bench::QueueBenchOptions queue;
+  int code = 0;
+  auto* q = app.add_subcommand("queue", "coordinator lease+complete cycles/s and blob MB/s");
+  q->add_option("--jobs", queue.jobs_per_run, "jobs per run")->check(CLI::PositiveNumber);
+  q->add_option("--repetitions", queue.repetitions, "runs per figure")->check(CLI::PositiveNumber);
+  q->add_option("--blob-mib", queue.blob_mib, "blob size")->check(CLI::Range(1, 1024));
+  q->callback([&] { code = stitchlab::bench::RunQueueBench(queue); });
+  CLI11_PARSE(app, argc, argv);
+  return code;
+}

@@ -1,0 +1,146 @@
+// The entry points of the sweep-file parser: reads the YAML, splits it into its top-level sections
+// and runs the parts that own them (see client/sweep_plan.h), then describes the result.
+
+#include "client/sweep_file.h"
+
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "client/sweep_expand.h"
+#include "client/sweep_params.h"
+#include "client/sweep_plan.h"
+#include "client/sweep_stages.h"
+#include "client/yaml_to_proto.h"
+#include "common/status_macros.h"
+#include "proto/names.h"
+#include "proto/spec_validator.h"
+#include "yaml-cpp/yaml.h"
+
+namespace stitchlab {
+namespace {
+
+using sweep_internal::Section;
+using sweep_internal::SweepPlan;
+
+bool IsSection(const std::string& key) {
+  return key == "name" || key == "stages" || key == "parameters" || key == "zip" || key == "random";
+}
+
+class Parser {
+ public:
+  Parser(const std::string& text, const std::string& origin) : text_(text), origin_(origin) {}
+
+  absl::StatusOr<v1::SweepSpec> Run() {
+    YAML::Node root;
+    try {
+      root = YAML::Load(text_);
+    } catch (const YAML::ParserException& e) {
+      return Error(e.mark, "", "malformed YAML: " + e.msg);
+    }
+    try {
+      return Parse(root);
+    } catch (const YAML::Exception& e) {
+      return Error(e.mark, "", "YAML error: " + e.msg);
+    }
+  }
+
+ private:
+  absl::Status Error(const YAML::Mark& mark, const std::string& field,
+                     const std::string& what) const {
+    return sweep_internal::SweepError(origin_, mark, field, what);
+  }
+
+  absl::StatusOr<v1::SweepSpec> Parse(const YAML::Node& root);
+
+  const std::string& text_;
+  const std::string& origin_;
+};
+
+absl::StatusOr<v1::SweepSpec> Parser::Parse(const YAML::Node& root) {
+  const YAML::Mark top;  // line 1, column 1
+  if (!root.IsMap()) {
+    return Error(top, "", "a sweep file is a map with name and stages, got " + NodeTypeName(root));
+  }
+  std::map<std::string, Section> sections;
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string name = NodeText(it->first);
+    if (!IsSection(name)) {
+      return Error(it->first.Mark(), name,
+                   "unknown top-level key (valid: name, stages, parameters, zip, random)");
+    }
+    if (!sections.emplace(name, std::make_pair(it->first, it->second)).second) {
+      return Error(it->first.Mark(), name, "set twice");
+    }
+  }
+  // The section called `name`, or nullptr when the file lacks it.
+  auto section = [&sections](const std::string& name) -> const Section* {
+    auto it = sections.find(name);
+    return it == sections.end() ? nullptr : &it->second;
+  };
+  const Section* name = section("name");
+  if (name == nullptr) return Error(top, "name", "required");
+  const YAML::Node& name_value = name->second;
+  if (!name_value.IsScalar() || name_value.Scalar().empty()) {
+    return Error(name->first.Mark(), "name", "must be a non-empty string");
+  }
+  const Section* stages = section("stages");
+  if (stages == nullptr) return Error(top, "stages", "required");
+
+  SweepPlan plan;
+  STITCHLAB_RETURN_IF_ERROR(
+      sweep_internal::ParseStages(origin_, stages->first, stages->second, &plan.stages));
+  STITCHLAB_RETURN_IF_ERROR(sweep_internal::ParseSweepParams(
+      origin_, section("parameters"), section("zip"), section("random"), &plan));
+
+  v1::SweepSpec spec;
+  spec.set_name(name_value.Scalar());
+  spec.set_source(text_);
+  spec.set_source_path(origin_);
+  STITCHLAB_RETURN_IF_ERROR(sweep_internal::ExpandTrials(origin_, plan, &spec));
+  STITCHLAB_RETURN_IF_ERROR(sweep_internal::CheckPipeline(origin_, plan, spec));
+  return spec;
+}
+
+}  // namespace
+
+absl::StatusOr<v1::SweepSpec> ParseSweepText(const std::string& text, const std::string& origin) {
+  return Parser(text, origin).Run();
+}
+
+absl::StatusOr<v1::SweepSpec> ParseSweepFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  if (in) text << in.rdbuf();
+  if (!in || in.bad()) return absl::NotFoundError(absl::StrCat(path, ": cannot read the file"));
+  return ParseSweepText(text.str(), path);
+}
+
+std::string DescribeTrials(const v1::SweepSpec& spec) {
+  std::string out = absl::StrCat("sweep ", spec.name(), ": ", spec.trials_size(),
+                                 spec.trials_size() == 1 ? " trial\n" : " trials\n");
+  for (const v1::TrialSpec& trial : spec.trials()) {
+    absl::StrAppend(&out, "trial ", trial.index());
+    const std::map<std::string, std::string> params(trial.params().begin(), trial.params().end());
+    if (params.empty()) absl::StrAppend(&out, "  (no parameters)");
+    for (const auto& [key, value] : params) absl::StrAppend(&out, "  ", key, "=", value);
+    out += '\n';
+    for (const v1::StageSpec& stage : trial.stages()) {
+      absl::StrAppend(&out, "  ", stage.name(), " (", KindName(KindOf(stage.spec())), ")");
+      if (stage.depends_on_size() > 0) {
+        absl::StrAppend(&out, " after ", absl::StrJoin(stage.depends_on(), ", "));
+      }
+      if (stage.priority() != 0) absl::StrAppend(&out, " priority ", stage.priority());
+      if (stage.max_attempts() != 0) absl::StrAppend(&out, " max_attempts ", stage.max_attempts());
+      out += '\n';
+    }
+  }
+  return out;
+}
+
+}  // namespace stitchlab

@@ -1,0 +1,26 @@
+#pragma once
+
+// Sweep files: a YAML description of a grid / random search over the stages of a pipeline, in the
+// shape of W&B sweeps and Hydra multirun. docs/sweep-files.md describes the format.
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "stitchlab/v1/sweep.pb.h"
+
+namespace stitchlab {
+
+// Parses and expands a sweep file into one TrialSpec per grid point and random draw. Errors are
+// absl::InvalidArgumentError reading "FILE:LINE:COL: FIELD: what is wrong" (LINE and COL 1-based),
+// e.g. "demo.yaml:12:14: train.model.eqnet.depth: must be in [0, 1000], got -3"; an unreadable
+// file is absl::NotFoundError.
+absl::StatusOr<v1::SweepSpec> ParseSweepFile(const std::string& path);
+
+// As ParseSweepFile, for text read elsewhere; `origin` names it in errors and in source_path.
+absl::StatusOr<v1::SweepSpec> ParseSweepText(const std::string& text, const std::string& origin);
+
+// A human-readable listing of the expanded trials, one block per trial: its index and params,
+// then its stages with their kinds and dependencies (for `stitchlab sweep validate`).
+std::string DescribeTrials(const v1::SweepSpec& spec);
+
+}  // namespace stitchlab
