@@ -26,16 +26,14 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 include_directories(${PROJECT_SOURCE_DIR})
 
-# Dependency order (DESIGN.md): common ← proto ← storage ← server; proto ← worker; proto ← client.
+# Dependency order: common ← proto ← storage ← server; proto ← worker; proto ← client.
+# deploy/ and docs/ hold scripts and text; sim/ gets its library with the task suite.
 add_subdirectory(common)
 add_subdirectory(proto)
 add_subdirectory(storage)
 add_subdirectory(server)
 add_subdirectory(worker)
-add_subdirectory(sim)
 add_subdirectory(client)
-add_subdirectory(deploy)
-add_subdirectory(docs)
 if(STITCHLAB_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -99,8 +99,8 @@ int RunQueueBench(const QueueBenchOptions& options) {
   std::filesystem::create_directories(dir);
   server::CoordinatorOptions coordinator_options;
   coordinator_options.db_path = dir + "/bench.db";
-  coordinator_options.tokens = *server::TokenTable::Parse(
-      absl::StrCat("user ", kUser, "\nworker ", kWorker, "\n"), "bench");
+  coordinator_options.tokens =
+      *server::TokenTable::Parse(absl::StrCat("user ", kUser, "\nworker ", kWorker, "\n"), "bench");
   auto coordinator = server::Coordinator::Start(coordinator_options, SystemClock::Get());
   if (!coordinator.ok()) {
     std::fprintf(stderr, "bench: %s\n", coordinator.status().ToString().c_str());
@@ -141,9 +141,11 @@ int RunQueueBench(const QueueBenchOptions& options) {
         return 1;
       }
     }
-    std::printf("%-34s %12.0f %12zu\n",
-                absl::StrCat("lease+complete cycles/s, ", workers, workers == 1 ? " worker" : " workers").c_str(),
-                Median(rates), rates.size());
+    std::printf(
+        "%-34s %12.0f %12zu\n",
+        absl::StrCat("lease+complete cycles/s, ", workers, workers == 1 ? " worker" : " workers")
+            .c_str(),
+        Median(rates), rates.size());
   }
   std::printf("%-34s %12.0f %12zu\n", "jobs submitted/s (one sweep)", Median(submit_rates),
               submit_rates.size());
@@ -164,7 +166,8 @@ int RunQueueBench(const QueueBenchOptions& options) {
       int64_t cycles = 0;
       while (leased.ok() && leased->has_value()) {
         const v1::Job& job = (*leased)->job();
-        leased = scheduler.CompleteAndLease(job.id(), job.lease().token(), {}, result, worker_id, {});
+        leased =
+            scheduler.CompleteAndLease(job.id(), job.lease().token(), {}, result, worker_id, {});
         ++cycles;
       }
       rates.push_back(static_cast<double>(cycles) / Seconds(start));
@@ -202,9 +205,11 @@ int RunQueueBench(const QueueBenchOptions& options) {
       down.push_back(mb / Seconds(get_start));
     }
   }
-  std::printf("%-34s %12.0f %12zu\n", absl::StrCat("blob upload MB/s (", options.blob_mib, " MiB, verified)").c_str(),
+  std::printf("%-34s %12.0f %12zu\n",
+              absl::StrCat("blob upload MB/s (", options.blob_mib, " MiB, verified)").c_str(),
               Median(up), up.size());
-  std::printf("%-34s %12.0f %12zu\n", absl::StrCat("blob download MB/s (", options.blob_mib, " MiB, verified)").c_str(),
+  std::printf("%-34s %12.0f %12zu\n",
+              absl::StrCat("blob download MB/s (", options.blob_mib, " MiB, verified)").c_str(),
               Median(down), down.size());
   (*coordinator)->Shutdown();
   coordinator->reset();

@@ -41,13 +41,14 @@ bool WriteFile(const std::string& path, const std::string& text, mode_t mode) {
 
 int RunDemo(const DemoOptions& options) {
   mkdir(options.dir.c_str(), 0755);
-  const std::string stamp =
-      absl::FormatTime("%Y%m%d-%H%M%S", absl::Now(), absl::LocalTimeZone());
+  const std::string stamp = absl::FormatTime("%Y%m%d-%H%M%S", absl::Now(), absl::LocalTimeZone());
   const std::string base = absl::StrCat(options.dir, "/demo-", stamp);
   const std::string db = base + ".db", tokens = base + ".tokens", sweep = base + ".sweep.yaml";
   const std::string user_token = RandomToken(), worker_token = RandomToken();
-  if (!WriteFile(tokens, absl::StrCat("user ", user_token, " demo-user\nworker ", worker_token,
-                                      " demo-worker\n"), 0600) ||
+  if (!WriteFile(
+          tokens,
+          absl::StrCat("user ", user_token, " demo-user\nworker ", worker_token, " demo-worker\n"),
+          0600) ||
       !WriteFile(sweep, kDemoSweep, 0644)) {
     return ReportError(absl::UnavailableError("cannot write into " + options.dir));
   }
@@ -61,17 +62,18 @@ int RunDemo(const DemoOptions& options) {
       "NOTE: this build's demo sweep runs synthetic `probe` jobs, which exercise the service\n"
       "(queue, leases, heartbeats, checkpoints, blobs, metrics, results) but do no science:\n"
       "the collect/train/sample/analyze runners are not part of this build yet.\n\n");
-  auto coordinator = ChildProcess::Start(
-      {*stitchlabd, "--db", db, "--listen", "127.0.0.1:0", "--tokens", tokens}, base + ".stitchlabd.log");
+  auto coordinator =
+      ChildProcess::Start({*stitchlabd, "--db", db, "--listen", "127.0.0.1:0", "--tokens", tokens},
+                          base + ".stitchlabd.log");
   if (!coordinator.ok()) return ReportError(coordinator.status());
   auto address = coordinator->AwaitLogLine("listening on ", 30'000);
   if (!address.ok()) return ReportError(address.status());
   const std::string coordinator_address(absl::StripAsciiWhitespace(*address));
 
-  auto worker = ChildProcess::Start({*worker_bin, "--coordinator", coordinator_address, "--token",
-                                     worker_token, "--threads", absl::StrCat(options.threads),
-                                     "--name", "demo-worker"},
-                                    base + ".worker.log");
+  auto worker = ChildProcess::Start(
+      {*worker_bin, "--coordinator", coordinator_address, "--token", worker_token, "--threads",
+       absl::StrCat(options.threads), "--name", "demo-worker"},
+      base + ".worker.log");
   if (!worker.ok()) return ReportError(worker.status());
 
   CliContext cli;
@@ -85,9 +87,10 @@ int RunDemo(const DemoOptions& options) {
   std::printf(
       "\ndatabase: %s (logs: %s.*.log)\n"
       "query it again:\n"
-      "  stitchlabd --db %s --tokens %s --listen 127.0.0.1:7070 &\n"
-      "  stitchlab --coordinator 127.0.0.1:7070 --token %s results demo-probe\n",
-      db.c_str(), base.c_str(), db.c_str(), tokens.c_str(), user_token.c_str());
+      "  %s --db %s --tokens %s --listen 127.0.0.1:7070 &\n"
+      "  %s/stitchlab --coordinator 127.0.0.1:7070 --token %s results demo-probe\n",
+      db.c_str(), base.c_str(), stitchlabd->c_str(), db.c_str(), tokens.c_str(),
+      SelfDirectory().c_str(), user_token.c_str());
   return watched != 0 ? watched : listed;
 }
 

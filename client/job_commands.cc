@@ -27,8 +27,7 @@ std::string ProgressText(const v1::Job& job) {
 
 }  // namespace
 
-int JobsList(const CliContext& cli, const std::string& sweep, const std::string& state,
-             int limit) {
+int JobsList(const CliContext& cli, const std::string& sweep, const std::string& state, int limit) {
   v1::ListJobsRequest request;
   request.mutable_sweep()->set_ref(sweep);
   request.set_limit(limit);
@@ -36,7 +35,8 @@ int JobsList(const CliContext& cli, const std::string& sweep, const std::string&
     std::optional<int> parsed = ParseEnumName(v1::JobState_descriptor(), state);
     if (!parsed) {
       return ReportError(absl::InvalidArgumentError(
-          "--state: '" + state + "' is not pending, ready, leased, succeeded, failed or cancelled"));
+          "--state: '" + state +
+          "' is not pending, ready, leased, succeeded, failed or cancelled"));
     }
     request.set_state(static_cast<v1::JobState>(*parsed));
   }
@@ -86,14 +86,16 @@ int JobsDescribe(const CliContext& cli, const std::string& job_id) {
               job.id().c_str(), KindName(job.kind()).c_str(), StateName(job.state()).c_str(),
               job.attempt(), job.max_attempts(), job.priority());
   if (!job.error().empty()) std::printf("  error     %s\n", job.error().c_str());
-  for (const std::string& parent : job.parent_ids()) std::printf("  parent    %s\n", parent.c_str());
+  for (const std::string& parent : job.parent_ids())
+    std::printf("  parent    %s\n", parent.c_str());
   for (const auto& [name, digest] : job.outputs()) {
     std::printf("  output    %s = %s\n", name.c_str(), digest.c_str());
   }
   for (const auto& [name, value] : response.result().values()) {
     std::printf("  result    %s = %s\n", name.c_str(), FormatNumber(value).c_str());
   }
-  for (const std::string& key : response.metric_keys()) std::printf("  metric    %s\n", key.c_str());
+  for (const std::string& key : response.metric_keys())
+    std::printf("  metric    %s\n", key.c_str());
   std::printf("  spec      %s", spec.c_str());
   std::printf("  events\n");
   for (const v1::JobEvent& e : response.events()) {

@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
   submit->add_option("FILE", file)->required()->check(CLI::ExistingFile);
   submit->add_flag("--watch", watch, "follow progress until the sweep ends");
   submit->callback([&] { code = SweepSubmit(cli, file, watch); });
-  auto* validate = sweep_cmd->add_subcommand("validate", "print the expanded trials; submit nothing");
+  auto* validate =
+      sweep_cmd->add_subcommand("validate", "print the expanded trials; submit nothing");
   validate->add_option("FILE", file)->required()->check(CLI::ExistingFile);
   validate->callback([&] { code = SweepValidate(cli, file); });
   auto* list = sweep_cmd->add_subcommand("list", "the newest sweeps");

@@ -20,9 +20,9 @@ std::string ProgressLine(const v1::SweepStatus& status, int bar_width) {
   const v1::SweepCounts& c = status.sweep().counts();
   const int finished = c.succeeded() + c.failed() + c.cancelled();
   const int filled = c.total() > 0 ? bar_width * finished / c.total() : 0;
-  std::string line = absl::StrCat("[", std::string(filled, '#'),
-                                  std::string(bar_width - filled, '-'), "] ", c.succeeded(), "/",
-                                  c.total(), " done");
+  std::string line =
+      absl::StrCat("[", std::string(filled, '#'), std::string(bar_width - filled, '-'), "] ",
+                   c.succeeded(), "/", c.total(), " done");
   if (c.failed() > 0) absl::StrAppend(&line, "  ", c.failed(), " failed");
   if (c.cancelled() > 0) absl::StrAppend(&line, "  ", c.cancelled(), " cancelled");
   absl::StrAppend(&line, "  ", c.leased(), " running  ", c.ready() + c.pending(), " waiting");
@@ -36,7 +36,8 @@ std::string ProgressLine(const v1::SweepStatus& status, int bar_width) {
       absl::StrAppend(&line, " loss ", FormatNumber(job.progress().loss()));
     }
   }
-  if (!status.sweep().done()) absl::StrAppend(&line, "  | ETA ", FormatDuration(status.eta_seconds()));
+  if (!status.sweep().done())
+    absl::StrAppend(&line, "  | ETA ", FormatDuration(status.eta_seconds()));
   return line;
 }
 

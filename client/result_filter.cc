@@ -46,14 +46,15 @@ absl::StatusOr<ResultFilter> ResultFilter::Parse(const std::string& expression) 
       }
     }
     if (at == std::string::npos || at == 0) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "--filter: '", clause, "' is not KEY OP VALUE (OP one of == != < <= > >=)"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("--filter: '", clause, "' is not KEY OP VALUE (OP one of == != < <= > >=)"));
     }
     Clause c;
     c.key = std::string(absl::StripAsciiWhitespace(clause.substr(0, at)));
     c.op = op;
     c.value = std::string(absl::StripAsciiWhitespace(clause.substr(at + op.size())));
-    if (c.value.empty()) return absl::InvalidArgumentError("--filter: '" + clause + "' lacks a value");
+    if (c.value.empty())
+      return absl::InvalidArgumentError("--filter: '" + clause + "' lacks a value");
     filter.clauses_.push_back(std::move(c));
   }
   return filter;

@@ -12,10 +12,10 @@
 namespace stitchlab {
 
 struct ChannelOptions {
-  std::string address;         // HOST:PORT of the coordinator.
-  std::string token;           // bearer token sent with every call.
-  std::string tls_ca_path;     // set: TLS, trusting this CA for the server certificate.
-  std::string tls_cert_path;   // optional client certificate (mutual TLS).
+  std::string address;        // HOST:PORT of the coordinator.
+  std::string token;          // bearer token sent with every call.
+  std::string tls_ca_path;    // set: TLS, trusting this CA for the server certificate.
+  std::string tls_cert_path;  // optional client certificate (mutual TLS).
   std::string tls_key_path;
 };
 

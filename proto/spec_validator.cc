@@ -128,12 +128,18 @@ std::string ErrorText(const FieldError& e) { return absl::StrCat(e.field, ": ", 
 
 v1::JobKind KindOf(const v1::JobSpec& spec) {
   switch (spec.spec_case()) {
-    case v1::JobSpec::kCollect: return v1::JOB_KIND_COLLECT;
-    case v1::JobSpec::kTrain: return v1::JOB_KIND_TRAIN;
-    case v1::JobSpec::kSample: return v1::JOB_KIND_SAMPLE;
-    case v1::JobSpec::kAnalyze: return v1::JOB_KIND_ANALYZE;
-    case v1::JobSpec::kProbe: return v1::JOB_KIND_PROBE;
-    case v1::JobSpec::SPEC_NOT_SET: break;
+    case v1::JobSpec::kCollect:
+      return v1::JOB_KIND_COLLECT;
+    case v1::JobSpec::kTrain:
+      return v1::JOB_KIND_TRAIN;
+    case v1::JobSpec::kSample:
+      return v1::JOB_KIND_SAMPLE;
+    case v1::JobSpec::kAnalyze:
+      return v1::JOB_KIND_ANALYZE;
+    case v1::JobSpec::kProbe:
+      return v1::JOB_KIND_PROBE;
+    case v1::JobSpec::SPEC_NOT_SET:
+      break;
   }
   return v1::JOB_KIND_UNSPECIFIED;
 }
@@ -141,11 +147,21 @@ v1::JobKind KindOf(const v1::JobSpec& spec) {
 std::optional<FieldError> ValidateJobSpec(const v1::JobSpec& spec) {
   Checker k;
   switch (spec.spec_case()) {
-    case v1::JobSpec::kCollect: CheckCollect(spec.collect().collect(), k); break;
-    case v1::JobSpec::kTrain: CheckTrain(spec.train(), k); break;
-    case v1::JobSpec::kSample: CheckSample(spec.sample().sample(), k); break;
-    case v1::JobSpec::kAnalyze: CheckAnalyze(spec.analyze().analysis(), k); break;
-    case v1::JobSpec::kProbe: CheckProbe(spec.probe().probe(), k); break;
+    case v1::JobSpec::kCollect:
+      CheckCollect(spec.collect().collect(), k);
+      break;
+    case v1::JobSpec::kTrain:
+      CheckTrain(spec.train(), k);
+      break;
+    case v1::JobSpec::kSample:
+      CheckSample(spec.sample().sample(), k);
+      break;
+    case v1::JobSpec::kAnalyze:
+      CheckAnalyze(spec.analyze().analysis(), k);
+      break;
+    case v1::JobSpec::kProbe:
+      CheckProbe(spec.probe().probe(), k);
+      break;
     case v1::JobSpec::SPEC_NOT_SET:
       k.Require(false, "kind", "required (collect, train, sample, analyze, probe)");
   }

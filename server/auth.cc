@@ -14,9 +14,12 @@ namespace stitchlab::server {
 
 const char* RoleName(Role role) {
   switch (role) {
-    case Role::kUser: return "user";
-    case Role::kWorker: return "worker";
-    case Role::kAdmin: return "admin";
+    case Role::kUser:
+      return "user";
+    case Role::kWorker:
+      return "worker";
+    case Role::kAdmin:
+      return "admin";
   }
   return "?";
 }
@@ -36,7 +39,8 @@ absl::StatusOr<TokenTable> TokenTable::Parse(const std::string& text, const std:
     ++line_number;
     line = absl::StripAsciiWhitespace(line.substr(0, line.find('#')));
     if (line.empty()) continue;
-    std::vector<std::string> fields = absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
+    std::vector<std::string> fields =
+        absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
     const std::string where = absl::StrCat(origin, ":", line_number, ": ");
     if (fields.size() < 2) return absl::InvalidArgumentError(where + "expected ROLE TOKEN [NAME]");
     Role role;

@@ -50,8 +50,9 @@ grpc::Status ReceiveBlob(storage::Database* db, const Clock* clock, int64_t max_
                         "digest: the first message must name a SHA-256 (64 lowercase hex)");
   }
   if (declared < 0 || declared > max_bytes) {
-    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
-                        absl::StrCat("total_size: must be in [0, ", max_bytes, "], got ", declared));
+    return grpc::Status(
+        grpc::StatusCode::INVALID_ARGUMENT,
+        absl::StrCat("total_size: must be in [0, ", max_bytes, "], got ", declared));
   }
   // Keep the received messages' buffers as they are (swapped out, not copied): the store
   // borrows pieces that are exactly one chunk long.

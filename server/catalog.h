@@ -19,8 +19,7 @@ class Catalog {
   absl::StatusOr<v1::SweepStatus> Status(const std::string& sweep_ref);
   absl::StatusOr<v1::ListJobsResponse> ListJobs(const v1::ListJobsRequest& request);
   absl::StatusOr<v1::DescribeJobResponse> Describe(const std::string& job_id);
-  absl::StatusOr<v1::GetMetricsResponse> Metrics(const std::string& job_id,
-                                                 const std::string& key);
+  absl::StatusOr<v1::GetMetricsResponse> Metrics(const std::string& job_id, const std::string& key);
   // One row per stage of every trial whose job has a result (or has failed).
   absl::StatusOr<v1::QueryResultsResponse> Results(const std::string& sweep_ref);
   absl::StatusOr<v1::ListWorkersResponse> Workers();

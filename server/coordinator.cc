@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include "absl/strings/match.h"
-#include "absl/synchronization/mutex.h"
 #include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
 #include "grpcpp/security/server_credentials.h"
 #include "grpcpp/server_builder.h"
 #include "spdlog/spdlog.h"
@@ -58,9 +58,10 @@ absl::StatusOr<std::unique_ptr<Coordinator>> Coordinator::Start(CoordinatorOptio
   // absl's run-time deadlock detection costs several percent of the queue's throughput.
   absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   if (!options.allow_remote && !IsLoopbackAddress(options.listen)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "--listen ", options.listen, " is not a loopback address; pass --allow-remote to serve "
-        "other machines (and use TLS)"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("--listen ", options.listen,
+                     " is not a loopback address; pass --allow-remote to serve "
+                     "other machines (and use TLS)"));
   }
   absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = Credentials(options.tls);
   if (!credentials.ok()) return credentials.status();
@@ -75,9 +76,8 @@ absl::StatusOr<std::unique_ptr<Coordinator>> Coordinator::Start(CoordinatorOptio
   c->catalog_ = std::make_unique<Catalog>(c->db_.get());
   c->user_service_ = std::make_unique<UserService>(c->scheduler_.get(), c->catalog_.get(),
                                                    c->db_.get(), &c->options_.tokens);
-  c->worker_service_ =
-      std::make_unique<WorkerService>(c->scheduler_.get(), c->db_.get(), clock,
-                                      &c->options_.tokens, c->options_.max_blob_bytes);
+  c->worker_service_ = std::make_unique<WorkerService>(
+      c->scheduler_.get(), c->db_.get(), clock, &c->options_.tokens, c->options_.max_blob_bytes);
 
   // Leases that expired while the coordinator was down go back to the queue before any worker
   // can lease; leases still valid are honoured.

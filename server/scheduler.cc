@@ -96,8 +96,7 @@ absl::StatusOr<bool> Scheduler::Upsert(const v1::StageSpec& stage, const std::st
   STITCHLAB_ASSIGN_OR_RETURN(std::optional<v1::Job> existing, jobs.Find(id));
   if (existing) {
     // Resubmitting work that failed or was cancelled gives it fresh attempts.
-    if (existing->state() == v1::JOB_STATE_FAILED ||
-        existing->state() == v1::JOB_STATE_CANCELLED) {
+    if (existing->state() == v1::JOB_STATE_FAILED || existing->state() == v1::JOB_STATE_CANCELLED) {
       existing->set_attempt(0);
       existing->set_not_before_unix_ms(0);
       STITCHLAB_ASSIGN_OR_RETURN(v1::JobState state, InitialState(*existing));
@@ -189,7 +188,8 @@ absl::StatusOr<std::optional<v1::LeasedJob>> Scheduler::LeaseInTransaction(
   v1::LeasedJob leased;
   for (const std::string& parent_id : job.parent_ids()) {
     STITCHLAB_ASSIGN_OR_RETURN(v1::Job parent, jobs.Get(parent_id));
-    for (const auto& [name, digest] : parent.outputs()) leased.mutable_inputs()->insert({name, digest});
+    for (const auto& [name, digest] : parent.outputs())
+      leased.mutable_inputs()->insert({name, digest});
   }
   leased.set_resume_checkpoint(job.latest_checkpoint());
   *leased.mutable_job() = std::move(job);
@@ -260,8 +260,8 @@ absl::StatusOr<int> Scheduler::ReportMetrics(const std::string& job_id, uint64_t
       return absl::InvalidArgumentError("points.key: must be 1 to 200 characters");
     }
     if (!std::isfinite(p.value())) {
-      return absl::InvalidArgumentError(absl::StrCat("points.value: ", p.key(), " at step ",
-                                                     p.step(), " is not finite"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("points.value: ", p.key(), " at step ", p.step(), " is not finite"));
     }
   }
   return db_->Transaction([&]() -> absl::StatusOr<int> {
@@ -275,7 +275,8 @@ absl::StatusOr<int> Scheduler::SaveCheckpoint(const std::string& job_id, uint64_
   return db_->Transaction([&]() -> absl::StatusOr<int> {
     STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, HeldJob(job_id, token));
     STITCHLAB_ASSIGN_OR_RETURN(auto info, storage::BlobStore(db_).Info(digest));
-    if (!info) return absl::InvalidArgumentError(absl::StrCat("digest: blob ", digest, " not stored"));
+    if (!info)
+      return absl::InvalidArgumentError(absl::StrCat("digest: blob ", digest, " not stored"));
     const int keep = KeepCheckpoints(job, options_.default_keep_checkpoints);
     STITCHLAB_RETURN_IF_ERROR(storage::JobStore(db_).AddCheckpoint(job_id, step, digest, keep));
     return keep;
@@ -319,8 +320,8 @@ absl::Status Scheduler::CompleteInTransaction(const std::string& job_id, uint64_
   job.mutable_lease()->set_expires_unix_ms(0);
   STITCHLAB_RETURN_IF_ERROR(Transition(job, v1::JOB_STATE_SUCCEEDED,
                                        absl::StrCat("completed by ", job.lease().worker_id())));
-  STITCHLAB_RETURN_IF_ERROR(storage::WorkerStore(db_).Touch(job.lease().worker_id(),
-                                                            clock_->NowMs(), "", 1));
+  STITCHLAB_RETURN_IF_ERROR(
+      storage::WorkerStore(db_).Touch(job.lease().worker_id(), clock_->NowMs(), "", 1));
   return PromoteChildren(job_id);
 }
 
@@ -355,8 +356,8 @@ absl::StatusOr<std::optional<v1::LeasedJob>> Scheduler::CompleteAndLease(
 }
 
 int64_t Scheduler::BackoffMs(int attempt) {
-  const double exponential = static_cast<double>(options_.backoff_base_ms) *
-                             std::pow(2.0, std::max(0, attempt - 1));
+  const double exponential =
+      static_cast<double>(options_.backoff_base_ms) * std::pow(2.0, std::max(0, attempt - 1));
   const double capped = std::min(exponential, static_cast<double>(options_.backoff_max_ms));
   absl::MutexLock lock(&jitter_mu_);
   std::uniform_real_distribution<double> factor(1.0 - options_.backoff_jitter,
@@ -448,8 +449,8 @@ absl::StatusOr<int> Scheduler::CancelJob(const std::string& job_id) {
     if (IsFinal(job.state())) return 0;
     STITCHLAB_RETURN_IF_ERROR(Transition(job, v1::JOB_STATE_CANCELLED, "cancelled by user"));
     int count = 1;
-    STITCHLAB_RETURN_IF_ERROR(MarkDescendants(
-        id, v1::JOB_STATE_CANCELLED, absl::StrCat("parent ", id, " cancelled"), &count));
+    STITCHLAB_RETURN_IF_ERROR(MarkDescendants(id, v1::JOB_STATE_CANCELLED,
+                                              absl::StrCat("parent ", id, " cancelled"), &count));
     return count;
   });
   if (cancelled.ok()) NotifyChange();
@@ -469,8 +470,8 @@ absl::StatusOr<int> Scheduler::CancelSweep(const std::string& sweep_ref) {
       if (IsFinal(job.state())) continue;
       STITCHLAB_ASSIGN_OR_RETURN(bool shared, sweeps.UsedElsewhere(id, sweep_id));
       if (shared) continue;  // Another live sweep still needs this work.
-      STITCHLAB_RETURN_IF_ERROR(Transition(job, v1::JOB_STATE_CANCELLED,
-                                           absl::StrCat("sweep ", sweep_id, " cancelled")));
+      STITCHLAB_RETURN_IF_ERROR(
+          Transition(job, v1::JOB_STATE_CANCELLED, absl::StrCat("sweep ", sweep_id, " cancelled")));
       ++count;
     }
     return count;
@@ -485,15 +486,15 @@ absl::StatusOr<Scheduler::RetryOutcome> Scheduler::Retry(const std::string& job_
     STITCHLAB_ASSIGN_OR_RETURN(const std::string id, jobs.Resolve(job_id));
     STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(id));
     if (job.state() != v1::JOB_STATE_FAILED && job.state() != v1::JOB_STATE_CANCELLED) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "job ", id, " is ", StateName(job.state()), "; only failed or cancelled jobs retry"));
+      return absl::FailedPreconditionError(absl::StrCat("job ", id, " is ", StateName(job.state()),
+                                                        "; only failed or cancelled jobs retry"));
     }
     for (const std::string& parent_id : job.parent_ids()) {
       STITCHLAB_ASSIGN_OR_RETURN(v1::Job parent, jobs.Get(parent_id));
       if (parent.state() == v1::JOB_STATE_FAILED || parent.state() == v1::JOB_STATE_CANCELLED) {
-        return absl::FailedPreconditionError(
-            absl::StrCat("job ", id, ": parent ", parent_id, " is ", StateName(parent.state()),
-                         "; retry the parent instead"));
+        return absl::FailedPreconditionError(absl::StrCat("job ", id, ": parent ", parent_id,
+                                                          " is ", StateName(parent.state()),
+                                                          "; retry the parent instead"));
       }
     }
     RetryOutcome out;

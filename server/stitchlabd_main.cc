@@ -1,7 +1,8 @@
 // stitchlabd: the coordinator. Parses flags, starts the Coordinator, waits for SIGINT/SIGTERM.
+#include <semaphore.h>
+
 #include <csignal>
 #include <cstdio>
-#include <semaphore.h>
 
 #include "CLI/CLI.hpp"
 #include "common/clock.h"
@@ -46,8 +47,7 @@ int main(int argc, char** argv) {
   sem_init(&g_stop, 0, 0);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  auto coordinator =
-      stitchlab::server::Coordinator::Start(options, stitchlab::SystemClock::Get());
+  auto coordinator = stitchlab::server::Coordinator::Start(options, stitchlab::SystemClock::Get());
   if (!coordinator.ok()) {
     std::fprintf(stderr, "stitchlabd: %s\n", std::string(coordinator.status().message()).c_str());
     return 1;

@@ -16,7 +16,7 @@ grpc::Status Answer(T* response, F&& fn) {
 
 }  // namespace
 
-#define STITCHLAB_ALLOW(context)                       \
+#define STITCHLAB_ALLOW(context) \
   if (grpc::Status denied = Allow(context); !denied.ok()) return denied
 
 grpc::Status UserService::SubmitSweep(grpc::ServerContext* context,
@@ -80,8 +80,7 @@ grpc::Status UserService::CancelSweep(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
-grpc::Status UserService::ListJobs(grpc::ServerContext* context,
-                                   const v1::ListJobsRequest* request,
+grpc::Status UserService::ListJobs(grpc::ServerContext* context, const v1::ListJobsRequest* request,
                                    v1::ListJobsResponse* response) {
   STITCHLAB_ALLOW(context);
   return Answer(response, [&] { return catalog_->ListJobs(*request); });
@@ -94,8 +93,7 @@ grpc::Status UserService::DescribeJob(grpc::ServerContext* context,
   return Answer(response, [&] { return catalog_->Describe(request->job_id()); });
 }
 
-grpc::Status UserService::RetryJob(grpc::ServerContext* context,
-                                   const v1::RetryJobRequest* request,
+grpc::Status UserService::RetryJob(grpc::ServerContext* context, const v1::RetryJobRequest* request,
                                    v1::RetryJobResponse* response) {
   STITCHLAB_ALLOW(context);
   absl::StatusOr<Scheduler::RetryOutcome> outcome = scheduler_->Retry(request->job_id());

@@ -18,8 +18,7 @@ class UserService final : public v1::UserService::Service {
 
   grpc::Status SubmitSweep(grpc::ServerContext* context, const v1::SubmitSweepRequest* request,
                            v1::SubmitSweepResponse* response) override;
-  grpc::Status ValidateSweep(grpc::ServerContext* context,
-                             const v1::ValidateSweepRequest* request,
+  grpc::Status ValidateSweep(grpc::ServerContext* context, const v1::ValidateSweepRequest* request,
                              v1::ValidateSweepResponse* response) override;
   grpc::Status ListSweeps(grpc::ServerContext* context, const v1::ListSweepsRequest* request,
                           v1::ListSweepsResponse* response) override;

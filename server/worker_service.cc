@@ -14,11 +14,12 @@ constexpr int kMaxLeaseWaitMs = 30'000;
 
 }  // namespace
 
-#define STITCHLAB_ALLOW(context)                       \
+#define STITCHLAB_ALLOW(context) \
   if (grpc::Status denied = Allow(context); !denied.ok()) return denied
 
 grpc::Status WorkerService::DoRegister(const grpc::ServerContextBase& context,
-                                 const v1::RegisterRequest& request_ref, v1::RegisterResponse* response) {
+                                       const v1::RegisterRequest& request_ref,
+                                       v1::RegisterResponse* response) {
   STITCHLAB_ALLOW(&context);
   const v1::RegisterRequest* request = &request_ref;
   if (request->name().size() > 200 || request->host().size() > 200) {
@@ -66,7 +67,8 @@ grpc::Status WorkerService::Lease(grpc::ServerContext* context, const v1::LeaseR
 }
 
 grpc::Status WorkerService::DoHeartbeat(const grpc::ServerContextBase& context,
-                                 const v1::HeartbeatRequest& request_ref, v1::HeartbeatResponse* response) {
+                                        const v1::HeartbeatRequest& request_ref,
+                                        v1::HeartbeatResponse* response) {
   STITCHLAB_ALLOW(&context);
   const v1::HeartbeatRequest* request = &request_ref;
   auto outcome = scheduler_->Heartbeat(request->worker_id(), request->job_id(), request->token(),
@@ -78,18 +80,21 @@ grpc::Status WorkerService::DoHeartbeat(const grpc::ServerContextBase& context,
 }
 
 grpc::Status WorkerService::DoReportMetrics(const grpc::ServerContextBase& context,
-                                 const v1::ReportMetricsRequest& request_ref, v1::ReportMetricsResponse* response) {
+                                            const v1::ReportMetricsRequest& request_ref,
+                                            v1::ReportMetricsResponse* response) {
   STITCHLAB_ALLOW(&context);
   const v1::ReportMetricsRequest* request = &request_ref;
   std::vector<v1::MetricPoint> points(request->points().begin(), request->points().end());
-  absl::StatusOr<int> stored = scheduler_->ReportMetrics(request->job_id(), request->token(), points);
+  absl::StatusOr<int> stored =
+      scheduler_->ReportMetrics(request->job_id(), request->token(), points);
   if (!stored.ok()) return ToGrpc(stored.status());
   response->set_stored(*stored);
   return grpc::Status::OK;
 }
 
 grpc::Status WorkerService::DoSaveCheckpoint(const grpc::ServerContextBase& context,
-                                 const v1::SaveCheckpointRequest& request_ref, v1::SaveCheckpointResponse* response) {
+                                             const v1::SaveCheckpointRequest& request_ref,
+                                             v1::SaveCheckpointResponse* response) {
   STITCHLAB_ALLOW(&context);
   const v1::SaveCheckpointRequest* request = &request_ref;
   absl::StatusOr<int> kept = scheduler_->SaveCheckpoint(request->job_id(), request->token(),
@@ -106,15 +111,15 @@ grpc::Status WorkerService::PutBlob(grpc::ServerContext* context,
   return ReceiveBlob(db_, clock_, max_blob_bytes_, reader, response);
 }
 
-grpc::Status WorkerService::GetBlob(grpc::ServerContext* context,
-                                    const v1::GetBlobRequest* request,
+grpc::Status WorkerService::GetBlob(grpc::ServerContext* context, const v1::GetBlobRequest* request,
                                     grpc::ServerWriter<v1::BlobChunk>* writer) {
   STITCHLAB_ALLOW(context);
   return SendBlob(db_, request->digest(), writer);
 }
 
 grpc::Status WorkerService::DoComplete(const grpc::ServerContextBase& context,
-                                 const v1::CompleteRequest& request_ref, v1::CompleteResponse* response) {
+                                       const v1::CompleteRequest& request_ref,
+                                       v1::CompleteResponse* response) {
   STITCHLAB_ALLOW(&context);
   const v1::CompleteRequest* request = &request_ref;
   std::map<std::string, std::string> outputs(request->outputs().begin(), request->outputs().end());
@@ -124,16 +129,16 @@ grpc::Status WorkerService::DoComplete(const grpc::ServerContextBase& context,
   }
   std::vector<v1::JobKind> kinds;
   if (grpc::Status bad = CheckLeaseRequest(request->lease_next(), &kinds); !bad.ok()) return bad;
-  absl::StatusOr<std::optional<v1::LeasedJob>> next = scheduler_->CompleteAndLease(
-      request->job_id(), request->token(), outputs, request->result(),
-      request->lease_next().worker_id(), kinds);
+  absl::StatusOr<std::optional<v1::LeasedJob>> next =
+      scheduler_->CompleteAndLease(request->job_id(), request->token(), outputs, request->result(),
+                                   request->lease_next().worker_id(), kinds);
   if (!next.ok()) return ToGrpc(next.status());
   if (next->has_value()) *response->mutable_next() = **std::move(next);
   return grpc::Status::OK;
 }
 
 grpc::Status WorkerService::DoFail(const grpc::ServerContextBase& context,
-                                 const v1::FailRequest& request_ref, v1::FailResponse* response) {
+                                   const v1::FailRequest& request_ref, v1::FailResponse* response) {
   STITCHLAB_ALLOW(&context);
   const v1::FailRequest* request = &request_ref;
   if (request->error().size() > 64 * 1024) {

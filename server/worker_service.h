@@ -9,8 +9,8 @@ namespace stitchlab::server {
 // The hot, short unary methods run on gRPC's callback API: their handlers execute on the thread
 // that read the request, saving the hand-off to a handler thread (two context switches per call).
 // Lease (which may long-poll) and the blob streams stay on the synchronous thread pool.
-using WorkerServiceBase = v1::WorkerService::WithCallbackMethod_Register<
-    v1::WorkerService::WithCallbackMethod_Heartbeat<
+using WorkerServiceBase =
+    v1::WorkerService::WithCallbackMethod_Register<v1::WorkerService::WithCallbackMethod_Heartbeat<
         v1::WorkerService::WithCallbackMethod_ReportMetrics<
             v1::WorkerService::WithCallbackMethod_SaveCheckpoint<
                 v1::WorkerService::WithCallbackMethod_Complete<
@@ -29,21 +29,25 @@ class WorkerService final : public WorkerServiceBase {
         max_blob_bytes_(max_blob_bytes) {}
 
   grpc::ServerUnaryReactor* Register(grpc::CallbackServerContext* context,
-                                 const v1::RegisterRequest* request, v1::RegisterResponse* response) override {
+                                     const v1::RegisterRequest* request,
+                                     v1::RegisterResponse* response) override {
     return Finish(context, DoRegister(*context, *request, response));
   }
   grpc::Status Lease(grpc::ServerContext* context, const v1::LeaseRequest* request,
                      v1::LeaseResponse* response) override;
   grpc::ServerUnaryReactor* Heartbeat(grpc::CallbackServerContext* context,
-                                 const v1::HeartbeatRequest* request, v1::HeartbeatResponse* response) override {
+                                      const v1::HeartbeatRequest* request,
+                                      v1::HeartbeatResponse* response) override {
     return Finish(context, DoHeartbeat(*context, *request, response));
   }
   grpc::ServerUnaryReactor* ReportMetrics(grpc::CallbackServerContext* context,
-                                 const v1::ReportMetricsRequest* request, v1::ReportMetricsResponse* response) override {
+                                          const v1::ReportMetricsRequest* request,
+                                          v1::ReportMetricsResponse* response) override {
     return Finish(context, DoReportMetrics(*context, *request, response));
   }
   grpc::ServerUnaryReactor* SaveCheckpoint(grpc::CallbackServerContext* context,
-                                 const v1::SaveCheckpointRequest* request, v1::SaveCheckpointResponse* response) override {
+                                           const v1::SaveCheckpointRequest* request,
+                                           v1::SaveCheckpointResponse* response) override {
     return Finish(context, DoSaveCheckpoint(*context, *request, response));
   }
   grpc::Status PutBlob(grpc::ServerContext* context, grpc::ServerReader<v1::BlobChunk>* reader,
@@ -51,11 +55,13 @@ class WorkerService final : public WorkerServiceBase {
   grpc::Status GetBlob(grpc::ServerContext* context, const v1::GetBlobRequest* request,
                        grpc::ServerWriter<v1::BlobChunk>* writer) override;
   grpc::ServerUnaryReactor* Complete(grpc::CallbackServerContext* context,
-                                 const v1::CompleteRequest* request, v1::CompleteResponse* response) override {
+                                     const v1::CompleteRequest* request,
+                                     v1::CompleteResponse* response) override {
     return Finish(context, DoComplete(*context, *request, response));
   }
   grpc::ServerUnaryReactor* Fail(grpc::CallbackServerContext* context,
-                                 const v1::FailRequest* request, v1::FailResponse* response) override {
+                                 const v1::FailRequest* request,
+                                 v1::FailResponse* response) override {
     return Finish(context, DoFail(*context, *request, response));
   }
 

@@ -54,7 +54,8 @@ absl::StatusOr<BlobStore::PutResult> BlobStore::Put(const std::vector<std::strin
   }
   PutResult result{whole.FinishHex(), false};
   if (!declared_digest.empty() && declared_digest != result.digest) {
-    return absl::InvalidArgumentError(absl::StrCat("digest: declared ", std::string(declared_digest),
+    return absl::InvalidArgumentError(absl::StrCat("digest: declared ",
+                                                   std::string(declared_digest),
                                                    " but the content hashes to ", result.digest));
   }
   STITCHLAB_ASSIGN_OR_RETURN(std::optional<BlobInfo> existing, Info(result.digest));
@@ -71,8 +72,7 @@ absl::StatusOr<BlobStore::PutResult> BlobStore::Put(const std::vector<std::strin
           .Run());
   for (size_t i = 0; i < chunks.size(); ++i) {
     STITCHLAB_RETURN_IF_ERROR(
-        db_->Prepare(
-               "INSERT INTO blob_chunks (digest, idx, chunk_digest, data) VALUES (?,?,?,?)")
+        db_->Prepare("INSERT INTO blob_chunks (digest, idx, chunk_digest, data) VALUES (?,?,?,?)")
             .Bind(1, result.digest)
             .Bind(2, static_cast<int64_t>(i))
             .Bind(3, chunk_digests[i])

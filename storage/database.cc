@@ -11,9 +11,9 @@ namespace stitchlab::storage {
 absl::StatusOr<std::unique_ptr<Database>> Database::Open(const std::string& path,
                                                          const DatabaseOptions& options) {
   sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &raw,
-                                 SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
-                                 nullptr);
+  const int rc =
+      sqlite3_open_v2(path.c_str(), &raw,
+                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
   if (rc != SQLITE_OK) {
     absl::Status error = SqliteError(raw, rc, "open " + path);
     sqlite3_close(raw);
@@ -73,9 +73,7 @@ absl::Status Database::Exec(const std::string& sql) {
   return absl::OkStatus();
 }
 
-absl::Status Database::Begin(bool write) {
-  return Exec(write ? "BEGIN IMMEDIATE" : "BEGIN");
-}
+absl::Status Database::Begin(bool write) { return Exec(write ? "BEGIN IMMEDIATE" : "BEGIN"); }
 
 absl::Status Database::Commit() { return Exec("COMMIT"); }
 

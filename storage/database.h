@@ -28,7 +28,7 @@ struct DatabaseOptions {
 class Database {
  public:
   static absl::StatusOr<std::unique_ptr<Database>> Open(const std::string& path,
-                                                         const DatabaseOptions& options = {});
+                                                        const DatabaseOptions& options = {});
   ~Database();
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;

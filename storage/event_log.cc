@@ -6,9 +6,11 @@ namespace stitchlab::storage {
 
 absl::Status EventLog::Append(const v1::JobEvent& event) {
   // seq numbers the job's events from 1, read off the same B-tree page the row goes to.
-  return db_->Prepare("INSERT INTO events (ts_ms, job_id, from_state, to_state, attempt, detail, "
-                      "seq) SELECT ?1, ?2, ?3, ?4, ?5, ?6, COALESCE(MAX(seq), 0) + 1 FROM events "
-                      "WHERE job_id = ?2")
+  return db_
+      ->Prepare(
+          "INSERT INTO events (ts_ms, job_id, from_state, to_state, attempt, detail, "
+          "seq) SELECT ?1, ?2, ?3, ?4, ?5, ?6, COALESCE(MAX(seq), 0) + 1 FROM events "
+          "WHERE job_id = ?2")
       .Bind(1, event.unix_ms())
       .Bind(2, event.job_id())
       .Bind(3, int64_t{event.from_state()})

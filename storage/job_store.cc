@@ -21,19 +21,20 @@ absl::Status JobStore::Insert(const v1::Job& job) {
           .Bind(10, job.updated_unix_ms())
           .Run());
   for (const std::string& parent : job.parent_ids()) {
-    STITCHLAB_RETURN_IF_ERROR(
-        db_->Prepare("INSERT INTO job_deps (job_id, parent_id) VALUES (?, ?)")
-            .Bind(1, job.id())
-            .Bind(2, parent)
-            .Run());
+    STITCHLAB_RETURN_IF_ERROR(db_->Prepare("INSERT INTO job_deps (job_id, parent_id) VALUES (?, ?)")
+                                  .Bind(1, job.id())
+                                  .Bind(2, parent)
+                                  .Run());
   }
   return absl::OkStatus();
 }
 
 absl::Status JobStore::Update(const v1::Job& job) {
-  return db_->Prepare("UPDATE jobs SET state=?, priority=?, attempt=?, max_attempts=?, "
-                      "not_before_ms=?, worker_id=?, lease_token=?, lease_expires_ms=?, error=?, "
-                      "progress=?, updated_ms=? WHERE id=?")
+  return db_
+      ->Prepare(
+          "UPDATE jobs SET state=?, priority=?, attempt=?, max_attempts=?, "
+          "not_before_ms=?, worker_id=?, lease_token=?, lease_expires_ms=?, error=?, "
+          "progress=?, updated_ms=? WHERE id=?")
       .Bind(1, int64_t{job.state()})
       .Bind(2, int64_t{job.priority()})
       .Bind(3, int64_t{job.attempt()})
@@ -204,17 +205,19 @@ absl::Status JobStore::SetOutputs(const std::string& id,
   return absl::OkStatus();
 }
 
-absl::Status JobStore::AddCheckpoint(const std::string& id, int64_t step,
-                                     const std::string& digest, int keep) {
+absl::Status JobStore::AddCheckpoint(const std::string& id, int64_t step, const std::string& digest,
+                                     int keep) {
   STITCHLAB_RETURN_IF_ERROR(
       db_->Prepare("INSERT OR REPLACE INTO job_checkpoints (job_id, step, digest) VALUES (?,?,?)")
           .Bind(1, id)
           .Bind(2, step)
           .Bind(3, digest)
           .Run());
-  return db_->Prepare("DELETE FROM job_checkpoints WHERE job_id=? AND step NOT IN "
-                      "(SELECT step FROM job_checkpoints WHERE job_id=? ORDER BY step DESC "
-                      "LIMIT ?)")
+  return db_
+      ->Prepare(
+          "DELETE FROM job_checkpoints WHERE job_id=? AND step NOT IN "
+          "(SELECT step FROM job_checkpoints WHERE job_id=? ORDER BY step DESC "
+          "LIMIT ?)")
       .Bind(1, id)
       .Bind(2, id)
       .Bind(3, int64_t{keep < 1 ? 1 : keep})

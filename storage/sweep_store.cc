@@ -20,8 +20,8 @@ absl::StatusOr<int64_t> SweepStore::InsertSweep(const v1::SweepSpec& spec, int64
 absl::StatusOr<int64_t> SweepStore::InsertTrial(int64_t sweep_id, const v1::TrialSpec& trial) {
   v1::Trial params;
   params.mutable_params()->insert(trial.params().begin(), trial.params().end());
-  Statement insert = db_->Prepare(
-      "INSERT INTO trials (sweep_id, idx, params) VALUES (?,?,?) RETURNING id");
+  Statement insert =
+      db_->Prepare("INSERT INTO trials (sweep_id, idx, params) VALUES (?,?,?) RETURNING id");
   insert.Bind(1, sweep_id).Bind(2, int64_t{trial.index()}).BindBlob(3, params.SerializeAsString());
   STITCHLAB_ASSIGN_OR_RETURN(bool row, insert.Step());
   if (!row) return absl::InternalError("insert trial returned no id");
@@ -80,13 +80,26 @@ absl::StatusOr<v1::Sweep> SweepStore::Get(int64_t sweep_id) {
     const int n = static_cast<int>(counts.Int(1));
     c->set_total(c->total() + n);
     switch (static_cast<v1::JobState>(counts.Int(0))) {
-      case v1::JOB_STATE_PENDING: c->set_pending(n); break;
-      case v1::JOB_STATE_READY: c->set_ready(n); break;
-      case v1::JOB_STATE_LEASED: c->set_leased(n); break;
-      case v1::JOB_STATE_SUCCEEDED: c->set_succeeded(n); break;
-      case v1::JOB_STATE_FAILED: c->set_failed(n); break;
-      case v1::JOB_STATE_CANCELLED: c->set_cancelled(n); break;
-      default: break;
+      case v1::JOB_STATE_PENDING:
+        c->set_pending(n);
+        break;
+      case v1::JOB_STATE_READY:
+        c->set_ready(n);
+        break;
+      case v1::JOB_STATE_LEASED:
+        c->set_leased(n);
+        break;
+      case v1::JOB_STATE_SUCCEEDED:
+        c->set_succeeded(n);
+        break;
+      case v1::JOB_STATE_FAILED:
+        c->set_failed(n);
+        break;
+      case v1::JOB_STATE_CANCELLED:
+        c->set_cancelled(n);
+        break;
+      default:
+        break;
     }
   }
   sweep.set_done(c->pending() + c->ready() + c->leased() == 0);

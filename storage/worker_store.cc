@@ -7,8 +7,8 @@ namespace stitchlab::storage {
 
 absl::StatusOr<std::string> WorkerStore::Register(const v1::RegisterRequest& request,
                                                   int64_t now_ms) {
-  Statement next = db_->Prepare(
-      "UPDATE meta SET value = value + 1 WHERE key='next_worker' RETURNING value - 1");
+  Statement next =
+      db_->Prepare("UPDATE meta SET value = value + 1 WHERE key='next_worker' RETURNING value - 1");
   STITCHLAB_ASSIGN_OR_RETURN(bool found, next.Step());
   if (!found) return absl::DataLossError("meta.next_worker missing");
   const std::string id = absl::StrCat("w-", next.Int(0));

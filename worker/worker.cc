@@ -52,8 +52,8 @@ absl::Status Worker::Run() {
       next = *std::move(leased);
     }
     if (!next) {
-      const double idle_s = std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                          last_job).count();
+      const double idle_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - last_job).count();
       if (options_.idle_exit_s > 0 && idle_s >= options_.idle_exit_s) {
         spdlog::info("idle for {:.1f} s: exiting", idle_s);
         break;
@@ -83,10 +83,9 @@ absl::StatusOr<std::optional<v1::LeasedJob>> Worker::RunJob(v1::LeasedJob leased
                      &draining_);
   Runner* runner = registry_->Find(job.kind());
   absl::StatusOr<JobOutcome> outcome =
-      runner != nullptr
-          ? runner->Run(session)
-          : absl::UnimplementedError(absl::StrCat("no runner for job kind ", KindName(job.kind()),
-                                                  " on this worker"));
+      runner != nullptr ? runner->Run(session)
+                        : absl::UnimplementedError(absl::StrCat(
+                              "no runner for job kind ", KindName(job.kind()), " on this worker"));
   ++jobs_done_;
   if (session.cancelled() || session.lease_lost()) {
     spdlog::info("job {}: {}; nothing reported", job.id(),

@@ -15,8 +15,8 @@ struct WorkerOptions {
   std::string name;
   std::string host;
   int threads = 2;
-  int max_jobs = 0;          // stop after this many jobs; 0: no limit.
-  double idle_exit_s = 0;    // stop after this long without a job; 0: never.
+  int max_jobs = 0;                // stop after this many jobs; 0: no limit.
+  double idle_exit_s = 0;          // stop after this long without a job; 0: never.
   std::vector<v1::JobKind> kinds;  // empty: every kind the registry runs.
 };
 

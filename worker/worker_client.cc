@@ -24,7 +24,8 @@ WorkerClient::WorkerClient(std::shared_ptr<grpc::Channel> channel, std::string t
 
 template <typename F>
 absl::Status WorkerClient::Retrying(F&& call) {
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(retry_window_ms_);
+  const auto give_up =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(retry_window_ms_);
   int64_t backoff_ms = 100;
   for (;;) {
     grpc::ClientContext context;
@@ -40,18 +41,16 @@ absl::Status WorkerClient::Retrying(F&& call) {
 
 absl::StatusOr<v1::RegisterResponse> WorkerClient::Register(const v1::RegisterRequest& request) {
   v1::RegisterResponse response;
-  absl::Status s = Retrying([&](grpc::ClientContext& c) {
-    return FromGrpc(stub_->Register(&c, request, &response));
-  });
+  absl::Status s = Retrying(
+      [&](grpc::ClientContext& c) { return FromGrpc(stub_->Register(&c, request, &response)); });
   if (!s.ok()) return s;
   return response;
 }
 
 absl::StatusOr<std::optional<v1::LeasedJob>> WorkerClient::Lease(const v1::LeaseRequest& request) {
   v1::LeaseResponse response;
-  absl::Status s = Retrying([&](grpc::ClientContext& c) {
-    return FromGrpc(stub_->Lease(&c, request, &response));
-  });
+  absl::Status s = Retrying(
+      [&](grpc::ClientContext& c) { return FromGrpc(stub_->Lease(&c, request, &response)); });
   if (!s.ok()) return s;
   if (!response.has_leased()) return std::nullopt;
   return std::move(*response.mutable_leased());
@@ -109,18 +108,16 @@ absl::StatusOr<std::string> WorkerClient::GetBlob(const std::string& digest) {
 
 absl::StatusOr<v1::CompleteResponse> WorkerClient::Complete(const v1::CompleteRequest& request) {
   v1::CompleteResponse response;
-  absl::Status s = Retrying([&](grpc::ClientContext& c) {
-    return FromGrpc(stub_->Complete(&c, request, &response));
-  });
+  absl::Status s = Retrying(
+      [&](grpc::ClientContext& c) { return FromGrpc(stub_->Complete(&c, request, &response)); });
   if (!s.ok()) return s;
   return response;
 }
 
 absl::StatusOr<v1::FailResponse> WorkerClient::Fail(const v1::FailRequest& request) {
   v1::FailResponse response;
-  absl::Status s = Retrying([&](grpc::ClientContext& c) {
-    return FromGrpc(stub_->Fail(&c, request, &response));
-  });
+  absl::Status s = Retrying(
+      [&](grpc::ClientContext& c) { return FromGrpc(stub_->Fail(&c, request, &response)); });
   if (!s.ok()) return s;
   return response;
 }

@@ -1,5 +1,7 @@
 // Multi-process runs: a real stitchlabd and real stitchlab-worker processes on loopback running
 // probe sweeps, with workers killed (SIGKILL) or drained (SIGTERM) mid-job.
+#include "testing/cluster.h"
+
 #include <signal.h>
 
 #include <chrono>
@@ -8,7 +10,6 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "testing/cluster.h"
 #include "testing/sweeps.h"
 
 namespace stitchlab {
@@ -23,7 +24,11 @@ v1::SweepSpec ProbeSweep(const std::string& name, int trials, double seconds, in
   probe->set_steps(steps);
   v1::SweepSpec spec = testing::Sweep(name, {stage}, trials);
   for (int t = 0; t < trials; ++t) {
-    spec.mutable_trials(t)->mutable_stages(0)->mutable_spec()->mutable_probe()->mutable_probe()
+    spec.mutable_trials(t)
+        ->mutable_stages(0)
+        ->mutable_spec()
+        ->mutable_probe()
+        ->mutable_probe()
         ->set_seed(100 + t);
   }
   return spec;
@@ -117,7 +122,8 @@ TEST(ClusterTest, KilledWorkersJobIsReleasedResumedAndCountedOnce) {
   EXPECT_GE(resumed_from, completed_steps - 1);
   EXPECT_LT(described.result().values().at("steps_run"), 10);
   bool expired = false;
-  for (const auto& e : described.events()) expired |= e.detail().find("expired") != std::string::npos;
+  for (const auto& e : described.events())
+    expired |= e.detail().find("expired") != std::string::npos;
   EXPECT_TRUE(expired);
 }
 

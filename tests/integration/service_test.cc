@@ -72,11 +72,16 @@ TEST_F(ServiceTest, BadInputIsRefusedWithClearErrorsAndChangesNothing) {
   const auto before = testing::RowCounts(coordinator_->database());
 
   v1::SweepSpec negative = testing::Sweep("neg", {testing::ProbeStage("p", 2)});
-  negative.mutable_trials(0)->mutable_stages(0)->mutable_spec()->mutable_probe()->mutable_probe()
+  negative.mutable_trials(0)
+      ->mutable_stages(0)
+      ->mutable_spec()
+      ->mutable_probe()
+      ->mutable_probe()
       ->set_steps(-4);
   grpc::Status s = Submit(negative);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(s.error_message(), HasSubstr("trial 0, stage p: steps: must be in [0, 1000000], got -4"));
+  EXPECT_THAT(s.error_message(),
+              HasSubstr("trial 0, stage p: steps: must be in [0, 1000000], got -4"));
 
   v1::SweepSpec no_kind = testing::Sweep("nokind", {testing::ProbeStage("p", 3)});
   no_kind.mutable_trials(0)->mutable_stages(0)->clear_spec();
@@ -147,8 +152,9 @@ TEST_F(ServiceTest, LargeBlobRoundTripsThroughBothServices) {
 
 TEST_F(ServiceTest, LeaseCompleteCycleFeedsResultsAndWatch) {
   v1::SubmitSweepResponse submitted;
-  ASSERT_TRUE(Submit(testing::Sweep("cycle", {testing::ProbeStage("p", 7)}, 1), kUserToken,
-                     &submitted).ok());
+  ASSERT_TRUE(
+      Submit(testing::Sweep("cycle", {testing::ProbeStage("p", 7)}, 1), kUserToken, &submitted)
+          .ok());
   ASSERT_TRUE(Submit(testing::Sweep("cycle2", {testing::ProbeStage("p", 8)}, 1)).ok());
   const std::string worker = RegisterWorker();
   v1::LeaseRequest lease;

@@ -78,7 +78,8 @@ TEST_F(SchedulerTest, IdenticalWorkIsOneJobAndResubmissionReusesIt) {
 }
 
 TEST_F(SchedulerTest, ChildBecomesReadyOnlyWhenParentSucceedsAndGetsItsOutputs) {
-  ASSERT_TRUE(scheduler_->Submit(Sweep("dag", {ProbeStage("a", 1), ProbeStage("b", 2, {"a"})})).ok());
+  ASSERT_TRUE(
+      scheduler_->Submit(Sweep("dag", {ProbeStage("a", 1), ProbeStage("b", 2, {"a"})})).ok());
   v1::LeasedJob parent = MustLease();
   EXPECT_TRUE(NothingReady());  // b waits for a.
   const std::string digest = Blob("dataset bytes");
@@ -93,7 +94,8 @@ TEST_F(SchedulerTest, ExpiredLeaseIsReapedAndStaleTokenIsFenced) {
   v1::LeasedJob first = MustLease();
   // Heartbeats keep it alive past the original expiry.
   clock_.AdvanceMs(options_.lease_ms - 1000);
-  ASSERT_TRUE(scheduler_->Heartbeat(worker_, first.job().id(), first.job().lease().token(), {}).ok());
+  ASSERT_TRUE(
+      scheduler_->Heartbeat(worker_, first.job().id(), first.job().lease().token(), {}).ok());
   clock_.AdvanceMs(options_.lease_ms - 1000);
   EXPECT_EQ(*scheduler_->ReapExpiredLeases(), 0);
   // Silence past the lease: reaped, back to ready after the first backoff.
@@ -109,7 +111,8 @@ TEST_F(SchedulerTest, ExpiredLeaseIsReapedAndStaleTokenIsFenced) {
   absl::Status late = Complete(first, {});
   EXPECT_TRUE(absl::IsFailedPrecondition(late)) << late;
   EXPECT_THAT(std::string(late.message()), HasSubstr("superseded"));
-  EXPECT_FALSE(scheduler_->Heartbeat(worker_, first.job().id(), first.job().lease().token(), {}).ok());
+  EXPECT_FALSE(
+      scheduler_->Heartbeat(worker_, first.job().id(), first.job().lease().token(), {}).ok());
   EXPECT_FALSE(scheduler_->ReportMetrics(first.job().id(), first.job().lease().token(), {}).ok());
   // The current holder's completion stands, with exactly one result.
   ASSERT_TRUE(Complete(second).ok());
@@ -118,8 +121,9 @@ TEST_F(SchedulerTest, ExpiredLeaseIsReapedAndStaleTokenIsFenced) {
 }
 
 TEST_F(SchedulerTest, RetriesBackOffExponentiallyThenFailAndTakeDescendantsDown) {
-  ASSERT_TRUE(scheduler_->Submit(
-                  Sweep("retry", {ProbeStage("a", 1, {}, /*max_attempts=*/3), ProbeStage("b", 2, {"a"})}))
+  ASSERT_TRUE(scheduler_
+                  ->Submit(Sweep("retry", {ProbeStage("a", 1, {}, /*max_attempts=*/3),
+                                           ProbeStage("b", 2, {"a"})}))
                   .ok());
   int64_t expected_wait = options_.backoff_base_ms;
   for (int attempt = 1; attempt <= 3; ++attempt) {
@@ -136,7 +140,8 @@ TEST_F(SchedulerTest, RetriesBackOffExponentiallyThenFailAndTakeDescendantsDown)
       expected_wait *= 2;
     }
   }
-  auto list = db_->Read([&] { return storage::JobStore(db_.get()).WithState(v1::JOB_STATE_FAILED, 10); });
+  auto list =
+      db_->Read([&] { return storage::JobStore(db_.get()).WithState(v1::JOB_STATE_FAILED, 10); });
   ASSERT_TRUE(list.ok());
   EXPECT_EQ(list->size(), 2u);  // a exhausted its attempts; b was marked with it.
 }
@@ -153,7 +158,8 @@ TEST_F(SchedulerTest, NonRetryableErrorFailsAtOnce) {
 }
 
 TEST_F(SchedulerTest, CancelStopsRunningJobThroughHeartbeatAndRetryRevivesIt) {
-  ASSERT_TRUE(scheduler_->Submit(Sweep("cancel", {ProbeStage("a", 1), ProbeStage("b", 2, {"a"})})).ok());
+  ASSERT_TRUE(
+      scheduler_->Submit(Sweep("cancel", {ProbeStage("a", 1), ProbeStage("b", 2, {"a"})})).ok());
   v1::LeasedJob l = MustLease();
   auto cancelled = scheduler_->CancelSweep("cancel");
   ASSERT_TRUE(cancelled.ok());
@@ -226,8 +232,9 @@ TEST_F(SchedulerTest, CheckpointsKeepTheNewestFewAndSeedTheRetry) {
   ASSERT_TRUE(scheduler_->Submit(Sweep("ckpt", {ProbeStage("a", 1)})).ok());
   v1::LeasedJob l = MustLease();
   for (int step = 1; step <= 5; ++step) {
-    ASSERT_TRUE(scheduler_->SaveCheckpoint(l.job().id(), l.job().lease().token(), step,
-                                           Blob("step " + std::to_string(step)))
+    ASSERT_TRUE(scheduler_
+                    ->SaveCheckpoint(l.job().id(), l.job().lease().token(), step,
+                                     Blob("step " + std::to_string(step)))
                     .ok());
   }
   auto kept = db_->Read([&]() -> absl::StatusOr<int64_t> {

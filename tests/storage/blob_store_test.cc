@@ -60,9 +60,8 @@ TEST_F(BlobStoreTest, MisdigestedUploadIsRefusedAndNothingStored) {
 TEST_F(BlobStoreTest, CorruptChunkIsDataLoss) {
   auto put = Put("precious bytes", "");
   ASSERT_TRUE(put.ok());
-  ASSERT_TRUE(db_->Transaction([&] {
-                   return db_->Exec("UPDATE blob_chunks SET data = x'00'");
-                 }).ok());
+  ASSERT_TRUE(
+      db_->Transaction([&] { return db_->Exec("UPDATE blob_chunks SET data = x'00'"); }).ok());
   auto back = db_->Read([&] { return BlobStore(db_.get()).ReadAll(put->digest); });
   ASSERT_FALSE(back.ok());
   EXPECT_TRUE(absl::IsDataLoss(back.status()));
@@ -81,15 +80,14 @@ TEST_F(BlobStoreTest, GarbageCollectionKeepsReferencedAndRecentBlobs) {
                        " not_before_ms, created_ms, updated_ms) VALUES ('j', 5, x'', 4, 0, 1, 3,"
                        " 0, 0, 0); INSERT INTO job_outputs VALUES ('j', 'out', '" +
                        referenced->digest + "')");
-                 }).ok());
+                 })
+                  .ok());
   auto removed = db_->Transaction(
       [&] { return BlobStore(db_.get()).CollectGarbage(/*now_ms=*/10'000, /*grace_ms=*/5'000); });
   ASSERT_TRUE(removed.ok()) << removed.status();
   EXPECT_EQ(*removed, 1);
-  for (const auto& [digest, present] :
-       std::vector<std::pair<std::string, bool>>{{old_unreferenced->digest, false},
-                                                 {recent->digest, true},
-                                                 {referenced->digest, true}}) {
+  for (const auto& [digest, present] : std::vector<std::pair<std::string, bool>>{
+           {old_unreferenced->digest, false}, {recent->digest, true}, {referenced->digest, true}}) {
     auto info = db_->Read([&] { return BlobStore(db_.get()).Info(digest); });
     ASSERT_TRUE(info.ok());
     EXPECT_EQ(info->has_value(), present) << digest;

@@ -34,10 +34,12 @@ TEST(DatabaseTest, UpgradeFromVersionOneKeepsDataAndAddsTables) {
     auto db = Database::Open(path, v1);
     ASSERT_TRUE(db.ok()) << db.status();
     ASSERT_EQ((*db)->SchemaVersion(), 1);
-    ASSERT_TRUE((*db)->Transaction([&] {
-                    return (*db)->Exec(
-                        "INSERT INTO sweeps (name, spec, created_ms) VALUES ('kept', x'', 7)");
-                  }).ok());
+    ASSERT_TRUE((*db)
+                    ->Transaction([&] {
+                      return (*db)->Exec(
+                          "INSERT INTO sweeps (name, spec, created_ms) VALUES ('kept', x'', 7)");
+                    })
+                    .ok());
     // Version 1 has no event log yet.
     EXPECT_FALSE((*db)->Read([&] { return (*db)->Exec("SELECT * FROM events"); }).ok());
   }
@@ -96,8 +98,9 @@ TEST(DatabaseTest, ReadOnlyFileRefusesWritesWithClearError) {
   // A read-only connection stands in for a file the process may not write.
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  const int rc = sqlite3_exec(raw, "INSERT INTO sweeps (name, spec, created_ms) VALUES ('x', x'', 1)",
-                              nullptr, nullptr, nullptr);
+  const int rc =
+      sqlite3_exec(raw, "INSERT INTO sweeps (name, spec, created_ms) VALUES ('x', x'', 1)", nullptr,
+                   nullptr, nullptr);
   absl::Status s = SqliteError(raw, rc, "insert");
   sqlite3_close(raw);
   EXPECT_TRUE(absl::IsFailedPrecondition(s)) << s;

@@ -28,7 +28,8 @@ TEST(MetricStoreTest, ResentBatchIsNoOpAndSeriesIsOrdered) {
   auto again = (*db)->Transaction([&] { return metrics.Append("job", batch); });
   ASSERT_TRUE(again.ok());
   EXPECT_EQ(*again, 0);
-  ASSERT_TRUE((*db)->Transaction([&] { return metrics.Append("job", {Point("loss", 1, 7)}); }).ok());
+  ASSERT_TRUE(
+      (*db)->Transaction([&] { return metrics.Append("job", {Point("loss", 1, 7)}); }).ok());
   auto loss = (*db)->Read([&] { return metrics.Series("job", "loss"); });
   ASSERT_TRUE(loss.ok());
   ASSERT_EQ(loss->size(), 2u);

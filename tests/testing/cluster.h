@@ -41,8 +41,15 @@ class Cluster {
 
   // Starts a worker named `name`; returns its index in workers().
   size_t StartWorker(const std::string& name, std::vector<std::string> extra = {}) {
-    std::vector<std::string> argv = {STITCHLAB_WORKER, "--coordinator", address_, "--token",
-                                     kWorkerToken, "--threads", "1", "--name", name};
+    std::vector<std::string> argv = {STITCHLAB_WORKER,
+                                     "--coordinator",
+                                     address_,
+                                     "--token",
+                                     kWorkerToken,
+                                     "--threads",
+                                     "1",
+                                     "--name",
+                                     name};
     argv.insert(argv.end(), extra.begin(), extra.end());
     auto started = client::ChildProcess::Start(argv, dir_.File(name + ".log"));
     EXPECT_TRUE(started.ok()) << started.status();

@@ -16,8 +16,8 @@ inline constexpr char kWorkerToken[] = "worker-token-0123456789";
 inline constexpr char kAdminToken[] = "admin-token-0123456789";
 
 inline std::string TokensFileText() {
-  return std::string("user ") + kUserToken + "\nworker " + kWorkerToken + "\nadmin " +
-         kAdminToken + "\n";
+  return std::string("user ") + kUserToken + "\nworker " + kWorkerToken + "\nadmin " + kAdminToken +
+         "\n";
 }
 
 // A real coordinator on a loopback port over a fresh SQLite file, with stubs for both services.
