@@ -35,10 +35,25 @@ int SweepValidate(const CliContext& cli, const std::string& file) {
   if (!spec.ok()) return ReportError(spec.status());
   if (cli.format == "json") {
     std::printf("%s\n", ToJson(*spec).c_str());
-  } else {
-    std::printf("%s", DescribeTrials(*spec).c_str());
-    std::printf("%s: valid, %d trials\n", file.c_str(), spec->trials_size());
+    return 0;
   }
+  std::printf("%s", DescribeTrials(*spec).c_str());
+  std::printf("%s: valid, %d trials\n", file.c_str(), spec->trials_size());
+  if (cli.channel.address.empty()) return 0;
+  // With a coordinator at hand, also say how much of the work is stored already.
+  auto stub = cli.Stub();
+  if (!stub.ok()) return ReportError(stub.status());
+  grpc::ClientContext context;
+  cli.Prepare(&context);
+  v1::ValidateSweepRequest request;
+  *request.mutable_spec() = *std::move(spec);
+  v1::ValidateSweepResponse response;
+  if (absl::Status s = FromGrpc((*stub)->ValidateSweep(&context, request, &response)); !s.ok()) {
+    return ReportError(s);
+  }
+  std::printf("coordinator %s: %d distinct jobs, %d of them stored already (reused on submit)\n",
+              cli.channel.address.c_str(), response.distinct_jobs(),
+              response.jobs_already_stored());
   return 0;
 }
 

@@ -42,7 +42,7 @@ std::string DoubleText(double v, double lo, double hi) {
 
 Drawn DrawValue(const Draw& d, std::mt19937_64& rng) {
   Drawn out;
-  out.where = d.setting.key_node;
+  out.where.reset(d.setting.key_node);
   switch (d.distribution) {
     case Distribution::kUniform:
       out.text = DoubleText(d.min + (d.max - d.min) * Unit(rng), d.min, d.max);
@@ -60,8 +60,8 @@ Drawn DrawValue(const Draw& d, std::mt19937_64& rng) {
     }
     case Distribution::kChoice: {
       const YAML::Node& choices = d.choices;
-      out.value = choices[Below(rng, choices.size())];
-      out.where = out.value;
+      out.value.reset(choices[Below(rng, choices.size())]);
+      out.where.reset(out.value);
       out.text = NodeText(out.value);
       return out;
     }

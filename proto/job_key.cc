@@ -1,6 +1,7 @@
 #include "proto/job_key.h"
 
 #include <algorithm>
+#include <map>
 
 #include "common/sha256.h"
 #include "google/protobuf/io/coded_stream.h"
@@ -29,6 +30,24 @@ std::string JobKey(const v1::JobSpec& spec, std::vector<std::string> parent_ids)
     sha.Update(parent);
   }
   return sha.FinishHex().substr(0, 16);
+}
+
+std::vector<StageJob> TrialJobs(const v1::TrialSpec& trial) {
+  std::vector<StageJob> jobs;
+  std::map<std::string, std::string> by_stage;
+  for (const v1::StageSpec& stage : trial.stages()) {
+    StageJob job{&stage, "", {}};
+    for (const std::string& dep : stage.depends_on()) {
+      const std::string& parent = by_stage.at(dep);
+      if (std::find(job.parent_ids.begin(), job.parent_ids.end(), parent) == job.parent_ids.end()) {
+        job.parent_ids.push_back(parent);
+      }
+    }
+    job.id = JobKey(stage.spec(), job.parent_ids);
+    by_stage[stage.name()] = job.id;
+    jobs.push_back(std::move(job));
+  }
+  return jobs;
 }
 
 }  // namespace stitchlab

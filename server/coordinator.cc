@@ -10,6 +10,7 @@
 #include "grpcpp/security/server_credentials.h"
 #include "grpcpp/server_builder.h"
 #include "spdlog/spdlog.h"
+#include "storage/blob_store.h"
 
 namespace stitchlab::server {
 namespace {
@@ -103,7 +104,19 @@ absl::StatusOr<std::unique_ptr<Coordinator>> Coordinator::Start(CoordinatorOptio
 }
 
 void Coordinator::ReapLoop() {
+  int64_t last_gc_ms = clock_->NowMs();
   while (!stopping_.load()) {
+    if (clock_->NowMs() - last_gc_ms >= options_.blob_gc_interval_ms) {
+      last_gc_ms = clock_->NowMs();
+      storage::BlobStore blobs(db_.get());
+      absl::StatusOr<int> collected = db_->Transaction(
+          [&] { return blobs.CollectGarbage(last_gc_ms, options_.blob_gc_grace_ms); });
+      if (!collected.ok()) {
+        spdlog::warn("blob gc: {}", collected.status().ToString());
+      } else if (*collected > 0) {
+        spdlog::info("blob gc: {} unreferenced blobs deleted", *collected);
+      }
+    }
     absl::StatusOr<int> reaped = scheduler_->ReapExpiredLeases();
     if (!reaped.ok()) {
       spdlog::warn("reaper: {}", reaped.status().ToString());

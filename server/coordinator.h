@@ -31,12 +31,16 @@ struct CoordinatorOptions {
   TlsOptions tls;
   SchedulerOptions scheduler;
   int64_t reap_interval_ms = 1000;
+  // Blobs no job output or checkpoint references, older than the grace period (an upload whose
+  // job has not completed yet), are deleted this often.
+  int64_t blob_gc_interval_ms = 10 * 60 * 1000;
+  int64_t blob_gc_grace_ms = 60 * 60 * 1000;
   int64_t max_blob_bytes = int64_t{4} << 30;
 };
 
 // The coordinator process's parts wired together: the database, the scheduler, both services on
-// one gRPC server, and the reaper thread that returns expired leases to the queue (also run once
-// at start-up, before the first lease). Used by stitchlabd, tests and benchmarks alike.
+// one gRPC server, and the housekeeping thread that returns expired leases to the queue (also
+// run once at start-up, before the first lease) and collects unreferenced blobs. Used by stitchlabd, tests and benchmarks alike.
 class Coordinator {
  public:
   // `clock` must outlive the coordinator.

@@ -70,17 +70,13 @@ absl::StatusOr<Scheduler::SubmitOutcome> Scheduler::Submit(const v1::SweepSpec& 
     std::set<std::string> seen;
     for (const v1::TrialSpec& trial : spec.trials()) {
       STITCHLAB_ASSIGN_OR_RETURN(const int64_t trial_id, sweeps.InsertTrial(sweep_id, trial));
-      std::map<std::string, std::string> stage_jobs;
-      for (const v1::StageSpec& stage : trial.stages()) {
-        std::vector<std::string> parents;
-        for (const std::string& dep : stage.depends_on()) parents.push_back(stage_jobs.at(dep));
-        const std::string id = JobKey(stage.spec(), parents);
-        stage_jobs[stage.name()] = id;
-        if (seen.insert(id).second) {
-          STITCHLAB_ASSIGN_OR_RETURN(const bool created, Upsert(stage, id, parents, now));
+      for (const StageJob& job : TrialJobs(trial)) {
+        if (seen.insert(job.id).second) {
+          STITCHLAB_ASSIGN_OR_RETURN(const bool created,
+                                     Upsert(*job.stage, job.id, job.parent_ids, now));
           ++(created ? out.created : out.reused);
         }
-        STITCHLAB_RETURN_IF_ERROR(sweeps.LinkStage(trial_id, stage.name(), id));
+        STITCHLAB_RETURN_IF_ERROR(sweeps.LinkStage(trial_id, job.stage->name(), job.id));
       }
     }
     STITCHLAB_ASSIGN_OR_RETURN(out.sweep, sweeps.Get(sweep_id));
@@ -111,12 +107,7 @@ absl::StatusOr<bool> Scheduler::Upsert(const v1::StageSpec& stage, const std::st
   job.set_priority(stage.priority());
   job.set_max_attempts(stage.max_attempts() > 0 ? stage.max_attempts()
                                                 : options_.default_max_attempts);
-  for (const std::string& parent : parents) {
-    if (std::find(job.parent_ids().begin(), job.parent_ids().end(), parent) ==
-        job.parent_ids().end()) {
-      job.add_parent_ids(parent);
-    }
-  }
+  for (const std::string& parent : parents) job.add_parent_ids(parent);
   job.set_created_unix_ms(now);
   job.set_updated_unix_ms(now);
   STITCHLAB_ASSIGN_OR_RETURN(v1::JobState state, InitialState(job));
@@ -139,14 +130,9 @@ absl::StatusOr<v1::ValidateSweepResponse> Scheduler::DryRun(const v1::SweepSpec&
     response.set_trials(spec.trials_size());
     std::set<std::string> seen;
     for (const v1::TrialSpec& trial : spec.trials()) {
-      std::map<std::string, std::string> stage_jobs;
-      for (const v1::StageSpec& stage : trial.stages()) {
-        std::vector<std::string> parents;
-        for (const std::string& dep : stage.depends_on()) parents.push_back(stage_jobs.at(dep));
-        const std::string id = JobKey(stage.spec(), parents);
-        stage_jobs[stage.name()] = id;
-        if (!seen.insert(id).second) continue;
-        STITCHLAB_ASSIGN_OR_RETURN(std::optional<v1::Job> existing, jobs.Find(id));
+      for (const StageJob& job : TrialJobs(trial)) {
+        if (!seen.insert(job.id).second) continue;
+        STITCHLAB_ASSIGN_OR_RETURN(std::optional<v1::Job> existing, jobs.Find(job.id));
         if (existing) response.set_jobs_already_stored(response.jobs_already_stored() + 1);
       }
     }

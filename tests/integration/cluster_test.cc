@@ -152,5 +152,50 @@ TEST(ClusterTest, SigtermDrainsWorkerAndReleasesItsJobWithoutSpendingAnAttempt) 
   EXPECT_GE(described.result().values().at("resumed_from"), 2);
 }
 
+TEST(ClusterTest, CoordinatorKilledMidSweepRestartsWithNothingLostOrDoubled) {
+  testing::TempDir dir;
+  Cluster cluster(dir);
+  cluster.StartCoordinator(/*lease_seconds=*/3);
+  cluster.StartWorker("worker-a");
+  cluster.StartWorker("worker-b");
+  SubmitOrDie(cluster, ProbeSweep("crash", /*trials=*/8, /*seconds=*/1.5, /*steps=*/3));
+  ASSERT_TRUE(AwaitRunningJob(cluster, "crash", /*min_step=*/1).has_value());
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  cluster.coordinator().Signal(SIGKILL);
+  ASSERT_TRUE(cluster.coordinator().Wait(5000).has_value());
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // workers see it gone.
+  cluster.StartCoordinator(/*lease_seconds=*/3, cluster.address());
+
+  v1::SweepStatus status = AwaitDone(cluster, "crash", 60);
+  ASSERT_TRUE(status.sweep().done());
+  EXPECT_EQ(status.sweep().counts().succeeded(), 8);
+  v1::QueryResultsRequest query;
+  query.mutable_sweep()->set_ref("crash");
+  v1::QueryResultsResponse results;
+  ASSERT_TRUE(cluster.user().QueryResults(Cluster::UserContext().get(), query, &results).ok());
+  EXPECT_EQ(results.rows_size(), 8);
+  std::set<std::string> jobs;
+  for (const auto& row : results.rows()) jobs.insert(row.job_id());
+  EXPECT_EQ(jobs.size(), 8u);
+  // Both workers carried on against the restarted coordinator.
+  v1::ListWorkersResponse workers;
+  ASSERT_TRUE(cluster.user().ListWorkers(Cluster::UserContext().get(), {}, &workers).ok());
+  int done = 0;
+  for (const auto& w : workers.workers()) done += w.jobs_done();
+  EXPECT_GE(done, 1);
+  EXPECT_TRUE(cluster.worker(0).Wait(0) == std::nullopt);  // still running
+  EXPECT_TRUE(cluster.worker(1).Wait(0) == std::nullopt);
+}
+
+TEST(ClusterTest, IdleWorkerExitsOnItsOwn) {
+  testing::TempDir dir;
+  Cluster cluster(dir);
+  cluster.StartCoordinator(/*lease_seconds=*/30);
+  const size_t w = cluster.StartWorker("idle", {"--idle-exit", "1"});
+  std::optional<int> code = cluster.worker(w).Wait(15'000);
+  ASSERT_TRUE(code.has_value()) << "worker did not exit when idle";
+  EXPECT_EQ(*code, 0);
+}
+
 }  // namespace
 }  // namespace stitchlab

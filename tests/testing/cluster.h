@@ -1,6 +1,7 @@
 #pragma once
 
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,18 +18,21 @@
 namespace stitchlab::testing {
 
 // Real processes on loopback: one stitchlabd and any number of stitchlab-worker processes,
-// built by this tree (paths from the STITCHLABD / STITCHLAB_WORKER compile definitions).
+// and `stitchlab` CLI runs, built by this tree (paths from the STITCHLABD, STITCHLAB_WORKER and
+// STITCHLAB_CLI compile definitions).
 class Cluster {
  public:
   explicit Cluster(const TempDir& dir) : dir_(dir) {}
 
-  void StartCoordinator(int lease_seconds) {
+  // Starts stitchlabd on `listen` (default: a free port); after a crash, pass address() to
+  // restart it where the workers expect it.
+  void StartCoordinator(int lease_seconds, const std::string& listen = "127.0.0.1:0") {
     std::ofstream(dir_.File("tokens")) << TokensFileText();
     auto started = client::ChildProcess::Start(
-        {STITCHLABD, "--db", dir_.File("cluster.db"), "--listen", "127.0.0.1:0", "--tokens",
+        {STITCHLABD, "--db", dir_.File("cluster.db"), "--listen", listen, "--tokens",
          dir_.File("tokens"), "--lease-seconds", std::to_string(lease_seconds),
          "--reap-interval-ms", "200"},
-        dir_.File("stitchlabd.log"));
+        dir_.File("stitchlabd-" + std::to_string(++coordinator_starts_) + ".log"));
     ASSERT_TRUE(started.ok()) << started.status();
     coordinator_ = std::make_unique<client::ChildProcess>(*std::move(started));
     auto address = coordinator_->AwaitLogLine("listening on ", 20'000);
@@ -37,6 +41,20 @@ class Cluster {
     ChannelOptions channel;
     channel.address = address_;
     user_ = v1::UserService::NewStub(*MakeChannel(channel));
+  }
+
+  // Runs the `stitchlab` CLI to completion; returns its exit code and fills `output` with its
+  // stdout and stderr.
+  int RunCli(std::vector<std::string> args, std::string* output, const std::string& token = kUserToken) {
+    std::vector<std::string> argv = {STITCHLAB_CLI, "--coordinator", address_, "--token", token};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const std::string log = dir_.File("cli-" + std::to_string(++cli_runs_) + ".log");
+    auto started = client::ChildProcess::Start(argv, log);
+    EXPECT_TRUE(started.ok()) << started.status();
+    const int code = started->Wait(120'000).value_or(-1);
+    std::ifstream in(log);
+    output->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    return code;
   }
 
   // Starts a worker named `name`; returns its index in workers().
@@ -74,6 +92,8 @@ class Cluster {
   std::vector<std::unique_ptr<client::ChildProcess>> workers_;
   std::unique_ptr<v1::UserService::Stub> user_;
   std::string address_;
+  int coordinator_starts_ = 0;
+  int cli_runs_ = 0;
 };
 
 }  // namespace stitchlab::testing

@@ -1,0 +1,114 @@
+// The `stitchlab` command line against a real coordinator and worker: exit codes, error
+// messages, result formats, blob download, and the demo.
+#include <fstream>
+
+#include "absl/strings/str_split.h"
+#include "common/sha256.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "testing/cluster.h"
+
+namespace stitchlab {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::Cluster;
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    cluster_.StartCoordinator(/*lease_seconds=*/10);
+    cluster_.StartWorker("cli-worker");
+  }
+  std::string Write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_.File(name)) << text;
+    return dir_.File(name);
+  }
+  testing::TempDir dir_;
+  Cluster cluster_{dir_};
+};
+
+constexpr char kSweep[] = R"(name: cli
+stages:
+  probe: {kind: probe, sleep_seconds: 0.05, blob_bytes: 100}
+parameters:
+  probe.seed: {values: [1, 2, 3, 4]}
+)";
+
+TEST_F(CliTest, SubmitWatchResultsAndBlobDownload) {
+  std::string out;
+  ASSERT_EQ(cluster_.RunCli({"sweep", "submit", Write("cli.yaml", kSweep), "--watch"}, &out), 0)
+      << out;
+  EXPECT_THAT(out, HasSubstr("4 trials, 4 new jobs"));
+  EXPECT_THAT(out, HasSubstr("succeeded: 4/4 succeeded"));
+
+  ASSERT_EQ(cluster_.RunCli({"--format", "csv", "results", "cli", "--filter", "probe.seed>=3",
+                             "--order-by", "-probe.seed"},
+                            &out),
+            0);
+  std::vector<std::string> lines = absl::StrSplit(out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 3u) << out;
+  EXPECT_EQ(lines[0], "trial,stage,job,state,probe.seed,resumed_from,steps_run,value");
+  EXPECT_THAT(lines[1], HasSubstr(",succeeded,4,"));
+  EXPECT_THAT(lines[2], HasSubstr(",succeeded,3,"));
+
+  ASSERT_EQ(cluster_.RunCli({"--format", "json", "results", "cli"}, &out), 0);
+  EXPECT_THAT(out, HasSubstr("\"probe.seed\": 1"));
+
+  ASSERT_EQ(cluster_.RunCli({"--format", "json", "jobs", "describe", lines[1].substr(8, 16)}, &out),
+            0)
+      << out;
+  const size_t at = out.find("\"probe\": \"");
+  ASSERT_NE(at, std::string::npos) << out;
+  const std::string digest = out.substr(at + 10, 64);
+  const std::string file = dir_.File("probe.bin");
+  ASSERT_EQ(cluster_.RunCli({"blob", "get", digest, "-o", file}, &out), 0) << out;
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(bytes.size(), 100u);
+  EXPECT_EQ(Sha256Hex(bytes), digest);
+}
+
+TEST_F(CliTest, BadInputGetsClearErrorsAndExitCodes) {
+  std::string out;
+  const std::string bad = Write("bad.yaml", "name: bad\nstages:\n  p: {kind: probe, steps: -3}\n");
+  EXPECT_EQ(cluster_.RunCli({"sweep", "validate", bad}, &out), 1);
+  EXPECT_THAT(out, HasSubstr("bad.yaml:3:"));
+  EXPECT_THAT(out, HasSubstr("p.steps"));
+
+  EXPECT_EQ(cluster_.RunCli({"sweep", "list"}, &out, "wrong-token-0123456789"), 1);
+  EXPECT_THAT(out, HasSubstr("UNAUTHENTICATED"));
+
+  EXPECT_EQ(cluster_.RunCli({"results", "no-such-sweep"}, &out), 1);
+  EXPECT_THAT(out, HasSubstr("sweep 'no-such-sweep' not found"));
+
+  EXPECT_EQ(cluster_.RunCli({"jobs", "list", "--state", "sleeping"}, &out), 1);
+  EXPECT_THAT(out, HasSubstr("--state: 'sleeping'"));
+
+  // A sweep whose job fails for good: watch ends with exit code 3 and names the failure.
+  const std::string failing = Write(
+      "fail.yaml", "name: doomed\nstages:\n  p: {kind: probe, fail_permanently: true}\n");
+  EXPECT_EQ(cluster_.RunCli({"sweep", "submit", failing, "--watch"}, &out), 3) << out;
+  EXPECT_THAT(out, HasSubstr("told to fail permanently"));
+}
+
+TEST(DemoTest, DemoRunsTheProbeSweepAndPrintsTheTable) {
+  testing::TempDir dir;
+  const std::string log = dir.File("demo.log");
+  auto demo = client::ChildProcess::Start({STITCHLAB_CLI, "demo", "--dir", dir.File("demo")}, log);
+  ASSERT_TRUE(demo.ok());
+  ASSERT_EQ(demo->Wait(120'000).value_or(-1), 0);
+  std::ifstream in(log);
+  const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(out, HasSubstr("synthetic `probe` jobs"));
+  EXPECT_THAT(out, HasSubstr("sweep 1 succeeded: 6/6 succeeded"));
+  EXPECT_THAT(out, HasSubstr("database: " + dir.File("demo") + "/demo-"));
+  int rows = 0;
+  for (size_t at = out.find("  probe  "); at != std::string::npos; at = out.find("  probe  ", at + 1)) {
+    ++rows;
+  }
+  EXPECT_EQ(rows, 6) << out;
+}
+
+}  // namespace
+}  // namespace stitchlab
