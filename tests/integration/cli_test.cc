@@ -1,6 +1,8 @@
 // The `stitchlab` command line against a real coordinator and worker: exit codes, error
 // messages, result formats, blob download, and the demo.
+#include <chrono>
 #include <fstream>
+#include <thread>
 
 #include "absl/strings/str_split.h"
 #include "common/sha256.h"
@@ -90,6 +92,25 @@ TEST_F(CliTest, BadInputGetsClearErrorsAndExitCodes) {
       "fail.yaml", "name: doomed\nstages:\n  p: {kind: probe, fail_permanently: true}\n");
   EXPECT_EQ(cluster_.RunCli({"sweep", "submit", failing, "--watch"}, &out), 3) << out;
   EXPECT_THAT(out, HasSubstr("told to fail permanently"));
+}
+
+TEST_F(CliTest, CancellingASweepStopsItsHangingJobAndFreesTheWorker) {
+  std::string out;
+  const std::string hang =
+      Write("hang.yaml", "name: hang\nstages:\n  p: {kind: probe, hang: true}\n");
+  ASSERT_EQ(cluster_.RunCli({"sweep", "submit", hang}, &out), 0) << out;
+  for (int i = 0; i < 100 && out.find("leased") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    cluster_.RunCli({"jobs", "list", "--sweep", "hang"}, &out);
+  }
+  ASSERT_THAT(out, HasSubstr("leased"));
+  ASSERT_EQ(cluster_.RunCli({"sweep", "cancel", "hang"}, &out), 0);
+  EXPECT_THAT(out, HasSubstr("1 jobs cancelled"));
+  // The worker learns of it from its next heartbeat (every 10/3 s) and takes the next sweep.
+  ASSERT_EQ(cluster_.RunCli({"sweep", "submit", Write("next.yaml", kSweep), "--watch"}, &out), 0)
+      << out;
+  ASSERT_EQ(cluster_.RunCli({"sweep", "status", "hang"}, &out), 0);
+  EXPECT_THAT(out, HasSubstr("1 cancelled"));
 }
 
 TEST(DemoTest, DemoRunsTheProbeSweepAndPrintsTheTable) {
