@@ -25,54 +25,37 @@ absl::StatusOr<v1::ListSweepsResponse> Catalog::ListSweeps(int limit) {
 }
 
 absl::StatusOr<v1::SweepStatus> Catalog::Status(const std::string& sweep_ref) {
+  // Aggregates in SQL: a watcher polls this often, and a sweep may hold thousands of jobs.
+  constexpr int kMaxListed = 50;
   return db_->Read([&]() -> absl::StatusOr<v1::SweepStatus> {
     storage::SweepStore sweeps(db_);
     storage::JobStore jobs(db_);
     STITCHLAB_ASSIGN_OR_RETURN(const int64_t id, sweeps.Resolve(sweep_ref));
     v1::SweepStatus status;
     STITCHLAB_ASSIGN_OR_RETURN(*status.mutable_sweep(), sweeps.Get(id));
-    STITCHLAB_ASSIGN_OR_RETURN(std::vector<std::string> ids, sweeps.JobIds(id));
-    // ETA: the slowest running job's own estimate plus the waiting jobs at the mean duration of
-    // those finished so far, spread over the workers now busy.
-    double longest_eta = 0, finished_ms = 0;
-    int finished = 0, waiting = 0, running = 0;
-    for (const std::string& job_id : ids) {
-      STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(job_id));
-      switch (job.state()) {
-        case v1::JOB_STATE_LEASED:
-          ++running;
-          longest_eta = std::max(longest_eta, job.progress().eta_seconds());
-          *status.add_active_jobs() = std::move(job);
-          break;
-        case v1::JOB_STATE_FAILED:
-          *status.add_failed_jobs() = std::move(job);
-          break;
-        case v1::JOB_STATE_SUCCEEDED: {
-          STITCHLAB_ASSIGN_OR_RETURN(auto events, storage::EventLog(db_).ForJob(job_id));
-          int64_t leased_at = 0;
-          for (const v1::JobEvent& e : events) {
-            if (e.to_state() == v1::JOB_STATE_LEASED) leased_at = e.unix_ms();
-          }
-          if (leased_at > 0) {
-            finished_ms += static_cast<double>(job.updated_unix_ms() - leased_at);
-            ++finished;
-          }
-          break;
-        }
-        case v1::JOB_STATE_PENDING:
-        case v1::JOB_STATE_READY:
-          ++waiting;
-          break;
-        default:
-          break;
-      }
+    STITCHLAB_ASSIGN_OR_RETURN(auto leased,
+                               sweeps.JobIdsInState(id, v1::JOB_STATE_LEASED, kMaxListed));
+    double longest_eta = 0;
+    for (const std::string& job_id : leased) {
+      STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.GetRow(job_id));
+      longest_eta = std::max(longest_eta, job.progress().eta_seconds());
+      *status.add_active_jobs() = std::move(job);
     }
-    if (finished > 0 && (waiting > 0 || running > 0)) {
-      const double mean_s = finished_ms / finished / 1000.0;
-      status.set_eta_seconds(longest_eta + mean_s * waiting / std::max(1, running));
-    } else {
-      status.set_eta_seconds(longest_eta);
+    STITCHLAB_ASSIGN_OR_RETURN(auto failed,
+                               sweeps.JobIdsInState(id, v1::JOB_STATE_FAILED, kMaxListed));
+    for (const std::string& job_id : failed) {
+      STITCHLAB_ASSIGN_OR_RETURN(*status.add_failed_jobs(), jobs.GetRow(job_id));
     }
+    // ETA: the slowest running job's own estimate, plus the waiting jobs at the mean run time
+    // of those finished so far, spread over the jobs running now.
+    const v1::SweepCounts& c = status.sweep().counts();
+    const int waiting = c.pending() + c.ready();
+    STITCHLAB_ASSIGN_OR_RETURN(storage::SweepStore::RunTimes runs, sweeps.SucceededRunTimes(id));
+    double eta = longest_eta;
+    if (runs.count > 0 && waiting > 0) {
+      eta += runs.mean_ms / 1000.0 * waiting / std::max(1, c.leased());
+    }
+    status.set_eta_seconds(eta);
     return status;
   });
 }

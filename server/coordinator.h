@@ -40,7 +40,8 @@ struct CoordinatorOptions {
 
 // The coordinator process's parts wired together: the database, the scheduler, both services on
 // one gRPC server, and the housekeeping thread that returns expired leases to the queue (also
-// run once at start-up, before the first lease) and collects unreferenced blobs. Used by stitchlabd, tests and benchmarks alike.
+// run once at start-up, before the first lease) and collects unreferenced blobs. Used by
+// stitchlabd, tests and benchmarks alike.
 class Coordinator {
  public:
   // `clock` must outlive the coordinator.

@@ -153,7 +153,7 @@ absl::StatusOr<std::optional<v1::LeasedJob>> Scheduler::LeaseInTransaction(
   const int64_t now = clock_->NowMs();
   STITCHLAB_ASSIGN_OR_RETURN(std::optional<std::string> id, jobs.NextReady(now, kinds));
   if (!id) {
-    STITCHLAB_RETURN_IF_ERROR(storage::WorkerStore(db_).Touch(worker_id, now, ""));
+    STITCHLAB_RETURN_IF_ERROR(storage::WorkerStore(db_).TouchIdle(worker_id, now, 5000));
     return std::nullopt;
   }
   STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(*id));
@@ -167,6 +167,7 @@ absl::StatusOr<std::optional<v1::LeasedJob>> Scheduler::LeaseInTransaction(
   lease->set_worker_id(worker_id);
   lease->set_token(token);
   lease->set_expires_unix_ms(now + options_.lease_ms);
+  job.set_started_unix_ms(now);
   job.clear_progress();
   STITCHLAB_RETURN_IF_ERROR(
       Transition(job, v1::JOB_STATE_LEASED, absl::StrCat("leased to ", worker_id)));
@@ -196,8 +197,14 @@ absl::StatusOr<std::optional<v1::LeasedJob>> Scheduler::LeaseWait(
     const uint64_t seen = ChangeVersion();
     STITCHLAB_ASSIGN_OR_RETURN(std::optional<v1::LeasedJob> leased, Lease(worker_id, kinds));
     if (leased || absl::Now() >= deadline) return leased;
-    // Backoff timers expire without a state change, so wake at least every 200 ms.
-    WaitForChange(seen, std::min(deadline - absl::Now(), absl::Milliseconds(200)));
+    // Wake on the next state change, or when a job's retry backoff ends (no change marks that).
+    absl::Duration timeout = deadline - absl::Now();
+    auto backoff_end =
+        db_->Read([&] { return storage::JobStore(db_).NextBackoffEnd(clock_->NowMs()); });
+    if (backoff_end.ok() && backoff_end->has_value()) {
+      timeout = std::min(timeout, absl::Milliseconds(**backoff_end - clock_->NowMs() + 1));
+    }
+    WaitForChange(seen, timeout);
   }
 }
 

@@ -34,7 +34,7 @@ absl::Status JobStore::Update(const v1::Job& job) {
       ->Prepare(
           "UPDATE jobs SET state=?, priority=?, attempt=?, max_attempts=?, "
           "not_before_ms=?, worker_id=?, lease_token=?, lease_expires_ms=?, error=?, "
-          "progress=?, updated_ms=? WHERE id=?")
+          "progress=?, updated_ms=?, started_ms=? WHERE id=?")
       .Bind(1, int64_t{job.state()})
       .Bind(2, int64_t{job.priority()})
       .Bind(3, int64_t{job.attempt()})
@@ -46,7 +46,8 @@ absl::Status JobStore::Update(const v1::Job& job) {
       .Bind(9, job.error())
       .BindBlob(10, job.progress().SerializeAsString())
       .Bind(11, job.updated_unix_ms())
-      .Bind(12, job.id())
+      .Bind(12, job.started_unix_ms())
+      .Bind(13, job.id())
       .Run();
 }
 
@@ -61,7 +62,7 @@ absl::StatusOr<std::optional<v1::Job>> JobStore::FindRow(const std::string& id) 
   {
     Statement row = db_->Prepare(
         "SELECT kind, spec, state, priority, attempt, max_attempts, not_before_ms, worker_id, "
-        "lease_token, lease_expires_ms, error, progress, created_ms, updated_ms "
+        "lease_token, lease_expires_ms, error, progress, created_ms, updated_ms, started_ms "
         "FROM jobs WHERE id=?");
     row.Bind(1, id);
     STITCHLAB_ASSIGN_OR_RETURN(bool found, row.Step());
@@ -85,6 +86,7 @@ absl::StatusOr<std::optional<v1::Job>> JobStore::FindRow(const std::string& id) 
     job.mutable_progress()->ParseFromString(row.Blob(11));
     job.set_created_unix_ms(row.Int(12));
     job.set_updated_unix_ms(row.Int(13));
+    job.set_started_unix_ms(row.Int(14));
   }
   return job;
 }
@@ -178,6 +180,15 @@ absl::StatusOr<std::vector<std::string>> JobStore::ExpiredLeases(int64_t now_ms)
   static_assert(v1::JOB_STATE_LEASED == 3, "the partial index jobs_leased names state 3");
   query.Bind(1, now_ms);
   return Column(query);
+}
+
+absl::StatusOr<std::optional<int64_t>> JobStore::NextBackoffEnd(int64_t now_ms) {
+  Statement query =
+      db_->Prepare("SELECT MIN(not_before_ms) FROM jobs WHERE state = 2 AND not_before_ms > ?");
+  query.Bind(1, now_ms);
+  STITCHLAB_RETURN_IF_ERROR(query.Step().status());
+  if (query.IsNull(0)) return std::nullopt;
+  return query.Int(0);
 }
 
 absl::StatusOr<std::vector<std::string>> JobStore::ChildIds(const std::string& id) {

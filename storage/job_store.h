@@ -33,6 +33,8 @@ class JobStore {
   absl::StatusOr<std::optional<std::string>> NextReady(int64_t now_ms,
                                                        const std::vector<v1::JobKind>& kinds);
   absl::StatusOr<std::vector<std::string>> ExpiredLeases(int64_t now_ms);
+  // When the next ready job's retry backoff ends (after `now_ms`), if any is backing off.
+  absl::StatusOr<std::optional<int64_t>> NextBackoffEnd(int64_t now_ms);
   absl::StatusOr<std::vector<std::string>> ChildIds(const std::string& id);
   absl::StatusOr<std::vector<std::string>> WithState(v1::JobState state, int limit);
 

@@ -24,7 +24,8 @@ const std::vector<std::string>& Migrations() {
         not_before_ms INTEGER NOT NULL, worker_id TEXT NOT NULL DEFAULT '',
         lease_token INTEGER NOT NULL DEFAULT 0, lease_expires_ms INTEGER NOT NULL DEFAULT 0,
         error TEXT NOT NULL DEFAULT '', progress BLOB NOT NULL DEFAULT x'',
-        created_ms INTEGER NOT NULL, updated_ms INTEGER NOT NULL) WITHOUT ROWID;
+        created_ms INTEGER NOT NULL, updated_ms INTEGER NOT NULL,
+        started_ms INTEGER NOT NULL DEFAULT 0) WITHOUT ROWID;
       CREATE TABLE trial_jobs (
         trial_id INTEGER NOT NULL REFERENCES trials(id), stage TEXT NOT NULL,
         job_id TEXT NOT NULL REFERENCES jobs(id), PRIMARY KEY (trial_id, stage));

@@ -165,6 +165,31 @@ absl::StatusOr<std::vector<std::string>> SweepStore::JobIds(int64_t sweep_id) {
   return ids;
 }
 
+absl::StatusOr<std::vector<std::string>> SweepStore::JobIdsInState(int64_t sweep_id,
+                                                                   v1::JobState state, int limit) {
+  Statement query = db_->Prepare(
+      "SELECT id FROM jobs WHERE state=? AND id IN (SELECT tj.job_id FROM trial_jobs tj JOIN "
+      "trials t ON t.id = tj.trial_id WHERE t.sweep_id=?) ORDER BY created_ms, id LIMIT ?");
+  query.Bind(1, int64_t{state}).Bind(2, sweep_id).Bind(3, int64_t{limit});
+  std::vector<std::string> ids;
+  for (;;) {
+    STITCHLAB_ASSIGN_OR_RETURN(bool more, query.Step());
+    if (!more) break;
+    ids.push_back(query.Text(0));
+  }
+  return ids;
+}
+
+absl::StatusOr<SweepStore::RunTimes> SweepStore::SucceededRunTimes(int64_t sweep_id) {
+  Statement query = db_->Prepare(
+      "SELECT COALESCE(AVG(updated_ms - started_ms), 0), COUNT(*) FROM jobs WHERE state=? AND "
+      "started_ms > 0 AND id IN (SELECT tj.job_id FROM trial_jobs tj JOIN trials t ON "
+      "t.id = tj.trial_id WHERE t.sweep_id=?)");
+  query.Bind(1, int64_t{v1::JOB_STATE_SUCCEEDED}).Bind(2, sweep_id);
+  STITCHLAB_RETURN_IF_ERROR(query.Step().status());
+  return RunTimes{query.Real(0), query.Int(1)};
+}
+
 absl::StatusOr<bool> SweepStore::UsedElsewhere(const std::string& job_id, int64_t sweep_id) {
   Statement query = db_->Prepare(
       "SELECT 1 FROM trial_jobs tj JOIN trials t ON t.id = tj.trial_id JOIN sweeps s ON "

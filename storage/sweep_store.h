@@ -28,6 +28,15 @@ class SweepStore {
   absl::StatusOr<std::vector<int64_t>> Newest(int limit);
   absl::StatusOr<std::vector<v1::Trial>> Trials(int64_t sweep_id);
   absl::StatusOr<std::vector<std::string>> JobIds(int64_t sweep_id);
+  // Ids of the sweep's jobs in `state`, oldest first, at most `limit`.
+  absl::StatusOr<std::vector<std::string>> JobIdsInState(int64_t sweep_id, v1::JobState state,
+                                                         int limit);
+  // Mean run time (lease to success) of the sweep's succeeded jobs, and how many there are.
+  struct RunTimes {
+    double mean_ms = 0;
+    int64_t count = 0;
+  };
+  absl::StatusOr<RunTimes> SucceededRunTimes(int64_t sweep_id);
   // True if a sweep other than `sweep_id`, and not cancelled, uses the job.
   absl::StatusOr<bool> UsedElsewhere(const std::string& job_id, int64_t sweep_id);
 

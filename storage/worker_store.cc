@@ -41,6 +41,15 @@ absl::Status WorkerStore::Touch(const std::string& id, int64_t now_ms,
   return absl::OkStatus();
 }
 
+absl::Status WorkerStore::TouchIdle(const std::string& id, int64_t now_ms, int64_t interval_ms) {
+  Statement query = db_->Prepare("SELECT last_seen_ms FROM workers WHERE id=?");
+  query.Bind(1, id);
+  STITCHLAB_ASSIGN_OR_RETURN(bool found, query.Step());
+  if (!found) return absl::NotFoundError(absl::StrCat("worker_id: '", id, "' is not registered"));
+  if (now_ms - query.Int(0) < interval_ms) return absl::OkStatus();
+  return Touch(id, now_ms, "");
+}
+
 absl::StatusOr<std::vector<v1::WorkerInfo>> WorkerStore::List() {
   Statement query = db_->Prepare(
       "SELECT id, name, host, threads, registered_ms, last_seen_ms, current_job, jobs_done "

@@ -20,6 +20,9 @@ class WorkerStore {
   // NOT_FOUND for an id that never registered.
   absl::Status Touch(const std::string& id, int64_t now_ms, const std::string& current_job,
                      int jobs_finished = 0);
+  // As Touch for an idle worker, but writes only when last_seen is older than `interval_ms`, so
+  // idle polling does not become a stream of writes.
+  absl::Status TouchIdle(const std::string& id, int64_t now_ms, int64_t interval_ms);
   absl::StatusOr<std::vector<v1::WorkerInfo>> List();
 
  private:

@@ -13,8 +13,8 @@
 namespace stitchlab {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::Cluster;
+using ::testing::HasSubstr;
 
 class CliTest : public ::testing::Test {
  protected:
@@ -88,8 +88,8 @@ TEST_F(CliTest, BadInputGetsClearErrorsAndExitCodes) {
   EXPECT_THAT(out, HasSubstr("--state: 'sleeping'"));
 
   // A sweep whose job fails for good: watch ends with exit code 3 and names the failure.
-  const std::string failing = Write(
-      "fail.yaml", "name: doomed\nstages:\n  p: {kind: probe, fail_permanently: true}\n");
+  const std::string failing =
+      Write("fail.yaml", "name: doomed\nstages:\n  p: {kind: probe, fail_permanently: true}\n");
   EXPECT_EQ(cluster_.RunCli({"sweep", "submit", failing, "--watch"}, &out), 3) << out;
   EXPECT_THAT(out, HasSubstr("told to fail permanently"));
 }
@@ -125,7 +125,8 @@ TEST(DemoTest, DemoRunsTheProbeSweepAndPrintsTheTable) {
   EXPECT_THAT(out, HasSubstr("sweep 1 succeeded: 6/6 succeeded"));
   EXPECT_THAT(out, HasSubstr("database: " + dir.File("demo") + "/demo-"));
   int rows = 0;
-  for (size_t at = out.find("  probe  "); at != std::string::npos; at = out.find("  probe  ", at + 1)) {
+  for (size_t at = out.find("  probe  "); at != std::string::npos;
+       at = out.find("  probe  ", at + 1)) {
     ++rows;
   }
   EXPECT_EQ(rows, 6) << out;

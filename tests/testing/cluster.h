@@ -45,7 +45,8 @@ class Cluster {
 
   // Runs the `stitchlab` CLI to completion; returns its exit code and fills `output` with its
   // stdout and stderr.
-  int RunCli(std::vector<std::string> args, std::string* output, const std::string& token = kUserToken) {
+  int RunCli(std::vector<std::string> args, std::string* output,
+             const std::string& token = kUserToken) {
     std::vector<std::string> argv = {STITCHLAB_CLI, "--coordinator", address_, "--token", token};
     argv.insert(argv.end(), args.begin(), args.end());
     const std::string log = dir_.File("cli-" + std::to_string(++cli_runs_) + ".log");

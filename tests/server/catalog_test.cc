@@ -1,0 +1,76 @@
+#include "server/catalog.h"
+
+#include "gtest/gtest.h"
+#include "server/scheduler.h"
+#include "testing/sweeps.h"
+#include "testing/temp_dir.h"
+
+namespace stitchlab::server {
+namespace {
+
+class CatalogTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    db_ = *storage::Database::Open(dir_.File("c.db"));
+    scheduler_ = std::make_unique<Scheduler>(db_.get(), &clock_);
+    catalog_ = std::make_unique<Catalog>(db_.get());
+    v1::RegisterRequest request;
+    worker_ = *scheduler_->RegisterWorker(request);
+  }
+  testing::TempDir dir_;
+  FakeClock clock_;
+  std::unique_ptr<storage::Database> db_;
+  std::unique_ptr<Scheduler> scheduler_;
+  std::unique_ptr<Catalog> catalog_;
+  std::string worker_;
+};
+
+TEST_F(CatalogTest, StatusCountsJobsListsRunningOnesAndEstimatesTimeLeft) {
+  v1::SweepSpec spec = testing::Sweep("eta", {testing::ProbeStage("p", 0)}, 4);
+  for (int t = 0; t < 4; ++t) {
+    spec.mutable_trials(t)
+        ->mutable_stages(0)
+        ->mutable_spec()
+        ->mutable_probe()
+        ->mutable_probe()
+        ->set_seed(t + 1);
+    (*spec.mutable_trials(t)->mutable_params())["p.seed"] = std::to_string(t + 1);
+  }
+  ASSERT_TRUE(scheduler_->Submit(spec).ok());
+  auto first = *scheduler_->Lease(worker_, {});
+  clock_.AdvanceMs(10'000);  // the first job takes 10 s.
+  v1::JobResult result;
+  (*result.mutable_values())["completion"] = 0.5;
+  ASSERT_TRUE(
+      scheduler_->Complete(first->job().id(), first->job().lease().token(), {}, result).ok());
+  auto second = *scheduler_->Lease(worker_, {});
+  v1::Progress progress;
+  progress.set_eta_seconds(3);
+  ASSERT_TRUE(
+      scheduler_->Heartbeat(worker_, second->job().id(), second->job().lease().token(), progress)
+          .ok());
+
+  auto status = catalog_->Status("eta");
+  ASSERT_TRUE(status.ok()) << status.status();
+  EXPECT_EQ(status->sweep().counts().total(), 4);
+  EXPECT_EQ(status->sweep().counts().succeeded(), 1);
+  EXPECT_EQ(status->sweep().counts().leased(), 1);
+  EXPECT_EQ(status->sweep().counts().ready(), 2);
+  EXPECT_FALSE(status->sweep().done());
+  ASSERT_EQ(status->active_jobs_size(), 1);
+  EXPECT_EQ(status->active_jobs(0).id(), second->job().id());
+  // 3 s left on the running job, plus 2 waiting jobs at the 10 s mean on 1 running slot.
+  EXPECT_DOUBLE_EQ(status->eta_seconds(), 23.0);
+
+  auto results = catalog_->Results("eta");
+  ASSERT_TRUE(results.ok());
+  ASSERT_EQ(results->rows_size(), 1);
+  EXPECT_EQ(results->rows(0).job_id(), first->job().id());
+  // The row carries the parameters of the trial whose job it is.
+  EXPECT_EQ(results->rows(0).params().at("p.seed"),
+            std::to_string(first->job().spec().probe().probe().seed()));
+  EXPECT_DOUBLE_EQ(results->rows(0).values().at("completion"), 0.5);
+}
+
+}  // namespace
+}  // namespace stitchlab::server
