@@ -27,13 +27,14 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 include_directories(${PROJECT_SOURCE_DIR})
 
 # Dependency order: common ← proto ← storage ← server; proto ← worker; proto ← client.
-# deploy/ and docs/ hold scripts and text; sim/ gets its library with the task suite.
+# sim/ (Bullet tasks, metrics) depends on nothing of ours; deploy/ and docs/ hold scripts and text.
 add_subdirectory(common)
 add_subdirectory(proto)
 add_subdirectory(storage)
 add_subdirectory(server)
 add_subdirectory(worker)
 add_subdirectory(client)
+add_subdirectory(sim)
 if(STITCHLAB_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -1,6 +1,7 @@
 // stitchlab-bench: performance figures printed as medians. `stitchlab-bench queue`.
 #include "CLI/CLI.hpp"
 #include "bench/queue_bench.h"
+#include "bench/sim_bench.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"stitchlab-bench: benchmarks"};
@@ -12,6 +13,11 @@ int main(int argc, char** argv) {
   q->add_option("--repetitions", queue.repetitions, "runs per figure")->check(CLI::PositiveNumber);
   q->add_option("--blob-mib", queue.blob_mib, "blob size")->check(CLI::Range(1, 1024));
   q->callback([&] { code = stitchlab::bench::RunQueueBench(queue); });
+  stitchlab::bench::SimBenchOptions sim;
+  auto* s = app.add_subcommand("sim", "simulation steps per second (one core)");
+  s->add_option("--rollouts", sim.rollouts, "rollouts per run")->check(CLI::PositiveNumber);
+  s->add_option("--repetitions", sim.repetitions, "runs per figure")->check(CLI::PositiveNumber);
+  s->callback([&] { code = stitchlab::bench::RunSimBench(sim); });
   CLI11_PARSE(app, argc, argv);
   return code;
 }

@@ -9,6 +9,7 @@ packages=(
   libsqlite3-dev libssl-dev libabsl-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libbullet-dev libcairo2-dev
 )
 
 missing=()

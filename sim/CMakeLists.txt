@@ -1,0 +1,18 @@
+# The tasks of the study in Bullet, their demonstrators and controllers, and the novelty metrics.
+# Knows nothing of gRPC, SQLite or LibTorch.
+find_package(Bullet REQUIRED)
+
+add_library(stitchlab_metrics
+  confidence.cc
+  metrics.cc
+  primitive_set.cc
+)
+target_link_libraries(stitchlab_metrics PUBLIC absl::status absl::statusor absl::strings)
+
+add_library(stitchlab_sim
+  maze.cc
+  maze_world.cc
+)
+target_include_directories(stitchlab_sim PUBLIC ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+target_link_libraries(stitchlab_sim PUBLIC stitchlab_metrics BulletCollision LinearMath
+  absl::status absl::statusor absl::strings)

@@ -1,0 +1,26 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace stitchlab::sim {
+
+// A state trajectory, row-major [length, state_dim]. A value type.
+struct Trajectory {
+  int state_dim = 0;
+  std::vector<float> states;
+
+  int length() const { return state_dim == 0 ? 0 : static_cast<int>(states.size()) / state_dim; }
+  const float* state(int t) const { return states.data() + static_cast<size_t>(t) * state_dim; }
+  void Append(const float* state) { states.insert(states.end(), state, state + state_dim); }
+};
+
+// What executing a plan (or a demonstration) produced in the simulator.
+struct Rollout {
+  Trajectory executed;
+  bool survived = true;    // false: the agent was killed (e.g. stayed inside a maze block).
+  bool succeeded = false;  // the task's goal was reached alive.
+  std::vector<int32_t> primitives;  // sorted, unique primitive ids (see the task's docs).
+};
+
+}  // namespace stitchlab::sim
