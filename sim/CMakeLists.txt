@@ -11,6 +11,7 @@ target_link_libraries(stitchlab_metrics PUBLIC absl::status absl::statusor absl:
 
 add_library(stitchlab_sim
   maze.cc
+  maze_gc.cc
   maze_world.cc
 )
 target_include_directories(stitchlab_sim PUBLIC ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})

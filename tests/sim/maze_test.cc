@@ -76,6 +76,15 @@ TEST(MazeTest, SameSeedSameBytesOtherSeedOtherRoutes) {
   EXPECT_NE(routes_a, routes_c);
 }
 
+TEST(MazeTest, FiftyDemonstrationsCoverAboutFortyPathsAsReleased) {
+  // Released: about 42 distinct paths of the 252 appear among 50 demonstrations.
+  Maze maze = MakeMaze(5);
+  std::set<std::vector<int32_t>> paths;
+  for (const Rollout& demo : maze.Demonstrate(50, /*seed=*/0)) paths.insert(demo.primitives);
+  EXPECT_GE(paths.size(), 38u);
+  EXPECT_LE(paths.size(), 48u);
+}
+
 TEST(MazeTest, PlanCuttingTheCornerKillsTheAgent) {
   Maze maze = MakeMaze(5);
   // Straight diagonal from start to goal: through the blocks.
