@@ -1,6 +1,8 @@
 # The tasks of the study in Bullet, their demonstrators and controllers, and the novelty metrics.
 # Knows nothing of gRPC, SQLite or LibTorch.
 find_package(Bullet REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_library(stitchlab_metrics
   confidence.cc
@@ -12,8 +14,10 @@ target_link_libraries(stitchlab_metrics PUBLIC absl::status absl::statusor absl:
 add_library(stitchlab_sim
   maze.cc
   maze_gc.cc
+  maze_render.cc
   maze_world.cc
 )
 target_include_directories(stitchlab_sim PUBLIC ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
 target_link_libraries(stitchlab_sim PUBLIC stitchlab_metrics BulletCollision LinearMath
+  PkgConfig::CAIRO
   absl::status absl::statusor absl::strings)
