@@ -51,3 +51,12 @@ stitchlab_test(maze_gc_test sim/maze_gc_test.cc)
 target_link_libraries(maze_gc_test PRIVATE stitchlab_sim)
 stitchlab_test(maze_render_test sim/maze_render_test.cc)
 target_link_libraries(maze_render_test PRIVATE stitchlab_sim)
+
+# Planner tests: LibTorch translation units reuse the planner library's precompiled header.
+function(stitchlab_planner_test name source)
+  stitchlab_test(${name} ${source})
+  target_link_libraries(${name} PRIVATE stitchlab_planner)
+  target_precompile_headers(${name} REUSE_FROM stitchlab_planner)
+endfunction()
+include(worker/planner/models.cmake)
+include(worker/planner/diffusion.cmake)

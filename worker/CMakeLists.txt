@@ -1,3 +1,5 @@
+add_subdirectory(planner)
+
 # The worker: lease loop, job sessions (heartbeats, fenced writes), runners by job kind.
 add_library(stitchlab_worker
   job_session.cc

@@ -1,0 +1,18 @@
+#pragma once
+
+#include "worker/planner/torch.h"
+
+namespace stitchlab::planner {
+
+// A network of the study: maps a noisy trajectory x [batch, horizon, state_dim] and a diffusion
+// time t [batch] (a float: the continuous time in (0, 1], or the discrete step index as a
+// float) to a tensor of x's shape (predicted noise or clean trajectory, by the diffusion
+// config). Implementations are torch::nn modules; one instance is used by one thread at a time.
+class DenoiserImpl : public torch::nn::Module {
+ public:
+  virtual torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& t) = 0;
+  // Receptive field along the horizon in states (1 + Σ 2(k−1) for Eq-Net), 0 when unbounded.
+  virtual int64_t receptive_field() const { return 0; }
+};
+
+}  // namespace stitchlab::planner
