@@ -10,6 +10,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libbullet-dev libcairo2-dev
+  libtorch-dev libopenblas0-openmp
 )
 
 missing=()
