@@ -19,15 +19,18 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/demo_sweep.inc "R\"yaml(${DEMO_SWEEP_TEXT
 add_library(stitchlab_client
   child_process.cc
   cli_context.cc
+  dataset_commands.cc
   demo.cc
   job_commands.cc
+  npz_writer.cc
   progress_view.cc
   result_filter.cc
   sweep_commands.cc
   table.cc
 )
 target_include_directories(stitchlab_client PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(stitchlab_client PUBLIC stitchlab_sweep stitchlab_proto gRPC::grpc++
+find_package(ZLIB REQUIRED)
+target_link_libraries(stitchlab_client PUBLIC stitchlab_sweep stitchlab_proto gRPC::grpc++ ZLIB::ZLIB
   absl::time absl::str_format)
 
 add_executable(stitchlab main.cc)

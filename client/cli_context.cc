@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "absl/strings/str_cat.h"
+#include "proto/blob_stream.h"
 
 namespace stitchlab::client {
 
@@ -13,6 +14,17 @@ absl::StatusOr<std::unique_ptr<v1::UserService::Stub>> CliContext::Stub() const 
   absl::StatusOr<std::shared_ptr<grpc::Channel>> made = MakeChannel(channel);
   if (!made.ok()) return made.status();
   return v1::UserService::NewStub(*made);
+}
+
+absl::StatusOr<std::string> CliContext::FetchBlob(const std::string& digest) const {
+  auto stub = Stub();
+  if (!stub.ok()) return stub.status();
+  grpc::ClientContext context;
+  Prepare(&context, 0);
+  v1::GetBlobRequest request;
+  request.set_digest(digest);
+  auto reader = (*stub)->GetBlob(&context, request);
+  return ReadBlobStream(reader.get(), digest);
 }
 
 int ReportError(const absl::Status& status) {

@@ -15,6 +15,8 @@ struct CliContext {
   std::string format = "table";  // table | csv | json
 
   absl::StatusOr<std::unique_ptr<v1::UserService::Stub>> Stub() const;
+  // Downloads a blob from the coordinator and verifies its digest.
+  absl::StatusOr<std::string> FetchBlob(const std::string& digest) const;
   // A context with the token and a deadline (0: none, for streams).
   void Prepare(grpc::ClientContext* context, int64_t deadline_ms = 30'000) const {
     PrepareContext(context, channel.token, deadline_ms);

@@ -24,5 +24,7 @@ int Results(const CliContext& cli, const std::string& sweep, const std::string& 
             const std::string& order_by);
 int BlobGet(const CliContext& cli, const std::string& digest, const std::string& out_path);
 int Workers(const CliContext& cli);
+// Downloads a dataset blob (a collect job's output) and writes it as NumPy .npz.
+int DatasetExport(const CliContext& cli, const std::string& digest, const std::string& out_path);
 
 }  // namespace stitchlab::client

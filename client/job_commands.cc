@@ -8,7 +8,6 @@
 #include "client/result_filter.h"
 #include "client/table.h"
 #include "google/protobuf/util/json_util.h"
-#include "proto/blob_stream.h"
 #include "proto/names.h"
 
 namespace stitchlab::client {
@@ -201,14 +200,7 @@ int Results(const CliContext& cli, const std::string& sweep, const std::string& 
 }
 
 int BlobGet(const CliContext& cli, const std::string& digest, const std::string& out_path) {
-  auto stub = cli.Stub();
-  if (!stub.ok()) return ReportError(stub.status());
-  grpc::ClientContext context;
-  cli.Prepare(&context, 0);
-  v1::GetBlobRequest request;
-  request.set_digest(digest);
-  auto reader = (*stub)->GetBlob(&context, request);
-  absl::StatusOr<std::string> data = ReadBlobStream(reader.get(), digest);
+  absl::StatusOr<std::string> data = cli.FetchBlob(digest);
   if (!data.ok()) return ReportError(data.status());
   std::ofstream out(out_path, std::ios::binary);
   out.write(data->data(), static_cast<std::streamsize>(data->size()));

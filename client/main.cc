@@ -94,6 +94,17 @@ int main(int argc, char** argv) {
 
   app.add_subcommand("workers", "registered workers")->callback([&] { code = Workers(cli); });
 
+  auto* dataset = app.add_subcommand("dataset", "datasets of collect jobs");
+  dataset->require_subcommand(1);
+  auto* dataset_export = dataset->add_subcommand("export", "write a dataset blob as NumPy .npz");
+  dataset_export->add_option("DIGEST", digest, "the collect job's dataset output")->required();
+  dataset_export->add_option("-o,--output", out, "the .npz file to write")->required();
+  std::string npz_format = "npz";
+  dataset_export->add_option("--format", npz_format, "file format")
+      ->check(CLI::IsMember({"npz"}))
+      ->capture_default_str();
+  dataset_export->callback([&] { code = DatasetExport(cli, digest, out); });
+
   DemoOptions demo;
   auto* demo_cmd = app.add_subcommand("demo", "run the demo sweep on a local coordinator + worker");
   demo_cmd->add_option("--dir", demo.dir, "where the database and logs go")->capture_default_str();

@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libbullet-dev libcairo2-dev
   libtorch-dev libopenblas0-openmp
+  python3-numpy
 )
 
 missing=()

@@ -2,6 +2,7 @@
 # files) and the coordinator (every submitted spec) apply.
 set(STITCHLAB_PROTOS
   stitchlab/v1/config.proto
+  stitchlab/v1/dataset.proto
   stitchlab/v1/job.proto
   stitchlab/v1/sweep.proto
   stitchlab/v1/service.proto
