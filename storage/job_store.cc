@@ -162,24 +162,12 @@ absl::StatusOr<std::optional<std::string>> JobStore::NextReady(
   return query.Text(0);
 }
 
-namespace {
-absl::StatusOr<std::vector<std::string>> Column(Statement& query) {
-  std::vector<std::string> ids;
-  for (;;) {
-    STITCHLAB_ASSIGN_OR_RETURN(bool more, query.Step());
-    if (!more) break;
-    ids.push_back(query.Text(0));
-  }
-  return ids;
-}
-}  // namespace
-
 absl::StatusOr<std::vector<std::string>> JobStore::ExpiredLeases(int64_t now_ms) {
   Statement query =
       db_->Prepare("SELECT id FROM jobs WHERE state = 3 AND lease_expires_ms<=? ORDER BY 1");
   static_assert(v1::JOB_STATE_LEASED == 3, "the partial index jobs_leased names state 3");
   query.Bind(1, now_ms);
-  return Column(query);
+  return query.TextColumn();
 }
 
 absl::StatusOr<std::optional<int64_t>> JobStore::NextBackoffEnd(int64_t now_ms) {
@@ -194,13 +182,13 @@ absl::StatusOr<std::optional<int64_t>> JobStore::NextBackoffEnd(int64_t now_ms) 
 absl::StatusOr<std::vector<std::string>> JobStore::ChildIds(const std::string& id) {
   Statement query = db_->Prepare("SELECT job_id FROM job_deps WHERE parent_id=? ORDER BY 1");
   query.Bind(1, id);
-  return Column(query);
+  return query.TextColumn();
 }
 
 absl::StatusOr<std::vector<std::string>> JobStore::WithState(v1::JobState state, int limit) {
   Statement query = db_->Prepare("SELECT id FROM jobs WHERE state=? ORDER BY created_ms LIMIT ?");
   query.Bind(1, int64_t{state}).Bind(2, int64_t{limit});
-  return Column(query);
+  return query.TextColumn();
 }
 
 absl::Status JobStore::SetOutputs(const std::string& id,

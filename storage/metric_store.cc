@@ -40,13 +40,7 @@ absl::StatusOr<std::vector<v1::MetricPoint>> MetricStore::Series(const std::stri
 absl::StatusOr<std::vector<std::string>> MetricStore::Keys(const std::string& job_id) {
   Statement query = db_->Prepare("SELECT DISTINCT key FROM metrics WHERE job_id=? ORDER BY key");
   query.Bind(1, job_id);
-  std::vector<std::string> keys;
-  for (;;) {
-    STITCHLAB_ASSIGN_OR_RETURN(bool more, query.Step());
-    if (!more) break;
-    keys.push_back(query.Text(0));
-  }
-  return keys;
+  return query.TextColumn();
 }
 
 }  // namespace stitchlab::storage

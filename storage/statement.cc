@@ -54,6 +54,17 @@ absl::Status Statement::Run() {
   return absl::OkStatus();
 }
 
+absl::StatusOr<std::vector<std::string>> Statement::TextColumn() {
+  std::vector<std::string> values;
+  for (;;) {
+    absl::StatusOr<bool> more = Step();
+    if (!more.ok()) return more.status();
+    if (!*more) break;
+    values.push_back(Text(0));
+  }
+  return values;
+}
+
 std::string Statement::Text(int column) const {
   const unsigned char* text = sqlite3_column_text(stmt_, column);
   if (text == nullptr) return "";

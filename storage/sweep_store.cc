@@ -156,13 +156,7 @@ absl::StatusOr<std::vector<std::string>> SweepStore::JobIds(int64_t sweep_id) {
       "SELECT DISTINCT tj.job_id FROM trial_jobs tj JOIN trials t ON t.id = tj.trial_id "
       "WHERE t.sweep_id=? ORDER BY 1");
   query.Bind(1, sweep_id);
-  std::vector<std::string> ids;
-  for (;;) {
-    STITCHLAB_ASSIGN_OR_RETURN(bool more, query.Step());
-    if (!more) break;
-    ids.push_back(query.Text(0));
-  }
-  return ids;
+  return query.TextColumn();
 }
 
 absl::StatusOr<std::vector<std::string>> SweepStore::JobIdsInState(int64_t sweep_id,
@@ -171,13 +165,7 @@ absl::StatusOr<std::vector<std::string>> SweepStore::JobIdsInState(int64_t sweep
       "SELECT id FROM jobs WHERE state=? AND id IN (SELECT tj.job_id FROM trial_jobs tj JOIN "
       "trials t ON t.id = tj.trial_id WHERE t.sweep_id=?) ORDER BY created_ms, id LIMIT ?");
   query.Bind(1, int64_t{state}).Bind(2, sweep_id).Bind(3, int64_t{limit});
-  std::vector<std::string> ids;
-  for (;;) {
-    STITCHLAB_ASSIGN_OR_RETURN(bool more, query.Step());
-    if (!more) break;
-    ids.push_back(query.Text(0));
-  }
-  return ids;
+  return query.TextColumn();
 }
 
 absl::StatusOr<SweepStore::RunTimes> SweepStore::SucceededRunTimes(int64_t sweep_id) {
