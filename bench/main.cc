@@ -1,5 +1,6 @@
 // stitchlab-bench: performance figures printed as medians. `stitchlab-bench queue`.
 #include "CLI/CLI.hpp"
+#include "bench/planner_bench.h"
 #include "bench/queue_bench.h"
 #include "bench/sim_bench.h"
 
@@ -18,6 +19,11 @@ int main(int argc, char** argv) {
   s->add_option("--rollouts", sim.rollouts, "rollouts per run")->check(CLI::PositiveNumber);
   s->add_option("--repetitions", sim.repetitions, "runs per figure")->check(CLI::PositiveNumber);
   s->callback([&] { code = stitchlab::bench::RunSimBench(sim); });
+  stitchlab::bench::PlannerBenchOptions planner;
+  auto* p = app.add_subcommand("planner", "model train steps/s and denoiser calls/s");
+  p->add_option("--repetitions", planner.repetitions, "runs per figure")
+      ->check(CLI::PositiveNumber);
+  p->callback([&] { code = stitchlab::bench::RunPlannerBench(planner); });
   CLI11_PARSE(app, argc, argv);
   return code;
 }

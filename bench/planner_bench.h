@@ -1,0 +1,18 @@
+#pragma once
+
+namespace stitchlab::bench {
+
+struct PlannerBenchOptions {
+  int repetitions = 5;    // timed runs per figure (after one warm-up).
+  int train_steps = 3;    // optimiser steps per timed run.
+  int forward_calls = 5;  // denoiser calls per timed run.
+};
+
+// Prints, for U-Net (64, ×1,2,4,8), DiT (256×8, 4 heads, E 128) and Eq-Net (256/15/10) at
+// state_dim 2 and horizon 128: train steps/s (forward + backward + AdamW, ε-prediction, batch
+// 64) and denoiser forward calls/s at batch 50 under InferenceMode, with 1 and 2 threads; each
+// the median of `repetitions` runs, with the Python reference's figures beside them. Returns the
+// exit code.
+int RunPlannerBench(const PlannerBenchOptions& options);
+
+}  // namespace stitchlab::bench

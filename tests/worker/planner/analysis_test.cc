@@ -1,0 +1,115 @@
+#include <cairo.h>
+
+#include "gtest/gtest.h"
+#include "testing/temp_dir.h"
+#include "worker/planner/analysis/heatmap_png.h"
+#include "worker/planner/analysis/receptive_field.h"
+#include "worker/planner/models/model_factory.h"
+
+namespace stitchlab::planner {
+namespace {
+
+std::shared_ptr<DenoiserImpl> Model(Architecture architecture, Padding padding, int64_t horizon) {
+  ModelOptions options;
+  options.architecture = architecture;
+  options.eqnet.channels = 16;
+  options.eqnet.depth = 3;
+  options.eqnet.kernel_expansion_rate = 2;
+  options.eqnet.padding = padding;
+  options.unet.model_dim = 8;
+  options.unet.dim_mults = {1, 2};
+  auto model = MakeDenoiser(options, /*state_dim=*/2, horizon);
+  EXPECT_TRUE(model.ok()) << model.status();
+  return *model;
+}
+
+Sampler FewStepSampler() {
+  SamplerOptions options;
+  options.steps = 4;
+  options.temperature = 1;
+  return *Sampler::Create(*Diffusion::Create({}), options);
+}
+
+TEST(CentredMassWindowTest, GrowsSymmetricallyUntilItHoldsTheMass) {
+  // Mass 1 at the centre and 1 at distance 2 on one side: half the mass needs only the centre.
+  EXPECT_EQ(CentredMassWindow(torch::tensor({0., 0., 1., 0., 1.}), 2, 0.5), 1);
+  EXPECT_EQ(CentredMassWindow(torch::tensor({0., 0., 1., 0., 1.}), 2, 0.75), 5);
+  EXPECT_EQ(CentredMassWindow(torch::tensor({1., 1., 1., 1., 1., 1., 1.}), 3, 0.5), 5);
+  EXPECT_EQ(CentredMassWindow(torch::zeros({5}), 2, 0.5), 1);
+}
+
+TEST(ReceptiveFieldTest, EqNetGradientVanishesBeyondItsFieldAndUNetsDoesNot) {
+  torch::manual_seed(0);
+  torch::set_num_threads(1);
+  const int64_t horizon = 64;
+  auto eqnet = Model(Architecture::kEqNet, Padding::kReplicate, horizon);
+  const int64_t radius = (eqnet->receptive_field() - 1) / 2;
+  ASSERT_LT(2 * radius + 1, horizon);
+  ReceptiveFieldOptions options;
+  options.samples = 4;
+  options.horizon = horizon;
+  auto map = MeasureReceptiveField(*eqnet, FewStepSampler(), options);
+  ASSERT_TRUE(map.ok()) << map.status();
+  ASSERT_EQ(map->gradient.sizes(), (std::vector<int64_t>{4, horizon}));
+  ASSERT_EQ(map->window.size(), 4u);
+  for (int64_t s = 0; s < 4; ++s) {
+    for (int64_t j = 0; j < horizon; ++j) {
+      const double g = map->gradient[s][j].item<double>();
+      if (std::abs(j - map->centre) > radius) {
+        EXPECT_EQ(g, 0.0) << "step " << s << " pos " << j;
+      }
+    }
+    EXPECT_GT(map->gradient[s][map->centre].item<double>(), 0);
+    EXPECT_LE(map->window[s], 2 * radius + 1);
+  }
+  EXPECT_GT(map->locality_integral, 0);
+  EXPECT_NEAR(map->locality_mean, map->locality_integral / 4, 1e-12);
+
+  auto unet = Model(Architecture::kUNet, Padding::kZeros, horizon);
+  auto unet_map = MeasureReceptiveField(*unet, FewStepSampler(), options);
+  ASSERT_TRUE(unet_map.ok()) << unet_map.status();
+  const double far =
+      unet_map->gradient.narrow(1, 0, map->centre - radius).abs().sum().item<double>();
+  EXPECT_GT(far, 0);  // the U-Net sees beyond the Eq-Net's field.
+}
+
+TEST(ShiftProbeTest, EqNetWithCircularPaddingIsEquivariantUNetIsNot) {
+  torch::manual_seed(1);
+  torch::set_num_threads(1);
+  ShiftProbeOptions options;  // the appendix's probe: σ² 10, 50 states, shift 40, horizon 128.
+  auto eqnet = Model(Architecture::kEqNet, Padding::kCircular, options.horizon);
+  auto error = ShiftEquivarianceError(*eqnet, options);
+  ASSERT_TRUE(error.ok()) << error.status();
+  EXPECT_LT(*error, 1e-5);
+  auto unet = Model(Architecture::kUNet, Padding::kZeros, options.horizon);
+  auto unet_error = ShiftEquivarianceError(*unet, options);
+  ASSERT_TRUE(unet_error.ok());
+  EXPECT_GT(*unet_error, 1e-2);
+  options.horizon = 64;
+  EXPECT_FALSE(ShiftEquivarianceError(*eqnet, options).ok());
+}
+
+TEST(HeatmapPngTest, WritesAnImageOfTheExpectedSize) {
+  testing::TempDir dir;
+  Heatmap h;
+  h.title = "receptive field";
+  h.x_label = "denoising step";
+  h.y_label = "position";
+  h.columns = 4;
+  h.rows = 8;
+  h.values.assign(32, 0.f);
+  for (int c = 0; c < 4; ++c) h.values[c * 8 + 4] = 1.f;
+  h.window = {1, 3, 3, 5};
+  const std::string path = dir.File("rf.png");
+  ASSERT_TRUE(WriteHeatmapPng(h, path).ok());
+  cairo_surface_t* image = cairo_image_surface_create_from_png(path.c_str());
+  ASSERT_EQ(cairo_surface_status(image), CAIRO_STATUS_SUCCESS);
+  EXPECT_EQ(cairo_image_surface_get_width(image), 70 + 640 + 90);
+  EXPECT_EQ(cairo_image_surface_get_height(image), 50 + 420 + 60);
+  cairo_surface_destroy(image);
+  h.values.pop_back();
+  EXPECT_FALSE(WriteHeatmapPng(h, path).ok());
+}
+
+}  // namespace
+}  // namespace stitchlab::planner

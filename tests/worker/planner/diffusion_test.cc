@@ -1,0 +1,288 @@
+// Tests of worker/planner/diffusion: schedules, the training loss, DDPM/DDIM sampling with
+// inpainting, and the toy two-mode distribution that both samplers must reproduce.
+#include "worker/planner/diffusion/diffusion.h"
+
+#include <cmath>
+#include <memory>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "worker/planner/diffusion/sampler.h"
+#include "worker/planner/diffusion/schedule.h"
+#include "worker/planner/models/denoiser.h"
+#include "worker/planner/models/time_embedding.h"
+#include "worker/planner/torch.h"
+
+namespace stitchlab::planner {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr int64_t kHorizon = 8;
+
+// A small MLP denoiser over the flattened trajectory. `time_scale` spreads the network time over
+// the sinusoidal embedding's frequencies (t ∈ [0, 1] continuous, k ∈ [0, T) discrete).
+class TinyMlp : public DenoiserImpl {
+ public:
+  TinyMlp(int64_t horizon, int64_t dim, double time_scale) : time_scale_(time_scale) {
+    first_ = register_module("first", torch::nn::Linear(horizon * dim + kEmbedding, 128));
+    second_ = register_module("second", torch::nn::Linear(128, 128));
+    out_ = register_module("out", torch::nn::Linear(128, horizon * dim));
+  }
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& t) override {
+    const torch::Tensor embedding = SinusoidalEmbedding(t * time_scale_, kEmbedding, false);
+    torch::Tensor h = torch::cat({x.reshape({x.size(0), -1}), embedding}, 1);
+    h = torch::mish(second_(torch::mish(first_(h))));
+    return out_(h).view_as(x);
+  }
+
+ private:
+  static constexpr int64_t kEmbedding = 32;
+  double time_scale_;
+  torch::nn::Linear first_{nullptr}, second_{nullptr}, out_{nullptr};
+};
+
+std::shared_ptr<TinyMlp> MakeModel(const DiffusionOptions& options) {
+  const double scale = options.form == TimeForm::kContinuous ? 10.0 : 1000.0 / options.train_steps;
+  return std::make_shared<TinyMlp>(kHorizon, 1, scale);
+}
+
+// Constant trajectories at +0.8 with probability 0.3, −0.8 otherwise, plus noise of σ 0.01.
+torch::Tensor TwoModeBatch(int64_t batch, torch::Generator& generator) {
+  const torch::Tensor up = torch::rand({batch, 1, 1}, generator, torch::kFloat32) < 0.3;
+  const torch::Tensor level = torch::where(up, torch::full({1}, 0.8f), torch::full({1}, -0.8f));
+  return level + 0.01 * torch::randn({batch, kHorizon, 1}, generator, torch::kFloat32);
+}
+
+void TrainToy(const Diffusion& diffusion, TinyMlp& model, int64_t steps) {
+  torch::Generator generator = MakeGenerator(7);
+  torch::optim::Adam optimizer(model.parameters(), torch::optim::AdamOptions(2e-3));
+  for (int64_t step = 0; step < steps; ++step) {
+    // Cosine decay: the last steps settle the weights.
+    static_cast<torch::optim::AdamOptions&>(optimizer.param_groups()[0].options())
+        .lr(1e-3 * (1 + std::cos(M_PI * step / steps)));
+    optimizer.zero_grad();
+    diffusion.Loss(model, TwoModeBatch(256, generator), {}, generator).backward();
+    optimizer.step();
+  }
+}
+
+// Fraction of samples near +0.8 (trajectory mean within 0.2 of it). Also expects both modes
+// to appear and at least 95 % of the samples to be near one of them.
+double UpperModeFraction(const torch::Tensor& samples) {
+  const torch::Tensor level = samples.mean({1, 2});
+  const torch::Tensor near_up = (level - 0.8).abs() < 0.2;
+  const torch::Tensor near_down = (level + 0.8).abs() < 0.2;
+  const double on_modes = (near_up | near_down).to(torch::kFloat64).mean().item<double>();
+  const double up = near_up.to(torch::kFloat64).mean().item<double>();
+  EXPECT_GE(on_modes, 0.95) << "samples should sit on one of the two modes";
+  EXPECT_GT(near_up.sum().item<int64_t>(), 0);
+  EXPECT_GT(near_down.sum().item<int64_t>(), 0);
+  return up;
+}
+
+class DiffusionTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    torch::set_num_threads(1);
+    torch::manual_seed(0);
+  }
+};
+
+TEST_F(DiffusionTest, CosineScheduleMatchesClosedForm) {
+  const double s = 0.008;
+  const double expected =
+      std::cos(M_PI / 2 * (0.5 + s) / (1 + s)) / std::cos(M_PI / 2 * s / (1 + s));
+  EXPECT_NEAR(Alpha(Schedule::kCosine, 0.5), expected, 1e-12);
+  EXPECT_NEAR(Alpha(Schedule::kCosine, 0.5), 0.7027400589411691, 1e-12);
+  EXPECT_NEAR(Sigma(Schedule::kCosine, 0.5), 0.7114467018402448, 1e-12);
+  EXPECT_DOUBLE_EQ(Alpha(Schedule::kCosine, 0.0), 1.0);
+  // Clipped at 0.9946: later times share its level, and σ stays below 1.
+  EXPECT_EQ(Alpha(Schedule::kCosine, 1.0), Alpha(Schedule::kCosine, 0.9946));
+  EXPECT_GT(Alpha(Schedule::kCosine, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(MaxTime(Schedule::kCosine), 0.9946);
+}
+
+TEST_F(DiffusionTest, LinearScheduleMatchesVpSde) {
+  const double expected = std::exp(-(0.1 * 1.0 + (20.0 - 0.1) * 1.0 / 2) / 2);
+  EXPECT_NEAR(Alpha(Schedule::kLinear, 1.0), expected, 1e-15);
+  EXPECT_NEAR(Alpha(Schedule::kLinear, 1.0), 0.006571586494929619, 1e-15);
+  const double t = 0.3;
+  EXPECT_NEAR(Alpha(Schedule::kLinear, t), std::exp(-(0.1 * t + 19.9 * t * t / 2) / 2), 1e-15);
+  EXPECT_DOUBLE_EQ(MaxTime(Schedule::kLinear), 1.0);
+}
+
+TEST_F(DiffusionTest, SchedulesPreserveVarianceAndDecrease) {
+  for (Schedule schedule : {Schedule::kCosine, Schedule::kLinear}) {
+    double previous = 1.0 + 1e-9;
+    for (int i = 0; i <= 1000; ++i) {
+      const double t = i / 1000.0;
+      const double alpha = Alpha(schedule, t), sigma = Sigma(schedule, t);
+      EXPECT_NEAR(alpha * alpha + sigma * sigma, 1.0, 1e-12);
+      EXPECT_LE(alpha, previous) << "t " << t;
+      if (t <= 0.99) {
+        EXPECT_LT(alpha, previous) << "t " << t;
+      }
+      previous = alpha;
+    }
+    const torch::Tensor times = torch::linspace(0, 1, 11, torch::kFloat64);
+    const torch::Tensor alphas = Alpha(schedule, times);
+    for (int i = 0; i <= 10; ++i) {
+      EXPECT_NEAR(alphas[i].item<double>(), Alpha(schedule, i / 10.0), 1e-12);
+    }
+  }
+  EXPECT_DOUBLE_EQ(DiscreteTime(0, 100), 1e-3);
+  EXPECT_DOUBLE_EQ(DiscreteTime(99, 100), 1.0);
+}
+
+TEST_F(DiffusionTest, NoiseAndCleanConversionsInvert) {
+  const torch::Tensor x0 = torch::randn({4, kHorizon, 2});
+  const torch::Tensor eps = torch::randn({4, kHorizon, 2});
+  const torch::Tensor alpha = torch::scalar_tensor(0.6, torch::kFloat64);
+  const torch::Tensor sigma = torch::scalar_tensor(0.8, torch::kFloat64);
+  const torch::Tensor x_t = alpha * x0 + sigma * eps;
+  EXPECT_TRUE(torch::allclose(Diffusion::CleanFromNoise(x_t, alpha, sigma, eps), x0, 1e-5, 1e-5));
+  EXPECT_TRUE(torch::allclose(Diffusion::NoiseFromClean(x_t, alpha, sigma, x0), eps, 1e-5, 1e-5));
+}
+
+TEST_F(DiffusionTest, MaskedEntriesAreCleanAndOutOfTheLoss) {
+  for (TimeForm form : {TimeForm::kContinuous, TimeForm::kDiscrete}) {
+    Diffusion diffusion = *Diffusion::Create({.form = form});
+    const torch::Tensor x0 = torch::randn({16, kHorizon, 2});
+    torch::Tensor mask = torch::zeros({1, kHorizon, 2}, torch::kBool);
+    mask.slice(1, 0, 2).fill_(true);
+    torch::Generator generator = MakeGenerator(3);
+    const NoisedBatch batch = diffusion.AddNoise(x0, mask, generator);
+    EXPECT_TRUE(torch::equal(batch.x_t.slice(1, 0, 2), x0.slice(1, 0, 2)));
+    EXPECT_FALSE(torch::equal(batch.x_t.slice(1, 2), x0.slice(1, 2)));
+    // A model that is wildly wrong only on the masked entries has the loss of one that is not.
+    struct Output : DenoiserImpl {
+      explicit Output(torch::Tensor bias) : bias(std::move(bias)) {}
+      torch::Tensor forward(const torch::Tensor& x, const torch::Tensor&) override {
+        return torch::zeros_like(x) + bias;
+      }
+      torch::Tensor bias;
+    };
+    Output plain(torch::zeros({1, kHorizon, 2}));
+    Output wrong(mask.to(torch::kFloat32) * 1000);
+    torch::Generator g1 = MakeGenerator(5), g2 = MakeGenerator(5);
+    const double expected = diffusion.Loss(plain, x0, mask, g1).item<double>();
+    EXPECT_DOUBLE_EQ(diffusion.Loss(wrong, x0, mask, g2).item<double>(), expected);
+    // The noise target has unit variance: the zero model's loss is about 1.
+    EXPECT_NEAR(expected, 1.0, 0.2);
+  }
+}
+
+TEST_F(DiffusionTest, DiscreteFormRejectsMoreStepsThanTrained) {
+  Diffusion discrete = *Diffusion::Create({.form = TimeForm::kDiscrete, .train_steps = 100});
+  absl::StatusOr<Sampler> too_many = Sampler::Create(discrete, {.steps = 101});
+  ASSERT_EQ(too_many.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(too_many.status().message(), HasSubstr("sampler.steps"));
+  EXPECT_THAT(too_many.status().message(), HasSubstr("diffusion.train_steps"));
+  // Exactly T steps visit every grid point once, from k = T − 1 down to 0.
+  absl::StatusOr<Sampler> all = Sampler::Create(discrete, {.steps = 100});
+  ASSERT_TRUE(all.ok()) << all.status();
+  for (int64_t level = 1; level <= 100; ++level) {
+    EXPECT_EQ(all->levels()[level].network_time, level - 1);
+  }
+  EXPECT_EQ(Sampler::Create(discrete, {.steps = 0}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+
+  Diffusion continuous = *Diffusion::Create({});
+  absl::StatusOr<Sampler> many = Sampler::Create(continuous, {.steps = 500, .temperature = 1.0});
+  ASSERT_TRUE(many.ok()) << many.status();
+  EXPECT_DOUBLE_EQ(many->levels()[1].network_time, kMinTime);
+  EXPECT_DOUBLE_EQ(many->levels()[500].network_time, kCosineMaxTime);
+  EXPECT_EQ(many->levels()[0].sigma, 0.0);
+  auto model = MakeModel({});
+  absl::StatusOr<torch::Tensor> samples = many->Sample(*model, 3, kHorizon, 1);
+  ASSERT_TRUE(samples.ok()) << samples.status();
+  EXPECT_EQ(samples->sizes(), (std::vector<int64_t>{3, kHorizon, 1}));
+  EXPECT_TRUE(torch::isfinite(*samples).all().item<bool>());
+}
+
+TEST_F(DiffusionTest, InpaintedEntriesEqualThePriorExactly) {
+  Diffusion diffusion = *Diffusion::Create({});
+  auto model = MakeModel({});
+  torch::Tensor mask = torch::zeros({1, kHorizon, 1}, torch::kBool);
+  mask[0][0][0] = true;
+  mask[0][kHorizon - 1][0] = true;
+  const torch::Tensor prior = torch::randn({5, kHorizon, 1});
+  for (SamplerKind kind : {SamplerKind::kDdpm, SamplerKind::kDdim}) {
+    Sampler sampler = *Sampler::Create(diffusion, {.kind = kind, .steps = 20, .seed = 11});
+    int64_t steps_seen = 0;
+    SampleHooks hooks;
+    hooks.on_step = [&](const SamplerStep& step) {
+      EXPECT_EQ(step.step, steps_seen++);
+      EXPECT_TRUE(torch::equal(step.x_next.select(1, 0), prior.select(1, 0)));
+      return absl::OkStatus();
+    };
+    absl::StatusOr<torch::Tensor> x = sampler.Sample(*model, 5, kHorizon, 1, {mask, prior}, hooks);
+    ASSERT_TRUE(x.ok()) << x.status();
+    EXPECT_EQ(steps_seen, 20);
+    EXPECT_TRUE(torch::equal(x->select(1, 0), prior.select(1, 0)));
+    EXPECT_TRUE(torch::equal(x->select(1, kHorizon - 1), prior.select(1, kHorizon - 1)));
+    EXPECT_FALSE(torch::equal(x->select(1, 3), prior.select(1, 3)));
+  }
+  Sampler sampler = *Sampler::Create(diffusion, {});
+  EXPECT_EQ(sampler.Sample(*model, 5, kHorizon, 1, {mask, torch::zeros({5, 3, 1})}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST_F(DiffusionTest, StepGradientsForReceptiveFieldAnalysis) {
+  Diffusion diffusion = *Diffusion::Create({});
+  auto model = MakeModel({});
+  Sampler sampler = *Sampler::Create(diffusion, {.steps = 5, .seed = 2});
+  const torch::Tensor plain = *sampler.Sample(*model, 2, kHorizon, 1);
+  SampleHooks hooks;
+  hooks.gradients = true;
+  int64_t calls = 0;
+  hooks.on_step = [&](const SamplerStep& step) {
+    EXPECT_TRUE(step.x_t.requires_grad());
+    const torch::Tensor gradient =
+        torch::autograd::grad({step.x_next.select(1, kHorizon / 2).sum()}, {step.x_t})[0];
+    EXPECT_EQ(gradient.sizes(), step.x_t.sizes());
+    EXPECT_GT(gradient.abs().sum().item<double>(), 0.0);
+    ++calls;
+    return absl::OkStatus();
+  };
+  const torch::Tensor traced = *sampler.Sample(*model, 2, kHorizon, 1, {}, hooks);
+  EXPECT_EQ(calls, 5);
+  EXPECT_FALSE(traced.requires_grad());
+  EXPECT_TRUE(torch::allclose(plain, traced, 1e-6, 1e-6)) << "same draws with or without grads";
+  // A failing callback stops sampling with its status.
+  hooks.on_step = [](const SamplerStep&) { return absl::CancelledError("stop"); };
+  EXPECT_EQ(sampler.Sample(*model, 2, kHorizon, 1, {}, hooks).status().code(),
+            absl::StatusCode::kCancelled);
+}
+
+// The toy distribution: 30 % of trajectories at +0.8, 70 % at −0.8. Tolerance: the sampled
+// fraction must be 0.3 ± 0.1 — binomial noise on 400 samples is ±0.023 (1σ), the rest is
+// allowance for model error after a short training run.
+void ExpectTwoModes(const DiffusionOptions& options, int64_t train_steps, int64_t sample_steps) {
+  Diffusion diffusion = *Diffusion::Create(options);
+  auto model = MakeModel(options);
+  TrainToy(diffusion, *model, train_steps);
+  for (SamplerKind kind : {SamplerKind::kDdpm, SamplerKind::kDdim}) {
+    SCOPED_TRACE(kind == SamplerKind::kDdpm ? "DDPM" : "DDIM");
+    Sampler sampler = *Sampler::Create(
+        diffusion, {.kind = kind, .steps = sample_steps, .temperature = 1.0, .seed = 1});
+    const torch::Tensor samples = *sampler.Sample(*model, 400, kHorizon, 1);
+    EXPECT_NEAR(UpperModeFraction(samples), 0.3, 0.1);
+  }
+}
+
+TEST_F(DiffusionTest, NoisePredictionLearnsTwoModes) {
+  ExpectTwoModes({.prediction = Prediction::kNoise}, 2000, 100);
+}
+
+TEST_F(DiffusionTest, CleanPredictionLearnsTwoModesDiscrete) {
+  ExpectTwoModes({.schedule = Schedule::kLinear,
+                  .form = TimeForm::kDiscrete,
+                  .train_steps = 100,
+                  .prediction = Prediction::kClean},
+                 2000, 100);
+}
+
+}  // namespace
+}  // namespace stitchlab::planner

@@ -1,0 +1,60 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "worker/planner/diffusion/sampler.h"
+#include "worker/planner/models/denoiser.h"
+#include "worker/planner/torch.h"
+
+namespace stitchlab::planner {
+
+struct ReceptiveFieldOptions {
+  int64_t samples = 50;  // plans generated (one batch); the map is their mean.
+  int64_t horizon = 64;
+  int64_t state_dim = 2;
+  double mass = 0.5;  // the window holds this fraction of the gradient mass.
+};
+
+// The receptive field of a denoiser during generation (paper §4.4).
+struct ReceptiveFieldMap {
+  // [steps, horizon]: for denoising step s (0 = the first, from noise), the mean over samples of
+  // Σ_d |∂(Σ_d' x_next[centre, d']) / ∂x_t[j, d]| for every position j.
+  torch::Tensor gradient;
+  // Per step: the width of the window centred on the centre that holds `mass` of the step's
+  // gradient mass (odd, 1 … horizon).
+  std::vector<int64_t> window;
+  // The locality measure: Σ over steps of window / horizon (lower is more local); and the same
+  // as a mean over steps, in [0, 1].
+  double locality_integral = 0;
+  double locality_mean = 0;
+  int64_t centre = 0;
+};
+
+// Samples with `sampler` while taking one backward pass per denoising step (autodiff through that
+// step only). The model is left in the mode it had.
+absl::StatusOr<ReceptiveFieldMap> MeasureReceptiveField(DenoiserImpl& model, const Sampler& sampler,
+                                                        const ReceptiveFieldOptions& options);
+
+// The centred window width holding `mass` of `profile`'s total (a 1-D, non-negative tensor).
+int64_t CentredMassWindow(const torch::Tensor& profile, int64_t centre, double mass);
+
+struct ShiftProbeOptions {
+  double patch_variance = 10;  // σ² of the Gaussian patch, in states².
+  int64_t patch_width = 50;    // states the patch covers.
+  int64_t shift = 40;
+  int64_t horizon = 128;
+  int64_t state_dim = 2;
+  double network_time = 0.5;  // the diffusion time the denoiser is run at.
+};
+
+// The appendix's shift-equivariance probe: a zero trajectory with a Gaussian patch, and the same
+// with the patch shifted by `shift` (the two placements centred on the horizon together); the
+// denoiser runs once on each. Returns
+// ‖out_shifted[patch + shift] − out[patch]‖ / ‖out[patch]‖ over the patch's positions (0 for an
+// exactly equivariant network). INVALID_ARGUMENT if the patches do not fit in the horizon.
+absl::StatusOr<double> ShiftEquivarianceError(DenoiserImpl& model,
+                                              const ShiftProbeOptions& options);
+
+}  // namespace stitchlab::planner

@@ -1,0 +1,112 @@
+#include "worker/planner/diffusion/diffusion.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace stitchlab::planner {
+
+absl::StatusOr<Diffusion> Diffusion::Create(const DiffusionOptions& options) {
+  if (options.form == TimeForm::kDiscrete && options.train_steps < 1) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "diffusion.train_steps must be >= 1 in the discrete form, got ", options.train_steps));
+  }
+  Diffusion diffusion(options);
+  if (options.form == TimeForm::kDiscrete) {
+    std::vector<double> alpha, sigma;
+    for (int64_t k = 0; k < options.train_steps; ++k) {
+      const double t = DiscreteTime(k, options.train_steps);
+      alpha.push_back(Alpha(options.schedule, t));
+      sigma.push_back(Sigma(options.schedule, t));
+    }
+    diffusion.grid_alpha_ = torch::tensor(alpha, torch::kFloat64).to(torch::kFloat32);
+    diffusion.grid_sigma_ = torch::tensor(sigma, torch::kFloat64).to(torch::kFloat32);
+  }
+  return diffusion;
+}
+
+NoiseLevel Diffusion::Level(double network_time) const {
+  const double t =
+      options_.form == TimeForm::kDiscrete
+          ? DiscreteTime(static_cast<int64_t>(std::llround(network_time)), options_.train_steps)
+          : network_time;
+  return NoiseLevel{network_time, Alpha(options_.schedule, t), Sigma(options_.schedule, t)};
+}
+
+double Diffusion::MinNetworkTime() const {
+  return options_.form == TimeForm::kDiscrete ? 0.0 : kMinTime;
+}
+
+double Diffusion::MaxNetworkTime() const {
+  return options_.form == TimeForm::kDiscrete ? static_cast<double>(options_.train_steps - 1)
+                                              : MaxTime(options_.schedule);
+}
+
+NoisedBatch Diffusion::AddNoise(const torch::Tensor& x0, const torch::Tensor& mask,
+                                torch::Generator& generator) const {
+  const int64_t batch = x0.size(0);
+  const auto float_options = x0.options().dtype(torch::kFloat32);
+  torch::Tensor network_time, alpha, sigma;
+  if (options_.form == TimeForm::kDiscrete) {
+    const torch::Tensor k =
+        torch::randint(options_.train_steps, {batch}, generator, x0.options().dtype(torch::kLong));
+    network_time = k.to(torch::kFloat32);
+    alpha = grid_alpha_.index_select(0, k);
+    sigma = grid_sigma_.index_select(0, k);
+  } else {
+    const double t_max = MaxTime(options_.schedule);
+    network_time = torch::rand({batch}, generator, float_options) * (t_max - kMinTime) + kMinTime;
+    // α and σ in double: 1 − α² loses most of its digits in float32 near t = 0.
+    const torch::Tensor alpha64 = Alpha(options_.schedule, network_time.to(torch::kFloat64));
+    alpha = alpha64.to(torch::kFloat32);
+    sigma = torch::sqrt(torch::clamp_min(1.0 - alpha64 * alpha64, 0.0)).to(torch::kFloat32);
+  }
+  const torch::Tensor noise = torch::randn(x0.sizes(), generator, float_options);
+  alpha = alpha.view({batch, 1, 1});
+  sigma = sigma.view({batch, 1, 1});
+  torch::Tensor x_t = ApplyMask(alpha * x0 + sigma * noise, mask, x0);
+  return NoisedBatch{x_t, network_time, options_.prediction == Prediction::kNoise ? noise : x0};
+}
+
+torch::Tensor Diffusion::Loss(DenoiserImpl& model, const torch::Tensor& x0,
+                              const torch::Tensor& mask, torch::Generator& generator) const {
+  const NoisedBatch batch = AddNoise(x0, mask, generator);
+  const torch::Tensor error =
+      (model.forward(batch.x_t, batch.network_time) - batch.target).square();
+  if (!mask.defined()) return error.mean();
+  const torch::Tensor keep = torch::logical_not(mask).expand_as(error).to(error.scalar_type());
+  return (error * keep).sum() / keep.sum().clamp_min(1.0);
+}
+
+torch::Tensor Diffusion::CleanFromNoise(const torch::Tensor& x_t, const torch::Tensor& alpha,
+                                        const torch::Tensor& sigma, const torch::Tensor& noise) {
+  return (x_t - sigma * noise) / alpha;
+}
+
+torch::Tensor Diffusion::NoiseFromClean(const torch::Tensor& x_t, const torch::Tensor& alpha,
+                                        const torch::Tensor& sigma, const torch::Tensor& clean) {
+  return (x_t - alpha * clean) / sigma;
+}
+
+std::pair<torch::Tensor, torch::Tensor> Diffusion::CleanAndNoise(
+    const torch::Tensor& x_t, const torch::Tensor& alpha, const torch::Tensor& sigma,
+    const torch::Tensor& prediction) const {
+  if (options_.prediction == Prediction::kNoise) {
+    return {CleanFromNoise(x_t, alpha, sigma, prediction), prediction};
+  }
+  return {prediction, NoiseFromClean(x_t, alpha, sigma, prediction)};
+}
+
+torch::Generator MakeGenerator(uint64_t seed) {
+  return at::make_generator<at::CPUGeneratorImpl>(seed);
+}
+
+torch::Tensor ApplyMask(const torch::Tensor& x, const torch::Tensor& mask,
+                        const torch::Tensor& prior) {
+  if (!mask.defined()) return x;
+  return torch::where(mask, prior, x);
+}
+
+}  // namespace stitchlab::planner

@@ -1,0 +1,99 @@
+#pragma once
+
+#include <cstdint>
+#include <utility>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "worker/planner/diffusion/schedule.h"
+#include "worker/planner/models/denoiser.h"
+#include "worker/planner/torch.h"
+
+namespace stitchlab::planner {
+
+// What the network predicts (SPEC §4): the noise ε (the paper's maze setting) or the clean
+// trajectory x_0 (manipulation; the released maze runs).
+enum class Prediction { kNoise, kClean };
+
+// The diffusion process of a model; stored in its checkpoint.
+struct DiffusionOptions {
+  Schedule schedule = Schedule::kCosine;
+  TimeForm form = TimeForm::kContinuous;
+  int64_t train_steps = 100;  // T of the discrete grid; ignored by the continuous form.
+  Prediction prediction = Prediction::kNoise;
+};
+
+// A noise level of the process: the time value the network is given (t, or k as a float) and
+// the matching α and σ.
+struct NoiseLevel {
+  double network_time = 0;
+  double alpha = 1;
+  double sigma = 0;
+};
+
+// One training example set drawn by Diffusion::AddNoise. Shapes [B, H, D] except
+// network_time [B] (float32).
+struct NoisedBatch {
+  torch::Tensor x_t;           // α x_0 + σ ε, with masked entries equal to x_0.
+  torch::Tensor network_time;  // what the denoiser is given.
+  torch::Tensor target;        // ε or x_0, by the prediction target.
+};
+
+// The VP diffusion process: noising for training, the training loss, and the conversions
+// between ε- and x_0-prediction. Immutable after Create; thread-safe (random draws use the
+// generator passed in, which callers must not share across threads).
+//
+// Masks: a bool tensor broadcastable to the batch [B, H, D], true where an entry is known
+// (inpainted): such entries are given clean to the network and excluded from the loss. An
+// undefined tensor means no mask.
+class Diffusion {
+ public:
+  // InvalidArgumentError naming the field when `train_steps` < 1 in the discrete form.
+  static absl::StatusOr<Diffusion> Create(const DiffusionOptions& options);
+
+  const DiffusionOptions& options() const { return options_; }
+
+  // The level the network sees as `network_time`: t itself (continuous) or grid point k.
+  NoiseLevel Level(double network_time) const;
+  // The trained range of network times: [kMinTime, MaxTime] or [0, T − 1].
+  double MinNetworkTime() const;
+  double MaxNetworkTime() const;
+
+  // Draws t (continuous: U[kMinTime, MaxTime]; discrete: k ~ U{0 … T−1}) and ε per sample
+  // and forms x_t. `x0` is float32 [B, H, D].
+  NoisedBatch AddNoise(const torch::Tensor& x0, const torch::Tensor& mask,
+                       torch::Generator& generator) const;
+
+  // Mean squared error of model(x_t, t) against the target over the unmasked entries (a 0-dim
+  // tensor that carries the graph). Throws c10::Error on shape errors (callers adapt).
+  torch::Tensor Loss(DenoiserImpl& model, const torch::Tensor& x0, const torch::Tensor& mask,
+                     torch::Generator& generator) const;
+
+  // x_0 = (x_t − σ ε) / α and ε = (x_t − α x_0) / σ. α and σ broadcast against x_t (0-dim
+  // tensors, or [B, 1, 1]).
+  static torch::Tensor CleanFromNoise(const torch::Tensor& x_t, const torch::Tensor& alpha,
+                                      const torch::Tensor& sigma, const torch::Tensor& noise);
+  static torch::Tensor NoiseFromClean(const torch::Tensor& x_t, const torch::Tensor& alpha,
+                                      const torch::Tensor& sigma, const torch::Tensor& clean);
+  // {x_0, ε} from a network output under this process's prediction target.
+  std::pair<torch::Tensor, torch::Tensor> CleanAndNoise(const torch::Tensor& x_t,
+                                                        const torch::Tensor& alpha,
+                                                        const torch::Tensor& sigma,
+                                                        const torch::Tensor& prediction) const;
+
+ private:
+  explicit Diffusion(const DiffusionOptions& options) : options_(options) {}
+
+  DiffusionOptions options_;
+  torch::Tensor grid_alpha_, grid_sigma_;  // discrete form: α, σ at the T grid points (float32).
+};
+
+// A CPU generator seeded with `seed`: the planner draws all randomness from generators passed
+// in, never from the global one.
+torch::Generator MakeGenerator(uint64_t seed);
+
+// Replaces the masked entries of `x` with those of `prior` (bitwise). `mask` undefined: `x`.
+torch::Tensor ApplyMask(const torch::Tensor& x, const torch::Tensor& mask,
+                        const torch::Tensor& prior);
+
+}  // namespace stitchlab::planner

@@ -1,0 +1,33 @@
+#include "worker/planner/models/layers.h"
+
+namespace stitchlab::planner {
+
+torch::nn::Conv1d SamePaddedConv1d(int64_t in, int64_t out, int64_t kernel, Padding padding) {
+  auto options = torch::nn::Conv1dOptions(in, out, kernel).stride(1).padding((kernel - 1) / 2);
+  switch (padding) {
+    case Padding::kReplicate:
+      options.padding_mode(torch::kReplicate);
+      break;
+    case Padding::kCircular:
+      options.padding_mode(torch::kCircular);
+      break;
+    case Padding::kZeros:
+      options.padding_mode(torch::kZeros);
+      break;
+  }
+  return torch::nn::Conv1d(options);
+}
+
+ChannelLayerNormImpl::ChannelLayerNormImpl(int64_t channels, double eps)
+    : channels_(channels), eps_(eps) {
+  gain_ = register_parameter("gain", torch::ones({channels}));
+  bias_ = register_parameter("bias", torch::zeros({channels}));
+}
+
+torch::Tensor ChannelLayerNormImpl::forward(const torch::Tensor& x) {
+  // The fused layer_norm over the last axis of the time-major view equals the released
+  // (x − mean) / sqrt(var + eps) · g + b over the channel axis.
+  return torch::layer_norm(x.transpose(1, 2), {channels_}, gain_, bias_, eps_).transpose(1, 2);
+}
+
+}  // namespace stitchlab::planner

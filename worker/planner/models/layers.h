@@ -1,0 +1,35 @@
+#pragma once
+
+#include <cstdint>
+
+#include "worker/planner/torch.h"
+
+namespace stitchlab::planner {
+
+// How a convolution extends the sequence at its ends ("same" padding of (k − 1) / 2 each side).
+enum class Padding {
+  kReplicate,  // repeat the edge state (the paper's Eq-Net).
+  kCircular,   // wrap around: exact equivariance to circular shifts.
+  kZeros,      // zero padding (the U-Net's convolutions).
+};
+
+// A stride-1 Conv1d over [batch, in, horizon] whose output keeps the horizon: kernel `kernel`
+// (odd) with (kernel − 1) / 2 padding of `padding`'s mode each side.
+torch::nn::Conv1d SamePaddedConv1d(int64_t in, int64_t out, int64_t kernel, Padding padding);
+
+// LayerNorm across channels at each time step of x [batch, channels, horizon] (biased variance,
+// eps inside the square root), with a per-channel gain (init 1) and bias (init 0): the released
+// Eq-Net's LayerNorm. Stateless in forward; one thread at a time, as any module.
+class ChannelLayerNormImpl : public torch::nn::Module {
+ public:
+  explicit ChannelLayerNormImpl(int64_t channels, double eps = 1e-5);
+  torch::Tensor forward(const torch::Tensor& x);
+
+ private:
+  int64_t channels_;
+  double eps_;
+  torch::Tensor gain_, bias_;
+};
+TORCH_MODULE(ChannelLayerNorm);
+
+}  // namespace stitchlab::planner

@@ -1,0 +1,122 @@
+#include "worker/planner/models/model_factory.h"
+
+#include <algorithm>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+
+namespace stitchlab::planner {
+namespace {
+
+absl::Status Invalid(const std::string& message) { return absl::InvalidArgumentError(message); }
+
+absl::Status CheckTimeEmbedding(const char* model, int64_t e) {
+  if (e <= 0 || e % 2 != 0) {
+    return Invalid(absl::StrCat(model, ": time_embedding_dim ", e, " must be positive and even"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckEqNet(const EqNetOptions& o, int64_t horizon) {
+  if (o.channels <= 0) return Invalid(absl::StrCat("eqnet: channels ", o.channels, " must be > 0"));
+  if (o.depth < 0) return Invalid(absl::StrCat("eqnet: depth ", o.depth, " must be >= 0"));
+  if (o.kernel_expansion_rate <= 0) {
+    return Invalid(
+        absl::StrCat("eqnet: kernel_expansion_rate ", o.kernel_expansion_rate, " must be > 0"));
+  }
+  if (o.base_kernel <= 0 || o.base_kernel % 2 == 0) {
+    return Invalid(absl::StrCat("eqnet: base_kernel ", o.base_kernel, " must be odd and > 0"));
+  }
+  const std::vector<int64_t> kernels = EqNetKernels(o);
+  const int64_t pad = (*std::max_element(kernels.begin(), kernels.end()) - 1) / 2;
+  if (o.padding == Padding::kCircular && horizon < pad) {
+    return Invalid(absl::StrCat("eqnet: horizon ", horizon, " must be >= the largest padding ", pad,
+                                " for circular padding"));
+  }
+  return CheckTimeEmbedding("eqnet", o.time_embedding_dim);
+}
+
+absl::Status CheckUNet(const UNetOptions& o, int64_t horizon) {
+  if (o.model_dim <= 0 || o.model_dim % 8 != 0) {
+    return Invalid(
+        absl::StrCat("unet: model_dim ", o.model_dim, " must be a positive multiple of 8"));
+  }
+  if (o.dim_mults.empty()) return Invalid("unet: dim_mults must not be empty");
+  for (int64_t m : o.dim_mults) {
+    if (m <= 0) return Invalid(absl::StrCat("unet: dim_mults entry ", m, " must be > 0"));
+  }
+  if (o.kernel_size <= 0 || o.kernel_size % 2 == 0) {
+    return Invalid(absl::StrCat("unet: kernel_size ", o.kernel_size, " must be odd and > 0"));
+  }
+  const int64_t factor = int64_t{1} << (o.dim_mults.size() - 1);
+  if (horizon % factor != 0) {
+    return Invalid(absl::StrCat("unet: horizon ", horizon, " must be divisible by ", factor, " (",
+                                o.dim_mults.size(), " levels)"));
+  }
+  return CheckTimeEmbedding("unet", o.time_embedding_dim);
+}
+
+absl::Status CheckDiT(const DiTOptions& o) {
+  if (o.d_model <= 0 || o.d_model % 2 != 0) {
+    return Invalid(absl::StrCat("dit: d_model ", o.d_model, " must be positive and even"));
+  }
+  if (o.depth < 0) return Invalid(absl::StrCat("dit: depth ", o.depth, " must be >= 0"));
+  if (o.heads <= 0 || o.d_model % o.heads != 0) {
+    return Invalid(absl::StrCat("dit: heads ", o.heads, " must divide d_model ", o.d_model));
+  }
+  return CheckTimeEmbedding("dit", o.time_embedding_dim);
+}
+
+template <typename Options>
+Options WithTimeEmbedding(Options options, const ModelOptions& model) {
+  if (model.time_embedding_dim > 0) options.time_embedding_dim = model.time_embedding_dim;
+  options.integer_time_embedding = model.integer_time_embedding;
+  return options;
+}
+
+}  // namespace
+
+absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeDenoiser(const ModelOptions& options,
+                                                           int64_t state_dim, int64_t horizon) {
+  if (state_dim <= 0) return Invalid(absl::StrCat("model: state_dim ", state_dim, " must be > 0"));
+  if (horizon <= 0) return Invalid(absl::StrCat("model: horizon ", horizon, " must be > 0"));
+  if (options.time_embedding_dim < 0) {
+    return Invalid(absl::StrCat("model: time_embedding_dim ", options.time_embedding_dim,
+                                " must be >= 0 (0: the architecture's default)"));
+  }
+  try {
+    switch (options.architecture) {
+      case Architecture::kEqNet: {
+        const EqNetOptions o = WithTimeEmbedding(options.eqnet, options);
+        if (absl::Status s = CheckEqNet(o, horizon); !s.ok()) return s;
+        return std::static_pointer_cast<DenoiserImpl>(std::make_shared<EqNetImpl>(o, state_dim));
+      }
+      case Architecture::kUNet: {
+        const UNetOptions o = WithTimeEmbedding(options.unet, options);
+        if (absl::Status s = CheckUNet(o, horizon); !s.ok()) return s;
+        return std::static_pointer_cast<DenoiserImpl>(std::make_shared<UNetImpl>(o, state_dim));
+      }
+      case Architecture::kDiT: {
+        const DiTOptions o = WithTimeEmbedding(options.dit, options);
+        if (absl::Status s = CheckDiT(o); !s.ok()) return s;
+        return std::static_pointer_cast<DenoiserImpl>(
+            std::make_shared<DiTImpl>(o, state_dim, horizon));
+      }
+    }
+  } catch (const c10::Error& e) {
+    return absl::InternalError(
+        absl::StrCat("model: LibTorch failed building the network: ", e.what_without_backtrace()));
+  }
+  return Invalid("model: unknown architecture");
+}
+
+int64_t CountParameters(const torch::nn::Module& module) {
+  int64_t count = 0;
+  for (const torch::Tensor& p : module.parameters()) {
+    if (p.requires_grad()) count += p.numel();
+  }
+  return count;
+}
+
+}  // namespace stitchlab::planner

@@ -1,0 +1,39 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "absl/status/statusor.h"
+#include "worker/planner/models/denoiser.h"
+#include "worker/planner/models/dit.h"
+#include "worker/planner/models/eqnet.h"
+#include "worker/planner/models/unet.h"
+
+namespace stitchlab::planner {
+
+enum class Architecture { kEqNet, kUNet, kDiT };
+
+// Which network to build and how. Only the chosen architecture's options are read. The two
+// time-embedding fields apply to whichever is built: time_embedding_dim > 0 replaces the
+// options struct's own E (0 keeps it: 64 for Eq-Net and U-Net, 128 for DiT), and
+// integer_time_embedding replaces its flag.
+struct ModelOptions {
+  Architecture architecture = Architecture::kEqNet;
+  EqNetOptions eqnet;
+  UNetOptions unet;
+  DiTOptions dit;
+  int64_t time_embedding_dim = 0;
+  bool integer_time_embedding = false;
+};
+
+// Builds the denoiser for trajectories [batch, horizon, state_dim], freshly initialised from
+// LibTorch's global generator (seed it with torch::manual_seed for reproducible weights).
+// InvalidArgument, naming the architecture and field, when the options cannot build a network
+// for this horizon (e.g. "unet: horizon 100 must be divisible by 8").
+absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeDenoiser(const ModelOptions& options,
+                                                           int64_t state_dim, int64_t horizon);
+
+// The number of trainable parameter elements of a module.
+int64_t CountParameters(const torch::nn::Module& module);
+
+}  // namespace stitchlab::planner

@@ -1,0 +1,96 @@
+#include "worker/planner/models/unet.h"
+
+#include <algorithm>
+#include <string>
+
+#include "worker/planner/models/time_embedding.h"
+
+namespace stitchlab::planner {
+namespace {
+
+namespace nn = torch::nn;
+
+nn::Sequential ConvBlock(int64_t in, int64_t out, int64_t kernel) {
+  return nn::Sequential(nn::Conv1d(nn::Conv1dOptions(in, out, kernel).padding(kernel / 2)),
+                        nn::GroupNorm(nn::GroupNormOptions(UNetGroups(out), out)), nn::Mish());
+}
+
+}  // namespace
+
+int64_t UNetGroups(int64_t channels) {
+  return std::max<int64_t>(1, std::min<int64_t>(8, channels / 4));
+}
+
+UNetResidualBlockImpl::UNetResidualBlockImpl(int64_t in, int64_t out, int64_t emb_dim,
+                                             int64_t kernel) {
+  block1_ = register_module("block1", ConvBlock(in, out, kernel));
+  block2_ = register_module("block2", ConvBlock(out, out, kernel));
+  emb_linear_ = register_module("emb_linear", nn::Linear(emb_dim, out));
+  if (in != out) residual_ = register_module("residual", nn::Conv1d(in, out, 1));
+}
+
+torch::Tensor UNetResidualBlockImpl::forward(const torch::Tensor& x, const torch::Tensor& emb) {
+  torch::Tensor out = block1_->forward(x) + emb_linear_(torch::mish(emb)).unsqueeze(-1);
+  out = block2_->forward(out);
+  return out + (residual_ ? residual_(x) : x);
+}
+
+UNetImpl::UNetImpl(const UNetOptions& options, int64_t state_dim) : options_(options) {
+  const int64_t md = options.model_dim, k = options.kernel_size;
+  time_first_ = register_module("time_first", nn::Linear(options.time_embedding_dim, 4 * md));
+  time_second_ = register_module("time_second", nn::Linear(4 * md, md));
+  std::vector<int64_t> dims = {state_dim};
+  for (int64_t m : options.dim_mults) dims.push_back(md * m);
+  const size_t levels = options.dim_mults.size();
+  auto add_block = [&](std::vector<UNetResidualBlock>& to, const std::string& name, int64_t in,
+                       int64_t out) {
+    to.push_back(
+        register_module(name + std::to_string(to.size()), UNetResidualBlock(in, out, md, k)));
+  };
+  for (size_t level = 0; level < levels; ++level) {
+    add_block(down_blocks_, "down", dims[level], dims[level + 1]);
+    add_block(down_blocks_, "down", dims[level + 1], dims[level + 1]);
+    if (level + 1 < levels) {
+      downsamples_.push_back(register_module(
+          "downsample" + std::to_string(level),
+          nn::Conv1d(nn::Conv1dOptions(dims[level + 1], dims[level + 1], 3).stride(2).padding(1))));
+    }
+  }
+  add_block(mid_blocks_, "mid", dims[levels], dims[levels]);
+  add_block(mid_blocks_, "mid", dims[levels], dims[levels]);
+  for (size_t level = levels - 1; level >= 1; --level) {  // in_out[1:] reversed.
+    add_block(up_blocks_, "up", 2 * dims[level + 1], dims[level]);
+    add_block(up_blocks_, "up", dims[level], dims[level]);
+    upsamples_.push_back(register_module(
+        "upsample" + std::to_string(upsamples_.size()),
+        nn::ConvTranspose1d(
+            nn::ConvTranspose1dOptions(dims[level], dims[level], 4).stride(2).padding(1))));
+  }
+  final_ = register_module("final", ConvBlock(md, md, 5));
+  final_->push_back(nn::Conv1d(md, state_dim, 1));
+}
+
+torch::Tensor UNetImpl::forward(const torch::Tensor& x, const torch::Tensor& t) {
+  torch::Tensor emb =
+      SinusoidalEmbedding(t, options_.time_embedding_dim, options_.integer_time_embedding);
+  emb = time_second_(torch::mish(time_first_(emb)));
+  torch::Tensor h = x.permute({0, 2, 1});
+  std::vector<torch::Tensor> skips;
+  for (size_t level = 0; level < options_.dim_mults.size(); ++level) {
+    h = down_blocks_[2 * level](h, emb);
+    h = down_blocks_[2 * level + 1](h, emb);
+    skips.push_back(h);
+    if (level < downsamples_.size()) h = downsamples_[level](h);
+  }
+  h = mid_blocks_[1](mid_blocks_[0](h, emb), emb);
+  for (size_t i = 0; i < upsamples_.size(); ++i) {
+    h = torch::cat({h, skips.back()}, 1);
+    skips.pop_back();
+    h = up_blocks_[2 * i](h, emb);
+    h = up_blocks_[2 * i + 1](h, emb);
+    h = upsamples_[i](h);
+  }
+  return final_->forward(h).permute({0, 2, 1});
+}
+
+}  // namespace stitchlab::planner

@@ -1,0 +1,243 @@
+#include "worker/planner/train/trainer.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "absl/strings/str_cat.h"
+
+namespace stitchlab::planner {
+namespace {
+
+absl::Status ValidateOptions(const TrainOptions& options) {
+  const auto bad = [](const char* field, const auto& value, const char* rule) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("train.", field, " must be ", rule, ", got ", value));
+  };
+  if (options.steps < 1) return bad("steps", options.steps, "> 0");
+  if (options.batch_size < 1) return bad("batch_size", options.batch_size, "> 0");
+  if (!(options.learning_rate > 0)) return bad("learning_rate", options.learning_rate, "> 0");
+  if (!(options.weight_decay >= 0)) return bad("weight_decay", options.weight_decay, ">= 0");
+  if (!(options.grad_clip >= 0)) return bad("grad_clip", options.grad_clip, ">= 0");
+  if (!(options.ema_rate >= 0 && options.ema_rate <= 1)) {
+    return bad("ema_rate", options.ema_rate, "in [0, 1]");
+  }
+  if (options.horizon < 1) return bad("horizon", options.horizon, "> 0");
+  if (options.skip < 1) return bad("skip", options.skip, "> 0");
+  if (options.fixed_first_states < 0 || options.fixed_last_states < 0 ||
+      options.fixed_first_states + options.fixed_last_states >= options.horizon) {
+    return bad("fixed_first_states + fixed_last_states",
+               options.fixed_first_states + options.fixed_last_states,
+               "in [0, horizon) with both parts >= 0");
+  }
+  return absl::OkStatus();
+}
+
+// Normalises the trajectories and windows them.
+absl::StatusOr<WindowDataset> MakeWindows(const std::vector<torch::Tensor>& trajectories,
+                                          const Normalizer& normalizer,
+                                          const TrainOptions& options) {
+  std::vector<torch::Tensor> normalised;
+  for (size_t i = 0; i < trajectories.size(); ++i) {
+    const torch::Tensor& trajectory = trajectories[i];
+    if (trajectory.dim() != 2 || trajectory.size(1) != normalizer.dim()) {
+      return absl::InvalidArgumentError(absl::StrCat("trainer: trajectory ", i, " must be [L, ",
+                                                     normalizer.dim(), "] (the normaliser's D)"));
+    }
+    normalised.push_back(normalizer.Normalize(trajectory.to(torch::kFloat32)));
+  }
+  return WindowDataset::Create(normalised, options.horizon, options.skip);
+}
+
+}  // namespace
+
+Trainer::Trainer(std::shared_ptr<DenoiserImpl> model, std::string model_config, Diffusion diffusion,
+                 const TrainOptions& options, Normalizer normalizer, WindowDataset windows)
+    : model_(std::move(model)),
+      model_config_(std::move(model_config)),
+      diffusion_(std::move(diffusion)),
+      options_(options),
+      normalizer_(std::move(normalizer)),
+      windows_(std::move(windows)),
+      generator_(MakeGenerator(options.seed)) {
+  if (options_.fixed_first_states + options_.fixed_last_states > 0) {
+    mask_ = torch::zeros({1, options_.horizon, windows_.state_dim()}, torch::kBool);
+    mask_.slice(1, 0, options_.fixed_first_states).fill_(true);
+    mask_.slice(1, options_.horizon - options_.fixed_last_states).fill_(true);
+  }
+  parameters_ = model_->parameters();
+  for (const torch::Tensor& parameter : parameters_) ema_.push_back(parameter.detach().clone());
+  optimizer_ = std::make_unique<torch::optim::AdamW>(
+      parameters_,
+      torch::optim::AdamWOptions(options_.learning_rate).weight_decay(options_.weight_decay));
+}
+
+absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(
+    std::shared_ptr<DenoiserImpl> model, std::string model_config,
+    const std::vector<torch::Tensor>& trajectories, const DiffusionOptions& diffusion,
+    const TrainOptions& options) {
+  if (model == nullptr) return absl::InvalidArgumentError("trainer: no model");
+  absl::StatusOr<Diffusion> process = Diffusion::Create(diffusion);
+  if (!process.ok()) return process.status();
+  if (absl::Status status = ValidateOptions(options); !status.ok()) return status;
+  if (trajectories.empty() || trajectories[0].dim() != 2) {
+    return absl::InvalidArgumentError("trainer: the dataset is empty or not [L, D] trajectories");
+  }
+  absl::StatusOr<Normalizer> normalizer = options.normalize
+                                              ? Normalizer::Fit(trajectories)
+                                              : Normalizer::Identity(trajectories[0].size(1));
+  if (!normalizer.ok()) return normalizer.status();
+  absl::StatusOr<WindowDataset> windows = MakeWindows(trajectories, *normalizer, options);
+  if (!windows.ok()) return windows.status();
+  return std::unique_ptr<Trainer>(new Trainer(std::move(model), std::move(model_config),
+                                              *std::move(process), options, *std::move(normalizer),
+                                              *std::move(windows)));
+}
+
+absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Resume(
+    std::string_view checkpoint, const ModelFactory& factory,
+    const std::vector<torch::Tensor>& trajectories) {
+  absl::StatusOr<Checkpoint> decoded = DecodeCheckpoint(checkpoint);
+  if (!decoded.ok()) return decoded.status();
+  absl::StatusOr<std::shared_ptr<DenoiserImpl>> model = factory(*decoded);
+  if (!model.ok()) return model.status();
+  return Resume(*decoded, *std::move(model), trajectories);
+}
+
+absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Resume(
+    const Checkpoint& checkpoint, std::shared_ptr<DenoiserImpl> model,
+    const std::vector<torch::Tensor>& trajectories) {
+  if (model == nullptr) return absl::InvalidArgumentError("trainer: no model");
+  absl::StatusOr<Diffusion> process = Diffusion::Create(checkpoint.diffusion);
+  if (!process.ok()) return process.status();
+  if (absl::Status status = ValidateOptions(checkpoint.train); !status.ok()) return status;
+  if (checkpoint.step < 0 || checkpoint.step > checkpoint.train.steps) {
+    return absl::DataLossError(absl::StrCat("checkpoint: step ", checkpoint.step, " outside [0, ",
+                                            checkpoint.train.steps, "]"));
+  }
+  absl::StatusOr<WindowDataset> windows =
+      MakeWindows(trajectories, checkpoint.normalizer, checkpoint.train);
+  if (!windows.ok()) return windows.status();
+  std::unique_ptr<Trainer> trainer(new Trainer(std::move(model), checkpoint.model_config,
+                                               *std::move(process), checkpoint.train,
+                                               checkpoint.normalizer, *std::move(windows)));
+  if (absl::Status status = LoadModuleState(checkpoint.weights, *trainer->model_); !status.ok()) {
+    return status;
+  }
+  for (size_t i = 0; i < trainer->ema_.size(); ++i) {
+    if (i >= checkpoint.ema.size() || checkpoint.ema[i].first != checkpoint.weights[i].first ||
+        checkpoint.ema[i].second.sizes() != trainer->ema_[i].sizes()) {
+      return absl::DataLossError(absl::StrCat("checkpoint: EMA tensor ", i, " does not match"));
+    }
+    trainer->ema_[i].copy_(checkpoint.ema[i].second);
+  }
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(checkpoint.optimizer_state.data(), checkpoint.optimizer_state.size());
+    trainer->optimizer_->load(archive);
+    trainer->generator_.set_state(checkpoint.rng_state);
+  } catch (const c10::Error& error) {
+    return absl::DataLossError(absl::StrCat("checkpoint: bad optimizer or generator state: ",
+                                            error.what_without_backtrace()));
+  }
+  trainer->step_ = checkpoint.step;
+  return trainer;
+}
+
+double Trainer::LearningRate(int64_t step) const {
+  constexpr double kPi = 3.14159265358979323846;
+  return options_.learning_rate * 0.5 *
+         (1.0 + std::cos(kPi * static_cast<double>(step) / static_cast<double>(options_.steps)));
+}
+
+absl::StatusOr<double> Trainer::Step() {
+  try {
+    const double learning_rate = LearningRate(step_);
+    for (torch::optim::OptimizerParamGroup& group : optimizer_->param_groups()) {
+      static_cast<torch::optim::AdamWOptions&>(group.options()).lr(learning_rate);
+    }
+    torch::Tensor batch = windows_.Sample(options_.batch_size, generator_);
+    if (options_.shift_augmentation) batch = ShiftAugment(batch, generator_);
+    model_->train();
+    optimizer_->zero_grad();
+    const torch::Tensor loss = diffusion_.Loss(*model_, batch, mask_, generator_);
+    const double value = loss.item<double>();
+    if (!std::isfinite(value)) {
+      return absl::InternalError(absl::StrCat("training diverged: loss ", value, " at step ",
+                                              step_ + 1, " of ", options_.steps));
+    }
+    loss.backward();
+    if (options_.grad_clip > 0) torch::nn::utils::clip_grad_norm_(parameters_, options_.grad_clip);
+    optimizer_->step();
+    torch::NoGradGuard no_grad;
+    for (size_t i = 0; i < ema_.size(); ++i) {
+      ema_[i].mul_(options_.ema_rate).add_(parameters_[i].detach(), 1.0 - options_.ema_rate);
+    }
+    ++step_;
+    return value;
+  } catch (const c10::Error& error) {
+    return absl::InternalError(
+        absl::StrCat("training step ", step_ + 1, " failed: ", error.what_without_backtrace()));
+  }
+}
+
+absl::Status Trainer::Train(const ProgressCallback& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const int64_t first = step_;
+  while (step_ < options_.steps) {
+    const double learning_rate = LearningRate(step_);
+    absl::StatusOr<double> loss = Step();
+    if (!loss.ok()) return loss.status();
+    if (!progress) continue;
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double rate = seconds > 0 ? static_cast<double>(step_ - first) / seconds : 0.0;
+    if (absl::Status status =
+            progress(TrainProgress{step_, options_.steps, *loss, learning_rate, rate});
+        !status.ok()) {
+      return status;
+    }
+  }
+  return absl::OkStatus();
+}
+
+NamedTensors Trainer::EmaState() const {
+  NamedTensors state = ModuleState(*model_);
+  for (size_t i = 0; i < ema_.size(); ++i) state[i].second = ema_[i].clone();
+  return state;
+}
+
+absl::Status Trainer::CopyEmaTo(torch::nn::Module& target) const {
+  return LoadModuleState(EmaState(), target);
+}
+
+absl::StatusOr<Checkpoint> Trainer::Snapshot() const {
+  Checkpoint checkpoint;
+  checkpoint.model_config = model_config_;
+  checkpoint.diffusion = diffusion_.options();
+  checkpoint.train = options_;
+  checkpoint.step = step_;
+  checkpoint.normalizer = normalizer_;
+  checkpoint.weights = ModuleState(*model_);
+  checkpoint.ema = EmaState();
+  try {
+    torch::serialize::OutputArchive archive;
+    optimizer_->save(archive);
+    std::ostringstream bytes;
+    archive.save_to(bytes);
+    checkpoint.optimizer_state = bytes.str();
+    checkpoint.rng_state = generator_.get_state();
+  } catch (const c10::Error& error) {
+    return absl::InternalError(absl::StrCat("checkpoint: saving optimizer state failed: ",
+                                            error.what_without_backtrace()));
+  }
+  return checkpoint;
+}
+
+absl::StatusOr<std::string> Trainer::SaveCheckpoint() const {
+  absl::StatusOr<Checkpoint> checkpoint = Snapshot();
+  if (!checkpoint.ok()) return checkpoint.status();
+  return EncodeCheckpoint(*checkpoint);
+}
+
+}  // namespace stitchlab::planner
