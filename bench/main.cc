@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   auto* p = app.add_subcommand("planner", "model train steps/s and denoiser calls/s");
   p->add_option("--repetitions", planner.repetitions, "runs per figure")
       ->check(CLI::PositiveNumber);
+  p->add_option("--only", planner.only, "only the model whose name starts with this");
   p->callback([&] { code = stitchlab::bench::RunPlannerBench(planner); });
   CLI11_PARSE(app, argc, argv);
   return code;

@@ -58,6 +58,7 @@ int RunPlannerBench(const PlannerBenchOptions& options) {
   std::printf("%-28s %7s %14s %14s %10s %10s\n", "model", "threads", "train steps/s", "forward/s",
               "vs py train", "vs py fwd");
   for (const Case& c : Cases()) {
+    if (std::string(c.name).rfind(options.only, 0) != 0) continue;
     torch::manual_seed(0);
     auto model = planner::MakeDenoiser(c.options, kStateDim, kHorizon);
     if (!model.ok()) {

@@ -1,11 +1,14 @@
 #pragma once
 
+#include <string>
+
 namespace stitchlab::bench {
 
 struct PlannerBenchOptions {
   int repetitions = 5;    // timed runs per figure (after one warm-up).
   int train_steps = 3;    // optimiser steps per timed run.
   int forward_calls = 5;  // denoiser calls per timed run.
+  std::string only;       // only the model whose name starts with this (e.g. "Eq-Net").
 };
 
 // Prints, for U-Net (64, ×1,2,4,8), DiT (256×8, 4 heads, E 128) and Eq-Net (256/15/10) at

@@ -25,9 +25,13 @@ ChannelLayerNormImpl::ChannelLayerNormImpl(int64_t channels, double eps)
 }
 
 torch::Tensor ChannelLayerNormImpl::forward(const torch::Tensor& x) {
-  // The fused layer_norm over the last axis of the time-major view equals the released
-  // (x − mean) / sqrt(var + eps) · g + b over the channel axis.
-  return torch::layer_norm(x.transpose(1, 2), {channels_}, gain_, bias_, eps_).transpose(1, 2);
+  // The released (x − mean) / sqrt(var + eps) · g + b over the channel axis, as the fused
+  // layer_norm of the time-major copy. Both copies are made contiguous: a strided result slows
+  // every following op (measured: Eq-Net train steps/s 0.34 with views, 0.43 with the
+  // unfused formula on [B, C, H], 0.53 like this; 2 threads, 256/15/10, batch 64).
+  return torch::layer_norm(x.transpose(1, 2).contiguous(), {channels_}, gain_, bias_, eps_)
+      .transpose(1, 2)
+      .contiguous();
 }
 
 }  // namespace stitchlab::planner
