@@ -1,5 +1,6 @@
 #include "worker/planner/models/dit.h"
 
+#include <cmath>
 #include <string>
 
 #include "worker/planner/models/time_embedding.h"
@@ -9,10 +10,10 @@ namespace {
 
 namespace nn = torch::nn;
 
-// x [horizon, batch, d] · (1 + scale [batch, d]) + shift [batch, d].
+// x [batch, horizon, d] · (1 + scale [batch, d]) + shift [batch, d].
 torch::Tensor Modulate(const torch::Tensor& x, const torch::Tensor& shift,
                        const torch::Tensor& scale) {
-  return x * (1 + scale) + shift;
+  return x * (1 + scale.unsqueeze(1)) + shift.unsqueeze(1);
 }
 
 torch::Tensor Normalize(const torch::Tensor& x, int64_t d) {
@@ -29,14 +30,14 @@ void ZeroInit(const nn::Linear& linear) {
   nn::init::zeros_(linear->bias);
 }
 
-// Positions [horizon, 1, d]: CleanDiffuser's SinusoidalEmbedding(d) of 0..horizon − 1.
+// Positions [horizon, d]: CleanDiffuser's SinusoidalEmbedding(d) of 0..horizon − 1.
 torch::Tensor PositionEmbedding(int64_t horizon, int64_t d) {
-  return SinusoidalEmbedding(torch::arange(horizon, torch::kFloat32), d, false).unsqueeze(1);
+  return SinusoidalEmbedding(torch::arange(horizon, torch::kFloat32), d, false);
 }
 
 }  // namespace
 
-DiTBlockImpl::DiTBlockImpl(int64_t d_model, int64_t heads) : d_model_(d_model) {
+DiTBlockImpl::DiTBlockImpl(int64_t d_model, int64_t heads) : d_model_(d_model), heads_(heads) {
   attention_ = register_module(
       "attention", nn::MultiheadAttention(nn::MultiheadAttentionOptions(d_model, heads)));
   mlp_in_ = register_module("mlp_in", nn::Linear(d_model, 4 * d_model));
@@ -51,12 +52,26 @@ DiTBlockImpl::DiTBlockImpl(int64_t d_model, int64_t heads) : d_model_(d_model) {
 torch::Tensor DiTBlockImpl::forward(const torch::Tensor& x, const torch::Tensor& c) {
   const std::vector<torch::Tensor> m = modulation_(torch::silu(c)).chunk(6, 1);
   torch::Tensor h = Modulate(Normalize(x, d_model_), m[0], m[1]);
-  torch::Tensor attended =
-      std::get<0>(attention_->forward(h, h, h, /*key_padding_mask=*/{}, /*need_weights=*/false));
-  torch::Tensor out = x + m[2] * attended;
+  torch::Tensor out = x + m[2].unsqueeze(1) * Attend(h);
   h = Modulate(Normalize(out, d_model_), m[3], m[4]);
   h = mlp_out_(torch::gelu(mlp_in_(h), "tanh"));
-  return out + m[5] * h;
+  return out + m[5].unsqueeze(1) * h;
+}
+
+torch::Tensor DiTBlockImpl::Attend(const torch::Tensor& h) {
+  // Multi-head self-attention with the MultiheadAttention module's parameters, in the
+  // batch-first layout: the module's own forward wants [horizon, batch, d] and reshapes through
+  // strided views, measured slower.
+  const int64_t batch = h.size(0), horizon = h.size(1), head_dim = d_model_ / heads_;
+  torch::Tensor qkv = torch::linear(h, attention_->in_proj_weight, attention_->in_proj_bias)
+                          .view({batch, horizon, 3, heads_, head_dim})
+                          .permute({2, 0, 3, 1, 4});  // [3, batch, heads, horizon, head_dim]
+  torch::Tensor scores =
+      torch::matmul(qkv[0], qkv[1].transpose(-2, -1)) / std::sqrt(static_cast<double>(head_dim));
+  torch::Tensor attended = torch::matmul(torch::softmax(scores, -1), qkv[2])
+                               .transpose(1, 2)
+                               .reshape({batch, horizon, d_model_});
+  return attention_->out_proj(attended);
 }
 
 DiTImpl::DiTImpl(const DiTOptions& options, int64_t state_dim, int64_t horizon)
@@ -87,10 +102,10 @@ torch::Tensor DiTImpl::forward(const torch::Tensor& x, const torch::Tensor& t) {
   c = torch::mish(time_second_(torch::mish(time_first_(c))));
   torch::Tensor position =
       x.size(1) == position_.size(0) ? position_ : PositionEmbedding(x.size(1), d).to(x.device());
-  torch::Tensor h = x_proj_(x.transpose(0, 1)) + position;  // [horizon, batch, d].
+  torch::Tensor h = x_proj_(x) + position;  // [batch, horizon, d].
   for (DiTBlock& block : blocks_) h = block(h, c);
   const std::vector<torch::Tensor> m = final_modulation_(torch::silu(c)).chunk(2, 1);
-  return head_(Modulate(Normalize(h, d), m[0], m[1])).transpose(0, 1);
+  return head_(Modulate(Normalize(h, d), m[0], m[1]));
 }
 
 }  // namespace stitchlab::planner

@@ -16,7 +16,7 @@ struct DiTOptions {
   bool integer_time_embedding = false;  // the reference's defect (SPEC §4).
 };
 
-// One adaLN-Zero transformer block on a sequence-first stream x [horizon, batch, d] with a
+// One adaLN-Zero transformer block on a batch-first stream x [batch, horizon, d] with a
 // conditioning vector c [batch, d]: SiLU → Linear(d, 6d) gives shift, scale, gate for attention
 // and for the MLP; x + gate·Attn(modulate(LN(x))), then x + gate·MLP(modulate(LN(x))), LN without
 // affine (eps 1e-6), MLP d → 4d (GELU, tanh form) → d. The modulation is zero-initialised.
@@ -30,7 +30,11 @@ class DiTBlockImpl : public torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& c);
 
  private:
+  // Self-attention of h [batch, horizon, d] with attention_'s parameters.
+  torch::Tensor Attend(const torch::Tensor& h);
+
   int64_t d_model_;
+  int64_t heads_;
   torch::nn::MultiheadAttention attention_{nullptr};
   torch::nn::Linear mlp_in_{nullptr}, mlp_out_{nullptr}, modulation_{nullptr};
 };
@@ -55,7 +59,7 @@ class DiTImpl : public DenoiserImpl {
   torch::nn::Linear x_proj_{nullptr}, time_first_{nullptr}, time_second_{nullptr};
   torch::nn::Linear final_modulation_{nullptr}, head_{nullptr};
   std::vector<DiTBlock> blocks_;
-  torch::Tensor position_;  // buffer [horizon, 1, d].
+  torch::Tensor position_;  // buffer [horizon, d].
 };
 TORCH_MODULE(DiT);
 
