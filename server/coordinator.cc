@@ -104,8 +104,12 @@ absl::StatusOr<std::unique_ptr<Coordinator>> Coordinator::Start(CoordinatorOptio
 }
 
 void Coordinator::ReapLoop() {
-  int64_t last_gc_ms = clock_->NowMs();
+  int64_t last_gc_ms = clock_->NowMs(), last_checkpoint_ms = clock_->NowMs();
   while (!stopping_.load()) {
+    if (clock_->NowMs() - last_checkpoint_ms >= options_.checkpoint_interval_ms) {
+      last_checkpoint_ms = clock_->NowMs();
+      if (absl::Status s = db_->Checkpoint(); !s.ok()) spdlog::warn("checkpoint: {}", s.ToString());
+    }
     if (clock_->NowMs() - last_gc_ms >= options_.blob_gc_interval_ms) {
       last_gc_ms = clock_->NowMs();
       storage::BlobStore blobs(db_.get());
@@ -133,7 +137,7 @@ void Coordinator::Shutdown(int64_t grace_ms) {
   if (stopping_.exchange(true)) return;
   server_->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(grace_ms));
   if (reaper_.joinable()) reaper_.join();
-  db_->Checkpoint().IgnoreError();
+  db_->Checkpoint(/*truncate=*/true).IgnoreError();
 }
 
 void Coordinator::Wait() { server_->Wait(); }

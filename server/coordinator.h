@@ -31,6 +31,8 @@ struct CoordinatorOptions {
   TlsOptions tls;
   SchedulerOptions scheduler;
   int64_t reap_interval_ms = 1000;
+  // The write-ahead log is copied into the database file this often (off the request path).
+  int64_t checkpoint_interval_ms = 5000;
   // Blobs no job output or checkpoint references, older than the grace period (an upload whose
   // job has not completed yet), are deleted this often.
   int64_t blob_gc_interval_ms = 10 * 60 * 1000;

@@ -32,14 +32,15 @@ absl::StatusOr<std::unique_ptr<Database>> Database::Open(const std::string& path
   sqlite3_extended_result_codes(raw, 1);
   // WAL: readers never block the writer; synchronous=NORMAL is durable across process crashes,
   // which is the failure the coordinator must survive (SIGKILL); fsync happens at checkpoints.
-  // A 64 MiB auto-checkpoint threshold keeps those rare (a checkpoint per second from a timer
-  // measured slower: each one stalls the queue for its fsync).
+  // The connection never checkpoints inside a request (wal_autocheckpoint=0): the coordinator's
+  // housekeeping thread calls Checkpoint() every few seconds, so a large upload does not pay for
+  // copying the log into the file.
   // The coordinator is the only process that opens the file, so it holds the lock for its whole
   // life (locking_mode=EXCLUSIVE): no lock syscalls per transaction, and a second coordinator on
   // the same file is refused instead of corrupting the queue's invariants.
   if (absl::Status s = db->Exec("PRAGMA locking_mode=EXCLUSIVE; PRAGMA journal_mode=WAL;"
                                 "PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;"
-                                "PRAGMA temp_store=MEMORY; PRAGMA wal_autocheckpoint=16384;"
+                                "PRAGMA temp_store=MEMORY; PRAGMA wal_autocheckpoint=0;"
                                 "PRAGMA journal_size_limit=67108864;");
       !s.ok()) {
     return s;
@@ -85,9 +86,9 @@ absl::Status Database::Begin(bool write) { return Exec(write ? "BEGIN IMMEDIATE"
 
 absl::Status Database::Commit() { return Exec("COMMIT"); }
 
-absl::Status Database::Checkpoint() {
+absl::Status Database::Checkpoint(bool truncate) {
   std::lock_guard<std::recursive_mutex> lock(mu_);
-  return Exec("PRAGMA wal_checkpoint(TRUNCATE)");
+  return Exec(truncate ? "PRAGMA wal_checkpoint(TRUNCATE)" : "PRAGMA wal_checkpoint(PASSIVE)");
 }
 
 void Database::Rollback() {

@@ -51,8 +51,9 @@ class Database {
   // Runs SQL text that may hold several statements (schema, pragmas).
   absl::Status Exec(const std::string& sql);
 
-  // Copies the write-ahead log into the database file and truncates it (on clean shutdown).
-  absl::Status Checkpoint();
+  // Copies the write-ahead log into the database file; `truncate` also empties the log file
+  // (on clean shutdown). The connection never checkpoints by itself: call this periodically.
+  absl::Status Checkpoint(bool truncate = false);
 
   int SchemaVersion() const { return schema_version_; }
   const std::string& path() const { return path_; }
