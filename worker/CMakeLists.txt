@@ -2,13 +2,14 @@ add_subdirectory(planner)
 
 # The worker: lease loop, job sessions (heartbeats, fenced writes), runners by job kind.
 add_library(stitchlab_worker
+  collect_runner.cc
   job_session.cc
   probe_runner.cc
   runner.cc
   worker.cc
   worker_client.cc
 )
-target_link_libraries(stitchlab_worker PUBLIC stitchlab_proto spdlog::spdlog)
+target_link_libraries(stitchlab_worker PUBLIC stitchlab_proto stitchlab_sim spdlog::spdlog)
 
 add_executable(stitchlab-worker worker_main.cc)
 target_link_libraries(stitchlab-worker PRIVATE stitchlab_worker CLI11::CLI11)

@@ -1,5 +1,6 @@
 #include "worker/runner.h"
 
+#include "worker/collect_runner.h"
 #include "worker/probe_runner.h"
 
 namespace stitchlab::worker {
@@ -34,6 +35,7 @@ std::vector<v1::JobKind> RunnerRegistry::kinds() const {
 std::unique_ptr<RunnerRegistry> DefaultRegistry() {
   auto registry = std::make_unique<RunnerRegistry>();
   registry->Register(v1::JOB_KIND_PROBE, std::make_unique<ProbeRunner>());
+  registry->Register(v1::JOB_KIND_COLLECT, std::make_unique<CollectRunner>());
   return registry;
 }
 

@@ -113,6 +113,45 @@ TEST_F(CliTest, CancellingASweepStopsItsHangingJobAndFreesTheWorker) {
   EXPECT_THAT(out, HasSubstr("1 cancelled"));
 }
 
+TEST_F(CliTest, CollectJobsRecordMazeDatasetsThatExportToNumpy) {
+  std::string out;
+  const std::string sweep = Write("collect.yaml", R"(name: collect
+stages:
+  maze: {kind: collect, task: {kind: maze, maze: {size: 5}}, count: 20, seed: 3}
+  gc: {kind: collect, task: {kind: maze_gc}, count: 10, seed: 3}
+)");
+  ASSERT_EQ(cluster_.RunCli({"sweep", "submit", sweep, "--watch"}, &out), 0) << out;
+  ASSERT_EQ(cluster_.RunCli({"--format", "csv", "results", "collect", "--order-by", "stage"}, &out),
+            0);
+  std::vector<std::string> lines = absl::StrSplit(out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 3u) << out;
+  EXPECT_EQ(lines[0],
+            "trial,stage,job,state,distinct_paths,evaluation_pairs,success_rate,trajectories");
+  // Maze-GC: 20 border intersections × 4 corners + 10 corner walks × 4 mirrorings.
+  EXPECT_THAT(lines[1], HasSubstr(",gc,"));
+  EXPECT_THAT(lines[1], HasSubstr(",1,120"));
+  EXPECT_THAT(lines[2], HasSubstr(",maze,"));
+  EXPECT_THAT(lines[2], HasSubstr(",,1,20"));  // no evaluation pairs; all 20 succeeded.
+
+  const std::string job = lines[2].substr(lines[2].find(",maze,") + 6, 16);
+  ASSERT_EQ(cluster_.RunCli({"--format", "json", "jobs", "describe", job}, &out), 0) << out;
+  const size_t at = out.find("\"dataset\": \"");
+  ASSERT_NE(at, std::string::npos) << out;
+  const std::string npz = dir_.File("maze.npz");
+  ASSERT_EQ(cluster_.RunCli({"dataset", "export", out.substr(at + 12, 64), "-o", npz}, &out), 0)
+      << out;
+  EXPECT_THAT(out, HasSubstr("20 trajectories, state_dim 2"));
+  std::ofstream(dir_.File("check.py"))
+      << "import numpy as np\nd = np.load('" << npz << "')\n"
+      << "print(d['states'].shape, int(d['succeeded'].sum()), d['primitives'].shape)\n";
+  FILE* pipe = popen(("/usr/bin/python3 " + dir_.File("check.py") + " 2>&1").c_str(), "r");
+  char buffer[256] = {0};
+  std::string printed;
+  while (pipe && fgets(buffer, sizeof(buffer), pipe)) printed += buffer;
+  if (pipe) pclose(pipe);
+  EXPECT_THAT(printed, HasSubstr("(20, 501, 2) 20 (20, 36)"));
+}
+
 TEST(DemoTest, DemoRunsTheProbeSweepAndPrintsTheTable) {
   testing::TempDir dir;
   const std::string log = dir.File("demo.log");
