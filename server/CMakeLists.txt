@@ -5,6 +5,7 @@ add_library(stitchlab_server
   catalog.cc
   coordinator.cc
   scheduler.cc
+  scheduler_steering.cc
   user_service.cc
   worker_service.cc
 )

@@ -20,11 +20,6 @@
 namespace stitchlab::server {
 namespace {
 
-bool IsFinal(v1::JobState state) {
-  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
-         state == v1::JOB_STATE_CANCELLED;
-}
-
 int KeepCheckpoints(const v1::Job& job, int fallback) {
   if (job.spec().has_train() && job.spec().train().train().keep_checkpoints() > 0) {
     return job.spec().train().train().keep_checkpoints();
@@ -33,6 +28,11 @@ int KeepCheckpoints(const v1::Job& job, int fallback) {
 }
 
 }  // namespace
+
+bool IsFinalState(v1::JobState state) {
+  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
+         state == v1::JOB_STATE_CANCELLED;
+}
 
 Scheduler::Scheduler(storage::Database* db, const Clock* clock, SchedulerOptions options)
     : db_(db), clock_(clock), options_(options), jitter_rng_(options.jitter_seed) {}
@@ -364,7 +364,7 @@ absl::Status Scheduler::MarkDescendants(const std::string& job_id, v1::JobState 
   STITCHLAB_ASSIGN_OR_RETURN(std::vector<std::string> children, jobs.ChildIds(job_id));
   for (const std::string& child_id : children) {
     STITCHLAB_ASSIGN_OR_RETURN(v1::Job child, jobs.Get(child_id));
-    if (IsFinal(child.state())) continue;
+    if (IsFinalState(child.state())) continue;
     child.set_error(detail);
     STITCHLAB_RETURN_IF_ERROR(Transition(child, to, detail));
     ++*count;
@@ -432,92 +432,6 @@ absl::StatusOr<int> Scheduler::ReapExpiredLeases() {
   });
   if (reaped.ok() && *reaped > 0) NotifyChange();
   return reaped;
-}
-
-absl::StatusOr<int> Scheduler::CancelJob(const std::string& job_id) {
-  auto cancelled = db_->Transaction([&]() -> absl::StatusOr<int> {
-    storage::JobStore jobs(db_);
-    STITCHLAB_ASSIGN_OR_RETURN(const std::string id, jobs.Resolve(job_id));
-    STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(id));
-    if (IsFinal(job.state())) return 0;
-    STITCHLAB_RETURN_IF_ERROR(Transition(job, v1::JOB_STATE_CANCELLED, "cancelled by user"));
-    int count = 1;
-    STITCHLAB_RETURN_IF_ERROR(MarkDescendants(id, v1::JOB_STATE_CANCELLED,
-                                              absl::StrCat("parent ", id, " cancelled"), &count));
-    return count;
-  });
-  if (cancelled.ok()) NotifyChange();
-  return cancelled;
-}
-
-absl::StatusOr<int> Scheduler::CancelSweep(const std::string& sweep_ref) {
-  auto cancelled = db_->Transaction([&]() -> absl::StatusOr<int> {
-    storage::SweepStore sweeps(db_);
-    storage::JobStore jobs(db_);
-    STITCHLAB_ASSIGN_OR_RETURN(const int64_t sweep_id, sweeps.Resolve(sweep_ref));
-    STITCHLAB_RETURN_IF_ERROR(sweeps.SetCancelled(sweep_id));
-    STITCHLAB_ASSIGN_OR_RETURN(std::vector<std::string> ids, sweeps.JobIds(sweep_id));
-    int count = 0;
-    for (const std::string& id : ids) {
-      STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(id));
-      if (IsFinal(job.state())) continue;
-      STITCHLAB_ASSIGN_OR_RETURN(bool shared, sweeps.UsedElsewhere(id, sweep_id));
-      if (shared) continue;  // Another live sweep still needs this work.
-      STITCHLAB_RETURN_IF_ERROR(
-          Transition(job, v1::JOB_STATE_CANCELLED, absl::StrCat("sweep ", sweep_id, " cancelled")));
-      ++count;
-    }
-    return count;
-  });
-  if (cancelled.ok()) NotifyChange();
-  return cancelled;
-}
-
-absl::StatusOr<Scheduler::RetryOutcome> Scheduler::Retry(const std::string& job_id) {
-  auto outcome = db_->Transaction([&]() -> absl::StatusOr<RetryOutcome> {
-    storage::JobStore jobs(db_);
-    STITCHLAB_ASSIGN_OR_RETURN(const std::string id, jobs.Resolve(job_id));
-    STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(id));
-    if (job.state() != v1::JOB_STATE_FAILED && job.state() != v1::JOB_STATE_CANCELLED) {
-      return absl::FailedPreconditionError(absl::StrCat("job ", id, " is ", StateName(job.state()),
-                                                        "; only failed or cancelled jobs retry"));
-    }
-    for (const std::string& parent_id : job.parent_ids()) {
-      STITCHLAB_ASSIGN_OR_RETURN(v1::Job parent, jobs.Get(parent_id));
-      if (parent.state() == v1::JOB_STATE_FAILED || parent.state() == v1::JOB_STATE_CANCELLED) {
-        return absl::FailedPreconditionError(absl::StrCat("job ", id, ": parent ", parent_id,
-                                                          " is ", StateName(parent.state()),
-                                                          "; retry the parent instead"));
-      }
-    }
-    RetryOutcome out;
-    job.set_attempt(0);
-    job.set_not_before_unix_ms(0);
-    STITCHLAB_ASSIGN_OR_RETURN(v1::JobState state, InitialState(job));
-    STITCHLAB_RETURN_IF_ERROR(Transition(job, state, "retried by user"));
-    // Descendants that this job took down wait for it again.
-    std::vector<std::string> frontier = {id};
-    while (!frontier.empty()) {
-      const std::string current = frontier.back();
-      frontier.pop_back();
-      STITCHLAB_ASSIGN_OR_RETURN(std::vector<std::string> children, jobs.ChildIds(current));
-      for (const std::string& child_id : children) {
-        STITCHLAB_ASSIGN_OR_RETURN(v1::Job child, jobs.Get(child_id));
-        if (child.state() != v1::JOB_STATE_FAILED && child.state() != v1::JOB_STATE_CANCELLED) {
-          continue;
-        }
-        child.set_attempt(0);
-        child.set_not_before_unix_ms(0);
-        STITCHLAB_RETURN_IF_ERROR(Transition(child, v1::JOB_STATE_PENDING, "parent retried"));
-        ++out.descendants_reset;
-        frontier.push_back(child_id);
-      }
-    }
-    STITCHLAB_ASSIGN_OR_RETURN(out.job, jobs.Get(id));
-    return out;
-  });
-  if (outcome.ok()) NotifyChange();
-  return outcome;
 }
 
 uint64_t Scheduler::ChangeVersion() {

@@ -16,6 +16,9 @@
 
 namespace stitchlab::server {
 
+// Succeeded, failed or cancelled: no transition leaves these but an explicit retry.
+bool IsFinalState(v1::JobState state);
+
 struct SchedulerOptions {
   int64_t lease_ms = 30'000;
   int64_t heartbeat_ms = 10'000;
