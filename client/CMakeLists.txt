@@ -1,4 +1,7 @@
 # The user's tool: sweep-file parsing (YAML → SweepSpec), tables, verbs, the demo launcher.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLIENT_CAIRO REQUIRED IMPORTED_TARGET cairo)
+
 add_library(stitchlab_sweep
   sweep_draws.cc
   sweep_expand.cc
@@ -10,13 +13,14 @@ add_library(stitchlab_sweep
 target_link_libraries(stitchlab_sweep PUBLIC stitchlab_proto yaml-cpp absl::status absl::statusor
   absl::strings)
 
-# The demo sweep is a file users can read (docs/sweeps/probe-demo.yaml), compiled into the binary.
-set(DEMO_SWEEP ${PROJECT_SOURCE_DIR}/docs/sweeps/probe-demo.yaml)
+# The demo sweep is a file users can read (docs/sweeps/demo.yaml), compiled into the binary.
+set(DEMO_SWEEP ${PROJECT_SOURCE_DIR}/docs/sweeps/demo.yaml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DEMO_SWEEP})
 file(READ ${DEMO_SWEEP} DEMO_SWEEP_TEXT)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/demo_sweep.inc "R\"yaml(${DEMO_SWEEP_TEXT})yaml\"\n")
 
 add_library(stitchlab_client
+  charts.cc
   child_process.cc
   cli_context.cc
   dataset_commands.cc
@@ -24,14 +28,17 @@ add_library(stitchlab_client
   job_commands.cc
   npz_writer.cc
   progress_view.cc
+  report.cc
+  report_data.cc
+  report_figures.cc
   result_filter.cc
   sweep_commands.cc
   table.cc
 )
 target_include_directories(stitchlab_client PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 find_package(ZLIB REQUIRED)
-target_link_libraries(stitchlab_client PUBLIC stitchlab_sweep stitchlab_proto gRPC::grpc++ ZLIB::ZLIB
-  absl::time absl::str_format)
+target_link_libraries(stitchlab_client PUBLIC stitchlab_sweep stitchlab_proto stitchlab_metrics gRPC::grpc++ ZLIB::ZLIB
+  PkgConfig::CLIENT_CAIRO absl::time absl::str_format)
 
 add_executable(stitchlab main.cc)
 target_link_libraries(stitchlab PRIVATE stitchlab_client CLI11::CLI11)

@@ -12,6 +12,8 @@
 #include "absl/time/time.h"
 #include "client/child_process.h"
 #include "client/commands.h"
+#include "client/report.h"
+#include "client/sweep_file.h"
 
 namespace stitchlab::client {
 namespace {
@@ -43,13 +45,14 @@ int RunDemo(const DemoOptions& options) {
   mkdir(options.dir.c_str(), 0755);
   const std::string stamp = absl::FormatTime("%Y%m%d-%H%M%S", absl::Now(), absl::LocalTimeZone());
   const std::string base = absl::StrCat(options.dir, "/demo-", stamp);
-  const std::string db = base + ".db", tokens = base + ".tokens", sweep = base + ".sweep.yaml";
+  const std::string db = base + ".db", tokens = base + ".tokens";
+  const std::string sweep = options.sweep_file.empty() ? base + ".sweep.yaml" : options.sweep_file;
   const std::string user_token = RandomToken(), worker_token = RandomToken();
   if (!WriteFile(
           tokens,
           absl::StrCat("user ", user_token, " demo-user\nworker ", worker_token, " demo-worker\n"),
           0600) ||
-      !WriteFile(sweep, kDemoSweep, 0644)) {
+      (options.sweep_file.empty() && !WriteFile(sweep, kDemoSweep, 0644))) {
     return ReportError(absl::UnavailableError("cannot write into " + options.dir));
   }
   auto stitchlabd = FindExecutable("stitchlabd", {".", "../server"});
@@ -57,11 +60,17 @@ int RunDemo(const DemoOptions& options) {
   if (!stitchlabd.ok()) return ReportError(stitchlabd.status());
   if (!worker_bin.ok()) return ReportError(worker_bin.status());
 
-  std::printf("stitchlab demo: coordinator + 1 worker on a fresh database %s\n", db.c_str());
-  std::printf(
-      "NOTE: this build's demo sweep runs synthetic `probe` jobs, which exercise the service\n"
-      "(queue, leases, heartbeats, checkpoints, blobs, metrics, results) but do no science:\n"
-      "the collect/train/sample/analyze runners are not part of this build yet.\n\n");
+  absl::StatusOr<v1::SweepSpec> parsed = ParseSweepFile(sweep);
+  if (!parsed.ok()) return ReportError(parsed.status());
+  std::printf("stitchlab demo: coordinator + 1 worker (%d threads) on a fresh database %s\n",
+              options.threads, db.c_str());
+  if (options.sweep_file.empty()) {
+    std::printf(
+        "The demo study: Maze 5x5, Eq-Net vs U-Net: collect 50 demonstrations, train each\n"
+        "planner, sample and execute plans, measure novelty and completion, analyse receptive\n"
+        "fields. It is a CPU-minutes miniature of the paper's runs; docs/demo.md gives its scale\n"
+        "and what it can and cannot show.\n\n");
+  }
   auto coordinator =
       ChildProcess::Start({*stitchlabd, "--db", db, "--listen", "127.0.0.1:0", "--tokens", tokens},
                           base + ".stitchlabd.log");
@@ -80,17 +89,26 @@ int RunDemo(const DemoOptions& options) {
   cli.channel.address = coordinator_address;
   cli.channel.token = user_token;
   const int watched = SweepSubmit(cli, sweep, /*watch=*/true);
-  std::printf("\nresults:\n");
-  const int listed = Results(cli, "demo-probe", "", "trial");
+  int listed = 0;
+  ReportOptions report;
+  report.sweep = parsed->name();
+  report.out_dir = base + ".report";
+  absl::StatusOr<SweepRun> run = WriteReport(cli, report);
+  if (run.ok()) {
+    std::printf("\nper configuration (mean over seeds):\n%s\nreport: %s/report.md\n",
+                SummaryTable(*run, "table").c_str(), report.out_dir.c_str());
+  } else {
+    listed = ReportError(run.status());
+  }
   worker->Stop(10'000);
   coordinator->Stop(10'000);
   std::printf(
       "\ndatabase: %s (logs: %s.*.log)\n"
       "query it again:\n"
       "  %s --db %s --tokens %s --listen 127.0.0.1:7070 &\n"
-      "  %s/stitchlab --coordinator 127.0.0.1:7070 --token %s results demo-probe\n",
+      "  %s/stitchlab --coordinator 127.0.0.1:7070 --token %s results %s\n",
       db.c_str(), base.c_str(), stitchlabd->c_str(), db.c_str(), tokens.c_str(),
-      SelfDirectory().c_str(), user_token.c_str());
+      SelfDirectory().c_str(), user_token.c_str(), parsed->name().c_str());
   return watched != 0 ? watched : listed;
 }
 

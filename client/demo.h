@@ -7,11 +7,13 @@ namespace stitchlab::client {
 struct DemoOptions {
   std::string dir = "stitchlab-demo";  // database, tokens, logs and the sweep file go here.
   int threads = 2;
+  std::string sweep_file;  // empty: the embedded demo study (docs/sweeps/demo.yaml).
 };
 
 // The embedded default: starts stitchlabd on a fresh SQLite file and one stitchlab-worker as
-// child processes, submits the demo sweep, shows its progress, prints the result table, stops
-// both processes and says where the database is. Returns the exit code.
+// child processes, submits the demo study (or `sweep_file`), shows its progress, writes the
+// report (DIR/report-STAMP/report.md), prints the table per configuration, stops both processes
+// and says where the database is. Returns the exit code.
 int RunDemo(const DemoOptions& options);
 
 }  // namespace stitchlab::client

@@ -5,6 +5,7 @@
 #include "CLI/CLI.hpp"
 #include "client/commands.h"
 #include "client/demo.h"
+#include "client/report.h"
 
 namespace {
 std::string Env(const char* name) {
@@ -92,6 +93,11 @@ int main(int argc, char** argv) {
   blob_get->add_option("-o,--output", out, "file to write")->required();
   blob_get->callback([&] { code = BlobGet(cli, digest, out); });
 
+  auto* report = app.add_subcommand("report", "write a sweep's Markdown report with figures");
+  report->add_option("SWEEP", sweep)->required();
+  report->add_option("-o,--output", out, "folder for report.md and the PNG figures")->required();
+  report->callback([&] { code = Report(cli, sweep, out); });
+
   app.add_subcommand("workers", "registered workers")->callback([&] { code = Workers(cli); });
 
   auto* dataset = app.add_subcommand("dataset", "datasets of collect jobs");
@@ -109,6 +115,8 @@ int main(int argc, char** argv) {
   auto* demo_cmd = app.add_subcommand("demo", "run the demo sweep on a local coordinator + worker");
   demo_cmd->add_option("--dir", demo.dir, "where the database and logs go")->capture_default_str();
   demo_cmd->add_option("--threads", demo.threads, "worker threads")->check(CLI::Range(1, 256));
+  demo_cmd->add_option("--sweep", demo.sweep_file, "run this sweep file instead of the demo study")
+      ->check(CLI::ExistingFile);
   demo_cmd->callback([&] { code = RunDemo(demo); });
 
   CLI11_PARSE(app, argc, argv);

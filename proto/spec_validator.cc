@@ -92,6 +92,7 @@ void CheckTrain(const v1::TrainSpec& s, Checker& k) {
   k.Int(t.checkpoint_every(), 0, 100'000'000, "train.checkpoint_every");
   k.Int(t.keep_checkpoints(), 0, 1000, "train.keep_checkpoints");
   k.Int(t.threads(), 0, 256, "train.threads");
+  k.Int(t.goal_states(), 0, 100'000, "train.goal_states");
   if (s.model().architecture() == v1::ARCHITECTURE_UNET) {
     k.Require(t.horizon() % 8 == 0, "train.horizon",
               absl::StrCat("must be divisible by 8 for the U-Net, got ", t.horizon()));

@@ -20,6 +20,14 @@ constexpr Rgb kPalette[] = {{0.12, 0.47, 0.71}, {1.00, 0.50, 0.05}, {0.17, 0.63,
 
 Rgb GroupColour(int group) { return kPalette[static_cast<size_t>(group) % std::size(kPalette)]; }
 
+namespace {
+Rgb FigureColour(const MazeFigure& figure, int group) {
+  if (group >= 0 && static_cast<size_t>(group) < figure.colours.size())
+    return figure.colours[group];
+  return GroupColour(group);
+}
+}  // namespace
+
 absl::Status RenderMazePng(const Maze& maze, const MazeFigure& figure, const std::string& path) {
   const int size = figure.pixels;
   const bool legend = !figure.legend.empty();
@@ -56,7 +64,7 @@ absl::Status RenderMazePng(const Maze& maze, const MazeFigure& figure, const std
   for (size_t i = 0; i < figure.rollouts.size(); ++i) {
     const Trajectory& t = figure.rollouts[i].executed;
     if (t.length() == 0) continue;
-    const Rgb colour = GroupColour(i < figure.groups.size() ? figure.groups[i] : int(i));
+    const Rgb colour = FigureColour(figure, i < figure.groups.size() ? figure.groups[i] : int(i));
     cairo_set_source_rgba(cr, colour.r, colour.g, colour.b, 0.75);
     const double dash[] = {6, 4};
     cairo_set_dash(cr, dash, figure.rollouts[i].succeeded ? 0 : 2, 0);
@@ -83,7 +91,7 @@ absl::Status RenderMazePng(const Maze& maze, const MazeFigure& figure, const std
   cairo_set_font_size(cr, 14);
   for (size_t g = 0; g < figure.legend.size(); ++g) {
     const double x = size + 2 * kMargin, y = kMargin + 24 * static_cast<double>(g) + 12;
-    const Rgb colour = GroupColour(static_cast<int>(g));
+    const Rgb colour = FigureColour(figure, static_cast<int>(g));
     cairo_set_source_rgb(cr, colour.r, colour.g, colour.b);
     cairo_rectangle(cr, x, y - 10, 24, 10);
     cairo_fill(cr);

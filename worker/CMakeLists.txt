@@ -1,9 +1,14 @@
+# Torch's imported targets are directory-scoped; found here, they serve planner/, study/ and the binary.
+find_package(Torch REQUIRED)
+
 add_subdirectory(planner)
 
 # The worker: lease loop, job sessions (heartbeats, fenced writes), runners by job kind.
 add_library(stitchlab_worker
   collect_runner.cc
+  task_runtime.cc
   job_session.cc
+  local_run.cc
   probe_runner.cc
   runner.cc
   worker.cc
@@ -11,5 +16,7 @@ add_library(stitchlab_worker
 )
 target_link_libraries(stitchlab_worker PUBLIC stitchlab_proto stitchlab_sim spdlog::spdlog)
 
+add_subdirectory(study)
+
 add_executable(stitchlab-worker worker_main.cc)
-target_link_libraries(stitchlab-worker PRIVATE stitchlab_worker CLI11::CLI11)
+target_link_libraries(stitchlab-worker PRIVATE stitchlab_study stitchlab_sweep CLI11::CLI11)

@@ -7,20 +7,10 @@
 #include "proto/names.h"
 #include "sim/maze_gc.h"
 #include "stitchlab/v1/dataset.pb.h"
+#include "worker/task_runtime.h"
 
 namespace stitchlab::worker {
 namespace {
-
-sim::MazeOptions MazeOptionsFrom(const v1::MazeConfig& config) {
-  sim::MazeOptions options;
-  if (config.size() > 0) options.size = config.size();
-  options.episode_steps = config.episode_steps();
-  options.strict_collision = config.strict_collision();
-  if (config.kill_after_steps() > 0) options.kill_after_steps = config.kill_after_steps();
-  if (config.action_noise() > 0) options.action_noise = config.action_noise();
-  if (config.max_step() > 0) options.max_step = config.max_step();
-  return options;
-}
 
 void Record(const sim::Rollout& rollout, int start, int goal, v1::Dataset& dataset) {
   v1::TrajectoryRecord* record = dataset.add_trajectories();

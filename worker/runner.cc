@@ -1,8 +1,5 @@
 #include "worker/runner.h"
 
-#include "worker/collect_runner.h"
-#include "worker/probe_runner.h"
-
 namespace stitchlab::worker {
 
 bool IsRetryable(const absl::Status& status) {
@@ -30,13 +27,6 @@ std::vector<v1::JobKind> RunnerRegistry::kinds() const {
   std::vector<v1::JobKind> kinds;
   for (const auto& [kind, runner] : runners_) kinds.push_back(kind);
   return kinds;
-}
-
-std::unique_ptr<RunnerRegistry> DefaultRegistry() {
-  auto registry = std::make_unique<RunnerRegistry>();
-  registry->Register(v1::JOB_KIND_PROBE, std::make_unique<ProbeRunner>());
-  registry->Register(v1::JOB_KIND_COLLECT, std::make_unique<CollectRunner>());
-  return registry;
 }
 
 }  // namespace stitchlab::worker

@@ -59,7 +59,4 @@ class RunnerRegistry {
   std::map<v1::JobKind, std::unique_ptr<Runner>> runners_;
 };
 
-// The registry with every runner this build has.
-std::unique_ptr<RunnerRegistry> DefaultRegistry();
-
 }  // namespace stitchlab::worker

@@ -1,20 +1,46 @@
-// stitchlab-worker: leases jobs from a coordinator and runs them until told to stop.
+// stitchlab-worker: leases jobs from a coordinator and runs them until told to stop; or, with
+// `run`, runs one trial of a sweep file locally without a coordinator.
 #include <semaphore.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <thread>
 
 #include "CLI/CLI.hpp"
+#include "client/sweep_file.h"
 #include "proto/rpc_client.h"
 #include "spdlog/spdlog.h"
+#include "worker/local_run.h"
+#include "worker/study/default_registry.h"
 #include "worker/worker.h"
 
 namespace {
 sem_t g_stop;
 void OnSignal(int) { sem_post(&g_stop); }  // async-signal-safe.
+std::atomic<bool> g_local_stop{false};
+void OnLocalSignal(int) { g_local_stop = true; }  // lock-free atomic store: signal-safe.
+
+int RunLocally(const std::string& sweep_path, stitchlab::worker::LocalRunOptions options) {
+  auto sweep = stitchlab::ParseSweepFile(sweep_path);
+  if (!sweep.ok()) {
+    std::fprintf(stderr, "stitchlab-worker run: %s\n",
+                 std::string(sweep.status().message()).c_str());
+    return 2;
+  }
+  std::signal(SIGTERM, OnLocalSignal);
+  std::signal(SIGINT, OnLocalSignal);
+  options.stop = &g_local_stop;
+  auto registry = stitchlab::worker::DefaultRegistry();
+  absl::Status status = stitchlab::worker::RunTrialLocally(*sweep, *registry, options);
+  if (!status.ok()) {
+    std::fprintf(stderr, "stitchlab-worker run: %s\n", status.ToString().c_str());
+    return 1;
+  }
+  return 0;
+}
 
 std::string Env(const char* name) {
   const char* value = std::getenv(name);
@@ -42,7 +68,22 @@ int main(int argc, char** argv) {
   app.add_option("--tls-ca", channel.tls_ca_path, "PEM CA of the coordinator's certificate");
   app.add_option("--tls-cert", channel.tls_cert_path, "PEM client certificate (mutual TLS)");
   app.add_option("--tls-key", channel.tls_key_path, "PEM client key (mutual TLS)");
+  std::string sweep_path;
+  stitchlab::worker::LocalRunOptions local;
+  app.fallthrough();  // --threads may follow `run`.
+  CLI::App* run = app.add_subcommand(
+      "run", "run one trial of a sweep file here, without a coordinator (results under --out)");
+  run->add_option("sweep", sweep_path, "sweep file (docs/sweep-files.md)")->required();
+  run->add_option("--out", local.out_dir, "output folder; a rerun reuses finished jobs")
+      ->required();
+  run->add_option("--trial", local.trial, "trial index of the expanded sweep")
+      ->capture_default_str();
+  run->add_option("--stage", local.only_stage, "run only this stage and the stages it needs");
   CLI11_PARSE(app, argc, argv);
+  if (*run) {
+    local.threads = options.threads;
+    return RunLocally(sweep_path, local);
+  }
   if (channel.token.empty()) {
     std::fprintf(stderr, "stitchlab-worker: --token (or STITCHLAB_TOKEN) is required\n");
     return 2;

@@ -152,23 +152,45 @@ stages:
   EXPECT_THAT(printed, HasSubstr("(20, 501, 2) 20 (20, 36)"));
 }
 
-TEST(DemoTest, DemoRunsTheProbeSweepAndPrintsTheTable) {
+// The end-to-end study: `stitchlab demo --sweep` starts a real coordinator and worker on
+// loopback, runs collect → train → sample + analyze for two architectures, queries the results
+// back over gRPC and writes the report.
+TEST(DemoTest, TinyStudyRunsEndToEndAndWritesTheReport) {
   testing::TempDir dir;
   const std::string log = dir.File("demo.log");
-  auto demo = client::ChildProcess::Start({STITCHLAB_CLI, "demo", "--dir", dir.File("demo")}, log);
+  const std::string here = __FILE__;
+  const std::string sweep = here.substr(0, here.rfind('/')) + "/../testdata/tiny-study.yaml";
+  auto demo = client::ChildProcess::Start(
+      {STITCHLAB_CLI, "demo", "--dir", dir.File("demo"), "--threads", "1", "--sweep", sweep}, log);
   ASSERT_TRUE(demo.ok());
-  ASSERT_EQ(demo->Wait(120'000).value_or(-1), 0);
+  ASSERT_EQ(demo->Wait(240'000).value_or(-1), 0);
   std::ifstream in(log);
   const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_THAT(out, HasSubstr("synthetic `probe` jobs"));
-  EXPECT_THAT(out, HasSubstr("sweep 1 succeeded: 6/6 succeeded"));
+  // One collect job serves both trials: 1 + 2 × (train, sample, analyze).
+  EXPECT_THAT(out, HasSubstr("succeeded: 7/7 succeeded")) << out;
   EXPECT_THAT(out, HasSubstr("database: " + dir.File("demo") + "/demo-"));
-  int rows = 0;
-  for (size_t at = out.find("  probe  "); at != std::string::npos;
-       at = out.find("  probe  ", at + 1)) {
-    ++rows;
+  const size_t table = out.find("per configuration");
+  ASSERT_NE(table, std::string::npos) << out;
+  EXPECT_NE(out.find("eqnet", table), std::string::npos);
+  EXPECT_NE(out.find("unet", table), std::string::npos);
+
+  const size_t at = out.find("report: ");
+  ASSERT_NE(at, std::string::npos);
+  const std::string report = out.substr(at + 8, out.find('\n', at) - at - 8);
+  std::ifstream md_in(report);
+  const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(md, HasSubstr("# Sweep `tiny-study`"));
+  EXPECT_THAT(md, HasSubstr("| eqnet | 1 |"));
+  EXPECT_THAT(md, HasSubstr("| unet | 1 |"));
+  const std::string folder = report.substr(0, report.rfind('/'));
+  for (const char* figure : {"outcomes.png", "memorization.png", "loss.png",
+                             "receptive-field-0.png", "receptive-field-1.png", "rollouts-0.png"}) {
+    EXPECT_THAT(md, HasSubstr(std::string("](") + figure + ")")) << figure;
+    std::ifstream png(folder + "/" + figure, std::ios::binary);
+    char signature[4] = {0};
+    png.read(signature, 4);
+    EXPECT_EQ(std::string(signature + 1, 3), "PNG") << figure;
   }
-  EXPECT_EQ(rows, 6) << out;
 }
 
 }  // namespace

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+
+namespace stitchlab::client {
+
+// PNG charts drawn with Cairo for reports: a white background, title, axis labels, "nice" ticks,
+// light grey grid lines and a legend inside the plot area.
+
+// One line of a line chart.
+struct Series {
+  std::string label;                  // legend entry
+  std::vector<double> x, y;           // same length
+  std::vector<double> y_low, y_high;  // optional confidence band (same length as y, or empty)
+};
+
+struct LineChart {
+  std::string title, x_label, y_label;
+  bool log_x = false;  // log10 x axis (all x > 0)
+  std::vector<Series> series;
+  int width = 900, height = 560;
+};
+
+// One group of bars on the x axis, e.g. one metric.
+struct BarGroup {
+  std::string label;              // e.g. "completion"
+  std::vector<double> values;     // one value per bar series (same order as BarChart::series)
+  std::vector<double> low, high;  // optional 95 % interval per bar (empty = no error bars)
+};
+
+struct BarChart {
+  std::string title, y_label;
+  std::vector<std::string> series;  // legend: one entry per bar within a group
+  std::vector<BarGroup> groups;
+  double y_min = 0, y_max = 0;  // y_max <= y_min: automatic from the data (and intervals)
+  int width = 900, height = 560;
+};
+
+// Invalid input gives InvalidArgumentError naming the field ("series[1].y: length 3 != x length
+// 4"); a failure to write the file gives InternalError with Cairo's status string.
+absl::Status WriteLineChartPng(const LineChart& chart, const std::string& path);
+absl::Status WriteBarChartPng(const BarChart& chart, const std::string& path);
+
+// RGB in 0..1.
+struct Colour {
+  double r, g, b;
+};
+// The colour of series `index`: a qualitative palette (Tableau 10) that cycles.
+Colour SeriesColour(int index);
+
+}  // namespace stitchlab::client

@@ -1,0 +1,129 @@
+#include "client/report_data.h"
+
+#include <algorithm>
+#include <regex>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "proto/rpc_client.h"
+
+namespace stitchlab::client {
+
+const StageRun* TrialRun::Find(v1::JobKind kind) const {
+  auto it = stages.find(kind);
+  return it == stages.end() ? nullptr : &it->second;
+}
+
+sim::MeanInterval TrialGroup::Value(v1::JobKind kind, const std::string& key) const {
+  std::vector<double> values;
+  for (const TrialRun& trial : trials) {
+    const StageRun* run = trial.Find(kind);
+    if (run == nullptr || run->state != v1::JOB_STATE_SUCCEEDED) continue;
+    auto it = run->values.find(key);
+    if (it != run->values.end()) values.push_back(it->second);
+  }
+  if (values.empty()) return {};
+  absl::StatusOr<sim::MeanInterval> interval = sim::MeanWithConfidence95(values);
+  return interval.ok() ? *interval : sim::MeanInterval{};
+}
+
+bool IsSeedParameter(const std::string& key) {
+  return key == "seed" || absl::EndsWith(key, ".seed");
+}
+
+std::string GroupLabel(const std::map<std::string, std::string>& params,
+                       const std::vector<std::string>& skip) {
+  static const std::regex kArchitecture(R"(architecture:\s*([A-Za-z_]+))");
+  std::vector<std::string> parts;
+  for (const auto& [key, value] : params) {
+    if (IsSeedParameter(key) || std::count(skip.begin(), skip.end(), key) > 0) continue;
+    std::smatch match;
+    if (absl::EndsWith(key, "architecture")) {
+      parts.push_back(value);
+    } else if (std::regex_search(value, match, kArchitecture)) {
+      parts.push_back(match[1]);
+    } else {
+      const std::vector<std::string> path = absl::StrSplit(key, '.');
+      parts.push_back(absl::StrCat(path.back(), "=", value));
+    }
+  }
+  return parts.empty() ? "default" : absl::StrJoin(parts, ", ");
+}
+
+absl::StatusOr<SweepRun> LoadSweepRun(const CliContext& cli, const std::string& sweep) {
+  auto stub = cli.Stub();
+  if (!stub.ok()) return stub.status();
+  v1::QueryResultsResponse results;
+  {
+    grpc::ClientContext context;
+    cli.Prepare(&context);
+    v1::QueryResultsRequest request;
+    request.mutable_sweep()->set_ref(sweep);
+    if (absl::Status s = FromGrpc((*stub)->QueryResults(&context, request, &results)); !s.ok()) {
+      return s;
+    }
+  }
+  SweepRun run;
+  run.name = sweep;
+  std::map<int, TrialRun> trials;
+  for (const v1::ResultRow& row : results.rows()) {
+    TrialRun& trial = trials[row.trial_index()];
+    trial.index = row.trial_index();
+    trial.params.insert(row.params().begin(), row.params().end());
+    grpc::ClientContext context;
+    cli.Prepare(&context);
+    v1::DescribeJobRequest request;
+    request.set_job_id(row.job_id());
+    v1::DescribeJobResponse described;
+    if (absl::Status s = FromGrpc((*stub)->DescribeJob(&context, request, &described)); !s.ok()) {
+      return s;
+    }
+    const v1::Job& job = described.job();
+    if (job.state() != v1::JOB_STATE_SUCCEEDED) ++run.unfinished_jobs;
+    if (trial.stages.count(job.kind()) > 0) continue;
+    StageRun& stage = trial.stages[job.kind()];
+    stage.stage = row.stage();
+    stage.job_id = job.id();
+    stage.state = job.state();
+    stage.values.insert(row.values().begin(), row.values().end());
+    stage.outputs.insert(job.outputs().begin(), job.outputs().end());
+  }
+  for (auto& [index, trial] : trials) {
+    std::map<std::string, std::string> key;
+    for (const auto& [k, v] : trial.params) {
+      if (!IsSeedParameter(k)) key[k] = v;
+    }
+    auto group = std::find_if(run.groups.begin(), run.groups.end(),
+                              [&](const TrialGroup& g) { return g.params == key; });
+    if (group == run.groups.end()) {
+      group = run.groups.insert(run.groups.end(), TrialGroup{GroupLabel(key), key, {}});
+    }
+    group->trials.push_back(std::move(trial));
+    ++run.trials;
+  }
+  return run;
+}
+
+absl::StatusOr<std::vector<std::pair<int64_t, double>>> LoadSeries(const CliContext& cli,
+                                                                   const std::string& job_id,
+                                                                   const std::string& key) {
+  auto stub = cli.Stub();
+  if (!stub.ok()) return stub.status();
+  grpc::ClientContext context;
+  cli.Prepare(&context);
+  v1::GetMetricsRequest request;
+  request.set_job_id(job_id);
+  request.set_key(key);
+  v1::GetMetricsResponse response;
+  if (absl::Status s = FromGrpc((*stub)->GetMetrics(&context, request, &response)); !s.ok()) {
+    return s;
+  }
+  std::vector<std::pair<int64_t, double>> series;
+  for (const v1::MetricPoint& p : response.points()) series.emplace_back(p.step(), p.value());
+  std::sort(series.begin(), series.end());
+  return series;
+}
+
+}  // namespace stitchlab::client

@@ -1,0 +1,65 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "client/cli_context.h"
+#include "sim/confidence.h"
+#include "stitchlab/v1/job.pb.h"
+
+namespace stitchlab::client {
+
+// One job of a trial, as the report needs it.
+struct StageRun {
+  std::string stage;
+  std::string job_id;
+  v1::JobState state = v1::JOB_STATE_UNSPECIFIED;
+  std::map<std::string, double> values;
+  std::map<std::string, std::string> outputs;  // name → digest
+};
+
+struct TrialRun {
+  int index = 0;
+  std::map<std::string, std::string> params;
+  std::map<v1::JobKind, StageRun> stages;  // the first stage of each kind
+  const StageRun* Find(v1::JobKind kind) const;
+};
+
+// Trials that differ only in their seeds: one model configuration of the sweep.
+struct TrialGroup {
+  std::string label;                          // e.g. "eqnet" or "eqnet, count=100"
+  std::map<std::string, std::string> params;  // the group's non-seed parameters
+  std::vector<TrialRun> trials;
+  // The mean and 95 % interval over the group's trials of a job kind's result value; n = 0
+  // when no trial has it.
+  sim::MeanInterval Value(v1::JobKind kind, const std::string& key) const;
+};
+
+struct SweepRun {
+  std::string name;
+  std::vector<TrialGroup> groups;  // in trial order of their first trial
+  int trials = 0;
+  int unfinished_jobs = 0;  // not succeeded (failed, cancelled, still running)
+};
+
+// Whether a sweep parameter is a seed (its last path component is "seed"): seeds are what
+// groups average over.
+bool IsSeedParameter(const std::string& key);
+
+// A short label for a set of parameters: an architecture inside a model map stands for the
+// map ("{architecture: eqnet, eqnet: {...}}" → "eqnet"), other values read "leaf=value";
+// `skip` names keys to leave out. "default" when nothing is left.
+std::string GroupLabel(const std::map<std::string, std::string>& params,
+                       const std::vector<std::string>& skip = {});
+
+// Reads a sweep's results and jobs from the coordinator and groups its trials.
+absl::StatusOr<SweepRun> LoadSweepRun(const CliContext& cli, const std::string& sweep);
+
+// A job's metric series `key` as (step, value) pairs in step order.
+absl::StatusOr<std::vector<std::pair<int64_t, double>>> LoadSeries(const CliContext& cli,
+                                                                   const std::string& job_id,
+                                                                   const std::string& key);
+
+}  // namespace stitchlab::client

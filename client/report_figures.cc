@@ -1,0 +1,187 @@
+#include "client/report_figures.h"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "client/charts.h"
+
+namespace stitchlab::client {
+namespace {
+
+struct Metric {
+  v1::JobKind kind;
+  const char* key;
+  const char* label;
+};
+constexpr Metric kOutcomes[] = {
+    {v1::JOB_KIND_SAMPLE, "completion_rate", "completion"},
+    {v1::JOB_KIND_SAMPLE, "novelty_rate", "novelty"},
+    {v1::JOB_KIND_SAMPLE, "novel_and_complete_rate", "novel and complete"},
+    {v1::JOB_KIND_SAMPLE, "success_rate", "success"},
+};
+
+const StageRun* FirstSucceeded(const TrialGroup& group, v1::JobKind kind) {
+  for (const TrialRun& trial : group.trials) {
+    const StageRun* run = trial.Find(kind);
+    if (run != nullptr && run->state == v1::JOB_STATE_SUCCEEDED) return run;
+  }
+  return nullptr;
+}
+
+absl::Status WriteBytes(const std::string& path, const std::string& data) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(data.data(), static_cast<std::streamsize>(data.size()));
+  return out ? absl::OkStatus() : absl::UnavailableError("cannot write " + path);
+}
+
+}  // namespace
+
+absl::StatusOr<std::string> WriteOutcomeBars(const SweepRun& run, const std::string& dir) {
+  BarChart chart;
+  chart.title = absl::StrCat(run.name, ": outcomes of executed plans (mean, 95 % CI over seeds)");
+  chart.y_label = "fraction of rollouts";
+  chart.y_min = 0;
+  chart.y_max = 1;
+  bool any = false;
+  for (const TrialGroup& group : run.groups) chart.series.push_back(group.label);
+  for (const Metric& metric : kOutcomes) {
+    BarGroup bars;
+    bars.label = metric.label;
+    for (const TrialGroup& group : run.groups) {
+      const sim::MeanInterval v = group.Value(metric.kind, metric.key);
+      any = any || v.n > 0;
+      bars.values.push_back(v.mean);
+      bars.low.push_back(std::max(0.0, v.mean - v.half_width));
+      bars.high.push_back(std::min(1.0, v.mean + v.half_width));
+    }
+    chart.groups.push_back(std::move(bars));
+  }
+  if (!any) return std::string();
+  const std::string name = "outcomes.png";
+  if (absl::Status s = WriteBarChartPng(chart, dir + "/" + name); !s.ok()) return s;
+  return name;
+}
+
+absl::StatusOr<std::string> WriteMemorizationCurves(const CliContext& cli, const SweepRun& run,
+                                                    const std::string& dir) {
+  LineChart chart;
+  chart.title = "memorization curve: distinct novel-and-complete outcomes";
+  chart.x_label = "samples drawn";
+  chart.y_label = "unique novel and complete (mean over seeds)";
+  chart.log_x = true;
+  for (const TrialGroup& group : run.groups) {
+    std::map<int64_t, std::vector<double>> at;
+    for (const TrialRun& trial : group.trials) {
+      const StageRun* sample = trial.Find(v1::JOB_KIND_SAMPLE);
+      if (sample == nullptr || sample->state != v1::JOB_STATE_SUCCEEDED) continue;
+      auto series = LoadSeries(cli, sample->job_id, "memorization");
+      if (!series.ok()) return series.status();
+      for (const auto& [step, value] : *series) at[step].push_back(value);
+    }
+    if (at.empty()) continue;
+    Series line;
+    line.label = group.label;
+    for (const auto& [step, values] : at) {
+      if (step <= 0) continue;
+      absl::StatusOr<sim::MeanInterval> m = sim::MeanWithConfidence95(values);
+      if (!m.ok()) continue;
+      line.x.push_back(static_cast<double>(step));
+      line.y.push_back(m->mean);
+      line.y_low.push_back(m->mean - m->half_width);
+      line.y_high.push_back(m->mean + m->half_width);
+    }
+    if (!line.x.empty()) chart.series.push_back(std::move(line));
+  }
+  if (chart.series.empty()) return std::string();
+  const std::string name = "memorization.png";
+  if (absl::Status s = WriteLineChartPng(chart, dir + "/" + name); !s.ok()) return s;
+  return name;
+}
+
+absl::StatusOr<std::string> WriteLossCurves(const CliContext& cli, const SweepRun& run,
+                                            const std::string& dir) {
+  LineChart chart;
+  chart.title = "training loss (first seed of each group)";
+  chart.x_label = "optimiser step";
+  chart.y_label = "loss (block mean)";
+  for (const TrialGroup& group : run.groups) {
+    const StageRun* train = FirstSucceeded(group, v1::JOB_KIND_TRAIN);
+    if (train == nullptr) continue;
+    auto series = LoadSeries(cli, train->job_id, "loss");
+    if (!series.ok()) return series.status();
+    Series line;
+    line.label = group.label;
+    for (const auto& [step, value] : *series) {
+      if (!std::isfinite(value)) continue;
+      line.x.push_back(static_cast<double>(step));
+      line.y.push_back(value);
+    }
+    if (!line.x.empty()) chart.series.push_back(std::move(line));
+  }
+  if (chart.series.empty()) return std::string();
+  const std::string name = "loss.png";
+  if (absl::Status s = WriteLineChartPng(chart, dir + "/" + name); !s.ok()) return s;
+  return name;
+}
+
+absl::StatusOr<std::string> WriteLocalityVsData(const SweepRun& run, const std::string& dir) {
+  const std::string kCount = "collect.count";
+  std::map<std::string, Series> lines;
+  for (const TrialGroup& group : run.groups) {
+    auto count_it = group.params.find(kCount);
+    double count = 0;
+    if (count_it == group.params.end() || !absl::SimpleAtod(count_it->second, &count)) continue;
+    const sim::MeanInterval v = group.Value(v1::JOB_KIND_ANALYZE, "locality_mean");
+    if (v.n == 0) continue;
+    Series& line = lines[GroupLabel(group.params, {kCount})];
+    line.x.push_back(count);
+    line.y.push_back(v.mean);
+    line.y_low.push_back(v.mean - v.half_width);
+    line.y_high.push_back(v.mean + v.half_width);
+  }
+  LineChart chart;
+  chart.title = "locality vs data size (lower = more local)";
+  chart.x_label = "demonstrations (collect.count)";
+  chart.y_label = "50 % window / horizon, mean over steps";
+  chart.log_x = true;
+  for (auto& [label, line] : lines) {
+    if (line.x.size() < 2) continue;
+    line.label = label;
+    chart.series.push_back(std::move(line));
+  }
+  if (chart.series.empty()) return std::string();
+  const std::string name = "locality-vs-data.png";
+  if (absl::Status s = WriteLineChartPng(chart, dir + "/" + name); !s.ok()) return s;
+  return name;
+}
+
+// Copies a figure a job stored as its output `output`.
+absl::StatusOr<std::string> CopyFigure(const CliContext& cli, const TrialGroup& group,
+                                       v1::JobKind kind, const std::string& output,
+                                       const std::string& name, const std::string& dir) {
+  const StageRun* run = FirstSucceeded(group, kind);
+  if (run == nullptr) return std::string();
+  auto it = run->outputs.find(output);
+  if (it == run->outputs.end()) return std::string();
+  absl::StatusOr<std::string> png = cli.FetchBlob(it->second);
+  if (!png.ok()) return png.status();
+  if (absl::Status s = WriteBytes(dir + "/" + name, *png); !s.ok()) return s;
+  return name;
+}
+
+absl::StatusOr<std::string> WriteReceptiveField(const CliContext& cli, const TrialGroup& group,
+                                                int group_index, const std::string& dir) {
+  return CopyFigure(cli, group, v1::JOB_KIND_ANALYZE, "receptive_field_png",
+                    absl::StrCat("receptive-field-", group_index, ".png"), dir);
+}
+
+absl::StatusOr<std::string> WriteRollouts(const CliContext& cli, const TrialGroup& group,
+                                          int group_index, const std::string& dir) {
+  return CopyFigure(cli, group, v1::JOB_KIND_SAMPLE, "rollouts_png",
+                    absl::StrCat("rollouts-", group_index, ".png"), dir);
+}
+
+}  // namespace stitchlab::client

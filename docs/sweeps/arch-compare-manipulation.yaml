@@ -1,0 +1,66 @@
+# NOT SIMULATED BY THIS BUILD YET: block_stack, well_plate and lights are in the config enum but
+# the worker has no simulator for them, so every collect job fails with UNIMPLEMENTED (and its
+# train, sample and analyze jobs never run). The file validates and is ready for when they exist.
+#
+# Architecture comparison on the manipulation tasks: paper §4.1, Figure fig:architecture
+# (Block-Stack, Well-Plate and Lights panels). Eq-Net composes more novel outcomes (new stacking
+# orders, new plate configurations, new sets of lights) than U-Net and DiT in every task (paper
+# datasets: Block-Stack 100 of the 720 orders, Well-Plate 50 of 7056 outcomes, Lights 1000 of
+# 2^16; 500, 500 and 2500 evaluations; SPEC §1). State (x, y, z, gripper) of the end effector.
+#
+# CPU-scale default: the paper's dataset sizes (block_stack 100, well_plate 50, lights 1000
+#   demonstrations; collect seed 0; episode lengths the tasks' defaults); Eq-Net 64 ch, 6 hidden
+#   blocks, KER 4 (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); DiT
+#   d_model 64, depth 4, 4 heads; continuous time, clean prediction, batch 64 (the paper's
+#   manipulation settings, SPEC §4); 3000 steps, lr 1e-3, EMA 0.995; horizon 64 with skip 16 for
+#   the ≈ 1000-step Block-Stack and Well-Plate episodes and skip 8 for the 500-step Lights ones;
+#   200 samples, 50 DDPM steps, temperature 0.5; receptive-field and shift-equivariance analyses.
+# Trials: 3 tasks × 3 architectures × 3 training seeds = 27 (3 collect, 27 train, 27 sample,
+# 27 analyze jobs).
+#
+# Paper scale (edit the values below, or fix them under `parameters`, e.g.
+#   train.train.steps: {value: 500000}):
+#   Eq-Net {channels: 128, depth: 25, kernel_expansion_rate: 5} (the paper's manipulation Eq-Net;
+#   its navigation one is 256 ch / 15 layers / KER 10); U-Net {model_dim: 64}; DiT {d_model: 256,
+#   depth: 8, heads: 4}
+#   horizon 512 for Eq-Net and U-Net (skip 2 on ≈ 1000-step episodes, 1 on Lights), 128 for DiT
+#   (skip 8, 4 on Lights): move train.train.horizon and train.train.skip into the zips
+#   train: batch_size 64, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
+#   sample: steps 100 (the paper's manipulation setting), temperature 0.5, count 500 (Block-Stack,
+#   Well-Plate) and 2500 (Lights)
+name: arch-compare-manipulation
+stages:
+  collect:
+    kind: collect
+    task: {kind: block_stack}
+    count: 100
+    seed: 0
+  train:
+    kind: train
+    after: collect
+    model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
+    diffusion: {form: continuous, prediction: clean}
+    train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
+            horizon: 64, skip: 16}
+  sample:
+    kind: sample
+    after: train
+    count: 200
+    steps: 50
+    temperature: 0.5
+  analyze:
+    kind: analyze
+    after: train
+    receptive_field: true
+    shift_equivariance: true
+zip:
+  # Each task with its dataset size and down-sampling.
+  - collect.task: [{kind: block_stack}, {kind: well_plate}, {kind: lights}]
+    collect.count: [100, 50, 1000]
+    train.train.skip: [16, 16, 8]
+  - train.model:
+      - {architecture: unet, unet: {model_dim: 16}}
+      - {architecture: dit, dit: {d_model: 64, depth: 4, heads: 4}}
+      - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
+parameters:
+  train.train.seed: {values: [0, 1, 2]}

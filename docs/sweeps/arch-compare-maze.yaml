@@ -1,0 +1,62 @@
+# Architecture comparison on Maze: paper §4.1, Figure fig:architecture (Maze panel; completion
+# per architecture in Appendix Figure fig:appendix_complete). U-Net and DiT reproduce training
+# paths (paper, 11×11: novel 0 % and ≈ 1–3 %), while Eq-Net composes new ones (novel ≈ 80 %), all
+# at ≈ 97–100 % completion (SPEC §6).
+#
+# CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0: ≈ 42 of the 252 paths);
+#   Eq-Net 64 ch, 6 hidden blocks, KER 4 (kernels 3,3,3,3,5,5,5,5: receptive field 49 of the
+#   64-state plan, the paper's 97/128 ratio); U-Net model_dim 16 (×1,2,4,8); DiT d_model 64,
+#   depth 4, 4 heads; continuous time, clean prediction; 3000 steps, batch 64, lr 1e-3, EMA 0.995,
+#   horizon 64 × skip 8 (505 states cover the 500-step episode); 200 samples, 50 DDPM steps,
+#   temperature 0.5; receptive-field and shift-equivariance analyses of each model.
+# Trials: 3 architectures × 3 training seeds = 9 (1 collect, 9 train, 9 sample, 9 analyze jobs).
+# The stages are written the same way in every Maze 5×5 file of this folder, so identical train
+# jobs are shared with them (sampling-steps, temperature, time-form, prediction-target, ...).
+#
+# Paper scale (edit the values below, or fix them under `parameters`, e.g.
+#   train.train.steps: {value: 500000}):
+#   Eq-Net {channels: 256, depth: 15, kernel_expansion_rate: 10}; U-Net {model_dim: 64};
+#   DiT {d_model: 256, depth: 8, heads: 4}
+#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
+#   sample: steps 500, temperature 0.5, count 10000 (the paper evaluated 10,000 rollouts)
+#   diffusion.prediction: noise (the paper's navigation setting; the released runs used clean)
+#   Maze 11×11 with 316 demonstrations (the override below).
+#
+# Maze 11×11 (the paper's main maze; episodes of 1000 steps): add under `parameters`
+#   collect.task.maze.size: {value: 11}
+#   collect.count: {value: 316}
+#   train.train.horizon: {value: 128}
+# (horizon 128 × skip 8 = 1017 states, the paper's horizon), and in the Eq-Net entry of `zip`
+# set kernel_expansion_rate: 2 (receptive field 81 of 128) or, at paper scale, KER 10 (97 of 128).
+name: arch-compare-maze
+stages:
+  collect:
+    kind: collect
+    task: {kind: maze, maze: {size: 5}}
+    count: 50
+    seed: 0
+  train:
+    kind: train
+    after: collect
+    model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
+    diffusion: {form: continuous, prediction: clean}
+    train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
+            horizon: 64, skip: 8}
+  sample:
+    kind: sample
+    after: train
+    count: 200
+    steps: 50
+    temperature: 0.5
+  analyze:
+    kind: analyze
+    after: train
+    receptive_field: true
+    shift_equivariance: true
+zip:
+  - train.model:
+      - {architecture: unet, unet: {model_dim: 16}}
+      - {architecture: dit, dit: {d_model: 64, depth: 4, heads: 4}}
+      - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
+parameters:
+  train.train.seed: {values: [0, 1, 2]}

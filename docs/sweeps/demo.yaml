@@ -1,0 +1,23 @@
+# The demo study (`stitchlab demo`, the README's first command): Maze 5×5, Eq-Net vs U-Net, one
+# seed, sized to finish in about ten minutes on two cores. docs/demo.md compares its scale with
+# the paper's and says what it shows.
+name: demo
+stages:
+  collect:
+    kind: collect
+    count: 50
+    seed: 0
+    task: {kind: maze, maze: {size: 5}}
+  train:
+    kind: train
+    after: collect
+    model: {architecture: eqnet}
+    diffusion: {prediction: clean}
+    train: {steps: 2000, batch_size: 64, horizon: 64, skip: 8, learning_rate: 1.0e-3,
+            ema_rate: 0.995, checkpoint_every: 500, seed: 0}
+  sample: {kind: sample, after: train, count: 200, steps: 50, seed: 0}
+  analyze: {kind: analyze, after: train, receptive_field: true, shift_equivariance: true,
+            samples: 16, steps: 50}
+zip:
+  - train.model: [{architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 2}},
+                  {architecture: unet, unet: {model_dim: 16}}]

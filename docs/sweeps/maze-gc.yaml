@@ -1,0 +1,61 @@
+# Steerability by inpainting on goal-conditioned Maze (Maze-GC): paper §4.5, Table
+# table:gc_results (Maze-GC rows) and Figure fig:gc_demo. Start and goal are inpainted into the
+# plan (train: first state given clean, last train.goal_states = 3 states pinned to the goal, the
+# ≈ 25 of 512 released; sample: goal_conditioned), on edge start-goal pairs that no training walk
+# connects, so success needs stitching. Paper completion U-Net 0 %, U-Net+Aug 0.44 % (0.044 % in
+# the released arrays), Eq-Net+PosEnc 13.4 %, Eq-Net 83.8 % (±6.4); unique successful paths 0 /
+# 0.09 / 11.2 / 116.8 (SPEC §6).
+#
+# CPU-scale default: Maze-GC 5×5, the released dataset (collect.count 50 corner-to-corner walks
+#   and their 3 mirror images, plus 80 border-to-corner walks: 280 trajectories; collect seed 0;
+#   the collect result reports the evaluation pairs); Eq-Net 64 ch, 6 hidden blocks, KER 4
+#   (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); continuous time,
+#   clean prediction (as released); 3000 steps, batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8
+#   (covers the 500-step walks); 200 goal-conditioned samples spread over the evaluation pairs,
+#   50 DDPM steps, temperature 0.5; receptive-field and shift-equivariance analyses.
+# Trials: 4 variants × 3 training seeds = 12 (1 collect, 12 train, 12 sample, 12 analyze jobs).
+#
+# Paper scale (edit the values below, or fix them under `parameters`, e.g.
+#   train.train.steps: {value: 500000}):
+#   Eq-Net entries {channels: 256, depth: 15, kernel_expansion_rate: 10}; U-Net entries
+#   {model_dim: 64}
+#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
+#   sample: steps 500, temperature 0.5, count 5500 (the released 500 rollouts for each of the 11
+#   evaluation pairs of seed 0)
+name: maze-gc
+stages:
+  collect:
+    kind: collect
+    task: {kind: maze_gc, maze: {size: 5}}
+    count: 50
+    seed: 0
+  train:
+    kind: train
+    after: collect
+    model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
+    diffusion: {form: continuous, prediction: clean}
+    train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
+            horizon: 64, skip: 8}
+  sample:
+    kind: sample
+    after: train
+    count: 200
+    steps: 50
+    temperature: 0.5
+    goal_conditioned: true
+  analyze:
+    kind: analyze
+    after: train
+    receptive_field: true
+    shift_equivariance: true
+zip:
+  # U-Net, U-Net+Aug, Eq-Net+PosEnc, Eq-Net (the table's columns).
+  - train.model:
+      - {architecture: unet, unet: {model_dim: 16}}
+      - {architecture: unet, unet: {model_dim: 16}}
+      - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4,
+                                      positional_encoding: released}}
+      - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
+    train.train.shift_augmentation: [false, true, false, false]
+parameters:
+  train.train.seed: {values: [0, 1, 2]}

@@ -1,0 +1,190 @@
+// The study's runners (collect, train, sample, analyze) on real Bullet mazes and real LibTorch
+// models, through `stitchlab-worker run`'s local path: outputs, metrics, inpainting, resumption.
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "client/sweep_file.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "stitchlab/v1/dataset.pb.h"
+#include "testing/temp_dir.h"
+#include "worker/local_run.h"
+#include "worker/study/default_registry.h"
+
+namespace stitchlab::worker {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string RepoPath(const std::string& relative) {
+  const std::string here = __FILE__;
+  return here.substr(0, here.rfind('/') + 1) + "../../" + relative;
+}
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+// A result value from a stage's result.json ("key": value).
+double ResultValue(const std::string& json, const std::string& key) {
+  const size_t at = json.find("\"" + key + "\"");
+  if (at == std::string::npos) return std::nan("");
+  return std::stod(json.substr(json.find(':', at) + 1));
+}
+
+v1::SweepSpec TinyStudy() {
+  absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(RepoPath("tests/testdata/tiny-study.yaml"));
+  EXPECT_TRUE(spec.ok()) << spec.status();
+  return *spec;
+}
+
+class StudyTest : public ::testing::Test {
+ protected:
+  absl::Status Run(int trial, const std::string& dir, const std::string& stage = "",
+                   const std::atomic<bool>* stop = nullptr) {
+    LocalRunOptions options;
+    options.out_dir = dir;
+    options.trial = trial;
+    options.only_stage = stage;
+    options.threads = 1;  // ctest runs tests side by side on two cores
+    options.stop = stop;
+    return RunTrialLocally(spec_, *registry_, options);
+  }
+
+  v1::SweepSpec spec_ = TinyStudy();
+  std::unique_ptr<RunnerRegistry> registry_ = DefaultRegistry();
+  testing::TempDir dir_;
+};
+
+TEST_F(StudyTest, EveryStageStoresItsOutputsAndResults) {
+  const std::string out = dir_.File("eqnet");
+  ASSERT_TRUE(Run(0, out).ok());
+
+  EXPECT_EQ(ResultValue(Read(out + "/collect/result.json"), "trajectories"), 12);
+  const std::string train = Read(out + "/train/result.json");
+  EXPECT_EQ(ResultValue(train, "steps"), 60);
+  EXPECT_GT(ResultValue(train, "parameters"), 1000);
+  EXPECT_GT(ResultValue(train, "receptive_field"), 1);  // Eq-Net: bounded
+  const std::string loss = Read(out + "/train/metrics.csv");
+  EXPECT_THAT(loss, HasSubstr("loss,1,"));
+  EXPECT_THAT(loss, HasSubstr("loss,60,"));
+  EXPECT_THAT(loss, HasSubstr("learning_rate,60,"));
+
+  const std::string sample = Read(out + "/sample/result.json");
+  EXPECT_EQ(ResultValue(sample, "samples"), 20);
+  for (const char* rate : {"success_rate", "completion_rate", "novelty_rate"}) {
+    const double v = ResultValue(sample, rate);
+    EXPECT_TRUE(v >= 0 && v <= 1) << rate << " = " << v;
+  }
+  EXPECT_THAT(Read(out + "/sample/metrics.csv"), HasSubstr("memorization,20,"));
+  v1::SampleSet samples;
+  ASSERT_TRUE(samples.ParseFromString(Read(out + "/sample/samples.pb")));
+  ASSERT_EQ(samples.plans_size(), 20);
+  ASSERT_EQ(samples.rollouts_size(), 20);
+  EXPECT_EQ(samples.novel_size(), 20);
+  for (const v1::TrajectoryRecord& plan : samples.plans()) {
+    ASSERT_EQ(plan.length(), 64);
+    // The start is inpainted: the plan's first state is the top-left intersection.
+    EXPECT_NEAR(plan.states(0), -0.96f, 1e-5);
+    EXPECT_NEAR(plan.states(1), 0.96f, 1e-5);
+  }
+  for (const v1::TrajectoryRecord& rollout : samples.rollouts()) {
+    EXPECT_EQ(rollout.length(), 501);  // the start and the 5×5 maze's 500 steps
+  }
+
+  v1::ReceptiveFieldRecord field;
+  ASSERT_TRUE(field.ParseFromString(Read(out + "/analyze/receptive_field.pb")));
+  EXPECT_EQ(field.steps(), 10);
+  EXPECT_EQ(field.horizon(), 64);
+  EXPECT_EQ(field.gradient_size(), 10 * 64);
+  EXPECT_EQ(field.window_size(), 10);
+  EXPECT_EQ(Read(out + "/analyze/receptive_field_png.png").substr(1, 3), "PNG");
+  const std::string analyze = Read(out + "/analyze/result.json");
+  EXPECT_GT(ResultValue(analyze, "locality_mean"), 0);
+  EXPECT_LE(ResultValue(analyze, "locality_mean"), 1);
+}
+
+TEST_F(StudyTest, EqNetIsShiftEquivariantWithABoundedFieldTheUNetIsNeither) {
+  ASSERT_TRUE(Run(0, dir_.File("eqnet")).ok());
+  ASSERT_TRUE(Run(1, dir_.File("unet")).ok());
+  const std::string eqnet = Read(dir_.File("eqnet/analyze/result.json"));
+  const std::string unet = Read(dir_.File("unet/analyze/result.json"));
+  EXPECT_LT(ResultValue(eqnet, "equivariance_error"), 0.01);
+  EXPECT_GT(ResultValue(unet, "equivariance_error"), 0.01);
+  EXPECT_EQ(ResultValue(Read(dir_.File("unet/train/result.json")), "receptive_field"), 0);
+}
+
+TEST_F(StudyTest, ARerunReusesFinishedJobs) {
+  const std::string out = dir_.File("run");
+  ASSERT_TRUE(Run(0, out, "collect").ok());
+  const std::string dataset = Read(out + "/collect/dataset.pb");
+  std::filesystem::remove(out + "/collect/dataset.pb");
+  ASSERT_TRUE(Run(0, out, "collect").ok());
+  EXPECT_FALSE(std::filesystem::exists(out + "/collect/dataset.pb"));  // not run again
+  EXPECT_FALSE(Run(0, out, "nonexistent").ok());
+}
+
+TEST_F(StudyTest, AStoppedTrainingResumesExactlyWhereItStopped) {
+  const std::string straight = dir_.File("straight");
+  ASSERT_TRUE(Run(0, straight, "train").ok());
+
+  // Stop the second run as soon as its first periodic checkpoint exists.
+  const std::string stopped = dir_.File("stopped");
+  std::atomic<bool> stop{false};
+  std::atomic<bool> done{false};
+  std::thread watcher([&] {
+    while (!done) {
+      for (const auto& entry : std::filesystem::directory_iterator(stopped + "/jobs")) {
+        if (entry.path().extension() == ".checkpoint") stop = true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  std::filesystem::create_directories(stopped + "/jobs");
+  const absl::Status first = Run(0, stopped, "train", &stop);
+  done = true;
+  watcher.join();
+  ASSERT_FALSE(first.ok()) << "training finished before the stop";
+  EXPECT_EQ(first.code(), absl::StatusCode::kAborted) << first;
+  const std::string losses_before = Read(stopped + "/train/metrics.csv");
+
+  ASSERT_TRUE(Run(0, stopped, "train").ok());
+  const std::string losses_after = Read(stopped + "/train/metrics.csv");
+  // The loss of every step, in order: the interrupted and the resumed attempt together equal the
+  // uninterrupted run bit for bit (losses are printed with 9 significant digits).
+  auto losses = [](const std::string& csv) {
+    std::vector<std::string> lines;
+    std::istringstream in(csv);
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("loss,", 0) == 0) lines.push_back(line);
+    }
+    return lines;
+  };
+  std::vector<std::string> joined = losses(losses_before);
+  ASSERT_FALSE(joined.empty());
+  ASSERT_LT(joined.size(), 60u);
+  for (const std::string& line : losses(losses_after)) joined.push_back(line);
+  EXPECT_EQ(joined, losses(Read(straight + "/train/metrics.csv")));
+}
+
+TEST_F(StudyTest, AGoalConditionedSampleOfAPlainMazeIsRefusedNamingTheField) {
+  v1::SweepSpec spec = spec_;
+  for (v1::StageSpec& stage : *spec.mutable_trials(0)->mutable_stages()) {
+    if (stage.name() == "sample") {
+      stage.mutable_spec()->mutable_sample()->mutable_sample()->set_goal_conditioned(true);
+    }
+  }
+  spec_ = spec;
+  const absl::Status status = Run(0, dir_.File("gc"), "sample");
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(status.message()), HasSubstr("sample.goal_conditioned"));
+}
+
+}  // namespace
+}  // namespace stitchlab::worker

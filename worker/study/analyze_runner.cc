@@ -1,0 +1,116 @@
+#include "worker/study/analyze_runner.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "common/status_macros.h"
+#include "stitchlab/v1/dataset.pb.h"
+#include "worker/planner/analysis/heatmap_png.h"
+#include "worker/planner/analysis/receptive_field.h"
+#include "worker/study/planner_config.h"
+#include "worker/study/png_bytes.h"
+
+namespace stitchlab::worker {
+namespace {
+
+// The appendix's probe sizes relative to its horizon of 128.
+constexpr double kProbeHorizon = 128;
+
+planner::ShiftProbeOptions ProbeOptions(const v1::AnalysisConfig& config, int64_t horizon,
+                                        int64_t state_dim) {
+  const double scale = horizon / kProbeHorizon;
+  planner::ShiftProbeOptions options;
+  options.horizon = horizon;
+  options.state_dim = state_dim;
+  options.patch_width = config.patch_width() > 0
+                            ? config.patch_width()
+                            : std::max<int64_t>(3, std::lround(options.patch_width * scale));
+  options.shift = config.shift() > 0 ? config.shift()
+                                     : std::max<int64_t>(1, std::lround(options.shift * scale));
+  options.patch_variance = config.patch_variance() > 0 ? config.patch_variance()
+                                                       : options.patch_variance * scale * scale;
+  return options;
+}
+
+}  // namespace
+
+absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
+  const v1::AnalysisConfig& config = context.leased().job().spec().analyze().analysis();
+  STITCHLAB_ASSIGN_OR_RETURN(const std::string checkpoint_bytes, context.FetchInput("checkpoint"));
+  torch::set_num_threads(context.threads());
+  STITCHLAB_ASSIGN_OR_RETURN(TrainedModel trained, LoadTrainedModel(checkpoint_bytes));
+  const int64_t horizon = trained.checkpoint.train.horizon;
+  const int64_t state_dim = trained.checkpoint.normalizer.dim();
+  JobOutcome outcome;
+  auto& values = *outcome.result.mutable_values();
+
+  if (config.shift_equivariance()) {
+    STITCHLAB_ASSIGN_OR_RETURN(
+        values["equivariance_error"],
+        planner::ShiftEquivarianceError(*trained.model, ProbeOptions(config, horizon, state_dim)));
+  }
+  if (config.receptive_field()) {
+    STITCHLAB_ASSIGN_OR_RETURN(planner::Diffusion diffusion,
+                               planner::Diffusion::Create(trained.checkpoint.diffusion));
+    planner::SamplerOptions sampler_options;
+    sampler_options.steps = config.steps() > 0 ? config.steps() : 100;
+    sampler_options.seed = config.seed();
+    STITCHLAB_ASSIGN_OR_RETURN(planner::Sampler sampler,
+                               planner::Sampler::Create(diffusion, sampler_options));
+    planner::ReceptiveFieldOptions options;
+    options.samples = config.samples() > 0 ? config.samples() : 50;
+    options.horizon = horizon;
+    options.state_dim = state_dim;
+    v1::Progress progress;
+    progress.set_message("receptive field");
+    context.SetProgress(progress);
+    STITCHLAB_ASSIGN_OR_RETURN(planner::ReceptiveFieldMap map,
+                               planner::MeasureReceptiveField(*trained.model, sampler, options));
+    const torch::Tensor gradient = map.gradient.to(torch::kFloat32).contiguous();
+    v1::ReceptiveFieldRecord record;
+    record.set_steps(static_cast<int32_t>(gradient.size(0)));
+    record.set_horizon(static_cast<int32_t>(gradient.size(1)));
+    record.set_centre(static_cast<int32_t>(map.centre));
+    record.mutable_gradient()->Add(gradient.data_ptr<float>(),
+                                   gradient.data_ptr<float>() + gradient.numel());
+    record.mutable_window()->Add(map.window.begin(), map.window.end());
+    record.set_locality_integral(map.locality_integral);
+    record.set_locality_mean(map.locality_mean);
+    STITCHLAB_ASSIGN_OR_RETURN(outcome.outputs["receptive_field"],
+                               context.PutBlob(record.SerializeAsString()));
+
+    planner::Heatmap heatmap;
+    heatmap.title =
+        absl::StrCat("receptive field of x_next[", map.centre, "], locality ",
+                     absl::StrFormat("%.3f", map.locality_mean), " (50 % window / horizon, mean)");
+    heatmap.x_label = "denoising step (from noise)";
+    heatmap.y_label = "position in the plan";
+    heatmap.columns = record.steps();
+    heatmap.rows = record.horizon();
+    heatmap.values.assign(record.gradient().begin(), record.gradient().end());  // [step][pos]
+    heatmap.window.assign(map.window.begin(), map.window.end());
+    STITCHLAB_ASSIGN_OR_RETURN(const std::string png, PngBytes([&](const std::string& path) {
+                                 return planner::WriteHeatmapPng(heatmap, path);
+                               }));
+    STITCHLAB_ASSIGN_OR_RETURN(outcome.outputs["receptive_field_png"], context.PutBlob(png));
+
+    std::vector<v1::MetricPoint> windows;
+    for (size_t s = 0; s < map.window.size(); ++s) {
+      v1::MetricPoint& p = windows.emplace_back();
+      p.set_key("rf_window");
+      p.set_step(static_cast<int64_t>(s));
+      p.set_value(static_cast<double>(map.window[s]));
+    }
+    STITCHLAB_RETURN_IF_ERROR(context.ReportMetrics(windows));
+    values["locality_integral"] = map.locality_integral;
+    values["locality_mean"] = map.locality_mean;
+    if (!map.window.empty()) {
+      values["rf_first_window"] = static_cast<double>(map.window.front());
+      values["rf_last_window"] = static_cast<double>(map.window.back());
+    }
+  }
+  return outcome;
+}
+
+}  // namespace stitchlab::worker

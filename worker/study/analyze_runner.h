@@ -1,0 +1,22 @@
+#pragma once
+
+#include "worker/runner.h"
+
+namespace stitchlab::worker {
+
+// The `analyze` job on the parent train job's "checkpoint" (paper §4.4 and appendix):
+// - receptive_field: samples `samples` plans with `steps` DDPM steps while taking
+//   |∂x_next[centre]/∂x_t[j]| per step; outputs "receptive_field" (a
+//   stitchlab.v1.ReceptiveFieldRecord) and "receptive_field_png" (the heat map, x = denoising
+//   step, y = position, the 50 % window outlined); metric series "rf_window" (window per step);
+// - shift_equivariance: the Gaussian-patch probe at the model's horizon. The appendix's patch
+//   (width 50, σ² 10, shift 40, at horizon 128) is scaled to the trained horizon unless the config
+//   sets its fields.
+// Result values: locality_integral, locality_mean, rf_first_window, rf_last_window,
+// equivariance_error.
+class AnalyzeRunner final : public Runner {
+ public:
+  absl::StatusOr<JobOutcome> Run(JobContext& context) override;
+};
+
+}  // namespace stitchlab::worker

@@ -1,0 +1,231 @@
+#include "worker/study/sample_runner.h"
+
+#include <chrono>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "common/status_macros.h"
+#include "sim/maze_render.h"
+#include "sim/metrics.h"
+#include "worker/planner/train/windows.h"
+#include "worker/study/planner_config.h"
+#include "worker/study/png_bytes.h"
+#include "worker/task_runtime.h"
+
+namespace stitchlab::worker {
+namespace {
+
+constexpr int64_t kDrawn = 30;  // rollouts drawn in the "rollouts_png" figure.
+
+struct PlanTarget {
+  int start = 0;  // intersection ids; -1: the task's own goal.
+  int goal = -1;
+};
+
+// Known entries of a batch: the first fixed_first states at the start, the last fixed_last at
+// the goal; in the model's normalised space.
+planner::Inpainting MakeInpainting(const TaskRuntime& task, const TrainedModel& trained,
+                                   const std::vector<PlanTarget>& targets) {
+  const planner::TrainOptions& train = trained.checkpoint.train;
+  const int64_t batch = static_cast<int64_t>(targets.size());
+  const int64_t horizon = train.horizon;
+  const int64_t dim = task.state_dim();
+  planner::Inpainting inpainting;
+  if (train.fixed_first_states + train.fixed_last_states == 0) return inpainting;
+  inpainting.mask = torch::zeros({batch, horizon, dim}, torch::kBool);
+  torch::Tensor prior = torch::zeros({batch, horizon, dim});
+  for (int64_t b = 0; b < batch; ++b) {
+    const std::vector<float> start = task.IntersectionState(targets[b].start);
+    const torch::Tensor s = torch::tensor(start);
+    if (train.fixed_first_states > 0) {
+      prior[b]
+          .slice(0, 0, train.fixed_first_states)
+          .copy_(s.expand({train.fixed_first_states, dim}));
+      inpainting.mask[b].slice(0, 0, train.fixed_first_states).fill_(true);
+    }
+    if (train.fixed_last_states > 0 && targets[b].goal >= 0) {
+      const torch::Tensor g = torch::tensor(task.IntersectionState(targets[b].goal));
+      prior[b]
+          .slice(0, horizon - train.fixed_last_states)
+          .copy_(g.expand({train.fixed_last_states, dim}));
+      inpainting.mask[b].slice(0, horizon - train.fixed_last_states).fill_(true);
+    }
+  }
+  inpainting.prior = trained.checkpoint.normalizer.Normalize(prior);
+  return inpainting;
+}
+
+void AddRecord(const sim::Trajectory& t, v1::TrajectoryRecord* record) {
+  record->set_length(t.length());
+  record->mutable_states()->Add(t.states.begin(), t.states.end());
+}
+
+}  // namespace
+
+absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
+  const auto started = std::chrono::steady_clock::now();
+  const v1::SampleConfig& config = context.leased().job().spec().sample().sample();
+  STITCHLAB_ASSIGN_OR_RETURN(const std::string checkpoint_bytes, context.FetchInput("checkpoint"));
+  STITCHLAB_ASSIGN_OR_RETURN(const std::string dataset_bytes, context.FetchInput("dataset"));
+  v1::Dataset dataset;
+  if (!dataset.ParseFromString(dataset_bytes)) {
+    return absl::DataLossError("sample: input 'dataset' is not a stitchlab.v1.Dataset");
+  }
+  torch::set_num_threads(context.threads());
+  STITCHLAB_ASSIGN_OR_RETURN(TrainedModel trained, LoadTrainedModel(checkpoint_bytes));
+  STITCHLAB_ASSIGN_OR_RETURN(std::unique_ptr<TaskRuntime> task, TaskRuntime::Create(dataset));
+  if (config.goal_conditioned() != task->goal_conditioned()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("sample.goal_conditioned: ", config.goal_conditioned() ? "true" : "false",
+                     " does not match the dataset's task (goal-conditioned: ",
+                     task->goal_conditioned() ? "yes" : "no", ")"));
+  }
+  if (task->goal_conditioned() && task->evaluation_pairs().empty()) {
+    return absl::FailedPreconditionError(
+        "sample: the training walks connect every border pair; nothing is left to evaluate");
+  }
+  STITCHLAB_ASSIGN_OR_RETURN(planner::Diffusion diffusion,
+                             planner::Diffusion::Create(trained.checkpoint.diffusion));
+  STITCHLAB_ASSIGN_OR_RETURN(planner::Sampler sampler,
+                             planner::Sampler::Create(diffusion, SamplerOptionsFrom(config)));
+  std::vector<std::vector<int32_t>> training;
+  for (const v1::TrajectoryRecord& t : dataset.trajectories()) {
+    training.emplace_back(t.primitives().begin(), t.primitives().end());
+  }
+  const sim::NoveltyRule rule = config.novelty_rule() == v1::NOVELTY_RULE_EQUALITY
+                                    ? sim::NoveltyRule::kEquality
+                                    : sim::NoveltyRule::kSubset;
+  STITCHLAB_ASSIGN_OR_RETURN(
+      sim::NoveltyScorer scorer,
+      sim::NoveltyScorer::Create(training, task->primitive_universe(), rule));
+
+  const int64_t count = config.count();
+  const int64_t batch_size = config.batch_size() > 0 ? config.batch_size() : 50;
+  const int64_t horizon = trained.checkpoint.train.horizon;
+  const int64_t skip = trained.checkpoint.train.skip;
+  const int threads = std::max(1, context.threads());
+  torch::Generator generator = planner::MakeGenerator(config.seed());
+  v1::SampleSet samples;
+  *samples.mutable_task() = dataset.task();
+  samples.set_state_dim(task->state_dim());
+  samples.set_skip(static_cast<int32_t>(skip));
+  std::vector<sim::Rollout> rollouts(count);
+  std::vector<PlanTarget> all_targets(count);
+  for (int64_t i = 0; i < count; ++i) {
+    if (task->goal_conditioned()) {
+      const auto& pair = task->evaluation_pairs()[i % task->evaluation_pairs().size()];
+      all_targets[i] = {pair.first, pair.second};
+    }
+  }
+  for (int64_t done = 0; done < count;) {
+    if (context.ShouldStop()) return absl::AbortedError("sample: stopped");
+    const int64_t b = std::min(batch_size, count - done);
+    std::vector<PlanTarget> targets(all_targets.begin() + done, all_targets.begin() + done + b);
+    const planner::Inpainting inpainting = MakeInpainting(*task, trained, targets);
+    STITCHLAB_ASSIGN_OR_RETURN(
+        torch::Tensor plans,
+        sampler.Sample(*trained.model, b, horizon, task->state_dim(), inpainting, {}, generator));
+    const torch::Tensor raw = trained.checkpoint.normalizer.Unnormalize(plans).contiguous();
+    const torch::Tensor full = planner::Upsample(raw, skip).contiguous();
+    std::vector<sim::Trajectory> batch_plans(b);
+    for (int64_t k = 0; k < b; ++k) {
+      batch_plans[k].state_dim = task->state_dim();
+      const float* data = full[k].data_ptr<float>();
+      batch_plans[k].states.assign(data, data + full[k].numel());
+      sim::Trajectory short_plan;
+      short_plan.state_dim = task->state_dim();
+      const float* low = raw[k].data_ptr<float>();
+      short_plan.states.assign(low, low + raw[k].numel());
+      v1::TrajectoryRecord* record = samples.add_plans();
+      AddRecord(short_plan, record);
+      record->set_start(targets[k].start);
+      record->set_goal(targets[k].goal);
+    }
+    std::vector<std::thread> pool;
+    for (int w = 0; w < threads; ++w) {
+      pool.emplace_back([&, w] {
+        for (int64_t k = w; k < b; k += threads) {
+          rollouts[done + k] = task->Execute(batch_plans[k], targets[k].goal);
+        }
+      });
+    }
+    for (std::thread& t : pool) t.join();
+    done += b;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    v1::Progress progress;
+    progress.set_step(done);
+    progress.set_total_steps(count);
+    progress.set_eta_seconds(elapsed / done * (count - done));
+    progress.set_message(absl::StrFormat("%d plans executed", done));
+    context.SetProgress(progress);
+  }
+
+  std::vector<std::vector<int32_t>> outcomes;
+  std::vector<bool> succeeded;
+  for (int64_t i = 0; i < count; ++i) {
+    const sim::Rollout& rollout = rollouts[i];
+    outcomes.push_back(rollout.primitives);
+    succeeded.push_back(rollout.succeeded);
+    v1::TrajectoryRecord* record = samples.add_rollouts();
+    AddRecord(rollout.executed, record);
+    record->mutable_primitives()->Add(rollout.primitives.begin(), rollout.primitives.end());
+    record->set_succeeded(rollout.succeeded);
+    record->set_start(all_targets[i].start);
+    record->set_goal(all_targets[i].goal);
+    STITCHLAB_ASSIGN_OR_RETURN(const sim::OutcomeScore score,
+                               scorer.Score(rollout.primitives, rollout.succeeded));
+    samples.add_novel(score.novel);
+    samples.add_complete(score.complete);
+  }
+  STITCHLAB_ASSIGN_OR_RETURN(sim::NoveltySummary summary,
+                             scorer.Summarize(outcomes, succeeded, sim::LogSpacedCounts(count)));
+  std::vector<v1::MetricPoint> curve;
+  for (const sim::CurvePoint& point : summary.curve) {
+    v1::MetricPoint& p = curve.emplace_back();
+    p.set_key("memorization");
+    p.set_step(point.samples);
+    p.set_value(static_cast<double>(point.unique_novel_and_complete));
+  }
+  STITCHLAB_RETURN_IF_ERROR(context.ReportMetrics(curve));
+
+  sim::MazeFigure figure;
+  figure.title =
+      absl::StrFormat("%d of %d executed plans", std::min<int64_t>(count, kDrawn), count);
+  figure.legend = {"novel and complete", "memorized or incomplete", "failed"};
+  figure.colours = {{0.17, 0.63, 0.17}, {0.12, 0.47, 0.71}, {0.84, 0.15, 0.16}};
+  for (int64_t i = 0; i < count && i < kDrawn; ++i) {
+    figure.rollouts.push_back(rollouts[i]);
+    figure.groups.push_back(!rollouts[i].succeeded                    ? 2
+                            : samples.novel(i) && samples.complete(i) ? 0
+                                                                      : 1);
+  }
+  JobOutcome outcome;
+  STITCHLAB_ASSIGN_OR_RETURN(const std::string png, PngBytes([&](const std::string& path) {
+                               return sim::RenderMazePng(task->maze(), figure, path);
+                             }));
+  STITCHLAB_ASSIGN_OR_RETURN(outcome.outputs["rollouts_png"], context.PutBlob(png));
+  STITCHLAB_ASSIGN_OR_RETURN(outcome.outputs["samples"],
+                             context.PutBlob(samples.SerializeAsString()));
+  auto& values = *outcome.result.mutable_values();
+  values["samples"] = static_cast<double>(count);
+  values["success_rate"] = summary.success_rate;
+  values["completion_rate"] = summary.completion_rate;
+  values["novelty_rate"] = summary.novelty_rate;
+  values["novel_and_complete_rate"] = summary.novel_and_complete_rate;
+  values["unique_novel_and_complete"] = static_cast<double>(summary.unique_novel_and_complete);
+  values["unique_outcomes"] = static_cast<double>(summary.unique_outcomes);
+  values["unique_successful_outcomes"] = static_cast<double>(summary.unique_successful_outcomes);
+  values["unique_successful_novel_by_equality"] =
+      static_cast<double>(summary.unique_successful_novel_by_equality);
+  if (task->goal_conditioned()) {
+    values["evaluation_pairs"] = static_cast<double>(task->evaluation_pairs().size());
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  values["plans_per_second"] = wall > 0 ? count / wall : 0;
+  return outcome;
+}
+
+}  // namespace stitchlab::worker

@@ -1,0 +1,150 @@
+#include "worker/study/train_runner.h"
+
+#include <chrono>
+#include <deque>
+#include <numeric>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "common/status_macros.h"
+#include "worker/planner/train/trainer.h"
+#include "worker/study/planner_config.h"
+
+namespace stitchlab::worker {
+namespace {
+
+// Averages the loss over blocks of steps and sends the points in batches.
+class LossSeries {
+ public:
+  LossSeries(JobContext& context, int64_t total_steps)
+      : context_(context), block_(std::max<int64_t>(1, total_steps / 2000)) {}
+
+  absl::Status Add(const planner::TrainProgress& p) {
+    sum_ += p.loss;
+    ++count_;
+    recent_.push_back(p.loss);
+    if (recent_.size() > 100) recent_.pop_front();
+    if (p.step % block_ == 0 || p.step == p.total_steps) {
+      pending_.push_back(Point("loss", p.step, sum_ / count_));
+      pending_.push_back(Point("learning_rate", p.step, p.learning_rate));
+      sum_ = 0;
+      count_ = 0;
+    }
+    if (pending_.size() >= 200 || p.step == p.total_steps) return Flush();
+    return absl::OkStatus();
+  }
+  absl::Status Flush() {
+    if (pending_.empty()) return absl::OkStatus();
+    absl::Status status = context_.ReportMetrics(pending_);
+    pending_.clear();
+    return status;
+  }
+  double RecentMean() const {
+    return recent_.empty() ? 0
+                           : std::accumulate(recent_.begin(), recent_.end(), 0.0) / recent_.size();
+  }
+
+ private:
+  static v1::MetricPoint Point(const char* key, int64_t step, double value) {
+    v1::MetricPoint point;
+    point.set_key(key);
+    point.set_step(step);
+    point.set_value(value);
+    return point;
+  }
+
+  JobContext& context_;
+  const int64_t block_;
+  double sum_ = 0;
+  int64_t count_ = 0;
+  std::deque<double> recent_;
+  std::vector<v1::MetricPoint> pending_;
+};
+
+}  // namespace
+
+absl::StatusOr<JobOutcome> TrainRunner::Run(JobContext& context) {
+  const auto started = std::chrono::steady_clock::now();
+  const v1::TrainSpec& spec = context.leased().job().spec().train();
+  STITCHLAB_ASSIGN_OR_RETURN(const std::string dataset_bytes, context.FetchInput("dataset"));
+  v1::Dataset dataset;
+  if (!dataset.ParseFromString(dataset_bytes)) {
+    return absl::DataLossError("train: input 'dataset' is not a stitchlab.v1.Dataset");
+  }
+  if (dataset.trajectories_size() == 0) {
+    return absl::FailedPreconditionError("train: the dataset has no trajectories");
+  }
+  torch::set_num_threads(spec.train().threads() > 0 ? spec.train().threads() : context.threads());
+  const std::vector<torch::Tensor> trajectories = TrajectoryTensors(dataset);
+
+  std::unique_ptr<planner::Trainer> trainer;
+  const std::string& resume = context.leased().resume_checkpoint();
+  if (!resume.empty()) {
+    STITCHLAB_ASSIGN_OR_RETURN(const std::string bytes, context.FetchBlob(resume));
+    auto factory = [](const planner::Checkpoint& checkpoint)
+        -> absl::StatusOr<std::shared_ptr<planner::DenoiserImpl>> {
+      v1::TrainSpec saved;
+      if (!saved.ParseFromString(checkpoint.model_config)) {
+        return absl::DataLossError("checkpoint: model_config is not a stitchlab.v1.TrainSpec");
+      }
+      return planner::MakeDenoiser(ModelOptionsFrom(saved.model(), saved.diffusion()),
+                                   checkpoint.normalizer.dim(), checkpoint.train.horizon);
+    };
+    STITCHLAB_ASSIGN_OR_RETURN(trainer, planner::Trainer::Resume(bytes, factory, trajectories));
+  } else {
+    const planner::TrainOptions options =
+        TrainOptionsFrom(spec.train(), dataset.task().kind() == v1::TASK_KIND_MAZE_GC);
+    torch::manual_seed(options.seed);
+    STITCHLAB_ASSIGN_OR_RETURN(
+        std::shared_ptr<planner::DenoiserImpl> model,
+        planner::MakeDenoiser(ModelOptionsFrom(spec.model(), spec.diffusion()), dataset.state_dim(),
+                              options.horizon));
+    STITCHLAB_ASSIGN_OR_RETURN(
+        trainer, planner::Trainer::Create(model, spec.SerializeAsString(), trajectories,
+                                          DiffusionOptionsFrom(spec.diffusion()), options));
+  }
+
+  const int64_t every =
+      spec.train().checkpoint_every() > 0 ? spec.train().checkpoint_every() : 1000;
+  const int64_t first_step = trainer->step();
+  LossSeries series(context, trainer->options().steps);
+  absl::Status trained = trainer->Train([&](const planner::TrainProgress& p) -> absl::Status {
+    v1::Progress progress;
+    progress.set_step(p.step);
+    progress.set_total_steps(p.total_steps);
+    progress.set_loss(p.loss);
+    if (p.steps_per_second > 0) {
+      progress.set_eta_seconds((p.total_steps - p.step) / p.steps_per_second);
+    }
+    progress.set_message(absl::StrFormat("%.2f steps/s", p.steps_per_second));
+    context.SetProgress(progress);
+    STITCHLAB_RETURN_IF_ERROR(series.Add(p));
+    const bool stop = context.ShouldStop();
+    if ((p.step % every == 0 && p.step < p.total_steps) || stop) {
+      STITCHLAB_RETURN_IF_ERROR(series.Flush());
+      STITCHLAB_ASSIGN_OR_RETURN(const std::string bytes, trainer->SaveCheckpoint());
+      STITCHLAB_RETURN_IF_ERROR(context.SaveCheckpoint(p.step, bytes));
+    }
+    if (stop) return absl::AbortedError(absl::StrCat("train: stopped at step ", p.step));
+    return absl::OkStatus();
+  });
+  STITCHLAB_RETURN_IF_ERROR(trained);
+  STITCHLAB_RETURN_IF_ERROR(series.Flush());
+
+  JobOutcome outcome;
+  STITCHLAB_ASSIGN_OR_RETURN(const std::string final_bytes, trainer->SaveCheckpoint());
+  STITCHLAB_ASSIGN_OR_RETURN(outcome.outputs["checkpoint"], context.PutBlob(final_bytes));
+  outcome.outputs["dataset"] = context.leased().inputs().at("dataset");
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  auto& values = *outcome.result.mutable_values();
+  values["final_loss"] = series.RecentMean();
+  values["steps"] = static_cast<double>(trainer->step());
+  values["parameters"] = static_cast<double>(planner::CountParameters(*trainer->model()));
+  values["receptive_field"] = static_cast<double>(trainer->model()->receptive_field());
+  values["wall_seconds"] = wall;
+  values["steps_per_second"] = wall > 0 ? (trainer->step() - first_step) / wall : 0;
+  return outcome;
+}
+
+}  // namespace stitchlab::worker
