@@ -1,5 +1,6 @@
 #include "client/sweep_file.h"
 
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -11,6 +12,8 @@
 #include "gmock/gmock.h"
 #include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
+#include "proto/names.h"
+#include "proto/spec_validator.h"
 
 namespace stitchlab {
 namespace {
@@ -615,6 +618,29 @@ TEST(SweepFileTest, ReferenceExampleParses) {
   EXPECT_EQ(last.params_size(), 5);
   EXPECT_EQ(StageOf(last, "train").max_attempts(), 3);
   EXPECT_EQ(StageOf(last, "sample").spec().sample().sample().temperature(), 0.5);
+}
+
+// Every shipped sweep file (the demo and the paper's experiments) expands, and every trial of a
+// study file runs the pipeline collect → train → sample/analyze.
+TEST(SweepFileTest, EveryShippedSweepFileParses) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(RepoPath("docs/sweeps"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    const absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(entry.path().string());
+    ASSERT_TRUE(spec.ok()) << spec.status();
+    ASSERT_GT(spec->trials_size(), 0) << entry.path();
+    if (entry.path().filename() == "probe-demo.yaml") continue;
+    for (const v1::TrialSpec& trial : spec->trials()) {
+      std::set<std::string> kinds;
+      for (const v1::StageSpec& stage : trial.stages()) {
+        kinds.insert(KindName(KindOf(stage.spec())));
+      }
+      EXPECT_EQ(kinds, (std::set<std::string>{"collect", "train", "sample", "analyze"}))
+          << entry.path() << " trial " << trial.index();
+    }
+  }
+  EXPECT_GE(files, 13);
 }
 
 TEST(SweepFileTest, ProbeDemoFileParses) {

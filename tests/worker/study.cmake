@@ -2,3 +2,4 @@
 find_package(Torch REQUIRED)
 stitchlab_test(study_test worker/study_test.cc)
 target_link_libraries(study_test PRIVATE stitchlab_study stitchlab_sweep)
+target_precompile_headers(study_test REUSE_FROM stitchlab_study)

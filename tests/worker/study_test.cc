@@ -9,10 +9,14 @@
 #include "client/sweep_file.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "sim/maze.h"
 #include "stitchlab/v1/dataset.pb.h"
 #include "testing/temp_dir.h"
 #include "worker/local_run.h"
+#include "worker/planner/train/windows.h"
 #include "worker/study/default_registry.h"
+#include "worker/study/planner_config.h"
+#include "worker/task_runtime.h"
 
 namespace stitchlab::worker {
 namespace {
@@ -184,6 +188,29 @@ TEST_F(StudyTest, AGoalConditionedSampleOfAPlainMazeIsRefusedNamingTheField) {
   const absl::Status status = Run(0, dir_.File("gc"), "sample");
   EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(status.message()), HasSubstr("sample.goal_conditioned"));
+}
+
+// The plans a model can express at horizon 64 × skip 8 are executable: every demonstration,
+// down-sampled to its plan and linearly interpolated back, is followed to the goal alive. (A
+// model trained on such windows can succeed; the controller and the interpolation lose nothing.)
+TEST(SkipPlanningTest, DemonstrationsSurviveDownSamplingAndInterpolation) {
+  absl::StatusOr<sim::Maze> maze = sim::Maze::Create({});
+  ASSERT_TRUE(maze.ok());
+  int succeeded = 0;
+  const std::vector<sim::Rollout> demos = maze->Demonstrate(40, /*seed=*/5);
+  for (const sim::Rollout& demo : demos) {
+    const torch::Tensor states = torch::from_blob(const_cast<float*>(demo.executed.states.data()),
+                                                  {demo.executed.length(), 2}, torch::kFloat32);
+    const torch::Tensor plan = planner::SkipWindow(states, 0, 64, 8);
+    const torch::Tensor full = planner::Upsample(plan, 8).contiguous();
+    sim::Trajectory trajectory;
+    trajectory.state_dim = 2;
+    trajectory.states.assign(full.data_ptr<float>(), full.data_ptr<float>() + full.numel());
+    const sim::Rollout executed = maze->Execute(trajectory);
+    succeeded += executed.succeeded;
+    EXPECT_EQ(executed.primitives, demo.primitives);
+  }
+  EXPECT_EQ(succeeded, static_cast<int>(demos.size()));
 }
 
 }  // namespace

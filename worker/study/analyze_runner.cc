@@ -62,6 +62,9 @@ absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
     options.samples = config.samples() > 0 ? config.samples() : 50;
     options.horizon = horizon;
     options.state_dim = state_dim;
+    options.of = config.gradient_of() == v1::GRADIENT_TARGET_SAMPLER_STEP
+                     ? planner::GradientOf::kStep
+                     : planner::GradientOf::kNetworkOutput;
     v1::Progress progress;
     progress.set_message("receptive field");
     context.SetProgress(progress);
@@ -82,8 +85,9 @@ absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
 
     planner::Heatmap heatmap;
     heatmap.title =
-        absl::StrCat("receptive field of x_next[", map.centre, "], locality ",
-                     absl::StrFormat("%.3f", map.locality_mean), " (50 % window / horizon, mean)");
+        absl::StrFormat("|d %s[%d] / d x_t|, locality %.3f (50 %% window / horizon, mean)",
+                        options.of == planner::GradientOf::kStep ? "x_next" : "output", map.centre,
+                        map.locality_mean);
     heatmap.x_label = "denoising step (from noise)";
     heatmap.y_label = "position in the plan";
     heatmap.columns = record.steps();

@@ -6,7 +6,8 @@ namespace stitchlab::worker {
 
 // The `analyze` job on the parent train job's "checkpoint" (paper §4.4 and appendix):
 // - receptive_field: samples `samples` plans with `steps` DDPM steps while taking
-//   |∂x_next[centre]/∂x_t[j]| per step; outputs "receptive_field" (a
+//   |∂y[centre]/∂x_t[j]| per step, y the network output (default) or the step x_next
+//   (gradient_of); outputs "receptive_field" (a
 //   stitchlab.v1.ReceptiveFieldRecord) and "receptive_field_png" (the heat map, x = denoising
 //   step, y = position, the 50 % window outlined); metric series "rf_window" (window per step);
 // - shift_equivariance: the Gaussian-patch probe at the model's horizon. The appendix's patch

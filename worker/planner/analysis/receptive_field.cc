@@ -37,7 +37,12 @@ absl::StatusOr<ReceptiveFieldMap> MeasureReceptiveField(DenoiserImpl& model, con
   hooks.gradients = true;
   hooks.on_step = [&](const SamplerStep& step) -> absl::Status {
     try {
-      torch::Tensor target = step.x_next.select(1, map.centre).sum();
+      torch::Tensor y = step.x_next;
+      if (options.of == GradientOf::kNetworkOutput) {
+        y = model.forward(step.x_t,
+                          torch::full({step.x_t.size(0)}, step.from.network_time, torch::kFloat32));
+      }
+      torch::Tensor target = y.select(1, map.centre).sum();
       torch::Tensor grad = torch::autograd::grad({target}, {step.x_t})[0];
       rows.push_back(grad.abs().sum(2).mean(0).detach());  // [horizon]
     } catch (const c10::Error& e) {
