@@ -1,7 +1,8 @@
-# Small pieces every other folder uses: the injectable clock, SHA-256, status macros.
+# Small pieces every other folder uses: the injectable clock, SHA-256, status macros, log format.
 add_library(stitchlab_common
   clock.cc
+  logging.cc
   sha256.cc
 )
 target_link_libraries(stitchlab_common PUBLIC absl::status absl::statusor absl::strings
-  absl::time absl::synchronization OpenSSL::Crypto)
+  absl::time absl::synchronization absl::str_format OpenSSL::Crypto PRIVATE spdlog::spdlog)

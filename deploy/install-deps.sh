@@ -7,11 +7,12 @@ packages=(
   build-essential cmake ninja-build pkg-config git clang-format openssl
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libsqlite3-dev libssl-dev libabsl-dev
-  libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
+  libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libbullet-dev libcairo2-dev
   libtorch-dev libopenblas0-openmp
   python3-numpy
+  slurmctld slurmd slurm-client munge clang
 )
 
 missing=()

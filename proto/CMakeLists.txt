@@ -34,6 +34,7 @@ endforeach()
 add_library(stitchlab_proto
   ${PROTO_SRCS}
   spec_validator.cc
+  dataset_check.cc
   job_key.cc
   names.cc
   rpc_client.cc

@@ -1,16 +1,21 @@
-# The coordinator: scheduler and catalog (plain C++ over storage), the gRPC services, auth.
+# The coordinator: scheduler and catalog (plain C++ over storage), the gRPC services, auth, the
+# operators' metrics endpoint (cpp-httplib).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 add_library(stitchlab_server
   auth.cc
   blob_transfer.cc
   catalog.cc
   coordinator.cc
+  metrics_http.cc
+  operator_metrics.cc
   scheduler.cc
   scheduler_steering.cc
   user_service.cc
   worker_service.cc
 )
 target_link_libraries(stitchlab_server PUBLIC stitchlab_storage stitchlab_proto gRPC::grpc++
-  spdlog::spdlog absl::synchronization absl::time)
+  spdlog::spdlog absl::synchronization absl::time PRIVATE PkgConfig::HTTPLIB)
 
 add_executable(stitchlabd stitchlabd_main.cc)
 target_link_libraries(stitchlabd PRIVATE stitchlab_server CLI11::CLI11)

@@ -64,13 +64,22 @@ absl::StatusOr<std::unique_ptr<Coordinator>> Coordinator::Start(CoordinatorOptio
                      " is not a loopback address; pass --allow-remote to serve "
                      "other machines (and use TLS)"));
   }
+  if (!options.metrics_listen.empty() && !options.allow_remote &&
+      !IsLoopbackAddress(options.metrics_listen)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--metrics-listen ", options.metrics_listen,
+        " is not a loopback address; pass --allow-remote to expose metrics to other machines"));
+  }
   absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = Credentials(options.tls);
   if (!credentials.ok()) return credentials.status();
 
   std::unique_ptr<Coordinator> c(new Coordinator(std::move(options)));
   c->clock_ = clock;
+  storage::DatabaseOptions db_options;
+  db_options.read_only = c->options_.read_only;
+  db_options.max_bytes = c->options_.max_db_bytes;
   absl::StatusOr<std::unique_ptr<storage::Database>> db =
-      storage::Database::Open(c->options_.db_path);
+      storage::Database::Open(c->options_.db_path, db_options);
   if (!db.ok()) return db.status();
   c->db_ = *std::move(db);
   c->scheduler_ = std::make_unique<Scheduler>(c->db_.get(), clock, c->options_.scheduler);
@@ -82,9 +91,11 @@ absl::StatusOr<std::unique_ptr<Coordinator>> Coordinator::Start(CoordinatorOptio
 
   // Leases that expired while the coordinator was down go back to the queue before any worker
   // can lease; leases still valid are honoured.
-  absl::StatusOr<int> reaped = c->scheduler_->ReapExpiredLeases();
-  if (!reaped.ok()) return reaped.status();
-  if (*reaped > 0) spdlog::info("start-up: {} expired leases returned to the queue", *reaped);
+  if (!c->options_.read_only) {
+    absl::StatusOr<int> reaped = c->scheduler_->ReapExpiredLeases();
+    if (!reaped.ok()) return reaped.status();
+    if (*reaped > 0) spdlog::info("start-up: {} expired leases returned to the queue", *reaped);
+  }
 
   grpc::ServerBuilder builder;
   int port = 0;
@@ -99,7 +110,15 @@ absl::StatusOr<std::unique_ptr<Coordinator>> Coordinator::Start(CoordinatorOptio
   }
   const std::string host = c->options_.listen.substr(0, c->options_.listen.rfind(':'));
   c->address_ = absl::StrCat(host, ":", port);
-  c->reaper_ = std::thread([raw = c.get()] { raw->ReapLoop(); });
+  if (!c->options_.metrics_listen.empty()) {
+    c->operator_metrics_ =
+        std::make_unique<OperatorMetrics>(c->db_.get(), clock, c->options_.scheduler.lease_ms);
+    absl::StatusOr<std::unique_ptr<MetricsHttpServer>> http = MetricsHttpServer::Start(
+        c->options_.metrics_listen, [raw = c->operator_metrics_.get()] { return raw->Render(); });
+    if (!http.ok()) return http.status();
+    c->metrics_http_ = *std::move(http);
+  }
+  if (!c->options_.read_only) c->reaper_ = std::thread([raw = c.get()] { raw->ReapLoop(); });
   return c;
 }
 
@@ -135,9 +154,13 @@ void Coordinator::ReapLoop() {
 
 void Coordinator::Shutdown(int64_t grace_ms) {
   if (stopping_.exchange(true)) return;
-  server_->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(grace_ms));
+  // Start() may have failed part way: only what was built is stopped.
+  if (server_) {
+    server_->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(grace_ms));
+  }
   if (reaper_.joinable()) reaper_.join();
-  db_->Checkpoint(/*truncate=*/true).IgnoreError();
+  metrics_http_.reset();
+  if (db_) db_->Checkpoint(/*truncate=*/true).IgnoreError();
 }
 
 void Coordinator::Wait() { server_->Wait(); }

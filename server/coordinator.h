@@ -10,6 +10,8 @@
 #include "grpcpp/server.h"
 #include "server/auth.h"
 #include "server/catalog.h"
+#include "server/metrics_http.h"
+#include "server/operator_metrics.h"
 #include "server/scheduler.h"
 #include "server/user_service.h"
 #include "server/worker_service.h"
@@ -25,6 +27,12 @@ struct TlsOptions {
 
 struct CoordinatorOptions {
   std::string db_path;
+  // Serve an existing database without changing it (queries, results, blobs, metrics); new
+  // work, leases and every other write are refused with FAILED_PRECONDITION.
+  bool read_only = false;
+  // Cap on the database file; 0: none. Past it (or on a full disk) writes are refused with
+  // RESOURCE_EXHAUSTED and what was committed stays as it was.
+  int64_t max_db_bytes = 0;
   std::string listen = "127.0.0.1:0";
   bool allow_remote = false;  // listening beyond loopback must be asked for.
   TokenTable tokens;
@@ -38,12 +46,14 @@ struct CoordinatorOptions {
   int64_t blob_gc_interval_ms = 10 * 60 * 1000;
   int64_t blob_gc_grace_ms = 60 * 60 * 1000;
   int64_t max_blob_bytes = int64_t{4} << 30;
+  // HOST:PORT of the operators' HTTP endpoint (/metrics, /healthz); empty: none.
+  std::string metrics_listen;
 };
 
 // The coordinator process's parts wired together: the database, the scheduler, both services on
-// one gRPC server, and the housekeeping thread that returns expired leases to the queue (also
-// run once at start-up, before the first lease) and collects unreferenced blobs. Used by
-// stitchlabd, tests and benchmarks alike.
+// one gRPC server, the operators' metrics endpoint, and the housekeeping thread that returns
+// expired leases to the queue (also run once at start-up, before the first lease) and collects
+// unreferenced blobs. Used by stitchlabd, tests and benchmarks alike.
 class Coordinator {
  public:
   // `clock` must outlive the coordinator.
@@ -53,6 +63,8 @@ class Coordinator {
 
   // "127.0.0.1:PORT", with the port actually bound.
   const std::string& address() const { return address_; }
+  // "HOST:PORT" of the metrics endpoint; empty when none was asked for.
+  std::string metrics_address() const { return metrics_http_ ? metrics_http_->address() : ""; }
   Scheduler& scheduler() { return *scheduler_; }
   storage::Database& database() { return *db_; }
 
@@ -72,6 +84,8 @@ class Coordinator {
   std::unique_ptr<UserService> user_service_;
   std::unique_ptr<WorkerService> worker_service_;
   std::unique_ptr<grpc::Server> server_;
+  std::unique_ptr<OperatorMetrics> operator_metrics_;
+  std::unique_ptr<MetricsHttpServer> metrics_http_;
   std::string address_;
   std::atomic<bool> stopping_{false};
   std::thread reaper_;

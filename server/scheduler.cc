@@ -265,6 +265,9 @@ absl::StatusOr<int> Scheduler::ReportMetrics(const std::string& job_id, uint64_t
 
 absl::StatusOr<int> Scheduler::SaveCheckpoint(const std::string& job_id, uint64_t token,
                                               int64_t step, const std::string& digest) {
+  if (step < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("step: must be >= 0, got ", step));
+  }
   return db_->Transaction([&]() -> absl::StatusOr<int> {
     STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, HeldJob(job_id, token));
     STITCHLAB_ASSIGN_OR_RETURN(auto info, storage::BlobStore(db_).Info(digest));

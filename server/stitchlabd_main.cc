@@ -6,6 +6,7 @@
 
 #include "CLI/CLI.hpp"
 #include "common/clock.h"
+#include "common/logging.h"
 #include "server/coordinator.h"
 #include "spdlog/spdlog.h"
 
@@ -23,10 +24,21 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--tokens", tokens_path, "file of 'ROLE TOKEN [NAME]' lines")->required();
   app.add_flag("--allow-remote", options.allow_remote, "listen beyond loopback");
+  app.add_flag("--read-only", options.read_only,
+               "serve an existing database without changing it (no new work)");
+  int64_t max_db_mib = 0;
+  app.add_option("--max-db-mib", max_db_mib,
+                 "cap on the database file in MiB; past it writes are refused (0: none)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--tls-cert", options.tls.cert_path, "PEM server certificate");
   app.add_option("--tls-key", options.tls.key_path, "PEM server key");
   app.add_option("--tls-client-ca", options.tls.client_ca_path,
                  "PEM CA that client certificates must chain to (mutual TLS)");
+  app.add_option("--metrics-listen", options.metrics_listen,
+                 "HOST:PORT for Prometheus metrics (GET /metrics) and GET /healthz");
+  std::string log_format_name = "text";
+  app.add_option("--log-format", log_format_name, "text or json (one object per line)")
+      ->capture_default_str();
   int lease_seconds = 30;
   app.add_option("--lease-seconds", lease_seconds, "lease length; heartbeats every third of it")
       ->check(CLI::Range(1, 86'400))
@@ -34,6 +46,12 @@ int main(int argc, char** argv) {
   app.add_option("--reap-interval-ms", options.reap_interval_ms, "expired-lease scan period")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
+  absl::StatusOr<stitchlab::LogFormat> log_format = stitchlab::ParseLogFormat(log_format_name);
+  if (!log_format.ok()) {
+    std::fprintf(stderr, "stitchlabd: %s\n", std::string(log_format.status().message()).c_str());
+    return 2;
+  }
+  stitchlab::ConfigureLogging(*log_format, "stitchlabd");
 
   auto tokens = stitchlab::server::TokenTable::Load(tokens_path);
   if (!tokens.ok()) {
@@ -41,6 +59,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   options.tokens = *std::move(tokens);
+  options.max_db_bytes = max_db_mib << 20;
   options.scheduler.lease_ms = int64_t{lease_seconds} * 1000;
   options.scheduler.heartbeat_ms = std::max<int64_t>(100, options.scheduler.lease_ms / 3);
 
@@ -53,6 +72,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   spdlog::info("listening on {}", (*coordinator)->address());
+  if (!(*coordinator)->metrics_address().empty()) {
+    spdlog::info("metrics on http://{}/metrics", (*coordinator)->metrics_address());
+  }
   std::fflush(stdout);
   while (sem_wait(&g_stop) != 0) {
   }

@@ -42,6 +42,10 @@ grpc::Status UserService::ListSweeps(grpc::ServerContext* context,
                                      const v1::ListSweepsRequest* request,
                                      v1::ListSweepsResponse* response) {
   STITCHLAB_ALLOW(context);
+  if (request->limit() < 0) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        absl::StrCat("limit: must be >= 0, got ", request->limit()));
+  }
   return Answer(response, [&] { return catalog_->ListSweeps(request->limit()); });
 }
 
@@ -83,6 +87,10 @@ grpc::Status UserService::CancelSweep(grpc::ServerContext* context,
 grpc::Status UserService::ListJobs(grpc::ServerContext* context, const v1::ListJobsRequest* request,
                                    v1::ListJobsResponse* response) {
   STITCHLAB_ALLOW(context);
+  if (request->limit() < 0) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        absl::StrCat("limit: must be >= 0, got ", request->limit()));
+  }
   return Answer(response, [&] { return catalog_->ListJobs(*request); });
 }
 

@@ -1,9 +1,12 @@
 #include "storage/database.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "storage/schema.h"
 
 namespace stitchlab::storage {
@@ -19,9 +22,34 @@ absl::StatusOr<std::unique_ptr<Database>> Database::Open(const std::string& path
   }();
   (void)configured;
   sqlite3* raw = nullptr;
-  const int rc =
-      sqlite3_open_v2(path.c_str(), &raw,
-                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
+  std::string target = path;
+  int mode = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  if (options.read_only) {
+    // immutable=1: no locks, no -wal or -shm files, nothing written. Sound only if no committed
+    // transaction waits in a write-ahead log (a coordinator that was killed leaves one).
+    std::error_code error;
+    const auto wal_size = std::filesystem::file_size(path + "-wal", error);
+    if (!error && wal_size > 0) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          path, ": its write-ahead log holds ", wal_size,
+          " bytes not yet folded into the file; start it once without --read-only (or stop "
+          "the coordinator that uses it cleanly) first"));
+    }
+    if (!std::filesystem::exists(path, error)) {
+      return absl::NotFoundError(absl::StrCat(path, ": no such database"));
+    }
+    target = "file:";
+    for (const char c : path) {
+      if (c == '?' || c == '#' || c == '%') {
+        absl::StrAppend(&target, absl::StrFormat("%%%02X", static_cast<unsigned char>(c)));
+      } else {
+        target += c;
+      }
+    }
+    target += "?mode=ro&immutable=1";
+    mode = SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
+  }
+  const int rc = sqlite3_open_v2(target.c_str(), &raw, mode | SQLITE_OPEN_NOMUTEX, nullptr);
   if (rc != SQLITE_OK) {
     absl::Status error = SqliteError(raw, rc, "open " + path);
     sqlite3_close(raw);
@@ -30,6 +58,24 @@ absl::StatusOr<std::unique_ptr<Database>> Database::Open(const std::string& path
   std::unique_ptr<Database> db(new Database(raw, path));
   sqlite3_busy_timeout(raw, options.busy_timeout_ms);
   sqlite3_extended_result_codes(raw, 1);
+  if (options.read_only) {
+    db->read_only_ = true;
+    if (absl::Status s = db->Exec("PRAGMA query_only=1; PRAGMA temp_store=MEMORY;"); !s.ok()) {
+      return s;
+    }
+    Statement query = db->Prepare("PRAGMA user_version");
+    absl::StatusOr<bool> row = query.Step();
+    if (!row.ok()) return row.status();
+    const int version = static_cast<int>(query.Int(0));
+    const int newest = static_cast<int>(Migrations().size());
+    if (version != newest) {
+      return absl::FailedPreconditionError(
+          absl::StrCat(path, ": schema version ", version, ", this build reads only version ",
+                       newest, " read-only; open it once without --read-only to upgrade it"));
+    }
+    db->schema_version_ = version;
+    return db;
+  }
   // WAL: readers never block the writer; synchronous=NORMAL is durable across process crashes,
   // which is the failure the coordinator must survive (SIGKILL); fsync happens at checkpoints.
   // The connection never checkpoints inside a request (wal_autocheckpoint=0): the coordinator's
@@ -48,6 +94,20 @@ absl::StatusOr<std::unique_ptr<Database>> Database::Open(const std::string& path
   absl::StatusOr<int> version = Migrate(*db, options.target_version);
   if (!version.ok()) return version.status();
   db->schema_version_ = *version;
+  if (options.max_bytes > 0) {
+    int64_t page_size = 0;
+    {
+      Statement q = db->Prepare("PRAGMA page_size");
+      absl::StatusOr<bool> row = q.Step();
+      if (!row.ok()) return row.status();
+      page_size = q.Int(0);
+    }
+    const int64_t pages = std::max<int64_t>(1, options.max_bytes / page_size);
+    // SQLite keeps the limit at the current size if asked for less: full at once, not an error.
+    if (absl::Status s = db->Exec(absl::StrCat("PRAGMA max_page_count = ", pages)); !s.ok()) {
+      return s;
+    }
+  }
   return db;
 }
 
@@ -82,12 +142,19 @@ absl::Status Database::Exec(const std::string& sql) {
   return absl::OkStatus();
 }
 
-absl::Status Database::Begin(bool write) { return Exec(write ? "BEGIN IMMEDIATE" : "BEGIN"); }
+absl::Status Database::Begin(bool write) {
+  if (write && read_only_) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("database ", path_, " is open read-only: no changes are accepted"));
+  }
+  return Exec(write ? "BEGIN IMMEDIATE" : "BEGIN");
+}
 
 absl::Status Database::Commit() { return Exec("COMMIT"); }
 
 absl::Status Database::Checkpoint(bool truncate) {
   std::lock_guard<std::recursive_mutex> lock(mu_);
+  if (read_only_) return absl::OkStatus();
   return Exec(truncate ? "PRAGMA wal_checkpoint(TRUNCATE)" : "PRAGMA wal_checkpoint(PASSIVE)");
 }
 

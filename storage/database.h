@@ -18,6 +18,12 @@ struct DatabaseOptions {
   int busy_timeout_ms = 5000;
   // Schema version to migrate to; -1 = the newest. Lower values exist for upgrade tests.
   int target_version = -1;
+  // Serve an existing file without changing it: opened read-only, every Transaction() refused
+  // with FAILED_PRECONDITION. The schema must already be the newest.
+  bool read_only = false;
+  // Upper bound on the database file (SQLite's max_page_count); 0: none. Past it every write
+  // fails with RESOURCE_EXHAUSTED, exactly as on a full disk, and nothing committed is touched.
+  int64_t max_bytes = 0;
 };
 
 // The one SQLite connection of a process, in WAL mode. All access goes through Read() or
@@ -56,6 +62,7 @@ class Database {
   absl::Status Checkpoint(bool truncate = false);
 
   int SchemaVersion() const { return schema_version_; }
+  bool read_only() const { return read_only_; }
   const std::string& path() const { return path_; }
   sqlite3* handle() { return db_; }
 
@@ -94,6 +101,7 @@ class Database {
   std::string path_;
   int depth_ = 0;
   int schema_version_ = 0;
+  bool read_only_ = false;
   std::unordered_map<std::string, sqlite3_stmt*> statements_;
 };
 

@@ -1,6 +1,7 @@
 #include "worker/job_session.h"
 
 #include "absl/strings/str_cat.h"
+#include "common/logging.h"
 #include "spdlog/spdlog.h"
 
 namespace stitchlab::worker {
@@ -26,6 +27,7 @@ JobSession::~JobSession() {
 }
 
 void JobSession::HeartbeatLoop() {
+  ScopedLogContext log_context(leased_.job().id(), leased_.job().attempt());
   // Beats every heartbeat_ms, and sooner (at most once a second) when progress changed, so
   // watchers see progress live without a beat per training step.
   const auto progress_gap = std::chrono::milliseconds(std::min<int64_t>(1000, heartbeat_ms_));

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "absl/strings/str_cat.h"
+#include "common/logging.h"
 #include "proto/names.h"
 #include "spdlog/spdlog.h"
 #include "worker/job_session.h"
@@ -78,6 +79,7 @@ absl::Status Worker::Run() {
 
 absl::StatusOr<std::optional<v1::LeasedJob>> Worker::RunJob(v1::LeasedJob leased) {
   const v1::Job job = leased.job();
+  ScopedLogContext log_context(job.id(), job.attempt());
   spdlog::info("job {} ({}) attempt {}: started", job.id(), KindName(job.kind()), job.attempt());
   JobSession session(client_, worker_id_, std::move(leased), heartbeat_ms_, options_.threads,
                      &draining_);

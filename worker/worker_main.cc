@@ -11,6 +11,7 @@
 
 #include "CLI/CLI.hpp"
 #include "client/sweep_file.h"
+#include "common/logging.h"
 #include "proto/rpc_client.h"
 #include "spdlog/spdlog.h"
 #include "worker/local_run.h"
@@ -68,6 +69,9 @@ int main(int argc, char** argv) {
   app.add_option("--tls-ca", channel.tls_ca_path, "PEM CA of the coordinator's certificate");
   app.add_option("--tls-cert", channel.tls_cert_path, "PEM client certificate (mutual TLS)");
   app.add_option("--tls-key", channel.tls_key_path, "PEM client key (mutual TLS)");
+  std::string log_format_name = "text";
+  app.add_option("--log-format", log_format_name, "text or json (one object per line)")
+      ->capture_default_str();
   std::string sweep_path;
   stitchlab::worker::LocalRunOptions local;
   app.fallthrough();  // --threads may follow `run`.
@@ -80,6 +84,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run->add_option("--stage", local.only_stage, "run only this stage and the stages it needs");
   CLI11_PARSE(app, argc, argv);
+  absl::StatusOr<stitchlab::LogFormat> log_format = stitchlab::ParseLogFormat(log_format_name);
+  if (!log_format.ok()) {
+    std::fprintf(stderr, "stitchlab-worker: %s\n",
+                 std::string(log_format.status().message()).c_str());
+    return 2;
+  }
+  stitchlab::ConfigureLogging(*log_format, "stitchlab-worker");
   if (*run) {
     local.threads = options.threads;
     return RunLocally(sweep_path, local);

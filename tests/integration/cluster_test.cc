@@ -5,9 +5,12 @@
 #include <signal.h>
 
 #include <chrono>
+#include <fstream>
+#include <iterator>
 #include <set>
 #include <thread>
 
+#include "absl/strings/str_split.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "testing/sweeps.h"
@@ -16,6 +19,12 @@ namespace stitchlab {
 namespace {
 
 using testing::Cluster;
+using ::testing::HasSubstr;
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
 
 v1::SweepSpec ProbeSweep(const std::string& name, int trials, double seconds, int steps) {
   v1::StageSpec stage = testing::ProbeStage("probe", 0);
@@ -86,8 +95,8 @@ TEST(ClusterTest, KilledWorkersJobIsReleasedResumedAndCountedOnce) {
   testing::TempDir dir;
   Cluster cluster(dir);
   cluster.StartCoordinator(/*lease_seconds=*/2);
-  const size_t a = cluster.StartWorker("worker-a");
-  const size_t b = cluster.StartWorker("worker-b");
+  const size_t a = cluster.StartWorker("worker-a", {"--log-format", "json"});
+  const size_t b = cluster.StartWorker("worker-b", {"--log-format", "json"});
   SubmitOrDie(cluster, ProbeSweep("kill", /*trials=*/4, /*seconds=*/2.0, /*steps=*/10));
 
   std::optional<v1::Job> victim = AwaitRunningJob(cluster, "kill", /*min_step=*/4);
@@ -125,6 +134,74 @@ TEST(ClusterTest, KilledWorkersJobIsReleasedResumedAndCountedOnce) {
   for (const auto& e : described.events())
     expired |= e.detail().find("expired") != std::string::npos;
   EXPECT_TRUE(expired);
+
+  // Operators see the same story on /metrics, and the killed worker's JSON log names the job.
+  const std::string metrics = cluster.ScrapeMetrics();
+  EXPECT_THAT(metrics, HasSubstr("stitchlab_jobs{state=\"succeeded\",kind=\"probe\"} 4\n"));
+  EXPECT_THAT(metrics, HasSubstr("stitchlab_lease_expirations_total 1\n"));
+  EXPECT_THAT(metrics, HasSubstr("stitchlab_job_retries_total{kind=\"probe\"} 1\n"));
+  EXPECT_THAT(metrics, HasSubstr("stitchlab_job_duration_seconds_count{kind=\"probe\"} 4\n"));
+  const std::string log = ReadFile(dir.File(name + ".log"));
+  EXPECT_THAT(log, HasSubstr(absl::StrCat("\"job\":\"", victim->id(), "\",\"attempt\":1}")));
+  for (absl::string_view line : absl::StrSplit(log, '\n', absl::SkipEmpty())) {
+    EXPECT_EQ(line.rfind("{\"ts\":\"", 0), 0u) << line;
+    EXPECT_EQ(line.back(), '}') << line;
+  }
+}
+
+TEST(ClusterTest, FrozenWorkersLateWritesAreRefusedAndTheNewerAttemptStands) {
+  testing::TempDir dir;
+  Cluster cluster(dir);
+  cluster.StartCoordinator(/*lease_seconds=*/2);
+  const size_t frozen = cluster.StartWorker("frozen");
+  SubmitOrDie(cluster, ProbeSweep("freeze", /*trials=*/1, /*seconds=*/4.0, /*steps=*/8));
+  std::optional<v1::Job> first = AwaitRunningJob(cluster, "freeze", /*min_step=*/2);
+  ASSERT_TRUE(first.has_value());
+  cluster.worker(frozen).Signal(SIGSTOP);
+  cluster.StartWorker("successor");
+  // The successor holds the job on attempt 2 before the frozen worker wakes up.
+  std::optional<v1::Job> second;
+  for (int i = 0; i < 200 && !second; ++i) {
+    std::optional<v1::Job> running = AwaitRunningJob(cluster, "freeze", /*min_step=*/0);
+    if (running && running->attempt() == 2) second = running;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(second.has_value()) << "no second attempt";
+  ASSERT_NE(second->lease().worker_id(), first->lease().worker_id());
+  cluster.worker(frozen).Signal(SIGCONT);
+
+  v1::SweepStatus status = AwaitDone(cluster, "freeze", 40);
+  ASSERT_TRUE(status.sweep().done());
+  EXPECT_EQ(status.sweep().counts().succeeded(), 1);
+  v1::DescribeJobRequest describe;
+  describe.set_job_id(first->id());
+  v1::DescribeJobResponse described;
+  ASSERT_TRUE(cluster.user().DescribeJob(Cluster::UserContext().get(), describe, &described).ok());
+  EXPECT_EQ(described.job().attempt(), 2);
+  int completions = 0;
+  for (const auto& e : described.events()) {
+    if (e.to_state() != v1::JOB_STATE_SUCCEEDED) continue;
+    ++completions;
+    EXPECT_EQ(e.detail(), "completed by " + second->lease().worker_id());
+  }
+  EXPECT_EQ(completions, 1);
+  v1::QueryResultsRequest query;
+  query.mutable_sweep()->set_ref("freeze");
+  v1::QueryResultsResponse results;
+  ASSERT_TRUE(cluster.user().QueryResults(Cluster::UserContext().get(), query, &results).ok());
+  EXPECT_EQ(results.rows_size(), 1);
+  // The woken worker learnt that its lease was gone (a heartbeat, checkpoint or completion was
+  // refused) and lives on.
+  bool refused = false;
+  for (int i = 0; i < 100 && !refused; ++i) {
+    const std::string log = ReadFile(dir.File("frozen.log"));
+    refused = log.find("lease lost") != std::string::npos ||
+              log.find("completion refused") != std::string::npos ||
+              log.find("superseded") != std::string::npos;
+    if (!refused) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_TRUE(refused) << ReadFile(dir.File("frozen.log"));
+  EXPECT_TRUE(cluster.worker(frozen).Wait(0) == std::nullopt);
 }
 
 TEST(ClusterTest, SigtermDrainsWorkerAndReleasesItsJobWithoutSpendingAnAttempt) {

@@ -10,6 +10,7 @@
 #include "absl/strings/strip.h"
 #include "client/child_process.h"
 #include "gtest/gtest.h"
+#include "httplib.h"
 #include "proto/rpc_client.h"
 #include "stitchlab/v1/service.grpc.pb.h"
 #include "testing/coordinator_fixture.h"
@@ -31,13 +32,17 @@ class Cluster {
     auto started = client::ChildProcess::Start(
         {STITCHLABD, "--db", dir_.File("cluster.db"), "--listen", listen, "--tokens",
          dir_.File("tokens"), "--lease-seconds", std::to_string(lease_seconds),
-         "--reap-interval-ms", "200"},
+         "--reap-interval-ms", "200", "--metrics-listen", "127.0.0.1:0"},
         dir_.File("stitchlabd-" + std::to_string(++coordinator_starts_) + ".log"));
     ASSERT_TRUE(started.ok()) << started.status();
     coordinator_ = std::make_unique<client::ChildProcess>(*std::move(started));
     auto address = coordinator_->AwaitLogLine("listening on ", 20'000);
     ASSERT_TRUE(address.ok()) << address.status();
     address_ = std::string(absl::StripAsciiWhitespace(*address));
+    auto metrics = coordinator_->AwaitLogLine("metrics on http://", 20'000);
+    ASSERT_TRUE(metrics.ok()) << metrics.status();
+    metrics_address_ =
+        std::string(absl::StripSuffix(absl::StripAsciiWhitespace(*metrics), "/metrics"));
     ChannelOptions channel;
     channel.address = address_;
     user_ = v1::UserService::NewStub(*MakeChannel(channel));
@@ -81,6 +86,15 @@ class Cluster {
   v1::UserService::Stub& user() { return *user_; }
   const std::string& address() const { return address_; }
 
+  // GET /metrics from the coordinator's operator endpoint; empty on failure.
+  std::string ScrapeMetrics() {
+    const size_t colon = metrics_address_.rfind(':');
+    httplib::Client http(metrics_address_.substr(0, colon),
+                         std::stoi(metrics_address_.substr(colon + 1)));
+    httplib::Result response = http.Get("/metrics");
+    return response && response->status == 200 ? response->body : "";
+  }
+
   static std::unique_ptr<grpc::ClientContext> UserContext() {
     auto context = std::make_unique<grpc::ClientContext>();
     PrepareContext(context.get(), kUserToken, 30'000);
@@ -93,6 +107,7 @@ class Cluster {
   std::vector<std::unique_ptr<client::ChildProcess>> workers_;
   std::unique_ptr<v1::UserService::Stub> user_;
   std::string address_;
+  std::string metrics_address_;
   int coordinator_starts_ = 0;
   int cli_runs_ = 0;
 };

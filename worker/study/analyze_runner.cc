@@ -64,7 +64,7 @@ absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
     options.state_dim = state_dim;
     options.of = config.gradient_of() == v1::GRADIENT_TARGET_SAMPLER_STEP
                      ? planner::GradientOf::kStep
-                     : planner::GradientOf::kNetworkOutput;
+                     : planner::GradientOf::kCleanEstimate;
     v1::Progress progress;
     progress.set_message("receptive field");
     context.SetProgress(progress);
@@ -86,7 +86,7 @@ absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
     planner::Heatmap heatmap;
     heatmap.title =
         absl::StrFormat("|d %s[%d] / d x_t|, locality %.3f (50 %% window / horizon, mean)",
-                        options.of == planner::GradientOf::kStep ? "x_next" : "output", map.centre,
+                        options.of == planner::GradientOf::kStep ? "x_next" : "x0_hat", map.centre,
                         map.locality_mean);
     heatmap.x_label = "denoising step (from noise)";
     heatmap.y_label = "position in the plan";

@@ -6,7 +6,7 @@ namespace stitchlab::worker {
 
 // The `analyze` job on the parent train job's "checkpoint" (paper §4.4 and appendix):
 // - receptive_field: samples `samples` plans with `steps` DDPM steps while taking
-//   |∂y[centre]/∂x_t[j]| per step, y the network output (default) or the step x_next
+//   |∂y[centre]/∂x_t[j]| per step, y the clean estimate x̂_0 (default) or the step x_next
 //   (gradient_of); outputs "receptive_field" (a
 //   stitchlab.v1.ReceptiveFieldRecord) and "receptive_field_png" (the heat map, x = denoising
 //   step, y = position, the 50 % window outlined); metric series "rf_window" (window per step);

@@ -107,6 +107,7 @@ planner::SamplerOptions SamplerOptionsFrom(const v1::SampleConfig& sample) {
   options.steps = Or<int64_t>(sample.steps(), options.steps);
   options.temperature = Or(sample.temperature(), options.temperature);
   options.seed = sample.seed();
+  options.clip = sample.unclipped() ? 0.0 : 1.0;
   return options;
 }
 

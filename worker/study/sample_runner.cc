@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "common/status_macros.h"
+#include "proto/dataset_check.h"
 #include "sim/maze_render.h"
 #include "sim/metrics.h"
 #include "worker/planner/train/windows.h"
@@ -68,10 +69,8 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
   const v1::SampleConfig& config = context.leased().job().spec().sample().sample();
   STITCHLAB_ASSIGN_OR_RETURN(const std::string checkpoint_bytes, context.FetchInput("checkpoint"));
   STITCHLAB_ASSIGN_OR_RETURN(const std::string dataset_bytes, context.FetchInput("dataset"));
-  v1::Dataset dataset;
-  if (!dataset.ParseFromString(dataset_bytes)) {
-    return absl::DataLossError("sample: input 'dataset' is not a stitchlab.v1.Dataset");
-  }
+  STITCHLAB_ASSIGN_OR_RETURN(const v1::Dataset dataset,
+                             ParseDataset(dataset_bytes, "sample: input 'dataset'"));
   torch::set_num_threads(context.threads());
   STITCHLAB_ASSIGN_OR_RETURN(TrainedModel trained, LoadTrainedModel(checkpoint_bytes));
   STITCHLAB_ASSIGN_OR_RETURN(std::unique_ptr<TaskRuntime> task, TaskRuntime::Create(dataset));

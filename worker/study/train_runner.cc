@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "common/status_macros.h"
+#include "proto/dataset_check.h"
 #include "worker/planner/train/trainer.h"
 #include "worker/study/planner_config.h"
 
@@ -67,10 +68,8 @@ absl::StatusOr<JobOutcome> TrainRunner::Run(JobContext& context) {
   const auto started = std::chrono::steady_clock::now();
   const v1::TrainSpec& spec = context.leased().job().spec().train();
   STITCHLAB_ASSIGN_OR_RETURN(const std::string dataset_bytes, context.FetchInput("dataset"));
-  v1::Dataset dataset;
-  if (!dataset.ParseFromString(dataset_bytes)) {
-    return absl::DataLossError("train: input 'dataset' is not a stitchlab.v1.Dataset");
-  }
+  STITCHLAB_ASSIGN_OR_RETURN(const v1::Dataset dataset,
+                             ParseDataset(dataset_bytes, "train: input 'dataset'"));
   if (dataset.trajectories_size() == 0) {
     return absl::FailedPreconditionError("train: the dataset has no trajectories");
   }

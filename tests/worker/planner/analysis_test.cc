@@ -73,27 +73,29 @@ TEST(ReceptiveFieldTest, EqNetGradientVanishesBeyondItsFieldAndUNetsDoesNot) {
   EXPECT_GT(far, 0);  // the U-Net sees beyond the Eq-Net's field.
 }
 
-TEST(ReceptiveFieldTest, TheStepJacobianIsDominatedByTheIdentityTheNetworkOutputIsNot) {
+TEST(ReceptiveFieldTest, TheStepJacobianIsDominatedByTheIdentityTheCleanEstimateIsNot) {
   torch::manual_seed(2);
   torch::set_num_threads(1);
   const int64_t horizon = 64;
   auto eqnet = Model(Architecture::kEqNet, Padding::kReplicate, horizon);
   SamplerOptions sampler_options;
   sampler_options.steps = 20;
-  const Sampler sampler = *Sampler::Create(*Diffusion::Create({}), sampler_options);
+  DiffusionOptions clean;
+  clean.prediction = Prediction::kClean;  // x̂_0 is the network itself, untrained here
+  const Sampler sampler = *Sampler::Create(*Diffusion::Create(clean), sampler_options);
   ReceptiveFieldOptions options;
   options.samples = 2;
   options.horizon = horizon;
   options.of = GradientOf::kStep;
   auto step = MeasureReceptiveField(*eqnet, sampler, options);
-  options.of = GradientOf::kNetworkOutput;
+  options.of = GradientOf::kCleanEstimate;
   auto output = MeasureReceptiveField(*eqnet, sampler, options);
   ASSERT_TRUE(step.ok() && output.ok());
   int step_ones = 0, output_ones = 0;
   for (int64_t w : step->window) step_ones += w == 1;
   for (int64_t w : output->window) output_ones += w == 1;
   EXPECT_GE(step_ones, 15);   // of 20 steps
-  EXPECT_LE(output_ones, 2);  // the network itself spreads over its field
+  EXPECT_LE(output_ones, 2);  // x̂_0 spreads over the network's field
   EXPECT_GT(output->locality_mean, step->locality_mean);
 }
 

@@ -38,9 +38,14 @@ absl::StatusOr<ReceptiveFieldMap> MeasureReceptiveField(DenoiserImpl& model, con
   hooks.on_step = [&](const SamplerStep& step) -> absl::Status {
     try {
       torch::Tensor y = step.x_next;
-      if (options.of == GradientOf::kNetworkOutput) {
-        y = model.forward(step.x_t,
-                          torch::full({step.x_t.size(0)}, step.from.network_time, torch::kFloat32));
+      if (options.of == GradientOf::kCleanEstimate) {
+        const torch::Tensor time =
+            torch::full({step.x_t.size(0)}, step.from.network_time, torch::kFloat32);
+        y = sampler.diffusion()
+                .CleanAndNoise(step.x_t, torch::scalar_tensor(step.from.alpha, torch::kFloat64),
+                               torch::scalar_tensor(step.from.sigma, torch::kFloat64),
+                               model.forward(step.x_t, time))
+                .first;
       }
       torch::Tensor target = y.select(1, map.centre).sum();
       torch::Tensor grad = torch::autograd::grad({target}, {step.x_t})[0];

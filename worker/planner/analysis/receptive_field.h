@@ -12,9 +12,10 @@ namespace stitchlab::planner {
 
 // What the receptive field is the gradient of, at each denoising step x_t → x_next.
 enum class GradientOf {
-  // The network's own output at x_t (ε̂ or x̂_0, by the model's prediction target): what the
-  // network looks at. The default.
-  kNetworkOutput,
+  // The denoiser's clean estimate x̂_0(x_t) (Niedoba et al.'s denoiser gradient), the default.
+  // Early in generation x̂_0 hardly depends on x_t at the centre and the map shows what the
+  // network integrates; late, x̂_0 ≈ x_t and the field shrinks to a few states.
+  kCleanEstimate,
   // The sampler's step x_next(x_t), the paper's formula read literally. Its Jacobian is
   // a·I + b·∂x̂_0/∂x_t with a ≈ 1 and b of order 1/steps, so the identity holds most of the mass
   // and the 50 % window is 1 state at almost every step, whatever the model (measured: 48 of 50
@@ -27,14 +28,14 @@ struct ReceptiveFieldOptions {
   int64_t horizon = 64;
   int64_t state_dim = 2;
   double mass = 0.5;  // the window holds this fraction of the gradient mass.
-  GradientOf of = GradientOf::kNetworkOutput;
+  GradientOf of = GradientOf::kCleanEstimate;
 };
 
 // The receptive field of a denoiser during generation (paper §4.4).
 struct ReceptiveFieldMap {
   // [steps, horizon]: for denoising step s (0 = the first, from noise), the mean over samples of
-  // Σ_d |∂(Σ_d' y[centre, d']) / ∂x_t[j, d]| for every position j, with y the network output at
-  // x_t or x_next, by ReceptiveFieldOptions::of.
+  // Σ_d |∂(Σ_d' y[centre, d']) / ∂x_t[j, d]| for every position j, with y = x̂_0(x_t) or x_next, by
+  // ReceptiveFieldOptions::of.
   torch::Tensor gradient;
   // Per step: the width of the window centred on the centre that holds `mass` of the step's
   // gradient mass (odd, 1 … horizon).

@@ -61,6 +61,10 @@ absl::StatusOr<Sampler> Sampler::Create(const Diffusion& diffusion, const Sample
     return absl::InvalidArgumentError(
         absl::StrCat("sampler.steps must be >= 1, got ", options.steps));
   }
+  if (!std::isfinite(options.clip) || options.clip < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("sampler.clip must be finite and >= 0, got ", options.clip));
+  }
   if (!std::isfinite(options.temperature) || options.temperature < 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("sampler.temperature must be finite and >= 0, got ", options.temperature));
@@ -88,8 +92,12 @@ torch::Tensor Sampler::Step(DenoiserImpl& model, const torch::Tensor& x, int64_t
   const NoiseLevel& to = levels_[level - 1];
   const torch::Tensor time = torch::full({x.size(0)}, from.network_time, torch::kFloat32);
   const auto scalar = [](double value) { return torch::scalar_tensor(value, torch::kFloat64); };
-  const auto [clean, noise] =
+  auto [clean, noise] =
       diffusion_.CleanAndNoise(x, scalar(from.alpha), scalar(from.sigma), model.forward(x, time));
+  if (options_.clip > 0) {
+    clean = clean.clamp(-options_.clip, options_.clip);
+    noise = Diffusion::NoiseFromClean(x, scalar(from.alpha), scalar(from.sigma), clean);
+  }
   torch::Tensor next;
   if (options_.kind == SamplerKind::kDdim) {
     next = to.alpha * clean + to.sigma * noise;

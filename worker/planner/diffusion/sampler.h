@@ -19,6 +19,10 @@ struct SamplerOptions {
   int64_t steps = 100;       // denoising steps (network evaluations).
   double temperature = 0.5;  // scales the initial noise only (SPEC §4).
   uint64_t seed = 0;         // for Sample() without a caller's generator.
+  // Clip the clean estimate x̂_0 to [-clip, clip] at every step and take ε̂ consistent with it
+  // (Diffuser's and CleanDiffuser's clip_denoised; plans live in the normaliser's [-1, 1]).
+  // 0: no clipping. Without it, ε̂-prediction at the top levels divides errors by α ≈ 0.008.
+  double clip = 1.0;
 };
 
 // Known entries of the plans (goal conditioning, the fixed first state). Before sampling and

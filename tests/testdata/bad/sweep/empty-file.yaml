@@ -1,0 +1,1 @@
+# expect: a sweep file is a map with name and stages, got null

@@ -1,0 +1,3 @@
+# expect: name: required
+stages:
+  p: {kind: probe}

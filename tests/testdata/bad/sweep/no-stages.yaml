@@ -1,0 +1,2 @@
+# expect: stages: required
+name: x

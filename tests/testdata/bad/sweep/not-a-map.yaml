@@ -1,0 +1,3 @@
+# expect: a sweep file is a map with name and stages, got a sequence
+- just
+- a list

@@ -1,0 +1,3 @@
+# expect: stages: needs at least one stage
+name: x
+stages: {}

@@ -1,0 +1,4 @@
+# expect: malformed YAML: illegal map value
+name: x
+stages:
+	probe: {kind: probe}

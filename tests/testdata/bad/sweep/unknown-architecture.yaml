@@ -1,0 +1,5 @@
+# expect: train.model.architecture: unknown Architecture 'transformerxl' (valid: eqnet, unet, dit)
+name: x
+stages:
+  collect: {kind: collect, count: 10, task: {kind: maze, maze: {size: 5}}}
+  train: {kind: train, after: collect, model: {architecture: transformerxl}}
