@@ -3,6 +3,7 @@
 
 #include "client/sweep_file.h"
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -11,6 +12,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "client/sweep_expand.h"
 #include "client/sweep_params.h"
@@ -109,7 +111,55 @@ absl::StatusOr<v1::SweepSpec> Parser::Parse(const YAML::Node& root) {
 
 }  // namespace
 
+namespace {
+
+// The offset of the first byte that does not belong to a well-formed UTF-8 sequence (no
+// overlong forms, surrogates or code points past U+10FFFF), or npos.
+size_t FirstInvalidUtf8(const std::string& text) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
+  size_t i = 0;
+  while (i < text.size()) {
+    const unsigned char c = bytes[i];
+    size_t length = 0;
+    unsigned char low = 0x80, high = 0xbf;  // bounds of the second byte
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xc2 && c <= 0xdf) {
+      length = 2;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      length = 3;
+      if (c == 0xe0) low = 0xa0;
+      if (c == 0xed) high = 0x9f;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      length = 4;
+      if (c == 0xf0) low = 0x90;
+      if (c == 0xf4) high = 0x8f;
+    } else {
+      return i;
+    }
+    if (i + length > text.size()) return i;
+    if (bytes[i + 1] < low || bytes[i + 1] > high) return i;
+    for (size_t k = 2; k < length; ++k) {
+      if (bytes[i + k] < 0x80 || bytes[i + k] > 0xbf) return i;
+    }
+    i += length;
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
 absl::StatusOr<v1::SweepSpec> ParseSweepText(const std::string& text, const std::string& origin) {
+  // The text travels in SweepSpec.source, a proto string: it must be UTF-8.
+  if (const size_t bad = FirstInvalidUtf8(text); bad != std::string::npos) {
+    const size_t line_start = text.rfind('\n', bad == 0 ? 0 : bad - 1);
+    const size_t line = 1 + std::count(text.begin(), text.begin() + bad, '\n');
+    const size_t column = line_start == std::string::npos || bad == 0 ? bad + 1 : bad - line_start;
+    return absl::InvalidArgumentError(absl::StrFormat("%s:%d:%d: not UTF-8 text (byte 0x%02x)",
+                                                      origin, line, column,
+                                                      static_cast<unsigned char>(text[bad])));
+  }
   return Parser(text, origin).Run();
 }
 

@@ -12,7 +12,7 @@ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DSTITCHLAB_BUILD_TESTS=OFF -DSTITCHLAB_BUILD_BENCH=OFF > /dev/null
 cmake --build build-fuzz -j "${STITCHLAB_JOBS:-2}" --target sweep_file_fuzzer blob_store_fuzzer
 mkdir -p build-fuzz/corpus/sweep build-fuzz/corpus/blob build-fuzz/artifacts
-cp docs/sweeps/*.yaml tests/testdata/*.yaml tests/testdata/bad/*.yaml build-fuzz/corpus/sweep/
+cp docs/sweeps/*.yaml tests/testdata/*.yaml tests/testdata/bad/sweep/*.yaml build-fuzz/corpus/sweep/
 printf '\x00\x10\x00\x00\x01' > build-fuzz/corpus/blob/small
 printf '\x04\xff\xff\x10\x27\x01\x00' > build-fuzz/corpus/blob/multi-chunk
 printf '\x07\x40\x9c' > build-fuzz/corpus/blob/corrupt
