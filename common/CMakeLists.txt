@@ -1,6 +1,7 @@
 # Small pieces every other folder uses: the injectable clock, SHA-256, status macros, log format.
 add_library(stitchlab_common
   clock.cc
+  json_escape.cc
   logging.cc
   sha256.cc
 )

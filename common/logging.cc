@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "common/json_escape.h"
 #include "spdlog/pattern_formatter.h"
 #include "spdlog/spdlog.h"
 
@@ -102,34 +103,6 @@ ScopedLogContext::ScopedLogContext(std::string job_id, int attempt)
 ScopedLogContext::~ScopedLogContext() {
   t_job = std::move(saved_job_);
   t_attempt = saved_attempt_;
-}
-
-void AppendJsonEscaped(std::string_view text, std::string& out) {
-  for (const char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          absl::StrAppend(&out, absl::StrFormat("\\u%04x", static_cast<unsigned char>(c)));
-        } else {
-          out += c;
-        }
-    }
-  }
 }
 
 }  // namespace stitchlab

@@ -33,8 +33,4 @@ class ScopedLogContext {
   int saved_attempt_;
 };
 
-// Appends `text` to `out` as the body of a JSON string (quotes, backslashes and control
-// characters escaped; bytes ≥ 0x80 copied as they are).
-void AppendJsonEscaped(std::string_view text, std::string& out);
-
 }  // namespace stitchlab

@@ -9,12 +9,9 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "proto/blob_stream.h"
-#include "proto/rpc_client.h"
-#include "server/coordinator.h"
 #include "testing/coordinator_fixture.h"
 #include "testing/db_snapshot.h"
 #include "testing/sweeps.h"
-#include "testing/temp_dir.h"
 
 namespace stitchlab {
 namespace {
@@ -23,31 +20,17 @@ using ::testing::HasSubstr;
 using testing::kUserToken;
 using testing::kWorkerToken;
 
-class StorageFaultsTest : public ::testing::Test {
+class StorageFaultsTest : public testing::CoordinatorFixture {
  protected:
-  void Start(bool read_only, int64_t max_db_bytes) {
-    user_.reset();
-    worker_.reset();
-    coordinator_.reset();
-    server::CoordinatorOptions options;
-    options.db_path = dir_.File("coordinator.db");
-    options.tokens = *server::TokenTable::Parse(testing::TokensFileText(), "tokens");
-    options.read_only = read_only;
-    options.max_db_bytes = max_db_bytes;
-    auto started = server::Coordinator::Start(std::move(options), SystemClock::Get());
-    ASSERT_TRUE(started.ok()) << started.status();
-    coordinator_ = *std::move(started);
-    ChannelOptions channel;
-    channel.address = coordinator_->address();
-    auto made = MakeChannel(channel);
-    ASSERT_TRUE(made.ok());
-    user_ = v1::UserService::NewStub(*made);
-    worker_ = v1::WorkerService::NewStub(*made);
+  void Customize(server::CoordinatorOptions& options) override {
+    options.read_only = read_only_;
+    options.max_db_bytes = max_db_bytes_;
   }
-  static std::unique_ptr<grpc::ClientContext> Context(const std::string& token) {
-    auto context = std::make_unique<grpc::ClientContext>();
-    PrepareContext(context.get(), token, 30'000);
-    return context;
+  // Restarts the coordinator on the same file with these settings.
+  void Start(bool read_only, int64_t max_db_bytes) {
+    read_only_ = read_only;
+    max_db_bytes_ = max_db_bytes;
+    StartCoordinator();
   }
   grpc::Status Submit(const v1::SweepSpec& spec) {
     v1::SubmitSweepRequest request;
@@ -105,10 +88,8 @@ class StorageFaultsTest : public ::testing::Test {
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
 
-  testing::TempDir dir_;
-  std::unique_ptr<server::Coordinator> coordinator_;
-  std::unique_ptr<v1::UserService::Stub> user_;
-  std::unique_ptr<v1::WorkerService::Stub> worker_;
+  bool read_only_ = false;
+  int64_t max_db_bytes_ = 0;
 };
 
 TEST_F(StorageFaultsTest, FullDatabaseRefusesNewWorkAndLosesNothingCommitted) {
@@ -153,7 +134,6 @@ TEST_F(StorageFaultsTest, FullDatabaseRefusesNewWorkAndLosesNothingCommitted) {
 }
 
 TEST_F(StorageFaultsTest, ReadOnlyCoordinatorServesResultsAndRefusesWork) {
-  Start(/*read_only=*/false, 0);
   ASSERT_TRUE(Submit(testing::Sweep("done", {testing::ProbeStage("p", 1)})).ok());
   RunOneJob();
   const std::string blob = Blob(7, 300'000);

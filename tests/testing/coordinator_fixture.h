@@ -23,7 +23,16 @@ inline std::string TokensFileText() {
 // A real coordinator on a loopback port over a fresh SQLite file, with stubs for both services.
 class CoordinatorFixture : public ::testing::Test {
  protected:
-  void SetUp() override {
+  void SetUp() override { StartCoordinator(); }
+  virtual void Customize(server::CoordinatorOptions& options) {}
+
+  // Starts the coordinator on dir_'s database file, first stopping one that runs (a restart
+  // on the same file, with whatever Customize sets now).
+  void StartCoordinator() {
+    user_.reset();
+    worker_.reset();
+    channel_.reset();
+    coordinator_.reset();
     server::CoordinatorOptions options;
     options.db_path = dir_.File("coordinator.db");
     options.tokens = *server::TokenTable::Parse(TokensFileText(), "tokens");
@@ -42,7 +51,6 @@ class CoordinatorFixture : public ::testing::Test {
     user_ = v1::UserService::NewStub(channel_);
     worker_ = v1::WorkerService::NewStub(channel_);
   }
-  virtual void Customize(server::CoordinatorOptions& options) {}
 
   // A call context carrying `token` (empty: none).
   static std::unique_ptr<grpc::ClientContext> Context(const std::string& token) {
