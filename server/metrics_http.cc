@@ -36,9 +36,12 @@ absl::StatusOr<std::unique_ptr<MetricsHttpServer>> MetricsHttpServer::Start(
   server->http_->Get("/healthz", [](const httplib::Request&, httplib::Response& response) {
     response.set_content("ok\n", "text/plain");
   });
-  const int bound = port == 0 ? server->http_->bind_to_any_port(host)
-                    : server->http_->bind_to_port(host, port) ? port
-                                                              : -1;
+  int bound = port;
+  if (port == 0) {
+    bound = server->http_->bind_to_any_port(host);  // the chosen port, or -1
+  } else if (!server->http_->bind_to_port(host, port)) {
+    bound = -1;
+  }
   if (bound <= 0) {
     return absl::UnavailableError(absl::StrCat("--metrics-listen: cannot listen on ", listen));
   }

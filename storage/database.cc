@@ -10,6 +10,34 @@
 #include "storage/schema.h"
 
 namespace stitchlab::storage {
+namespace {
+
+// A URI that opens `path` immutable (no locks, no -wal or -shm files, nothing written). Sound
+// only if no committed transaction waits in a write-ahead log, as a killed coordinator leaves.
+absl::StatusOr<std::string> ImmutableUri(const std::string& path) {
+  std::error_code error;
+  const auto wal_size = std::filesystem::file_size(path + "-wal", error);
+  if (!error && wal_size > 0) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        path, ": its write-ahead log holds ", wal_size,
+        " bytes not yet folded into the file; start it once without --read-only (or stop the "
+        "coordinator that uses it cleanly) first"));
+  }
+  if (!std::filesystem::exists(path, error)) {
+    return absl::NotFoundError(absl::StrCat(path, ": no such database"));
+  }
+  std::string uri = "file:";
+  for (const char c : path) {
+    if (c == '?' || c == '#' || c == '%') {
+      absl::StrAppend(&uri, absl::StrFormat("%%%02X", static_cast<unsigned char>(c)));
+    } else {
+      uri += c;
+    }
+  }
+  return uri + "?mode=ro&immutable=1";
+}
+
+}  // namespace
 
 absl::StatusOr<std::unique_ptr<Database>> Database::Open(const std::string& path,
                                                          const DatabaseOptions& options) {
@@ -25,28 +53,9 @@ absl::StatusOr<std::unique_ptr<Database>> Database::Open(const std::string& path
   std::string target = path;
   int mode = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
   if (options.read_only) {
-    // immutable=1: no locks, no -wal or -shm files, nothing written. Sound only if no committed
-    // transaction waits in a write-ahead log (a coordinator that was killed leaves one).
-    std::error_code error;
-    const auto wal_size = std::filesystem::file_size(path + "-wal", error);
-    if (!error && wal_size > 0) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          path, ": its write-ahead log holds ", wal_size,
-          " bytes not yet folded into the file; start it once without --read-only (or stop "
-          "the coordinator that uses it cleanly) first"));
-    }
-    if (!std::filesystem::exists(path, error)) {
-      return absl::NotFoundError(absl::StrCat(path, ": no such database"));
-    }
-    target = "file:";
-    for (const char c : path) {
-      if (c == '?' || c == '#' || c == '%') {
-        absl::StrAppend(&target, absl::StrFormat("%%%02X", static_cast<unsigned char>(c)));
-      } else {
-        target += c;
-      }
-    }
-    target += "?mode=ro&immutable=1";
+    absl::StatusOr<std::string> uri = ImmutableUri(path);
+    if (!uri.ok()) return uri.status();
+    target = *std::move(uri);
     mode = SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
   }
   const int rc = sqlite3_open_v2(target.c_str(), &raw, mode | SQLITE_OPEN_NOMUTEX, nullptr);
