@@ -23,6 +23,7 @@ namespace {
 
 constexpr char kUser[] = "bench-user-token-0123456789";
 constexpr char kWorker[] = "bench-worker-token-0123456789";
+constexpr char kAdmin[] = "bench-admin-token-0123456789";  // reads uploads no job claimed
 
 double Median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
@@ -99,8 +100,8 @@ int RunQueueBench(const QueueBenchOptions& options) {
   std::filesystem::create_directories(dir);
   server::CoordinatorOptions coordinator_options;
   coordinator_options.db_path = dir + "/bench.db";
-  coordinator_options.tokens =
-      *server::TokenTable::Parse(absl::StrCat("user ", kUser, "\nworker ", kWorker, "\n"), "bench");
+  coordinator_options.tokens = *server::TokenTable::Parse(
+      absl::StrCat("user ", kUser, "\nworker ", kWorker, "\nadmin ", kAdmin, "\n"), "bench");
   auto coordinator = server::Coordinator::Start(coordinator_options, SystemClock::Get());
   if (!coordinator.ok()) {
     std::fprintf(stderr, "bench: %s\n", coordinator.status().ToString().c_str());
@@ -195,7 +196,7 @@ int RunQueueBench(const QueueBenchOptions& options) {
       if (!writer->Finish().ok()) return 1;
       up.push_back(mb / Seconds(start));
       grpc::ClientContext get_context;
-      PrepareContext(&get_context, kUser, 0);
+      PrepareContext(&get_context, kAdmin, 0);
       v1::GetBlobRequest get;
       get.set_digest(digest);
       const auto get_start = std::chrono::steady_clock::now();

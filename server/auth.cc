@@ -77,21 +77,23 @@ std::optional<Role> TokenTable::RoleOf(const std::string& token) const {
   return found;
 }
 
-grpc::Status Authorize(const grpc::ServerContextBase& context, const TokenTable& tokens,
-                       std::initializer_list<Role> allowed) {
+absl::StatusOr<Role> CallerRole(const grpc::ServerContextBase& context, const TokenTable& tokens) {
   const auto& metadata = context.client_metadata();
   auto it = metadata.find("authorization");
-  if (it == metadata.end()) {
-    return grpc::Status(grpc::StatusCode::UNAUTHENTICATED, "missing bearer token");
-  }
+  if (it == metadata.end()) return absl::UnauthenticatedError("missing bearer token");
   std::string value(it->second.data(), it->second.size());
   if (!absl::StartsWith(value, "Bearer ")) {
-    return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
-                        "authorization metadata must read 'Bearer TOKEN'");
+    return absl::UnauthenticatedError("authorization metadata must read 'Bearer TOKEN'");
   }
-  value = value.substr(7);
-  std::optional<Role> role = tokens.RoleOf(value);
-  if (!role) return grpc::Status(grpc::StatusCode::UNAUTHENTICATED, "unknown bearer token");
+  std::optional<Role> role = tokens.RoleOf(value.substr(7));
+  if (!role) return absl::UnauthenticatedError("unknown bearer token");
+  return *role;
+}
+
+grpc::Status Authorize(const grpc::ServerContextBase& context, const TokenTable& tokens,
+                       std::initializer_list<Role> allowed) {
+  absl::StatusOr<Role> role = CallerRole(context, tokens);
+  if (!role.ok()) return ToGrpc(role.status());
   if (*role == Role::kAdmin) return grpc::Status::OK;
   for (Role r : allowed) {
     if (r == *role) return grpc::Status::OK;

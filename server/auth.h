@@ -28,6 +28,9 @@ class TokenTable {
   std::map<std::string, Role> roles_;
 };
 
+// The role of the call's bearer token: UNAUTHENTICATED without a known token.
+absl::StatusOr<Role> CallerRole(const grpc::ServerContextBase& context, const TokenTable& tokens);
+
 // OK when the call carries `authorization: Bearer T` and T's role is one of `allowed` (admin is
 // always allowed). UNAUTHENTICATED without a known token, PERMISSION_DENIED for a wrong role.
 // Tokens never appear in the returned messages.

@@ -2,10 +2,43 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/sha256.h"
+#include "common/status_macros.h"
 #include "server/auth.h"
 #include "storage/blob_store.h"
 
 namespace stitchlab::server {
+
+grpc::Status CheckBlobRead(Role role, const v1::GetBlobRequest& request, Scheduler* scheduler,
+                           storage::Database* db) {
+  if (role == Role::kAdmin) return grpc::Status::OK;
+  const std::string& digest = request.digest();
+  if (!IsSha256Hex(digest)) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        "digest: must be 64 lowercase hex characters (SHA-256)");
+  }
+  storage::BlobStore blobs(db);
+  absl::StatusOr<bool> allowed = db->Read([&]() -> absl::StatusOr<bool> {
+    STITCHLAB_ASSIGN_OR_RETURN(const std::optional<storage::BlobInfo> info, blobs.Info(digest));
+    if (!info) return absl::NotFoundError("blob " + digest + " not found");
+    if (role == Role::kUser) return blobs.IsReferenced(digest);
+    if (request.job_id().empty()) {
+      return absl::InvalidArgumentError(
+          "job_id: the worker role reads blobs only for a job it holds; name the job and its "
+          "lease token");
+    }
+    STITCHLAB_RETURN_IF_ERROR(scheduler->HeldJob(request.job_id(), request.token()).status());
+    return blobs.IsInputOrCheckpointOf(request.job_id(), digest);
+  });
+  if (!allowed.ok()) return ToGrpc(allowed.status());
+  if (*allowed) return grpc::Status::OK;
+  return grpc::Status(
+      grpc::StatusCode::PERMISSION_DENIED,
+      role == Role::kUser
+          ? absl::StrCat("blob ", digest,
+                         " is not a job output or checkpoint; the user role reads only those")
+          : absl::StrCat("blob ", digest, " is not an input or checkpoint of job ",
+                         request.job_id()));
+}
 
 grpc::Status SendBlob(storage::Database* db, const std::string& digest,
                       grpc::ServerWriter<v1::BlobChunk>* writer) {

@@ -109,6 +109,10 @@ class Scheduler {
   // descendants that it took down with it.
   absl::StatusOr<RetryOutcome> Retry(const std::string& job_id);
 
+  // The job, if `token` is its current, unexpired lease; FAILED_PRECONDITION otherwise. Call
+  // inside a Database transaction or read.
+  absl::StatusOr<v1::Job> HeldJob(const std::string& job_id, uint64_t token);
+
   // A counter that increases on every state change; WaitForChange blocks until it passes `seen`
   // or `timeout` elapses, and returns the current value.
   uint64_t ChangeVersion();
@@ -116,7 +120,6 @@ class Scheduler {
 
  private:
   absl::Status Transition(v1::Job& job, v1::JobState to, const std::string& detail);
-  absl::StatusOr<v1::Job> HeldJob(const std::string& job_id, uint64_t token);
   absl::Status CompleteInTransaction(const std::string& job_id, uint64_t token,
                                      const std::map<std::string, std::string>& outputs,
                                      const v1::JobResult& result);

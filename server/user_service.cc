@@ -138,6 +138,11 @@ grpc::Status UserService::QueryResults(grpc::ServerContext* context,
 grpc::Status UserService::GetBlob(grpc::ServerContext* context, const v1::GetBlobRequest* request,
                                   grpc::ServerWriter<v1::BlobChunk>* writer) {
   STITCHLAB_ALLOW(context);
+  if (grpc::Status denied =
+          CheckBlobRead(*CallerRole(*context, *tokens_), *request, scheduler_, db_);
+      !denied.ok()) {
+    return denied;
+  }
   return SendBlob(db_, request->digest(), writer);
 }
 

@@ -114,6 +114,11 @@ grpc::Status WorkerService::PutBlob(grpc::ServerContext* context,
 grpc::Status WorkerService::GetBlob(grpc::ServerContext* context, const v1::GetBlobRequest* request,
                                     grpc::ServerWriter<v1::BlobChunk>* writer) {
   STITCHLAB_ALLOW(context);
+  if (grpc::Status denied =
+          CheckBlobRead(*CallerRole(*context, *tokens_), *request, scheduler_, db_);
+      !denied.ok()) {
+    return denied;
+  }
   return SendBlob(db_, request->digest(), writer);
 }
 

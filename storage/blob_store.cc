@@ -120,6 +120,26 @@ absl::StatusOr<std::string> BlobStore::ReadAll(const std::string& digest) {
   return data;
 }
 
+absl::StatusOr<bool> BlobStore::IsReferenced(const std::string& digest) {
+  Statement query = db_->Prepare(
+      "SELECT EXISTS (SELECT 1 FROM job_outputs WHERE digest = ?1) OR "
+      "EXISTS (SELECT 1 FROM job_checkpoints WHERE digest = ?1)");
+  query.Bind(1, digest);
+  STITCHLAB_ASSIGN_OR_RETURN(const bool row, query.Step());
+  return row && query.Int(0) != 0;
+}
+
+absl::StatusOr<bool> BlobStore::IsInputOrCheckpointOf(const std::string& job_id,
+                                                      const std::string& digest) {
+  Statement query = db_->Prepare(
+      "SELECT EXISTS (SELECT 1 FROM job_deps d JOIN job_outputs o ON o.job_id = d.parent_id "
+      "WHERE d.job_id = ?1 AND o.digest = ?2) OR "
+      "EXISTS (SELECT 1 FROM job_checkpoints WHERE job_id = ?1 AND digest = ?2)");
+  query.Bind(1, job_id).Bind(2, digest);
+  STITCHLAB_ASSIGN_OR_RETURN(const bool row, query.Step());
+  return row && query.Int(0) != 0;
+}
+
 absl::StatusOr<int> BlobStore::CollectGarbage(int64_t now_ms, int64_t grace_ms) {
   Statement query = db_->Prepare(
       "DELETE FROM blobs WHERE created_ms < ? AND digest NOT IN (SELECT digest FROM job_outputs) "

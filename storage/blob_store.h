@@ -42,6 +42,11 @@ class BlobStore {
   absl::StatusOr<std::string> ReadChunk(const std::string& digest, int64_t index);
   // The whole blob, verified against its digest.
   absl::StatusOr<std::string> ReadAll(const std::string& digest);
+  // Whether a job output or a checkpoint names the blob (what the user role may read).
+  absl::StatusOr<bool> IsReferenced(const std::string& digest);
+  // Whether the blob is an output of one of the job's parents or one of its checkpoints (what
+  // the worker holding the job may read).
+  absl::StatusOr<bool> IsInputOrCheckpointOf(const std::string& job_id, const std::string& digest);
   // Deletes blobs older than `now_ms - grace_ms` that no job output or checkpoint references.
   absl::StatusOr<int> CollectGarbage(int64_t now_ms, int64_t grace_ms);
 

@@ -74,7 +74,7 @@ absl::StatusOr<std::string> JobSession::FetchInput(const std::string& name) {
 }
 
 absl::StatusOr<std::string> JobSession::FetchBlob(const std::string& digest) {
-  return client_->GetBlob(digest);
+  return client_->GetBlob(digest, leased_.job().id(), leased_.job().lease().token());
 }
 
 absl::StatusOr<std::string> JobSession::PutBlob(const std::string& data) {

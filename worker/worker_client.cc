@@ -92,11 +92,14 @@ absl::StatusOr<std::string> WorkerClient::PutBlob(const std::string& data) {
   return digest;
 }
 
-absl::StatusOr<std::string> WorkerClient::GetBlob(const std::string& digest) {
+absl::StatusOr<std::string> WorkerClient::GetBlob(const std::string& digest,
+                                                  const std::string& job_id, uint64_t token) {
   std::string data;
   absl::Status s = Retrying([&](grpc::ClientContext& c) {
     v1::GetBlobRequest request;
     request.set_digest(digest);
+    request.set_job_id(job_id);
+    request.set_token(token);
     std::unique_ptr<grpc::ClientReader<v1::BlobChunk>> reader = stub_->GetBlob(&c, request);
     absl::StatusOr<std::string> read = ReadBlobStream(reader.get(), digest);
     if (read.ok()) data = *std::move(read);

@@ -25,7 +25,9 @@ class WorkerClient {
   absl::Status ReportMetrics(const v1::ReportMetricsRequest& request);
   absl::Status SaveCheckpoint(const v1::SaveCheckpointRequest& request);
   absl::StatusOr<std::string> PutBlob(const std::string& data);
-  absl::StatusOr<std::string> GetBlob(const std::string& digest);
+  // A blob the held job `job_id` (lease `token`) may read: one of its inputs or checkpoints.
+  absl::StatusOr<std::string> GetBlob(const std::string& digest, const std::string& job_id,
+                                      uint64_t token);
   absl::StatusOr<v1::CompleteResponse> Complete(const v1::CompleteRequest& request);
   absl::StatusOr<v1::FailResponse> Fail(const v1::FailRequest& request);
 

@@ -141,13 +141,86 @@ TEST_F(ServiceTest, LargeBlobRoundTripsThroughBothServices) {
   EXPECT_EQ(put.digest(), Sha256Hex(data));
   EXPECT_EQ(put.size(), static_cast<int64_t>(data.size()));
   EXPECT_FALSE(put.already_stored());
-  auto context = Context(kUserToken);
+  auto context = Context(kAdminToken);  // no job claims the upload: only an admin may read it
   v1::GetBlobRequest get;
   get.set_digest(put.digest());
   auto reader = user_->GetBlob(context.get(), get);
   auto back = ReadBlobStream(reader.get(), put.digest());
   ASSERT_TRUE(back.ok()) << back.status();
   EXPECT_EQ(*back, data);
+}
+
+TEST_F(ServiceTest, BlobReadsAreLimitedToWhatTheCallersRoleMaySee) {
+  // parent → child; the parent's output D becomes the child's input; U is an upload no job
+  // claims.
+  ASSERT_TRUE(Submit(testing::Sweep("blobs", {testing::ProbeStage("parent", 1),
+                                              testing::ProbeStage("child", 2, {"parent"})}))
+                  .ok());
+  const std::string worker = RegisterWorker();
+  const auto lease = [&]() {
+    v1::LeaseRequest request;
+    request.set_worker_id(worker);
+    v1::LeaseResponse response;
+    EXPECT_TRUE(worker_->Lease(Context(kWorkerToken).get(), request, &response).ok());
+    return response.leased().job();
+  };
+  const auto upload = [&](const std::string& data) {
+    v1::PutBlobResponse put;
+    EXPECT_TRUE(
+        Upload({Chunk(Sha256Hex(data), static_cast<int64_t>(data.size()), data)}, &put).ok());
+    return put.digest();
+  };
+  const auto read = [&](v1::UserService::Stub* user, v1::WorkerService::Stub* worker,
+                        const std::string& token, const std::string& digest,
+                        const std::string& job_id = "", uint64_t lease_token = 0) {
+    v1::GetBlobRequest request;
+    request.set_digest(digest);
+    request.set_job_id(job_id);
+    request.set_token(lease_token);
+    auto context = Context(token);
+    auto reader =
+        user ? user->GetBlob(context.get(), request) : worker->GetBlob(context.get(), request);
+    v1::BlobChunk chunk;
+    while (reader->Read(&chunk)) {
+    }
+    return reader->Finish();
+  };
+  const v1::Job parent = lease();
+  const std::string output = upload("the parent's dataset");
+  v1::CompleteRequest complete;
+  complete.set_job_id(parent.id());
+  complete.set_token(parent.lease().token());
+  (*complete.mutable_outputs())["dataset"] = output;
+  v1::CompleteResponse completed;
+  ASSERT_TRUE(worker_->Complete(Context(kWorkerToken).get(), complete, &completed).ok());
+  const std::string unclaimed = upload("someone else's upload");
+  const v1::Job child = lease();
+  ASSERT_EQ(child.parent_ids(0), parent.id());
+  const uint64_t token = child.lease().token();
+
+  // The worker holding the child reads its input, and nothing else.
+  EXPECT_TRUE(read(nullptr, worker_.get(), kWorkerToken, output, child.id(), token).ok());
+  grpc::Status s = read(nullptr, worker_.get(), kWorkerToken, unclaimed, child.id(), token);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  EXPECT_THAT(s.error_message(), HasSubstr("is not an input or checkpoint of job " + child.id()));
+  s = read(nullptr, worker_.get(), kWorkerToken, output);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("job_id:"));
+  s = read(nullptr, worker_.get(), kWorkerToken, output, child.id(), token + 100);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  // The parent's lease is over: its job no longer lets the worker read anything.
+  s = read(nullptr, worker_.get(), kWorkerToken, output, parent.id(), parent.lease().token());
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  // Users read job outputs, not unclaimed uploads; admins read anything.
+  EXPECT_TRUE(read(user_.get(), nullptr, kUserToken, output).ok());
+  s = read(user_.get(), nullptr, kUserToken, unclaimed);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  EXPECT_THAT(s.error_message(), HasSubstr("not a job output or checkpoint"));
+  EXPECT_TRUE(read(user_.get(), nullptr, kAdminToken, unclaimed).ok());
+  EXPECT_TRUE(read(nullptr, worker_.get(), kAdminToken, unclaimed).ok());
+  // An unknown digest is NOT_FOUND for every role.
+  EXPECT_EQ(read(user_.get(), nullptr, kUserToken, Sha256Hex("never")).error_code(),
+            grpc::StatusCode::NOT_FOUND);
 }
 
 TEST_F(ServiceTest, LeaseCompleteCycleFeedsResultsAndWatch) {

@@ -48,7 +48,7 @@ class StorageFaultsTest : public testing::CoordinatorFixture {
   absl::StatusOr<std::string> Download(const std::string& digest) {
     v1::GetBlobRequest request;
     request.set_digest(digest);
-    auto context = Context(kUserToken);
+    auto context = Context(testing::kAdminToken);  // uploads no job claimed: admins only
     auto reader = user_->GetBlob(context.get(), request);
     return ReadBlobStream(reader.get(), digest);
   }
