@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "absl/strings/str_split.h"
+#include "client/sweep_file.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "testing/sweeps.h"
@@ -202,6 +203,52 @@ TEST(ClusterTest, FrozenWorkersLateWritesAreRefusedAndTheNewerAttemptStands) {
   }
   EXPECT_TRUE(refused) << ReadFile(dir.File("frozen.log"));
   EXPECT_TRUE(cluster.worker(frozen).Wait(0) == std::nullopt);
+}
+
+TEST(ClusterTest, KilledTrainingJobResumesFromItsLastCheckpoint) {
+  testing::TempDir dir;
+  Cluster cluster(dir);
+  cluster.StartCoordinator(/*lease_seconds=*/2);
+  absl::StatusOr<v1::SweepSpec> spec = ParseSweepText(R"(name: kill-train
+stages:
+  collect: {kind: collect, count: 8, seed: 0, task: {kind: maze, maze: {size: 5}}}
+  train:
+    kind: train
+    after: collect
+    model: {architecture: eqnet, eqnet: {channels: 16, depth: 2, kernel_expansion_rate: 1}}
+    train: {steps: 1200, batch_size: 8, horizon: 64, skip: 8, checkpoint_every: 50, threads: 1}
+)",
+                                                      "kill-train.yaml");
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  SubmitOrDie(cluster, *spec);
+  const size_t first = cluster.StartWorker("trainer-a");
+  std::optional<v1::Job> victim = AwaitRunningJob(cluster, "kill-train", /*min_step=*/200);
+  ASSERT_TRUE(victim.has_value()) << "training never reached step 200";
+  ASSERT_EQ(victim->kind(), v1::JOB_KIND_TRAIN);
+  const int completed = static_cast<int>(victim->progress().step());
+  cluster.worker(first).Signal(SIGKILL);
+  cluster.StartWorker("trainer-b");
+
+  v1::SweepStatus status = AwaitDone(cluster, "kill-train", 120);
+  ASSERT_TRUE(status.sweep().done());
+  EXPECT_EQ(status.sweep().counts().succeeded(), 2);
+  v1::DescribeJobRequest describe;
+  describe.set_job_id(victim->id());
+  v1::DescribeJobResponse described;
+  ASSERT_TRUE(cluster.user().DescribeJob(Cluster::UserContext().get(), describe, &described).ok());
+  EXPECT_EQ(described.job().attempt(), 2);
+  const auto& values = described.result().values();
+  EXPECT_EQ(values.at("steps"), 1200);
+  // Resumed from the newest checkpoint before the kill (every 50 steps): fewer steps redone
+  // than the first attempt had completed.
+  EXPECT_GE(values.at("resumed_from"), completed - 50);
+  EXPECT_LE(values.at("resumed_from"), completed);
+  EXPECT_EQ(values.at("steps_run"), 1200 - values.at("resumed_from"));
+  v1::QueryResultsRequest query;
+  query.mutable_sweep()->set_ref("kill-train");
+  v1::QueryResultsResponse results;
+  ASSERT_TRUE(cluster.user().QueryResults(Cluster::UserContext().get(), query, &results).ok());
+  EXPECT_EQ(results.rows_size(), 2);  // collect and train, once each
 }
 
 TEST(ClusterTest, SigtermDrainsWorkerAndReleasesItsJobWithoutSpendingAnAttempt) {

@@ -143,6 +143,9 @@ absl::StatusOr<JobOutcome> TrainRunner::Run(JobContext& context) {
   values["receptive_field"] = static_cast<double>(trainer->model()->receptive_field());
   values["wall_seconds"] = wall;
   values["steps_per_second"] = wall > 0 ? (trainer->step() - first_step) / wall : 0;
+  // A retry that resumed from a checkpoint: where it started, and how many steps it ran.
+  values["resumed_from"] = static_cast<double>(first_step);
+  values["steps_run"] = static_cast<double>(trainer->step() - first_step);
   return outcome;
 }
 
