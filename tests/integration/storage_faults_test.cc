@@ -1,8 +1,13 @@
-// The coordinator on a database that cannot grow (full disk, or the --max-db-mib cap: the same
-// SQLITE_FULL path) and on one it must not change (--read-only): new work is refused with a
-// clear error, the server stays up, and everything committed before stays exactly as it was.
+// The coordinator on a database that cannot grow (a full file system, or the --max-db-mib cap:
+// both reach SQLite as SQLITE_FULL) and on one it must not change (--read-only): new work is
+// refused with a clear error, the server stays up, and everything committed before stays exactly as
+// it was.
+#include <unistd.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 
 #include "common/sha256.h"
@@ -23,6 +28,7 @@ using testing::kWorkerToken;
 class StorageFaultsTest : public testing::CoordinatorFixture {
  protected:
   void Customize(server::CoordinatorOptions& options) override {
+    if (!db_path_.empty()) options.db_path = db_path_;
     options.read_only = read_only_;
     options.max_db_bytes = max_db_bytes_;
   }
@@ -88,12 +94,17 @@ class StorageFaultsTest : public testing::CoordinatorFixture {
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
 
+  void FillRefuseAndRecover(const std::function<void()>& make_room);
+
+  std::string db_path_;  // empty: the fixture's file
   bool read_only_ = false;
   int64_t max_db_bytes_ = 0;
 };
 
-TEST_F(StorageFaultsTest, FullDatabaseRefusesNewWorkAndLosesNothingCommitted) {
-  Start(/*read_only=*/false, /*max_db_bytes=*/2 << 20);
+// Fills the running coordinator's database until writes are refused, checks that the refusal is
+// clean and that everything committed reads back, then calls `make_room` (which restarts the
+// coordinator with space) and checks that the same file takes the refused submission.
+void StorageFaultsTest::FillRefuseAndRecover(const std::function<void()>& make_room) {
   ASSERT_TRUE(Submit(testing::Sweep("before", {testing::ProbeStage("p", 1)})).ok());
   RunOneJob();
   // Fill it: large blobs until one is refused, then small ones, so that next to nothing is free.
@@ -106,9 +117,9 @@ TEST_F(StorageFaultsTest, FullDatabaseRefusesNewWorkAndLosesNothingCommitted) {
       if (!full.ok()) break;
       stored.push_back(data);
     }
-    ASSERT_FALSE(full.ok()) << "2 MiB cap never reached";
+    ASSERT_FALSE(full.ok()) << "never full";
   }
-  EXPECT_EQ(full.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(full.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << full.error_message();
   EXPECT_THAT(full.error_message(), HasSubstr("database disk is full"));
   ASSERT_GE(stored.size(), 10u);
 
@@ -127,10 +138,36 @@ TEST_F(StorageFaultsTest, FullDatabaseRefusesNewWorkAndLosesNothingCommitted) {
     ASSERT_TRUE(back.ok()) << back.status();
     EXPECT_EQ(*back, data);
   }
-  // With room again (cap lifted), the same file takes the refused sweep.
-  Start(/*read_only=*/false, /*max_db_bytes=*/0);
+  make_room();
   ASSERT_TRUE(Submit(big).ok());
   EXPECT_EQ(Results("before").rows_size(), 1);
+  for (const std::string& data : stored) EXPECT_TRUE(Download(Sha256Hex(data)).ok());
+}
+
+TEST_F(StorageFaultsTest, DatabaseAtItsCapRefusesNewWorkAndLosesNothingCommitted) {
+  Start(/*read_only=*/false, /*max_db_bytes=*/2 << 20);
+  FillRefuseAndRecover([&] { Start(/*read_only=*/false, /*max_db_bytes=*/0); });
+}
+
+// The same on a real full file system: a 3 MiB tmpfs (needs root and mount; skipped otherwise).
+TEST_F(StorageFaultsTest, FullDiskRefusesNewWorkAndLosesNothingCommitted) {
+  const std::string mount_point = dir_.File("small-disk");
+  std::filesystem::create_directory(mount_point);
+  const std::string mount = "mount -t tmpfs -o size=3m stitchlab-test-tmpfs " + mount_point;
+  if (geteuid() != 0 || std::system((mount + " 2>/dev/null").c_str()) != 0) {
+    GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  }
+  struct Unmount {
+    std::string path;
+    ~Unmount() { std::system(("umount -l " + path).c_str()); }
+  } unmount{mount_point};
+  db_path_ = mount_point + "/coordinator.db";
+  Start(/*read_only=*/false, 0);
+  FillRefuseAndRecover([&] {
+    ASSERT_EQ(std::system(("mount -o remount,size=64m " + mount_point).c_str()), 0);
+    Start(/*read_only=*/false, 0);
+  });
+  coordinator_.reset();  // before the file system goes away
 }
 
 TEST_F(StorageFaultsTest, ReadOnlyCoordinatorServesResultsAndRefusesWork) {
