@@ -144,6 +144,10 @@ TEST(ClusterTest, KilledWorkersJobIsReleasedResumedAndCountedOnce) {
   EXPECT_THAT(metrics, HasSubstr("stitchlab_job_duration_seconds_count{kind=\"probe\"} 4\n"));
   const std::string log = ReadFile(dir.File(name + ".log"));
   EXPECT_THAT(log, HasSubstr(absl::StrCat("\"job\":\"", victim->id(), "\",\"attempt\":1}")));
+  // Tokens never reach a log.
+  EXPECT_THAT(log, ::testing::Not(HasSubstr(testing::kWorkerToken)));
+  EXPECT_THAT(ReadFile(dir.File("stitchlabd-1.log")),
+              ::testing::Not(HasSubstr(testing::kWorkerToken)));
   for (absl::string_view line : absl::StrSplit(log, '\n', absl::SkipEmpty())) {
     EXPECT_EQ(line.rfind("{\"ts\":\"", 0), 0u) << line;
     EXPECT_EQ(line.back(), '}') << line;
