@@ -12,12 +12,15 @@ add_library(stitchlab_metrics
 target_link_libraries(stitchlab_metrics PUBLIC absl::status absl::statusor absl::strings)
 
 add_library(stitchlab_sim
+  block_stack.cc
+  gripper_world.cc
+  manipulation_task.cc
   maze.cc
   maze_gc.cc
   maze_render.cc
   maze_world.cc
 )
 target_include_directories(stitchlab_sim PUBLIC ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
-target_link_libraries(stitchlab_sim PUBLIC stitchlab_metrics BulletCollision LinearMath
+target_link_libraries(stitchlab_sim PUBLIC stitchlab_metrics BulletDynamics BulletCollision LinearMath
   PkgConfig::CAIRO
   absl::status absl::statusor absl::strings)

@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "sim/maze_world.h"
+#include "sim/seeding.h"
 
 namespace stitchlab::sim {
 namespace {
@@ -16,14 +17,6 @@ constexpr double kVisitBox = 0.06;
 constexpr double kSwitchDistance = 0.025;
 // Success: within this distance of the goal at the end of the episode, alive.
 constexpr double kGoalDistance = 0.05;
-
-// A per-demonstration seed, so demonstration i is the same whatever the count.
-uint64_t SplitMix(uint64_t seed, uint64_t index) {
-  uint64_t z = seed + 0x9e3779b97f4a7c15ULL * (index + 1);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 // Moves (x, y) by (dx, dy) capped to length `cap`.
 void Step(double& x, double& y, double dx, double dy, double cap) {

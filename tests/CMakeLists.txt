@@ -65,6 +65,8 @@ stitchlab_test(maze_test sim/maze_test.cc)
 target_link_libraries(maze_test PRIVATE stitchlab_sim)
 stitchlab_test(maze_gc_test sim/maze_gc_test.cc)
 target_link_libraries(maze_gc_test PRIVATE stitchlab_sim)
+stitchlab_test(block_stack_test sim/block_stack_test.cc)
+target_link_libraries(block_stack_test PRIVATE stitchlab_sim)
 stitchlab_test(maze_render_test sim/maze_render_test.cc)
 target_link_libraries(maze_render_test PRIVATE stitchlab_sim)
 
