@@ -13,12 +13,15 @@ target_link_libraries(stitchlab_metrics PUBLIC absl::status absl::statusor absl:
 
 add_library(stitchlab_sim
   block_stack.cc
+  didactic.cc
   gripper_world.cc
+  lights.cc
   manipulation_task.cc
   maze.cc
   maze_gc.cc
   maze_render.cc
   maze_world.cc
+  well_plate.cc
 )
 target_include_directories(stitchlab_sim PUBLIC ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
 target_link_libraries(stitchlab_sim PUBLIC stitchlab_metrics BulletDynamics BulletCollision LinearMath

@@ -34,6 +34,9 @@ constexpr double kGraspErp = 0.8;
 constexpr double kCapStiffness = 200;
 constexpr double kCapDamping = 2;
 constexpr double kCapPreload = 0.004;
+// A cap at rest with no finger within this distance (x or y) is parked asleep, out of the
+// simulation, until a finger comes near: Bullet never lets a sprung cap fall asleep by itself.
+constexpr double kCapWake = 0.05;
 
 btTransform At(double x, double y, double z) {
   return btTransform(btQuaternion::getIdentity(), btVector3(x, y, z));
@@ -64,11 +67,10 @@ GripperWorld::GripperWorld(const ManipulationScene& scene, const GripperState& s
   world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
                                                      solver_.get(), configuration_.get());
   world_->setGravity(btVector3(0, 0, -9.81));
-  world_->getSolverInfo().m_numIterations = 20;
+  world_->getSolverInfo().m_numIterations = 10;
 
-  auto add_body = [&](btCollisionShape* shape, double mass, const btTransform& pose,
-                      int group = btBroadphaseProxy::DefaultFilter,
-                      int mask = btBroadphaseProxy::AllFilter) {
+  auto add_body = [&](btCollisionShape* shape, double mass, const btTransform& pose, int group,
+                      int mask) {
     btVector3 inertia(0, 0, 0);
     if (mass > 0) shape->calculateLocalInertia(mass, inertia);
     motion_states_.push_back(std::make_unique<btDefaultMotionState>(pose));
@@ -85,17 +87,27 @@ GripperWorld::GripperWorld(const ManipulationScene& scene, const GripperState& s
     body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
   };
 
+  // Who collides with whom: cubes with everything; the table and slabs with cubes; caps (held
+  // by their springs) with cubes and fingers; fingers (placed kinematically) with cubes and caps.
+  // Pairs nobody needs cost most of the time otherwise (Bullet pads every box's bounds by 2 cm,
+  // so neighbouring caps would always be tested).
+  constexpr int kStatic = btBroadphaseProxy::StaticFilter;
+  constexpr int kMoving = btBroadphaseProxy::DefaultFilter;
+  constexpr int kKinematic = btBroadphaseProxy::KinematicFilter;
+  constexpr int kCap = 64;  // the first group Bullet leaves free.
+  constexpr int kAll = btBroadphaseProxy::AllFilter;
   shapes_.push_back(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0));
-  add_body(shapes_.back().get(), 0, At(0, 0, 0));
+  add_body(shapes_.back().get(), 0, At(0, 0, 0), kStatic, kMoving);
   for (const SlabSpec& slab : scene.slabs) {
     shapes_.push_back(std::make_unique<btBoxShape>(
         btVector3(slab.half_x, slab.half_y, slab.height / 2)));
-    add_body(shapes_.back().get(), 0, At(slab.x, slab.y, slab.height / 2));
+    add_body(shapes_.back().get(), 0, At(slab.x, slab.y, slab.height / 2), kStatic, kMoving);
   }
   for (const CubeSpec& cube : scene.cubes) {
     const double h = cube.side / 2;
     shapes_.push_back(std::make_unique<btBoxShape>(btVector3(h, h, h)));
-    btRigidBody* body = add_body(shapes_.back().get(), kCubeMass, At(cube.x, cube.y, cube.z));
+    btRigidBody* body =
+        add_body(shapes_.back().get(), kCubeMass, At(cube.x, cube.y, cube.z), kMoving, kAll);
     body->setDamping(0.05, 0.05);
     cubes_.push_back(body);
   }
@@ -104,7 +116,8 @@ GripperWorld::GripperWorld(const ManipulationScene& scene, const GripperState& s
         btVector3(scene.button_side / 2, scene.button_side / 2, scene.button_height / 2)));
     btCollisionShape* cap_shape = shapes_.back().get();
     for (const ButtonSpec& button : scene.buttons) {
-      btRigidBody* cap = add_body(cap_shape, kCapMass, At(button.x, button.y, RestZ(scene)));
+      btRigidBody* cap = add_body(cap_shape, kCapMass, At(button.x, button.y, RestZ(scene)),
+                                  kCap, kMoving | kKinematic);
       // Only vertical travel, between pressed (−travel) and rest (0), sprung toward rest.
       auto spring = std::make_unique<btGeneric6DofSpring2Constraint>(*cap, btTransform::getIdentity());
       spring->setLinearLowerLimit(btVector3(0, 0, -scene.button_travel));
@@ -122,8 +135,8 @@ GripperWorld::GripperWorld(const ManipulationScene& scene, const GripperState& s
   }
   shapes_.push_back(std::make_unique<btBoxShape>(
       btVector3(kFingerThickness / 2, kFingerWidth / 2, kFingerHeight / 2)));
-  left_finger_ = add_body(shapes_.back().get(), 0, At(0, 0, 0));
-  right_finger_ = add_body(shapes_.back().get(), 0, At(0, 0, 0));
+  left_finger_ = add_body(shapes_.back().get(), 0, At(0, 0, 0), kKinematic, kMoving | kCap);
+  right_finger_ = add_body(shapes_.back().get(), 0, At(0, 0, 0), kKinematic, kMoving | kCap);
   make_kinematic(left_finger_);
   make_kinematic(right_finger_);
   shapes_.push_back(std::make_unique<btSphereShape>(0.001));
@@ -175,6 +188,7 @@ void GripperWorld::Step(const GripperState& requested) {
       }
     }
   }
+  ParkIdleCaps(start, target);
   const double h = kControlPeriod / kSubsteps;
   for (int s = 1; s <= kSubsteps; ++s) {
     const double a = static_cast<double>(s) / kSubsteps;
@@ -231,6 +245,20 @@ void GripperWorld::SeparateFromReleased() {
   world_->getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(
       cube->getBroadphaseHandle(), dispatcher_.get());
   released_ = -1;
+}
+
+void GripperWorld::ParkIdleCaps(const GripperState& from, const GripperState& to) {
+  for (int i = 0; i < button_count(); ++i) {
+    btRigidBody* cap = buttons_[i];
+    const btVector3& at = cap->getWorldTransform().getOrigin();
+    const bool near = std::max(std::abs(at.x() - from.x), std::abs(at.y() - from.y)) < kCapWake ||
+                      std::max(std::abs(at.x() - to.x), std::abs(at.y() - to.y)) < kCapWake;
+    if (near) {
+      cap->forceActivationState(DISABLE_DEACTIVATION);
+    } else if (button_depression(i) < 1e-4 && cap->getLinearVelocity().length2() < 1e-8) {
+      cap->forceActivationState(ISLAND_SLEEPING);
+    }
+  }
 }
 
 void GripperWorld::LatchLights() {

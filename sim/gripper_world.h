@@ -64,6 +64,7 @@ class GripperWorld {
   void Release();
   // Ends the released cube's exemption from finger contacts once the fingers are clear of it.
   void SeparateFromReleased();
+  void ParkIdleCaps(const GripperState& from, const GripperState& to);
   void LatchLights();
 
   const ManipulationScene& scene_;

@@ -39,6 +39,11 @@ struct ButtonSpec {
   double x = 0, y = 0;
 };
 
+// An area marked on the table (Didactic's A and B): drawn, not simulated.
+struct AreaSpec {
+  double x = 0, y = 0, half_x = 0, half_y = 0;
+};
+
 // A manipulation task's immutable world description; GripperWorld builds the Bullet world of one
 // episode from it.
 struct ManipulationScene {
@@ -47,6 +52,7 @@ struct ManipulationScene {
   std::vector<CubeSpec> cubes;
   std::vector<SlabSpec> slabs;
   std::vector<ButtonSpec> buttons;
+  std::vector<AreaSpec> areas;
   double button_side = 0.03;
   double button_height = 0.012;
   double button_travel = 0.008;

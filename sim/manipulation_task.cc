@@ -123,7 +123,8 @@ Rollout ManipulationTask::FollowKeypoints(const std::vector<Keypoint>& keypoints
   return Finish(world, std::move(executed), true);
 }
 
-Rollout ManipulationTask::RunDemonstrator(std::vector<Keypoint> keypoints, uint64_t seed) const {
+Rollout ManipulationTask::RunDemonstrator(std::vector<Keypoint> keypoints, uint64_t seed,
+                                          std::optional<GripperState> start) const {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0, options_.keypoint_noise);
   if (options_.keypoint_noise > 0) {
@@ -134,7 +135,7 @@ Rollout ManipulationTask::RunDemonstrator(std::vector<Keypoint> keypoints, uint6
       k.target.z += std::abs(noise(rng));  // transit never dips toward what it clears.
     }
   }
-  return FollowKeypoints(keypoints, scene_.home);
+  return FollowKeypoints(keypoints, start.value_or(scene_.home));
 }
 
 Rollout ManipulationTask::Finish(const GripperWorld& world, Trajectory executed,

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,8 +72,10 @@ class ManipulationTask {
   // an impedance-style law (a step of half the remaining error, capped), then holds the last one.
   Rollout FollowKeypoints(const std::vector<Keypoint>& keypoints,
                           const GripperState& start) const;
-  // FollowKeypoints from the scene's home with the demonstrator's noise, drawn from `seed`.
-  Rollout RunDemonstrator(std::vector<Keypoint> keypoints, uint64_t seed) const;
+  // FollowKeypoints from `start` (default: the scene's home) with the demonstrator's noise,
+  // drawn from `seed`.
+  Rollout RunDemonstrator(std::vector<Keypoint> keypoints, uint64_t seed,
+                          std::optional<GripperState> start = std::nullopt) const;
 
  protected:
   ManipulationTask(ManipulationScene scene, const ManipulationOptions& options,
