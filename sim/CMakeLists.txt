@@ -21,6 +21,7 @@ add_library(stitchlab_sim
   maze_gc.cc
   maze_render.cc
   maze_world.cc
+  scene_render.cc
   well_plate.cc
 )
 target_include_directories(stitchlab_sim PUBLIC ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})

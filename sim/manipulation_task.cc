@@ -153,6 +153,13 @@ Rollout ManipulationTask::Finish(const GripperWorld& world, Trajectory executed,
   rollout.executed = std::move(executed);
   rollout.survived = survived;
   rollout.primitives = Primitives(world);
+  for (int i = 0; i < world.cube_count(); ++i) {
+    const CubePose pose = world.cube(i);
+    rollout.final_cubes.insert(rollout.final_cubes.end(),
+                               {static_cast<float>(pose.x), static_cast<float>(pose.y),
+                                static_cast<float>(pose.z), static_cast<float>(pose.up)});
+  }
+  for (int i = 0; i < world.button_count(); ++i) rollout.final_lights.push_back(world.light(i));
   rollout.succeeded = survived && Succeeded(world, rollout.primitives);
   return rollout;
 }

@@ -21,6 +21,10 @@ struct Rollout {
   bool survived = true;    // false: the agent was killed (e.g. stayed inside a maze block).
   bool succeeded = false;  // the task's goal was reached alive.
   std::vector<int32_t> primitives;  // sorted, unique primitive ids (see the task's docs).
+  // Manipulation tasks: the scene at the end, for figures: per cube (x, y, z, up), where `up`
+  // is the z component of its local z axis; and per button, whether its light is on.
+  std::vector<float> final_cubes;
+  std::vector<bool> final_lights;
 };
 
 }  // namespace stitchlab::sim

@@ -73,6 +73,8 @@ stitchlab_test(lights_test sim/lights_test.cc)
 target_link_libraries(lights_test PRIVATE stitchlab_sim)
 stitchlab_test(didactic_test sim/didactic_test.cc)
 target_link_libraries(didactic_test PRIVATE stitchlab_sim)
+stitchlab_test(scene_render_test sim/scene_render_test.cc)
+target_link_libraries(scene_render_test PRIVATE stitchlab_sim)
 stitchlab_test(maze_render_test sim/maze_render_test.cc)
 target_link_libraries(maze_render_test PRIVATE stitchlab_sim)
 
