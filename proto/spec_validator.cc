@@ -41,7 +41,10 @@ void CheckCollect(const v1::CollectConfig& c, Checker& k) {
   k.Int(m.kill_after_steps(), 0, 1'000'000, "task.maze.kill_after_steps");
   k.Real(m.action_noise(), 0, 1, "task.maze.action_noise");
   k.Real(m.max_step(), 0, 1, "task.maze.max_step");
-  k.Int(c.task().episode_steps(), 0, 1'000'000, "task.episode_steps");
+  k.Int(c.task().episode_steps(), 0, 100'000, "task.episode_steps");
+  k.Real(c.task().keypoint_noise(), 0, 0.01, "task.keypoint_noise");
+  k.Int(c.task().presses(), 0, 16, "task.presses");
+  k.Int(c.task().dwell_steps(), 0, 100, "task.dwell_steps");
   k.Int(c.count(), 1, 1'000'000, "count");
 }
 

@@ -35,7 +35,7 @@ absl::StatusOr<BlockStack> BlockStack::Create(const ManipulationOptions& options
 }
 
 BlockStack::BlockStack(const ManipulationOptions& options)
-    : ManipulationTask(Scene(), options, 1000) {}
+    : ManipulationTask(Scene(), options, 1200) {}
 
 std::vector<BlockStack::Order> BlockStack::Orders(int count, uint64_t seed) {
   std::vector<Order> all;

@@ -42,7 +42,7 @@ absl::StatusOr<Didactic> Didactic::Create(const ManipulationOptions& options) {
   return Didactic(options);
 }
 
-Didactic::Didactic(const ManipulationOptions& options) : ManipulationTask(Scene(), options, 400) {}
+Didactic::Didactic(const ManipulationOptions& options) : ManipulationTask(Scene(), options, 300) {}
 
 GripperState Didactic::above_a() const { return {-kAreaX, 0, kHigh, kOpen}; }
 GripperState Didactic::above_b() const { return {kAreaX, 0, kHigh, kOpen}; }

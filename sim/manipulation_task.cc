@@ -55,6 +55,10 @@ absl::Status CheckManipulationOptions(const ManipulationOptions& options) {
     return absl::InvalidArgumentError(absl::StrCat(
         "task.keypoint_noise: must be in [0, 0.01] metres, got ", options.keypoint_noise));
   }
+  if (options.dwell_steps < 0 || options.dwell_steps > 100) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "task.dwell_steps: must be in [0, 100], got ", options.dwell_steps));
+  }
   return absl::OkStatus();
 }
 
@@ -104,6 +108,7 @@ Rollout ManipulationTask::FollowKeypoints(const std::vector<Keypoint>& keypoints
   GripperWorld world(scene_, start);
   Append(executed, world.gripper());
   size_t next = 0;
+  int held_for = 0;  // steps the current exact keypoint has been held.
   for (int t = 0; t < episode_steps_; ++t) {
     const GripperState now = world.gripper();
     if (next < keypoints.size()) {
@@ -114,7 +119,14 @@ Rollout ManipulationTask::FollowKeypoints(const std::vector<Keypoint>& keypoints
       // A held cube stops the fingers short of a closing keypoint: that counts as reached.
       const bool gap_reached = std::abs(goal.opening - now.opening) < kReached ||
                                (world.held() >= 0 && goal.opening < now.opening);
-      if (position_error < kReached && gap_reached) ++next;
+      if (position_error < kReached && gap_reached) {
+        if (!keypoints[next].exact || held_for >= options_.dwell_steps) {
+          ++next;
+          held_for = 0;
+        } else {
+          ++held_for;
+        }
+      }
     }
     const GripperState& goal = keypoints.empty() ? start : keypoints[std::min(next, keypoints.size() - 1)].target;
     world.Step(Toward(now, goal, scene_.gripper, kGain));

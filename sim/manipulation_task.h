@@ -13,8 +13,8 @@
 namespace stitchlab::sim {
 
 // A pose the scripted demonstrator drives the gripper to. `exact` keypoints (grasps, places,
-// presses) are reached as given; the others (hovering, transit) take the demonstrator's
-// keypoint noise.
+// presses) are reached as given and held for the demonstrator's dwell; the others (hovering,
+// transit) take its keypoint noise and are passed through.
 struct Keypoint {
   GripperState target;
   bool exact = true;
@@ -30,9 +30,14 @@ struct Demonstration {
 struct ManipulationOptions {
   int episode_steps = 0;          // 0: the task's default.
   double keypoint_noise = 0.002;  // σ (metres) of the demonstrator's transit keypoints.
+  // Control steps the demonstrator holds each exact keypoint. Skip planning samples a plan every
+  // `skip` steps and interpolates between; a dwell of at least `skip` keeps a sample at every
+  // grasp, place and press, so that down-sampled demonstrations still do what they did.
+  int dwell_steps = 8;
 };
 
-// INVALID_ARGUMENT naming the field unless episode_steps >= 0 and 0 <= keypoint_noise <= 0.01.
+// INVALID_ARGUMENT naming the field unless episode_steps >= 0, 0 <= keypoint_noise <= 0.01 and
+// 0 <= dwell_steps <= 100.
 absl::Status CheckManipulationOptions(const ManipulationOptions& options);
 
 // What the manipulation tasks share: a Cartesian gripper (state x, y, z, opening) in a Bullet

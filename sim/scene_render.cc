@@ -38,6 +38,13 @@ void Text(cairo_t* cr, double x, double y, const std::string& text, double size,
   cairo_show_text(cr, text.c_str());
 }
 
+Rgb FigureColour(const SceneFigure& figure, int group) {
+  if (group >= 0 && static_cast<size_t>(group) < figure.colours.size()) {
+    return figure.colours[group];
+  }
+  return GroupColour(group);
+}
+
 }  // namespace
 
 Rgb CubeColour(int colour) {
@@ -137,7 +144,8 @@ absl::Status RenderScenePng(const ManipulationTask& task, const SceneFigure& fig
   for (size_t r = 0; r < figure.rollouts.size(); ++r) {
     const Trajectory& t = figure.rollouts[r].executed;
     if (t.length() == 0 || t.state_dim != 4) continue;
-    const Rgb c = GroupColour(r < figure.groups.size() ? figure.groups[r] : static_cast<int>(r));
+    const Rgb c =
+        FigureColour(figure, r < figure.groups.size() ? figure.groups[r] : static_cast<int>(r));
     const double dash[] = {5, 3};
     cairo_set_dash(cr, dash, figure.rollouts[r].succeeded ? 0 : 2, 0);
     cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.8);
@@ -167,7 +175,7 @@ absl::Status RenderScenePng(const ManipulationTask& task, const SceneFigure& fig
   Text(cr, side.left, height - 12, "from the side (x, z)", 13, false);
   for (size_t g = 0; g < figure.legend.size(); ++g) {
     const double x = 2 * figure.pixels + kGap + 2 * kMargin, y = kMargin + 24.0 * g + 12;
-    const Rgb c = GroupColour(static_cast<int>(g));
+    const Rgb c = FigureColour(figure, static_cast<int>(g));
     cairo_set_source_rgb(cr, c.r, c.g, c.b);
     cairo_rectangle(cr, x, y - 10, 24, 10);
     cairo_fill(cr);

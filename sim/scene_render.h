@@ -17,6 +17,7 @@ struct SceneFigure {
   std::vector<Rollout> rollouts;
   std::vector<std::string> legend;
   std::vector<int> groups;
+  std::vector<Rgb> colours;  // optional: group g's colour, replacing GroupColour(g).
 };
 
 // Writes a PNG of a manipulation scene, from above (x right, y up) and from the side (x right,

@@ -51,7 +51,7 @@ absl::StatusOr<WellPlate> WellPlate::Create(const ManipulationOptions& options) 
   return WellPlate(options);
 }
 
-WellPlate::WellPlate(const ManipulationOptions& options) : ManipulationTask(Scene(), options, 700) {}
+WellPlate::WellPlate(const ManipulationOptions& options) : ManipulationTask(Scene(), options, 600) {}
 
 std::pair<double, double> WellPlate::StartCell(int cell) const { return Cell(-kPlateX, cell); }
 std::pair<double, double> WellPlate::GoalCell(int cell) const { return Cell(kPlateX, cell); }

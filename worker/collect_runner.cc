@@ -2,10 +2,7 @@
 
 #include <set>
 
-#include "absl/strings/str_cat.h"
 #include "common/status_macros.h"
-#include "proto/names.h"
-#include "sim/maze_gc.h"
 #include "stitchlab/v1/dataset.pb.h"
 #include "worker/task_runtime.h"
 
@@ -26,35 +23,19 @@ void Record(const sim::Rollout& rollout, int start, int goal, v1::Dataset& datas
 
 absl::StatusOr<JobOutcome> CollectRunner::Run(JobContext& context) {
   const v1::CollectConfig& config = context.leased().job().spec().collect().collect();
-  const v1::TaskKind kind = config.task().kind();
-  if (kind != v1::TASK_KIND_MAZE && kind != v1::TASK_KIND_MAZE_GC) {
-    return absl::UnimplementedError(absl::StrCat(
-        "collect: task.kind ", ShortEnumName(v1::TaskKind_descriptor()->FindValueByNumber(kind)),
-        " is not simulated by this worker yet (maze, maze_gc are)"));
-  }
-  STITCHLAB_ASSIGN_OR_RETURN(
-      sim::MazeGoalConditioned gc,
-      sim::MazeGoalConditioned::Create(MazeOptionsFrom(config.task().maze())));
-  const sim::Maze& maze = gc.maze();
+  STITCHLAB_ASSIGN_OR_RETURN(std::unique_ptr<TaskRuntime> task, TaskRuntime::Create(config.task()));
   v1::Dataset dataset;
   *dataset.mutable_task() = config.task();
   dataset.set_seed(config.seed());
-  dataset.set_state_dim(maze.state_dim());
-  dataset.set_primitive_universe(maze.primitive_universe());
+  dataset.set_state_dim(task->state_dim());
+  dataset.set_primitive_universe(task->primitive_universe());
   JobOutcome outcome;
   auto& values = *outcome.result.mutable_values();
-  if (kind == v1::TASK_KIND_MAZE) {
-    for (const sim::Rollout& demo : maze.Demonstrate(config.count(), config.seed())) {
-      Record(demo, 0, maze.primitive_universe() - 1, dataset);
-    }
-  } else {
-    std::vector<sim::Trajectory> walks;
-    for (const sim::GoalWalk& walk : gc.Dataset(config.seed(), config.count())) {
-      Record(walk.rollout, walk.start, walk.goal, dataset);
-      walks.push_back(walk.rollout.executed);
-    }
-    values["evaluation_pairs"] = static_cast<double>(gc.EvaluationPairs(walks).size());
+  const TaskRuntime::Demonstrations demos = task->Demonstrate(config.count(), config.seed());
+  for (size_t i = 0; i < demos.rollouts.size(); ++i) {
+    Record(demos.rollouts[i], demos.endpoints[i].first, demos.endpoints[i].second, dataset);
   }
+  if (demos.evaluation_pairs) values["evaluation_pairs"] = *demos.evaluation_pairs;
   std::set<std::vector<int32_t>> paths;
   int succeeded = 0;
   for (const v1::TrajectoryRecord& t : dataset.trajectories()) {

@@ -3,8 +3,26 @@
 #include "absl/strings/str_cat.h"
 #include "common/status_macros.h"
 #include "proto/names.h"
+#include "sim/block_stack.h"
+#include "sim/didactic.h"
+#include "sim/lights.h"
+#include "sim/scene_render.h"
+#include "sim/well_plate.h"
 
 namespace stitchlab::worker {
+namespace {
+
+template <typename Task, typename... Args>
+absl::StatusOr<std::unique_ptr<sim::ManipulationTask>> Make(Args&&... args) {
+  STITCHLAB_ASSIGN_OR_RETURN(Task task, Task::Create(std::forward<Args>(args)...));
+  return std::unique_ptr<sim::ManipulationTask>(std::make_unique<Task>(std::move(task)));
+}
+
+std::string KindName(v1::TaskKind kind) {
+  return ShortEnumName(v1::TaskKind_descriptor()->FindValueByNumber(kind));
+}
+
+}  // namespace
 
 sim::MazeOptions MazeOptionsFrom(const v1::MazeConfig& config) {
   sim::MazeOptions options;
@@ -17,6 +35,27 @@ sim::MazeOptions MazeOptionsFrom(const v1::MazeConfig& config) {
   return options;
 }
 
+absl::StatusOr<std::unique_ptr<sim::ManipulationTask>> MakeManipulationTask(
+    const v1::TaskConfig& config) {
+  sim::ManipulationOptions options;
+  options.episode_steps = config.episode_steps();
+  if (config.keypoint_noise() != 0) options.keypoint_noise = config.keypoint_noise();
+  if (config.dwell_steps() != 0) options.dwell_steps = config.dwell_steps();
+  switch (config.kind()) {
+    case v1::TASK_KIND_BLOCK_STACK:
+      return Make<sim::BlockStack>(options);
+    case v1::TASK_KIND_WELL_PLATE:
+      return Make<sim::WellPlate>(options);
+    case v1::TASK_KIND_LIGHTS:
+      return Make<sim::Lights>(options, config.presses() > 0 ? config.presses() : 6);
+    case v1::TASK_KIND_DIDACTIC:
+      return Make<sim::Didactic>(options);
+    default:
+      return absl::UnimplementedError(
+          absl::StrCat("task.kind ", KindName(config.kind()), " is not a manipulation task"));
+  }
+}
+
 sim::Trajectory TrajectoryOf(const v1::TrajectoryRecord& record, int state_dim) {
   sim::Trajectory t;
   t.state_dim = state_dim;
@@ -24,24 +63,40 @@ sim::Trajectory TrajectoryOf(const v1::TrajectoryRecord& record, int state_dim) 
   return t;
 }
 
-absl::StatusOr<std::unique_ptr<TaskRuntime>> TaskRuntime::Create(const v1::Dataset& dataset) {
-  const v1::TaskKind kind = dataset.task().kind();
-  if (kind != v1::TASK_KIND_MAZE && kind != v1::TASK_KIND_MAZE_GC) {
-    return absl::UnimplementedError(absl::StrCat(
-        "task.kind ", ShortEnumName(v1::TaskKind_descriptor()->FindValueByNumber(kind)),
-        " is not simulated by this worker yet (maze, maze_gc are)"));
-  }
+absl::StatusOr<std::unique_ptr<TaskRuntime>> TaskRuntime::Create(const v1::TaskConfig& config) {
   std::unique_ptr<TaskRuntime> runtime(new TaskRuntime());
-  STITCHLAB_ASSIGN_OR_RETURN(
-      sim::MazeGoalConditioned gc,
-      sim::MazeGoalConditioned::Create(MazeOptionsFrom(dataset.task().maze())));
-  runtime->gc_.emplace(std::move(gc));
-  if (dataset.state_dim() != runtime->state_dim()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("dataset.state_dim: the maze has 2, got ", dataset.state_dim()));
+  runtime->kind_ = config.kind();
+  switch (config.kind()) {
+    case v1::TASK_KIND_MAZE:
+    case v1::TASK_KIND_MAZE_GC: {
+      STITCHLAB_ASSIGN_OR_RETURN(sim::MazeGoalConditioned gc,
+                                 sim::MazeGoalConditioned::Create(MazeOptionsFrom(config.maze())));
+      runtime->gc_.emplace(std::move(gc));
+      runtime->goal_conditioned_ = config.kind() == v1::TASK_KIND_MAZE_GC;
+      break;
+    }
+    case v1::TASK_KIND_UNSPECIFIED:
+      return absl::InvalidArgumentError(
+          "task.kind: required (maze, maze_gc, block_stack, well_plate, lights, didactic)");
+    default: {
+      STITCHLAB_ASSIGN_OR_RETURN(runtime->manipulation_, MakeManipulationTask(config));
+      if (config.kind() == v1::TASK_KIND_DIDACTIC) {
+        runtime->goal_conditioned_ = true;
+        runtime->pairs_ = {{0, 1}};
+      }
+    }
   }
-  runtime->goal_conditioned_ = kind == v1::TASK_KIND_MAZE_GC;
-  if (runtime->goal_conditioned_) {
+  return runtime;
+}
+
+absl::StatusOr<std::unique_ptr<TaskRuntime>> TaskRuntime::Create(const v1::Dataset& dataset) {
+  STITCHLAB_ASSIGN_OR_RETURN(std::unique_ptr<TaskRuntime> runtime, Create(dataset.task()));
+  if (dataset.state_dim() != runtime->state_dim()) {
+    return absl::InvalidArgumentError(absl::StrCat("dataset.state_dim: ", KindName(runtime->kind_),
+                                                   " has ", runtime->state_dim(), ", got ",
+                                                   dataset.state_dim()));
+  }
+  if (runtime->kind_ == v1::TASK_KIND_MAZE_GC) {
     std::vector<sim::Trajectory> training;
     for (const v1::TrajectoryRecord& record : dataset.trajectories()) {
       training.push_back(TrajectoryOf(record, dataset.state_dim()));
@@ -51,16 +106,82 @@ absl::StatusOr<std::unique_ptr<TaskRuntime>> TaskRuntime::Create(const v1::Datas
   return runtime;
 }
 
-std::vector<float> TaskRuntime::StartState() const { return IntersectionState(0); }
+int TaskRuntime::state_dim() const {
+  return manipulation_ ? manipulation_->state_dim() : gc_->maze().state_dim();
+}
 
-std::vector<float> TaskRuntime::IntersectionState(int intersection) const {
-  const auto [x, y] = gc_->Position(intersection);
+int TaskRuntime::primitive_universe() const {
+  return manipulation_ ? manipulation_->primitive_universe() : gc_->maze().primitive_universe();
+}
+
+std::vector<float> TaskRuntime::EndpointState(int endpoint) const {
+  if (manipulation_) {
+    const auto* didactic = dynamic_cast<const sim::Didactic*>(manipulation_.get());
+    if (didactic && endpoint == 1) {
+      const sim::GripperState b = didactic->above_b();
+      return {static_cast<float>(b.x), static_cast<float>(b.y), static_cast<float>(b.z),
+              static_cast<float>(b.opening)};
+    }
+    return manipulation_->StartState();
+  }
+  const auto [x, y] = gc_->Position(endpoint);
   return {static_cast<float>(x), static_cast<float>(y)};
 }
 
 sim::Rollout TaskRuntime::Execute(const sim::Trajectory& plan, int goal) const {
+  if (manipulation_) return manipulation_->Execute(plan);
   if (goal >= 0) return gc_->Execute(plan, goal);
   return gc_->maze().Execute(plan);
+}
+
+TaskRuntime::Demonstrations TaskRuntime::Demonstrate(int count, uint64_t seed) const {
+  Demonstrations out;
+  if (manipulation_) {
+    for (sim::Demonstration& demo : manipulation_->Demonstrate(count, seed)) {
+      out.rollouts.push_back(std::move(demo.rollout));
+    }
+    for (int i = 0; i < count; ++i) {
+      if (kind_ == v1::TASK_KIND_DIDACTIC) {
+        // Inside A, inside B, from A to B (sim::Didactic::Demonstrate).
+        out.endpoints.push_back(i % 3 == 0 ? std::pair{0, 0}
+                                : i % 3 == 1 ? std::pair{1, 1}
+                                             : std::pair{0, 1});
+      } else {
+        out.endpoints.emplace_back(0, -1);
+      }
+    }
+  } else if (kind_ == v1::TASK_KIND_MAZE) {
+    out.rollouts = gc_->maze().Demonstrate(count, seed);
+    out.endpoints.assign(count, {0, primitive_universe() - 1});
+  } else {
+    std::vector<sim::Trajectory> walks;
+    for (sim::GoalWalk& walk : gc_->Dataset(seed, count)) {
+      walks.push_back(walk.rollout.executed);
+      out.rollouts.push_back(std::move(walk.rollout));
+      out.endpoints.emplace_back(walk.start, walk.goal);
+    }
+    out.evaluation_pairs = static_cast<int>(gc_->EvaluationPairs(walks).size());
+  }
+  return out;
+}
+
+absl::Status TaskRuntime::RenderPng(const RolloutFigure& figure, const std::string& path) const {
+  if (manipulation_) {
+    sim::SceneFigure scene;
+    scene.title = figure.title;
+    scene.rollouts = figure.rollouts;
+    scene.groups = figure.groups;
+    scene.legend = figure.legend;
+    scene.colours = figure.colours;
+    return sim::RenderScenePng(*manipulation_, scene, path);
+  }
+  sim::MazeFigure maze;
+  maze.title = figure.title;
+  maze.rollouts = figure.rollouts;
+  maze.groups = figure.groups;
+  maze.legend = figure.legend;
+  maze.colours = figure.colours;
+  return sim::RenderMazePng(gc_->maze(), maze, path);
 }
 
 }  // namespace stitchlab::worker

@@ -2,11 +2,15 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "sim/manipulation_task.h"
 #include "sim/maze_gc.h"
+#include "sim/maze_render.h"
 #include "stitchlab/v1/config.pb.h"
 #include "stitchlab/v1/dataset.pb.h"
 
@@ -15,36 +19,66 @@ namespace stitchlab::worker {
 // The maze options a task config asks for (zero fields take the documented defaults).
 sim::MazeOptions MazeOptionsFrom(const v1::MazeConfig& config);
 
+// The manipulation task a config names (zero fields take the documented defaults);
+// INVALID_ARGUMENT naming the field for values out of range, UNIMPLEMENTED for a kind that is
+// not a manipulation task.
+absl::StatusOr<std::unique_ptr<sim::ManipulationTask>> MakeManipulationTask(
+    const v1::TaskConfig& config);
+
 // Rebuilds a dataset's trajectories as simulator values.
 sim::Trajectory TrajectoryOf(const v1::TrajectoryRecord& record, int state_dim);
 
-// The simulated task a dataset came from, as a sample job needs it: where plans start, which
-// start-goal pairs a goal-conditioned evaluation uses, and the executor of plans. Immutable after
-// Create; Execute may run on several threads.
+// A figure of executed plans: rollout i in the colour of group groups[i].
+struct RolloutFigure {
+  std::string title;
+  std::vector<sim::Rollout> rollouts;
+  std::vector<int> groups;
+  std::vector<std::string> legend;
+  std::vector<sim::Rgb> colours;  // group g's colour.
+};
+
+// The simulated task a dataset came from, as collect and sample jobs need it: its state, where
+// plans start, which start-goal pairs a goal-conditioned evaluation uses, and the executor of
+// plans. Immutable after Create; Execute may run on several threads.
+//
+// Endpoints are the states a goal-conditioned evaluation inpaints, by id: a maze intersection
+// id; for Didactic 0 above area A, 1 above area B. Endpoint 0 is always where plans of a task
+// without goals start (the maze's top-left corner, the gripper's home).
 class TaskRuntime {
  public:
-  // UNIMPLEMENTED for tasks this build does not simulate; INVALID_ARGUMENT for a dataset whose
-  // state dimension does not match its task.
+  // For a config alone (collect jobs): no evaluation pairs.
+  static absl::StatusOr<std::unique_ptr<TaskRuntime>> Create(const v1::TaskConfig& config);
+  // For a dataset (sample jobs): INVALID_ARGUMENT if its state dimension does not match its task.
   static absl::StatusOr<std::unique_ptr<TaskRuntime>> Create(const v1::Dataset& dataset);
 
-  int state_dim() const { return 2; }
-  int primitive_universe() const { return gc_->maze().primitive_universe(); }
+  int state_dim() const;
+  int primitive_universe() const;
   bool goal_conditioned() const { return goal_conditioned_; }
-  const sim::Maze& maze() const { return gc_->maze(); }
-  // The state every plain-maze plan starts from: the top-left intersection.
-  std::vector<float> StartState() const;
-  // Goal-conditioned tasks: the ordered (start, goal) intersections that no training trajectory
-  // connects, and an intersection's state.
+  // The ordered (start, goal) endpoints of a goal-conditioned evaluation: for Maze-GC the
+  // border pairs no training walk connects; for Didactic the one pair (A, B).
   const std::vector<std::pair<int, int>>& evaluation_pairs() const { return pairs_; }
-  std::vector<float> IntersectionState(int intersection) const;
-  // Follows a full-rate plan; `goal` is an intersection for goal-conditioned tasks, or -1 for
-  // the task's own goal.
+  std::vector<float> EndpointState(int endpoint) const;
+  // Follows a full-rate plan; `goal` is an endpoint for goal-conditioned tasks, or -1 for the
+  // task's own goal.
   sim::Rollout Execute(const sim::Trajectory& plan, int goal = -1) const;
+  // The task's scripted demonstrations for a collect job, with each one's start and goal
+  // endpoints (-1 where the task has none) and, for Maze-GC, the evaluation pairs they leave.
+  struct Demonstrations {
+    std::vector<sim::Rollout> rollouts;
+    std::vector<std::pair<int, int>> endpoints;
+    std::optional<int> evaluation_pairs;
+  };
+  Demonstrations Demonstrate(int count, uint64_t seed) const;
+  // Writes the figure as a PNG: the maze from above, or a manipulation scene from above and the
+  // side.
+  absl::Status RenderPng(const RolloutFigure& figure, const std::string& path) const;
 
  private:
   TaskRuntime() = default;
 
-  std::optional<sim::MazeGoalConditioned> gc_;
+  v1::TaskKind kind_ = v1::TASK_KIND_UNSPECIFIED;
+  std::optional<sim::MazeGoalConditioned> gc_;            // Maze and Maze-GC.
+  std::unique_ptr<sim::ManipulationTask> manipulation_;  // the others.
   bool goal_conditioned_ = false;
   std::vector<std::pair<int, int>> pairs_;
 };

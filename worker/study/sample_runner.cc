@@ -7,7 +7,6 @@
 #include "absl/strings/str_format.h"
 #include "common/status_macros.h"
 #include "proto/dataset_check.h"
-#include "sim/maze_render.h"
 #include "sim/metrics.h"
 #include "worker/planner/train/windows.h"
 #include "worker/study/planner_config.h"
@@ -20,7 +19,7 @@ namespace {
 constexpr int64_t kDrawn = 30;  // rollouts drawn in the "rollouts_png" figure.
 
 struct PlanTarget {
-  int start = 0;  // intersection ids; -1: the task's own goal.
+  int start = 0;  // endpoint ids (TaskRuntime); goal -1: the task's own goal.
   int goal = -1;
 };
 
@@ -37,7 +36,7 @@ planner::Inpainting MakeInpainting(const TaskRuntime& task, const TrainedModel& 
   inpainting.mask = torch::zeros({batch, horizon, dim}, torch::kBool);
   torch::Tensor prior = torch::zeros({batch, horizon, dim});
   for (int64_t b = 0; b < batch; ++b) {
-    const std::vector<float> start = task.IntersectionState(targets[b].start);
+    const std::vector<float> start = task.EndpointState(targets[b].start);
     const torch::Tensor s = torch::tensor(start);
     if (train.fixed_first_states > 0) {
       prior[b]
@@ -46,7 +45,7 @@ planner::Inpainting MakeInpainting(const TaskRuntime& task, const TrainedModel& 
       inpainting.mask[b].slice(0, 0, train.fixed_first_states).fill_(true);
     }
     if (train.fixed_last_states > 0 && targets[b].goal >= 0) {
-      const torch::Tensor g = torch::tensor(task.IntersectionState(targets[b].goal));
+      const torch::Tensor g = torch::tensor(task.EndpointState(targets[b].goal));
       prior[b]
           .slice(0, horizon - train.fixed_last_states)
           .copy_(g.expand({train.fixed_last_states, dim}));
@@ -189,7 +188,7 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
   }
   STITCHLAB_RETURN_IF_ERROR(context.ReportMetrics(curve));
 
-  sim::MazeFigure figure;
+  RolloutFigure figure;
   figure.title =
       absl::StrFormat("%d of %d executed plans", std::min<int64_t>(count, kDrawn), count);
   figure.legend = {"novel and complete", "memorized or incomplete", "failed"};
@@ -202,7 +201,7 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
   }
   JobOutcome outcome;
   STITCHLAB_ASSIGN_OR_RETURN(const std::string png, PngBytes([&](const std::string& path) {
-                               return sim::RenderMazePng(task->maze(), figure, path);
+                               return task->RenderPng(figure, path);
                              }));
   STITCHLAB_ASSIGN_OR_RETURN(outcome.outputs["rollouts_png"], context.PutBlob(png));
   STITCHLAB_ASSIGN_OR_RETURN(outcome.outputs["samples"],
