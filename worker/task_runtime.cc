@@ -66,13 +66,13 @@ sim::Trajectory TrajectoryOf(const v1::TrajectoryRecord& record, int state_dim) 
 absl::StatusOr<std::unique_ptr<TaskRuntime>> TaskRuntime::Create(const v1::TaskConfig& config) {
   std::unique_ptr<TaskRuntime> runtime(new TaskRuntime());
   runtime->kind_ = config.kind();
+  runtime->goal_conditioned_ = IsGoalConditioned(config.kind());
   switch (config.kind()) {
     case v1::TASK_KIND_MAZE:
     case v1::TASK_KIND_MAZE_GC: {
       STITCHLAB_ASSIGN_OR_RETURN(sim::MazeGoalConditioned gc,
                                  sim::MazeGoalConditioned::Create(MazeOptionsFrom(config.maze())));
       runtime->gc_.emplace(std::move(gc));
-      runtime->goal_conditioned_ = config.kind() == v1::TASK_KIND_MAZE_GC;
       break;
     }
     case v1::TASK_KIND_UNSPECIFIED:
@@ -80,10 +80,7 @@ absl::StatusOr<std::unique_ptr<TaskRuntime>> TaskRuntime::Create(const v1::TaskC
           "task.kind: required (maze, maze_gc, block_stack, well_plate, lights, didactic)");
     default: {
       STITCHLAB_ASSIGN_OR_RETURN(runtime->manipulation_, MakeManipulationTask(config));
-      if (config.kind() == v1::TASK_KIND_DIDACTIC) {
-        runtime->goal_conditioned_ = true;
-        runtime->pairs_ = {{0, 1}};
-      }
+      if (config.kind() == v1::TASK_KIND_DIDACTIC) runtime->pairs_ = {{0, 1}};
     }
   }
   return runtime;

@@ -25,6 +25,11 @@ sim::MazeOptions MazeOptionsFrom(const v1::MazeConfig& config);
 absl::StatusOr<std::unique_ptr<sim::ManipulationTask>> MakeManipulationTask(
     const v1::TaskConfig& config);
 
+// Whether a task's evaluation inpaints a start and a goal (Maze-GC, Didactic).
+inline bool IsGoalConditioned(v1::TaskKind kind) {
+  return kind == v1::TASK_KIND_MAZE_GC || kind == v1::TASK_KIND_DIDACTIC;
+}
+
 // Rebuilds a dataset's trajectories as simulator values.
 sim::Trajectory TrajectoryOf(const v1::TrajectoryRecord& record, int state_dim);
 

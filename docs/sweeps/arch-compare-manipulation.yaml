@@ -1,20 +1,20 @@
-# NOT SIMULATED BY THIS BUILD YET: block_stack, well_plate and lights are in the config enum but
-# the worker has no simulator for them, so every collect job fails with UNIMPLEMENTED (and its
-# train, sample and analyze jobs never run). The file validates and is ready for when they exist.
-#
 # Architecture comparison on the manipulation tasks: paper §4.1, Figure fig:architecture
 # (Block-Stack, Well-Plate and Lights panels). Eq-Net composes more novel outcomes (new stacking
 # orders, new plate configurations, new sets of lights) than U-Net and DiT in every task (paper
 # datasets: Block-Stack 100 of the 720 orders, Well-Plate 50 of 7056 outcomes, Lights 1000 of
 # 2^16; 500, 500 and 2500 evaluations; SPEC §1). State (x, y, z, gripper) of the end effector.
+# Simulated here in Bullet (sim/): episodes of 1200, 600 and 500 steps, the demonstrations
+# finishing by about 1110, 470 and 250.
 #
 # CPU-scale default: the paper's dataset sizes (block_stack 100, well_plate 50, lights 1000
 #   demonstrations; collect seed 0; episode lengths the tasks' defaults); Eq-Net 64 ch, 6 hidden
 #   blocks, KER 4 (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); DiT
 #   d_model 64, depth 4, 4 heads; continuous time, clean prediction, batch 64 (the paper's
-#   manipulation settings, SPEC §4); 3000 steps, lr 1e-3, EMA 0.995; horizon 64 with skip 16 for
-#   the ≈ 1000-step Block-Stack and Well-Plate episodes and skip 8 for the 500-step Lights ones;
-#   200 samples, 50 DDPM steps, temperature 0.5; receptive-field and shift-equivariance analyses.
+#   manipulation settings, SPEC §4); 3000 steps, lr 1e-3, EMA 0.995; skip 8 (no more than the
+#   demonstrator's 8-step dwell at grasps, places and presses, task.dwell_steps, or plans cannot
+#   express them) with horizon 160 for Block-Stack (1273 states) and 64 for Well-Plate and
+#   Lights (505); 200 samples, 50 DDPM steps, temperature 0.5; receptive-field and
+#   shift-equivariance analyses.
 # Trials: 3 tasks × 3 architectures × 3 training seeds = 27 (3 collect, 27 train, 27 sample,
 # 27 analyze jobs).
 #
@@ -23,8 +23,9 @@
 #   Eq-Net {channels: 128, depth: 25, kernel_expansion_rate: 5} (the paper's manipulation Eq-Net;
 #   its navigation one is 256 ch / 15 layers / KER 10); U-Net {model_dim: 64}; DiT {d_model: 256,
 #   depth: 8, heads: 4}
-#   horizon 512 for Eq-Net and U-Net (skip 2 on ≈ 1000-step episodes, 1 on Lights), 128 for DiT
-#   (skip 8, 4 on Lights): move train.train.horizon and train.train.skip into the zips
+#   horizon 512 for Eq-Net and U-Net (skip 3 on Block-Stack, 2 on Well-Plate, 1 on Lights), 128
+#   for DiT (skip 10 with task.dwell_steps 10 on Block-Stack, 8 on Well-Plate, 4 on Lights): move
+#   train.train.skip into the zips
 #   train: batch_size 64, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
 #   sample: steps 100 (the paper's manipulation setting), temperature 0.5, count 500 (Block-Stack,
 #   Well-Plate) and 2500 (Lights)
@@ -41,7 +42,7 @@ stages:
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
     diffusion: {form: continuous, prediction: clean}
     train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
-            horizon: 64, skip: 16}
+            horizon: 160, skip: 8}
   sample:
     kind: sample
     after: train
@@ -54,10 +55,10 @@ stages:
     receptive_field: true
     shift_equivariance: true
 zip:
-  # Each task with its dataset size and down-sampling.
+  # Each task with its dataset size and plan horizon.
   - collect.task: [{kind: block_stack}, {kind: well_plate}, {kind: lights}]
     collect.count: [100, 50, 1000]
-    train.train.skip: [16, 16, 8]
+    train.train.horizon: [160, 64, 64]
   - train.model:
       - {architecture: unet, unet: {model_dim: 16}}
       - {architecture: dit, dit: {d_model: 64, depth: 4, heads: 4}}

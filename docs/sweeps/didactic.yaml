@@ -1,20 +1,18 @@
-# NOT SIMULATED BY THIS BUILD YET: didactic is in the config enum but the worker has no simulator
-# for it, so the collect job fails with UNIMPLEMENTED (and its train, sample and analyze jobs never
-# run). The file validates and is ready for when the task exists.
-#
 # Didactic steerability: paper §4.5, Table table:gc_results (Didactic row) and Figure
 # fig:eyecatcher (right). Three training trajectories (pick-and-place inside area A, inside B, and
 # a move between them); the test picks in A and places in B, with start and goal inpainted
 # (sample.goal_conditioned), which needs composition. Paper: Eq-Net succeeds in 77 % of 100
-# evaluations, U-Net and DiT in 0 % (SPEC §6). State (x, y, z, gripper).
+# evaluations, U-Net and DiT in 0 % (SPEC §6). State (x, y, z, gripper). Simulated here in Bullet
+# (sim/didactic.h): 300-step episodes; the demonstrations finish by step 140 and the composed
+# task takes about 170.
 #
 # CPU-scale default: the 3 demonstrations (collect seed 0); Eq-Net 64 ch, 6 hidden blocks, KER 4
 #   (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); DiT d_model 64,
 #   depth 4, 4 heads; continuous time, clean prediction, batch 64 (the paper's manipulation
-#   settings); 3000 steps, lr 1e-3, EMA 0.995; horizon 64 × skip 192 (12,097 states: the paper's
-#   real-robot trajectories run ≈ 12,000 steps; set skip to about episode length / 63 once the
-#   simulated task's length is known); 100 goal-conditioned samples (the paper's 100
-#   evaluations), 50 DDPM steps, temperature 0.5; receptive-field and shift-equivariance analyses.
+#   settings); 3000 steps, lr 1e-3, EMA 0.995; horizon 64 × skip 4 (253 states; the skip stays
+#   within the demonstrator's 8-step dwell at grasps and places, task.dwell_steps); 100
+#   goal-conditioned samples (the paper's 100 evaluations), 50 DDPM steps, temperature 0.5;
+#   receptive-field and shift-equivariance analyses.
 # Trials: 3 architectures × 3 training seeds = 9 (1 collect, 9 train, 9 sample, 9 analyze jobs).
 #
 # Paper scale (edit the values below, or fix them under `parameters`, e.g.
@@ -38,7 +36,7 @@ stages:
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
     diffusion: {form: continuous, prediction: clean}
     train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
-            horizon: 64, skip: 192}
+            horizon: 64, skip: 4}
   sample:
     kind: sample
     after: train

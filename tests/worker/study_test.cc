@@ -6,6 +6,7 @@
 #include <sstream>
 #include <thread>
 
+#include "absl/strings/str_cat.h"
 #include "client/sweep_file.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -211,6 +212,55 @@ TEST(SkipPlanningTest, DemonstrationsSurviveDownSamplingAndInterpolation) {
     EXPECT_EQ(executed.primitives, demo.primitives);
   }
   EXPECT_EQ(succeeded, static_cast<int>(demos.size()));
+}
+
+// The manipulation tasks through the same runners: Block-Stack plans start at the gripper's
+// home, Didactic plans start above A and end above B, and both execute in Bullet.
+TEST(ManipulationStudyTest, CollectTrainAndSampleBlockStackAndDidactic) {
+  absl::StatusOr<v1::SweepSpec> spec =
+      ParseSweepFile(RepoPath("tests/testdata/tiny-manipulation.yaml"));
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  std::unique_ptr<RunnerRegistry> registry = DefaultRegistry();
+  testing::TempDir dir;
+  for (int trial = 0; trial < 2; ++trial) {
+    LocalRunOptions options;
+    options.out_dir = dir.File(absl::StrCat("trial", trial));
+    options.trial = trial;
+    options.threads = 1;
+    ASSERT_TRUE(RunTrialLocally(*spec, *registry, options).ok()) << trial;
+  }
+  const std::string stack = dir.File("trial0"), didactic = dir.File("trial1");
+  const std::string collected = Read(stack + "/collect/result.json");
+  EXPECT_EQ(ResultValue(collected, "trajectories"), 3);
+  EXPECT_EQ(ResultValue(collected, "success_rate"), 1);
+  EXPECT_EQ(ResultValue(collected, "distinct_paths"), 3);  // three colour orders.
+  v1::Dataset dataset;
+  ASSERT_TRUE(dataset.ParseFromString(Read(stack + "/collect/dataset.pb")));
+  EXPECT_EQ(dataset.state_dim(), 4);
+  EXPECT_EQ(dataset.primitive_universe(), 36);
+  EXPECT_EQ(dataset.trajectories(0).primitives_size(), 6);
+  EXPECT_EQ(dataset.trajectories(0).length(), 1201);
+
+  v1::SampleSet samples;
+  ASSERT_TRUE(samples.ParseFromString(Read(stack + "/sample/samples.pb")));
+  ASSERT_EQ(samples.rollouts_size(), 4);
+  for (const v1::TrajectoryRecord& plan : samples.plans()) {
+    ASSERT_EQ(plan.length(), 32);
+    EXPECT_NEAR(plan.states(2), 0.1f, 1e-5);   // home z
+    EXPECT_NEAR(plan.states(3), 0.08f, 1e-5);  // open
+  }
+  EXPECT_EQ(samples.rollouts(0).length(), 1201);
+  EXPECT_EQ(Read(stack + "/sample/rollouts_png.png").substr(1, 3), "PNG");
+
+  ASSERT_TRUE(samples.ParseFromString(Read(didactic + "/sample/samples.pb")));
+  ASSERT_EQ(samples.plans_size(), 4);
+  for (const v1::TrajectoryRecord& plan : samples.plans()) {
+    EXPECT_EQ(plan.start(), 0);
+    EXPECT_EQ(plan.goal(), 1);
+    EXPECT_NEAR(plan.states(0), -0.2f, 1e-5);                      // above A ...
+    EXPECT_NEAR(plan.states(4 * (plan.length() - 1)), 0.2f, 1e-5);  // ... to above B
+  }
+  EXPECT_EQ(ResultValue(Read(didactic + "/sample/result.json"), "evaluation_pairs"), 1);
 }
 
 }  // namespace

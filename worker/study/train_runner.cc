@@ -10,6 +10,7 @@
 #include "proto/dataset_check.h"
 #include "worker/planner/train/trainer.h"
 #include "worker/study/planner_config.h"
+#include "worker/task_runtime.h"
 
 namespace stitchlab::worker {
 namespace {
@@ -92,7 +93,7 @@ absl::StatusOr<JobOutcome> TrainRunner::Run(JobContext& context) {
     STITCHLAB_ASSIGN_OR_RETURN(trainer, planner::Trainer::Resume(bytes, factory, trajectories));
   } else {
     const planner::TrainOptions options =
-        TrainOptionsFrom(spec.train(), dataset.task().kind() == v1::TASK_KIND_MAZE_GC);
+        TrainOptionsFrom(spec.train(), IsGoalConditioned(dataset.task().kind()));
     torch::manual_seed(options.seed);
     STITCHLAB_ASSIGN_OR_RETURN(
         std::shared_ptr<planner::DenoiserImpl> model,
