@@ -152,6 +152,50 @@ stages:
   EXPECT_THAT(printed, HasSubstr("(20, 501, 2) 20 (20, 36)"));
 }
 
+// Manipulation datasets come out of the service the same way: Block-Stack with its 36
+// (colour, level) primitives, Lights with its 16 lights, as NumPy arrays.
+TEST_F(CliTest, CollectJobsRecordManipulationDatasetsThatExportToNumpy) {
+  std::string out;
+  const std::string sweep = Write("manipulation.yaml", R"(name: manipulation
+stages:
+  stack: {kind: collect, task: {kind: block_stack}, count: 2, seed: 1}
+  lights: {kind: collect, task: {kind: lights, presses: 3}, count: 4, seed: 1}
+)");
+  ASSERT_EQ(cluster_.RunCli({"sweep", "submit", sweep, "--watch"}, &out), 0) << out;
+  ASSERT_EQ(cluster_.RunCli({"--format", "csv", "results", "manipulation", "--order-by", "stage"},
+                            &out),
+            0);
+  std::vector<std::string> lines = absl::StrSplit(out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 3u) << out;
+  EXPECT_EQ(lines[0], "trial,stage,job,state,distinct_paths,success_rate,trajectories");
+  EXPECT_THAT(lines[1], HasSubstr(",lights,"));
+  EXPECT_THAT(lines[1], HasSubstr(",succeeded,4,1,4"));  // 4 distinct sets of lights, all lit.
+  EXPECT_THAT(lines[2], HasSubstr(",stack,"));
+  EXPECT_THAT(lines[2], HasSubstr(",succeeded,2,1,2"));
+
+  for (const auto& [stage, shape] : {std::pair{std::string(",stack,"), "(2, 1201, 4) 2 (2, 36)"},
+                                     std::pair{std::string(",lights,"), "(4, 501, 4) 4 (4, 16)"}}) {
+    const std::string& line = stage == ",stack," ? lines[2] : lines[1];
+    const std::string job = line.substr(line.find(stage) + stage.size(), 16);
+    ASSERT_EQ(cluster_.RunCli({"--format", "json", "jobs", "describe", job}, &out), 0) << out;
+    const size_t at = out.find("\"dataset\": \"");
+    ASSERT_NE(at, std::string::npos) << out;
+    const std::string npz = dir_.File(job + ".npz");
+    ASSERT_EQ(cluster_.RunCli({"dataset", "export", out.substr(at + 12, 64), "-o", npz}, &out), 0)
+        << out;
+    EXPECT_THAT(out, HasSubstr("state_dim 4"));
+    std::ofstream(dir_.File("check.py"))
+        << "import numpy as np\nd = np.load('" << npz << "')\n"
+        << "print(d['states'].shape, int(d['succeeded'].sum()), d['primitives'].shape)\n";
+    FILE* pipe = popen(("/usr/bin/python3 " + dir_.File("check.py") + " 2>&1").c_str(), "r");
+    char buffer[256] = {0};
+    std::string printed;
+    while (pipe && fgets(buffer, sizeof(buffer), pipe)) printed += buffer;
+    if (pipe) pclose(pipe);
+    EXPECT_THAT(printed, HasSubstr(shape)) << stage;
+  }
+}
+
 // The end-to-end study: `stitchlab demo --sweep` starts a real coordinator and worker on
 // loopback, runs collect → train → sample + analyze for two architectures, queries the results
 // back over gRPC and writes the report.
