@@ -263,5 +263,43 @@ TEST(ManipulationStudyTest, CollectTrainAndSampleBlockStackAndDidactic) {
   EXPECT_EQ(ResultValue(Read(didactic + "/sample/result.json"), "evaluation_pairs"), 1);
 }
 
+// Same seed, same dataset bytes, for every task; another seed, other bytes.
+TEST(CollectDeterminismTest, EveryTaskRecordsTheSameBytesForASeed) {
+  testing::TempDir dir;
+  const std::string sweep = dir.File("collect.yaml");
+  std::ofstream(sweep) << R"(name: collect-all
+stages:
+  collect: {kind: collect, count: 3, task: {kind: maze}}
+zip:
+  - collect.task: [{kind: maze}, {kind: maze_gc}, {kind: block_stack}, {kind: well_plate},
+                   {kind: lights}, {kind: didactic}]
+parameters:
+  collect.seed: {values: [4, 4, 5]}
+)";
+  absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(sweep);
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  ASSERT_EQ(spec->trials_size(), 18);
+  std::unique_ptr<RunnerRegistry> registry = DefaultRegistry();
+  for (int task = 0; task < 6; ++task) {
+    std::vector<std::string> bytes;
+    for (int seed = 0; seed < 3; ++seed) {
+      const int trial = task * 3 + seed;  // parameters vary fastest.
+      LocalRunOptions options;
+      options.out_dir = dir.File(absl::StrCat("t", trial));
+      options.trial = trial;
+      options.threads = 1;
+      ASSERT_TRUE(RunTrialLocally(*spec, *registry, options).ok()) << trial;
+      bytes.push_back(Read(options.out_dir + "/collect/dataset.pb"));
+      v1::Dataset dataset;
+      ASSERT_TRUE(dataset.ParseFromString(bytes.back()));
+      // Maze-GC: 80 border-to-corner walks besides the 3 corner walks, each mirrored 4 ways.
+      EXPECT_EQ(dataset.trajectories_size(), task == 1 ? 80 + 4 * 3 : 3);
+    }
+    EXPECT_FALSE(bytes[0].empty());
+    EXPECT_EQ(bytes[0], bytes[1]) << "task " << task;
+    EXPECT_NE(bytes[0], bytes[2]) << "task " << task;
+  }
+}
+
 }  // namespace
 }  // namespace stitchlab::worker
