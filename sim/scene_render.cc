@@ -62,8 +62,9 @@ absl::Status RenderScenePng(const ManipulationTask& task, const SceneFigure& fig
   const double span_x = limits.max_x - limits.min_x;
   const double scale = figure.pixels / span_x;
   const double top_h = (limits.max_y - limits.min_y) * scale;
-  const double side_top_z = 0.3;
-  const double side_h = side_top_z * scale;
+  // The side view shows z in [−0.01, 0.3], so the table line sits inside it.
+  const double side_bottom_z = -0.01, side_top_z = 0.3;
+  const double side_h = (side_top_z - side_bottom_z) * scale;
   const bool legend = !figure.legend.empty();
   const int width = static_cast<int>(2 * figure.pixels + kGap + 2 * kMargin) +
                     (legend ? kLegendWidth : 0);
@@ -75,7 +76,7 @@ absl::Status RenderScenePng(const ManipulationTask& task, const SceneFigure& fig
 
   const View above{kMargin, kMargin + 10, limits.min_x, limits.min_y, scale, top_h};
   const View side{kMargin + figure.pixels + kGap, kMargin + 10 + (top_h - side_h) / 2,
-                  limits.min_x, 0, scale, side_h};
+                  limits.min_x, side_bottom_z, scale, side_h};
   cairo_set_source_rgb(cr, 0.96, 0.95, 0.92);  // the table.
   cairo_rectangle(cr, above.left, above.top, figure.pixels, top_h);
   cairo_fill(cr);
@@ -168,6 +169,16 @@ absl::Status RenderScenePng(const ManipulationTask& task, const SceneFigure& fig
       cairo_fill(cr);
     }
   }
+
+  // Whatever left the views (a cube knocked off the table, a path beyond the workspace) is
+  // cut at their edges.
+  cairo_rectangle(cr, 0, 0, width, height);
+  cairo_rectangle(cr, above.left, above.top, figure.pixels, top_h);
+  cairo_rectangle(cr, side.left, side.top, figure.pixels, side_h);
+  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_fill(cr);
+  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
 
   cairo_set_source_rgb(cr, 0, 0, 0);
   Text(cr, kMargin, kMargin - 14, figure.title, 18, true);

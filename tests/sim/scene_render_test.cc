@@ -29,7 +29,7 @@ constexpr double kScale = 480 / 0.7;
 double AboveX(double x) { return 40 + (x + 0.35) * kScale; }
 double AboveY(double y) { return 50 + (0.35 - y) * kScale; }
 double SideX(double x) { return 40 + 480 + 30 + (x + 0.35) * kScale; }
-double SideY(double z) { return 50 + (0.7 - 0.3) / 2 * kScale + (0.3 - z) * kScale; }
+double SideY(double z) { return 50 + (0.7 - 0.31) / 2 * kScale + (0.3 - z) * kScale; }
 
 TEST(SceneRenderTest, DrawsTheStackInItsColourOrderFromAboveAndFromTheSide) {
   testing::TempDir dir;
