@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   p->add_option("--repetitions", planner.repetitions, "runs per figure")
       ->check(CLI::PositiveNumber);
   p->add_option("--only", planner.only, "only the model whose name starts with this");
+  p->add_flag("--bf16", planner.bf16, "also time BF16 compute (CPU autocast)");
   p->callback([&] { code = stitchlab::bench::RunPlannerBench(planner); });
   CLI11_PARSE(app, argc, argv);
   return code;

@@ -7,6 +7,7 @@
 
 #include "worker/planner/diffusion/diffusion.h"
 #include "worker/planner/models/model_factory.h"
+#include "worker/planner/precision.h"
 
 namespace stitchlab::bench {
 namespace {
@@ -73,23 +74,34 @@ int RunPlannerBench(const PlannerBenchOptions& options) {
     const torch::Tensor noisy = torch::randn({kForwardBatch, kHorizon, kStateDim});
     const torch::Tensor t = torch::full({kForwardBatch}, 0.5);
     for (int threads : {1, 2}) {
-      torch::set_num_threads(threads);
-      (*model)->train();
-      const double train = RatePerSecond(options.repetitions, options.train_steps, [&] {
-        optimizer.zero_grad();
-        diffusion->Loss(**model, x0, mask, generator).backward();
-        optimizer.step();
-      });
-      (*model)->eval();
-      const double forward = RatePerSecond(options.repetitions, options.forward_calls, [&] {
-        torch::InferenceMode inference;
-        (*model)->forward(noisy, t);
-      });
-      std::printf("%-28s %7d %14.2f %14.2f", c.name, threads, train, forward);
-      if (threads == 2) {
-        std::printf(" %9.2fx %9.2fx", train / c.reference_train, forward / c.reference_forward);
+      for (bool bf16 : {false, true}) {
+        if (bf16 && !options.bf16) continue;
+        torch::set_num_threads(threads);
+        (*model)->train();
+        const double train = RatePerSecond(options.repetitions, options.train_steps, [&] {
+          optimizer.zero_grad();
+          torch::Tensor loss;
+          {
+            planner::ScopedBf16Compute compute(bf16);
+            loss = diffusion->Loss(**model, x0, mask, generator);
+          }
+          loss.backward();
+          optimizer.step();
+        });
+        (*model)->eval();
+        const double forward = RatePerSecond(options.repetitions, options.forward_calls, [&] {
+          torch::InferenceMode inference;
+          planner::ScopedBf16Compute compute(bf16);
+          (*model)->forward(noisy, t);
+        });
+        std::printf("%-28s %7s %14.2f %14.2f", c.name,
+                    (std::to_string(threads) + (bf16 ? " bf16" : "")).c_str(), train, forward);
+        if (threads == 2) {
+          std::printf(" %9.2fx %9.2fx", train / c.reference_train, forward / c.reference_forward);
+        }
+        std::printf("\n");
+        std::fflush(stdout);
       }
-      std::printf("\n");
     }
   }
   std::printf(

@@ -97,6 +97,7 @@ planner::TrainOptions TrainOptionsFrom(const v1::TrainConfig& train, bool goal_c
   options.fixed_first_states = train.free_start() ? 0 : 1;
   options.fixed_last_states = goal_conditioned ? Or(train.goal_states(), 3) : 0;
   options.seed = train.seed();
+  options.bf16 = train.bf16();
   return options;
 }
 
@@ -108,6 +109,7 @@ planner::SamplerOptions SamplerOptionsFrom(const v1::SampleConfig& sample) {
   options.temperature = Or(sample.temperature(), options.temperature);
   options.seed = sample.seed();
   options.clip = sample.unclipped() ? 0.0 : 1.0;
+  options.bf16 = sample.bf16();
   return options;
 }
 

@@ -6,6 +6,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "worker/planner/models/model_factory.h"
+#include "worker/planner/precision.h"
 #include "worker/planner/torch.h"
 
 namespace stitchlab::planner {
@@ -229,6 +230,36 @@ TEST_F(ModelsTest, OutputShapes) {
   // Discrete step indices as floats work too.
   std::shared_ptr<DenoiserImpl> eqnet = Make(SmallEqNet(Padding::kZeros), 5, 32);
   EXPECT_EQ(eqnet->forward(x, torch::tensor({0.f, 50.f, 99.f})).sizes(), x.sizes());
+}
+
+// Under BF16 compute every architecture runs, returns float32, and stays close to its float32
+// output (bfloat16 keeps 8 bits of mantissa); gradients reach every parameter in float32.
+TEST_F(ModelsTest, Bf16ComputeMatchesFloat32Closely) {
+  const torch::Tensor x = torch::randn({4, 32, 2});
+  const torch::Tensor t = torch::tensor({0.1f, 0.4f, 0.7f, 1.0f});
+  for (const ModelOptions& options : {SmallEqNet(Padding::kReplicate), SmallUNet(), SmallDiT()}) {
+    std::shared_ptr<DenoiserImpl> model = Make(options, 2, 32);
+    PerturbZeroInit(*model);
+    torch::Tensor exact, low;
+    {
+      torch::NoGradGuard no_grad;
+      exact = model->forward(x, t);
+    }
+    {
+      ScopedBf16Compute compute(true);
+      low = model->forward(x, t);
+    }
+    EXPECT_FALSE(at::autocast::is_cpu_enabled());  // the scope ended.
+    EXPECT_EQ(low.scalar_type(), torch::kFloat32);
+    const double relative = MaxAbs(low - exact) / MaxAbs(exact);
+    EXPECT_LT(relative, 0.05) << static_cast<int>(options.architecture);
+    EXPECT_GT(relative, 0.0) << "BF16 compute changed nothing";
+    low.square().mean().backward();
+    for (const auto& item : model->named_parameters()) {
+      ASSERT_TRUE(item.value().grad().defined()) << item.key();
+      EXPECT_EQ(item.value().grad().scalar_type(), torch::kFloat32) << item.key();
+    }
+  }
 }
 
 TEST_F(ModelsTest, OutputDependsOnTime) {

@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "worker/planner/precision.h"
 
 namespace stitchlab::planner {
 namespace {
@@ -92,8 +93,13 @@ torch::Tensor Sampler::Step(DenoiserImpl& model, const torch::Tensor& x, int64_t
   const NoiseLevel& to = levels_[level - 1];
   const torch::Tensor time = torch::full({x.size(0)}, from.network_time, torch::kFloat32);
   const auto scalar = [](double value) { return torch::scalar_tensor(value, torch::kFloat64); };
+  torch::Tensor prediction;
+  {
+    ScopedBf16Compute compute(options_.bf16);
+    prediction = model.forward(x, time);
+  }
   auto [clean, noise] =
-      diffusion_.CleanAndNoise(x, scalar(from.alpha), scalar(from.sigma), model.forward(x, time));
+      diffusion_.CleanAndNoise(x, scalar(from.alpha), scalar(from.sigma), prediction);
   if (options_.clip > 0) {
     clean = clean.clamp(-options_.clip, options_.clip);
     noise = Diffusion::NoiseFromClean(x, scalar(from.alpha), scalar(from.sigma), clean);

@@ -23,6 +23,9 @@ struct SamplerOptions {
   // (Diffuser's and CleanDiffuser's clip_denoised; plans live in the normaliser's [-1, 1]).
   // 0: no clipping. Without it, ε̂-prediction at the top levels divides errors by α ≈ 0.008.
   double clip = 1.0;
+  // Run the denoiser under BF16 compute (planner/precision.h); the sampler's arithmetic stays
+  // float32.
+  bool bf16 = false;
 };
 
 // Known entries of the plans (goal conditioning, the fixed first state). Before sampling and

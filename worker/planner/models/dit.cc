@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "worker/planner/models/layers.h"
 #include "worker/planner/models/time_embedding.h"
 
 namespace stitchlab::planner {
@@ -99,13 +100,13 @@ torch::Tensor DiTImpl::forward(const torch::Tensor& x, const torch::Tensor& t) {
   const int64_t d = options_.d_model;
   torch::Tensor c =
       SinusoidalEmbedding(t, options_.time_embedding_dim, options_.integer_time_embedding);
-  c = torch::mish(time_second_(torch::mish(time_first_(c))));
+  c = Mish(time_second_(Mish(time_first_(c))));
   torch::Tensor position =
       x.size(1) == position_.size(0) ? position_ : PositionEmbedding(x.size(1), d).to(x.device());
   torch::Tensor h = x_proj_(x) + position;  // [batch, horizon, d].
   for (DiTBlock& block : blocks_) h = block(h, c);
   const std::vector<torch::Tensor> m = final_modulation_(torch::silu(c)).chunk(2, 1);
-  return head_(Modulate(Normalize(h, d), m[0], m[1]));
+  return Float32(head_(Modulate(Normalize(h, d), m[0], m[1])));
 }
 
 }  // namespace stitchlab::planner

@@ -52,11 +52,11 @@ EqNetBlockImpl::EqNetBlockImpl(int64_t in, int64_t out, int64_t kernel, int64_t 
 }
 
 torch::Tensor EqNetBlockImpl::forward(const torch::Tensor& x, const torch::Tensor& emb) {
-  torch::Tensor out = conv1_(x);
-  if (!final_block_) out = torch::mish(norm1_(out));
-  out = out + emb_linear_(torch::mish(emb)).unsqueeze(-1);
-  out = conv2_(out);
-  out = final_block_ ? out * scale_ + bias_ : torch::mish(norm2_(out));
+  torch::Tensor out = Float32(conv1_(x));
+  if (!final_block_) out = Mish(norm1_(out));
+  out = out + Float32(emb_linear_(Mish(emb))).unsqueeze(-1);
+  out = Float32(conv2_(out));
+  out = final_block_ ? out * scale_ + bias_ : Mish(norm2_(out));
   return skip_ ? out + x : out;
 }
 

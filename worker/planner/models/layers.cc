@@ -18,6 +18,8 @@ torch::nn::Conv1d SamePaddedConv1d(int64_t in, int64_t out, int64_t kernel, Padd
   return torch::nn::Conv1d(options);
 }
 
+torch::Tensor Mish(const torch::Tensor& x) { return torch::mish(Float32(x)); }
+
 ChannelLayerNormImpl::ChannelLayerNormImpl(int64_t channels, double eps)
     : channels_(channels), eps_(eps) {
   gain_ = register_parameter("gain", torch::ones({channels}));

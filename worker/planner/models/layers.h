@@ -17,6 +17,14 @@ enum class Padding {
 // (odd) with (kernel − 1) / 2 padding of `padding`'s mode each side.
 torch::nn::Conv1d SamePaddedConv1d(int64_t in, int64_t out, int64_t kernel, Padding padding);
 
+// Mish, in float32 whatever the input's dtype: under BF16 compute (planner/precision.h) linear
+// layers and convolutions return bfloat16, and LibTorch 1.13 has no BF16 Mish on the CPU.
+torch::Tensor Mish(const torch::Tensor& x);
+
+// The output of a layer that BF16 compute may have run in bfloat16, back in float32 (the same
+// tensor when it already is): normalisations and activations stay float32.
+inline torch::Tensor Float32(const torch::Tensor& x) { return x.to(torch::kFloat32); }
+
 // LayerNorm across channels at each time step of x [batch, channels, horizon] (biased variance,
 // eps inside the square root), with a per-channel gain (init 1) and bias (init 0): the released
 // Eq-Net's LayerNorm. Stateless in forward; one thread at a time, as any module.

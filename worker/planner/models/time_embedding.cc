@@ -1,5 +1,7 @@
 #include "worker/planner/models/time_embedding.h"
 
+#include "worker/planner/models/layers.h"
+
 namespace stitchlab::planner {
 
 torch::Tensor SinusoidalEmbedding(const torch::Tensor& t, int64_t dim, bool integer_frequencies) {
@@ -20,7 +22,7 @@ TimeMlpImpl::TimeMlpImpl(int64_t dim, bool integer_frequencies)
 
 torch::Tensor TimeMlpImpl::forward(const torch::Tensor& t) {
   torch::Tensor e = SinusoidalEmbedding(t, dim_, integer_frequencies_);
-  return second_(torch::mish(first_(e)));
+  return Float32(second_(Mish(first_(e))));
 }
 
 }  // namespace stitchlab::planner

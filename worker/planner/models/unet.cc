@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <string>
 
+#include "worker/planner/models/layers.h"
 #include "worker/planner/models/time_embedding.h"
 
 namespace stitchlab::planner {
@@ -10,9 +11,15 @@ namespace {
 
 namespace nn = torch::nn;
 
+// Conv1d, GroupNorm, Mish under the names "0", "1", "2" (CleanDiffuser's, and the checkpoints'),
+// with the convolution's output back in float32 for the normalisation (planner/precision.h).
 nn::Sequential ConvBlock(int64_t in, int64_t out, int64_t kernel) {
-  return nn::Sequential(nn::Conv1d(nn::Conv1dOptions(in, out, kernel).padding(kernel / 2)),
-                        nn::GroupNorm(nn::GroupNormOptions(UNetGroups(out), out)), nn::Mish());
+  nn::Sequential block;
+  block->push_back("0", nn::Conv1d(nn::Conv1dOptions(in, out, kernel).padding(kernel / 2)));
+  block->push_back("float32", nn::Functional(Float32));
+  block->push_back("1", nn::GroupNorm(nn::GroupNormOptions(UNetGroups(out), out)));
+  block->push_back("2", nn::Mish());
+  return block;
 }
 
 }  // namespace
@@ -30,7 +37,7 @@ UNetResidualBlockImpl::UNetResidualBlockImpl(int64_t in, int64_t out, int64_t em
 }
 
 torch::Tensor UNetResidualBlockImpl::forward(const torch::Tensor& x, const torch::Tensor& emb) {
-  torch::Tensor out = block1_->forward(x) + emb_linear_(torch::mish(emb)).unsqueeze(-1);
+  torch::Tensor out = block1_->forward(x) + Float32(emb_linear_(Mish(emb))).unsqueeze(-1);
   out = block2_->forward(out);
   return out + (residual_ ? residual_(x) : x);
 }
@@ -67,13 +74,13 @@ UNetImpl::UNetImpl(const UNetOptions& options, int64_t state_dim) : options_(opt
             nn::ConvTranspose1dOptions(dims[level], dims[level], 4).stride(2).padding(1))));
   }
   final_ = register_module("final", ConvBlock(md, md, 5));
-  final_->push_back(nn::Conv1d(md, state_dim, 1));
+  final_->push_back("3", nn::Conv1d(md, state_dim, 1));
 }
 
 torch::Tensor UNetImpl::forward(const torch::Tensor& x, const torch::Tensor& t) {
   torch::Tensor emb =
       SinusoidalEmbedding(t, options_.time_embedding_dim, options_.integer_time_embedding);
-  emb = time_second_(torch::mish(time_first_(emb)));
+  emb = Float32(time_second_(Mish(time_first_(emb))));
   torch::Tensor h = x.permute({0, 2, 1});
   std::vector<torch::Tensor> skips;
   for (size_t level = 0; level < options_.dim_mults.size(); ++level) {
@@ -90,7 +97,7 @@ torch::Tensor UNetImpl::forward(const torch::Tensor& x, const torch::Tensor& t) 
     h = up_blocks_[2 * i + 1](h, emb);
     h = upsamples_[i](h);
   }
-  return final_->forward(h).permute({0, 2, 1});
+  return Float32(final_->forward(h)).permute({0, 2, 1});
 }
 
 }  // namespace stitchlab::planner

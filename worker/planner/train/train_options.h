@@ -21,6 +21,9 @@ struct TrainOptions {
   int64_t fixed_first_states = 0;
   int64_t fixed_last_states = 0;
   uint64_t seed = 0;  // seeds the trainer's generator (data, times, noise).
+  // BF16 compute for the forward pass (planner/precision.h); weights, gradients, optimiser state
+  // and the loss stay float32. A compute choice taken from the job, not stored in checkpoints.
+  bool bf16 = false;
 };
 
 }  // namespace stitchlab::planner

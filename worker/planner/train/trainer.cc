@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "absl/strings/str_cat.h"
+#include "worker/planner/precision.h"
 
 namespace stitchlab::planner {
 namespace {
@@ -160,7 +161,11 @@ absl::StatusOr<double> Trainer::Step() {
     if (options_.shift_augmentation) batch = ShiftAugment(batch, generator_);
     model_->train();
     optimizer_->zero_grad();
-    const torch::Tensor loss = diffusion_.Loss(*model_, batch, mask_, generator_);
+    torch::Tensor loss;
+    {
+      ScopedBf16Compute compute(options_.bf16);
+      loss = diffusion_.Loss(*model_, batch, mask_, generator_);
+    }
     const double value = loss.item<double>();
     if (!std::isfinite(value)) {
       return absl::InternalError(absl::StrCat("training diverged: loss ", value, " at step ",
