@@ -83,15 +83,11 @@ std::vector<Keypoint> BlockStack::StackKeypoints(
   return k;
 }
 
-std::vector<Demonstration> BlockStack::Demonstrate(int count, uint64_t seed) const {
-  std::vector<Demonstration> demos;
-  const std::vector<Order> orders = Orders(count, seed);
-  for (int i = 0; i < count; ++i) {
-    const std::vector<int> order(orders[i].begin(), orders[i].end());
-    demos.push_back({RunDemonstrator(StackKeypoints(order), SplitMix(seed, i + 1)),
-                     StackPrimitives(order)});
-  }
-  return demos;
+Demonstration BlockStack::DemonstrationAt(int index, uint64_t seed) const {
+  const Order drawn = Orders(index + 1, seed)[index];
+  const std::vector<int> order(drawn.begin(), drawn.end());
+  return {RunDemonstrator(StackKeypoints(order), SplitMix(seed, index + 1)),
+          StackPrimitives(order)};
 }
 
 std::vector<int32_t> BlockStack::Primitives(const GripperWorld& world) const {

@@ -27,7 +27,7 @@ class BlockStack final : public ManipulationTask {
 
   std::string name() const override { return "block_stack"; }
   int primitive_universe() const override { return kCubes * kCubes; }
-  std::vector<Demonstration> Demonstrate(int count, uint64_t seed) const override;
+  Demonstration DemonstrationAt(int index, uint64_t seed) const override;
   std::vector<int32_t> Primitives(const GripperWorld& world) const override;
   bool Succeeded(const GripperWorld& world, const std::vector<int32_t>& primitives) const override;
 

@@ -53,28 +53,22 @@ std::vector<Keypoint> Didactic::PickInAPlaceInB() const {
   return k;
 }
 
-std::vector<Demonstration> Didactic::Demonstrate(int count, uint64_t seed) const {
-  std::vector<Demonstration> demos;
-  for (int i = 0; i < count; ++i) {
-    const uint64_t noise = SplitMix(seed, i + 1);
-    switch (i % 3) {
-      case 0: {  // inside A, back above A.
-        std::vector<Keypoint> k = PickPlace(kCubeA, kPlaceA);
-        k.push_back({above_a()});
-        demos.push_back({RunDemonstrator(k, noise, above_a()), {}});
-        break;
-      }
-      case 1: {  // inside B, back above B.
-        std::vector<Keypoint> k = PickPlace(kCubeB, kPlaceB);
-        k.push_back({above_b()});
-        demos.push_back({RunDemonstrator(k, noise, above_b()), {}});
-        break;
-      }
-      default:  // from above A to above B, empty-handed.
-        demos.push_back({RunDemonstrator({{above_b()}}, noise, above_a()), {}});
+Demonstration Didactic::DemonstrationAt(int index, uint64_t seed) const {
+  const uint64_t noise = SplitMix(seed, index + 1);
+  switch (index % 3) {
+    case 0: {  // inside A, back above A.
+      std::vector<Keypoint> k = PickPlace(kCubeA, kPlaceA);
+      k.push_back({above_a()});
+      return {RunDemonstrator(k, noise, above_a()), {}};
     }
+    case 1: {  // inside B, back above B.
+      std::vector<Keypoint> k = PickPlace(kCubeB, kPlaceB);
+      k.push_back({above_b()});
+      return {RunDemonstrator(k, noise, above_b()), {}};
+    }
+    default:  // from above A to above B, empty-handed.
+      return {RunDemonstrator({{above_b()}}, noise, above_a()), {}};
   }
-  return demos;
 }
 
 bool Didactic::RestsIn(const GripperWorld& world, int cube, int area) const {

@@ -12,14 +12,14 @@ namespace stitchlab::sim {
 // demonstrations (paper, figure 1): a pick-and-place inside A, one inside B, and a move of the
 // empty gripper from above A to above B. The test composes them: start above A, end above B
 // (both inpainted), and succeed when the cube that started in A rests upright inside B.
-// Demonstrate(count) cycles through the three. No primitives (the paper defines none).
+// Demonstration i is the (i mod 3)-th of them. No primitives (the paper defines none).
 class Didactic final : public ManipulationTask {
  public:
   static absl::StatusOr<Didactic> Create(const ManipulationOptions& options);
 
   std::string name() const override { return "didactic"; }
   int primitive_universe() const override { return 0; }
-  std::vector<Demonstration> Demonstrate(int count, uint64_t seed) const override;
+  Demonstration DemonstrationAt(int index, uint64_t seed) const override;
   std::vector<int32_t> Primitives(const GripperWorld&) const override { return {}; }
   bool Succeeded(const GripperWorld& world, const std::vector<int32_t>& primitives) const override;
 

@@ -67,15 +67,11 @@ std::vector<Keypoint> Lights::PressKeypoints(const std::vector<int>& buttons) co
   return k;
 }
 
-std::vector<Demonstration> Lights::Demonstrate(int count, uint64_t seed) const {
-  std::vector<Demonstration> demos;
-  for (int i = 0; i < count; ++i) {
-    const std::vector<int> order = PressOrder(seed, i);
-    std::vector<int32_t> lit(order.begin(), order.end());
-    std::sort(lit.begin(), lit.end());
-    demos.push_back({RunDemonstrator(PressKeypoints(order), SplitMix(seed, 2 * i + 1)), lit});
-  }
-  return demos;
+Demonstration Lights::DemonstrationAt(int index, uint64_t seed) const {
+  const std::vector<int> order = PressOrder(seed, index);
+  std::vector<int32_t> lit(order.begin(), order.end());
+  std::sort(lit.begin(), lit.end());
+  return {RunDemonstrator(PressKeypoints(order), SplitMix(seed, 2 * index + 1)), lit};
 }
 
 std::vector<int32_t> Lights::Primitives(const GripperWorld& world) const {

@@ -68,6 +68,12 @@ ManipulationTask::ManipulationTask(ManipulationScene scene, const ManipulationOp
       options_(options),
       episode_steps_(options.episode_steps > 0 ? options.episode_steps : default_episode_steps) {}
 
+std::vector<Demonstration> ManipulationTask::Demonstrate(int count, uint64_t seed) const {
+  std::vector<Demonstration> demos;
+  for (int i = 0; i < count; ++i) demos.push_back(DemonstrationAt(i, seed));
+  return demos;
+}
+
 std::vector<float> ManipulationTask::StartState() const {
   const GripperState& h = scene_.home;
   return {static_cast<float>(h.x), static_cast<float>(h.y), static_cast<float>(h.z),

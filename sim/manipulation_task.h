@@ -55,12 +55,16 @@ class ManipulationTask {
   virtual std::string name() const = 0;
   // Primitive ids are in [0, primitive_universe()).
   virtual int primitive_universe() const = 0;
-  // `count` scripted demonstrations, deterministic for a seed.
-  virtual std::vector<Demonstration> Demonstrate(int count, uint64_t seed) const = 0;
+  // Scripted demonstration `index` of a seed's list: deterministic, and the same whatever the
+  // list's length, so a list can be recorded in any order or on several threads.
+  virtual Demonstration DemonstrationAt(int index, uint64_t seed) const = 0;
   // The primitives a finished world shows, sorted.
   virtual std::vector<int32_t> Primitives(const GripperWorld& world) const = 0;
   virtual bool Succeeded(const GripperWorld& world,
                          const std::vector<int32_t>& primitives) const = 0;
+
+  // Demonstrations 0 … count − 1 of `seed`.
+  std::vector<Demonstration> Demonstrate(int count, uint64_t seed) const;
 
   const ManipulationScene& scene() const { return scene_; }
   const ManipulationOptions& options() const { return options_; }

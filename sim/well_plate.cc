@@ -122,15 +122,11 @@ std::vector<Keypoint> WellPlate::MoveKeypoints(const std::vector<Move>& moves) c
   return k;
 }
 
-std::vector<Demonstration> WellPlate::Demonstrate(int count, uint64_t seed) const {
-  std::vector<Demonstration> demos;
-  const std::vector<Description> descriptions = Descriptions(count, seed);
-  for (int i = 0; i < count; ++i) {
-    const std::vector<Move> moves(descriptions[i].begin(), descriptions[i].end());
-    demos.push_back(
-        {RunDemonstrator(MoveKeypoints(moves), SplitMix(seed, i + 1)), DescribedPrimitives(moves)});
-  }
-  return demos;
+Demonstration WellPlate::DemonstrationAt(int index, uint64_t seed) const {
+  const Description drawn = Descriptions(index + 1, seed)[index];
+  const std::vector<Move> moves(drawn.begin(), drawn.end());
+  return {RunDemonstrator(MoveKeypoints(moves), SplitMix(seed, index + 1)),
+          DescribedPrimitives(moves)};
 }
 
 std::vector<int32_t> WellPlate::Primitives(const GripperWorld& world) const {

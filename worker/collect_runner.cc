@@ -1,7 +1,9 @@
 #include "worker/collect_runner.h"
 
+#include <chrono>
 #include <set>
 
+#include "absl/strings/str_cat.h"
 #include "common/status_macros.h"
 #include "stitchlab/v1/dataset.pb.h"
 #include "worker/task_runtime.h"
@@ -31,7 +33,20 @@ absl::StatusOr<JobOutcome> CollectRunner::Run(JobContext& context) {
   dataset.set_primitive_universe(task->primitive_universe());
   JobOutcome outcome;
   auto& values = *outcome.result.mutable_values();
-  const TaskRuntime::Demonstrations demos = task->Demonstrate(config.count(), config.seed());
+  const auto started = std::chrono::steady_clock::now();
+  const TaskRuntime::Demonstrations demos =
+      task->Demonstrate(config.count(), config.seed(), context.threads(), [&](int done) {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        v1::Progress progress;
+        progress.set_step(done);
+        progress.set_total_steps(config.count());
+        progress.set_eta_seconds(elapsed / done * (config.count() - done));
+        progress.set_message(absl::StrCat(done, " demonstrations recorded"));
+        context.SetProgress(progress);
+        return !context.ShouldStop();
+      });
+  if (demos.stopped) return absl::AbortedError("collect: stopped");
   for (size_t i = 0; i < demos.rollouts.size(); ++i) {
     Record(demos.rollouts[i], demos.endpoints[i].first, demos.endpoints[i].second, dataset);
   }

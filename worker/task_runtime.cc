@@ -1,5 +1,10 @@
 #include "worker/task_runtime.h"
 
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+#include <thread>
+
 #include "absl/strings/str_cat.h"
 #include "common/status_macros.h"
 #include "proto/names.h"
@@ -131,12 +136,27 @@ sim::Rollout TaskRuntime::Execute(const sim::Trajectory& plan, int goal) const {
   return gc_->maze().Execute(plan);
 }
 
-TaskRuntime::Demonstrations TaskRuntime::Demonstrate(int count, uint64_t seed) const {
+TaskRuntime::Demonstrations TaskRuntime::Demonstrate(
+    int count, uint64_t seed, int threads, const std::function<bool(int)>& progress) const {
   Demonstrations out;
   if (manipulation_) {
-    for (sim::Demonstration& demo : manipulation_->Demonstrate(count, seed)) {
-      out.rollouts.push_back(std::move(demo.rollout));
+    out.rollouts.resize(count);
+    std::atomic<int> next{0};
+    std::atomic<bool> stop{false};
+    std::mutex progress_mu;
+    int done = 0;
+    std::vector<std::thread> pool;
+    for (int w = 0; w < std::max(1, threads); ++w) {
+      pool.emplace_back([&] {
+        for (int i = next++; i < count && !stop; i = next++) {
+          out.rollouts[i] = manipulation_->DemonstrationAt(i, seed).rollout;
+          std::lock_guard<std::mutex> lock(progress_mu);
+          if (progress && !progress(++done)) stop = true;
+        }
+      });
     }
+    for (std::thread& t : pool) t.join();
+    out.stopped = stop;
     for (int i = 0; i < count; ++i) {
       if (kind_ == v1::TASK_KIND_DIDACTIC) {
         // Inside A, inside B, from A to B (sim::Didactic::Demonstrate).
@@ -147,7 +167,9 @@ TaskRuntime::Demonstrations TaskRuntime::Demonstrate(int count, uint64_t seed) c
         out.endpoints.emplace_back(0, -1);
       }
     }
-  } else if (kind_ == v1::TASK_KIND_MAZE) {
+    return out;
+  }
+  if (kind_ == v1::TASK_KIND_MAZE) {
     out.rollouts = gc_->maze().Demonstrate(count, seed);
     out.endpoints.assign(count, {0, primitive_universe() - 1});
   } else {
@@ -159,6 +181,7 @@ TaskRuntime::Demonstrations TaskRuntime::Demonstrate(int count, uint64_t seed) c
     }
     out.evaluation_pairs = static_cast<int>(gc_->EvaluationPairs(walks).size());
   }
+  if (progress) progress(static_cast<int>(out.rollouts.size()));
   return out;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -68,12 +69,17 @@ class TaskRuntime {
   sim::Rollout Execute(const sim::Trajectory& plan, int goal = -1) const;
   // The task's scripted demonstrations for a collect job, with each one's start and goal
   // endpoints (-1 where the task has none) and, for Maze-GC, the evaluation pairs they leave.
+  // Manipulation demonstrations run `threads` at a time; `progress(done)` is called after each
+  // (from those threads, one call at a time), and once at the end for the maze tasks. When it
+  // returns false the recording stops early and `stopped` is set.
   struct Demonstrations {
     std::vector<sim::Rollout> rollouts;
     std::vector<std::pair<int, int>> endpoints;
     std::optional<int> evaluation_pairs;
+    bool stopped = false;
   };
-  Demonstrations Demonstrate(int count, uint64_t seed) const;
+  Demonstrations Demonstrate(int count, uint64_t seed, int threads = 1,
+                             const std::function<bool(int)>& progress = {}) const;
   // Writes the figure as a PNG: the maze from above, or a manipulation scene from above and the
   // side.
   absl::Status RenderPng(const RolloutFigure& figure, const std::string& path) const;

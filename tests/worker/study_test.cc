@@ -263,7 +263,8 @@ TEST(ManipulationStudyTest, CollectTrainAndSampleBlockStackAndDidactic) {
   EXPECT_EQ(ResultValue(Read(didactic + "/sample/result.json"), "evaluation_pairs"), 1);
 }
 
-// Same seed, same dataset bytes, for every task; another seed, other bytes.
+// Same seed, same dataset bytes, for every task and whatever the number of threads recording
+// it; another seed, other bytes.
 TEST(CollectDeterminismTest, EveryTaskRecordsTheSameBytesForASeed) {
   testing::TempDir dir;
   const std::string sweep = dir.File("collect.yaml");
@@ -287,7 +288,7 @@ parameters:
       LocalRunOptions options;
       options.out_dir = dir.File(absl::StrCat("t", trial));
       options.trial = trial;
-      options.threads = 1;
+      options.threads = seed == 1 ? 2 : 1;
       ASSERT_TRUE(RunTrialLocally(*spec, *registry, options).ok()) << trial;
       bytes.push_back(Read(options.out_dir + "/collect/dataset.pb"));
       v1::Dataset dataset;
