@@ -115,11 +115,15 @@ GripperWorld::GripperWorld(const ManipulationScene& scene, const GripperState& s
     shapes_.push_back(std::make_unique<btBoxShape>(
         btVector3(scene.button_side / 2, scene.button_side / 2, scene.button_height / 2)));
     btCollisionShape* cap_shape = shapes_.back().get();
+    // The springs' fixed end. Not Bullet's shared btTypedConstraint::getFixedBody(): the solver
+    // writes to the bodies it solves, and worlds run on several threads at once.
+    btRigidBody* anchor = add_body(shapes_.front().get(), 0, At(0, 0, 0), 0, 0);
     for (const ButtonSpec& button : scene.buttons) {
       btRigidBody* cap = add_body(cap_shape, kCapMass, At(button.x, button.y, RestZ(scene)),
                                   kCap, kMoving | kKinematic);
       // Only vertical travel, between pressed (−travel) and rest (0), sprung toward rest.
-      auto spring = std::make_unique<btGeneric6DofSpring2Constraint>(*cap, btTransform::getIdentity());
+      auto spring = std::make_unique<btGeneric6DofSpring2Constraint>(
+          *anchor, *cap, cap->getWorldTransform(), btTransform::getIdentity());
       spring->setLinearLowerLimit(btVector3(0, 0, -scene.button_travel));
       spring->setLinearUpperLimit(btVector3(0, 0, 0));
       spring->setAngularLowerLimit(btVector3(0, 0, 0));

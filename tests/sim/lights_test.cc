@@ -1,6 +1,7 @@
 #include "sim/lights.h"
 
 #include <set>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -30,6 +31,24 @@ TEST(LightsTest, HoveringAboveAButtonOrPressingItTwiceLightsItOnce) {
   const Rollout twice = task.FollowKeypoints(task.PressKeypoints({5, 5}), task.scene().home);
   EXPECT_EQ(twice.primitives, (std::vector<int32_t>{5}));
   EXPECT_TRUE(twice.succeeded);
+}
+
+// One task, rollouts on several threads at once (as sample jobs run them): each the same as
+// when run alone.
+TEST(LightsTest, RolloutsOnSeveralThreadsMatchSequentialOnes) {
+  const Lights task = Lights::Create({}, 2).value();
+  const std::vector<Demonstration> demos = task.Demonstrate(4, 3);
+  std::vector<Rollout> parallel(demos.size());
+  std::vector<std::thread> pool;
+  for (size_t i = 0; i < demos.size(); ++i) {
+    pool.emplace_back([&, i] { parallel[i] = task.Execute(demos[i].rollout.executed); });
+  }
+  for (std::thread& t : pool) t.join();
+  for (size_t i = 0; i < demos.size(); ++i) {
+    const Rollout alone = task.Execute(demos[i].rollout.executed);
+    EXPECT_EQ(parallel[i].executed.states, alone.executed.states);
+    EXPECT_EQ(parallel[i].primitives, demos[i].described);
+  }
 }
 
 TEST(LightsTest, PressesOutOfRangeNameTheField) {
