@@ -13,6 +13,7 @@ target_link_libraries(stitchlab_metrics PUBLIC absl::status absl::statusor absl:
 
 add_library(stitchlab_sim
   block_stack.cc
+  cairo_png.cc
   didactic.cc
   gripper_world.cc
   lights.cc

@@ -2,7 +2,7 @@
 
 #include <cairo.h>
 
-#include "absl/strings/str_cat.h"
+#include "sim/cairo_png.h"
 
 namespace stitchlab::sim {
 namespace {
@@ -100,14 +100,7 @@ absl::Status RenderMazePng(const Maze& maze, const MazeFigure& figure, const std
     cairo_show_text(cr, figure.legend[g].c_str());
   }
 
-  cairo_destroy(cr);
-  const cairo_status_t written = cairo_surface_write_to_png(surface, path.c_str());
-  cairo_surface_destroy(surface);
-  if (written != CAIRO_STATUS_SUCCESS) {
-    return absl::UnavailableError(
-        absl::StrCat("cannot write ", path, ": ", cairo_status_to_string(written)));
-  }
-  return absl::OkStatus();
+  return FinishPng(cr, surface, path);
 }
 
 }  // namespace stitchlab::sim

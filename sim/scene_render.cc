@@ -6,7 +6,7 @@
 
 #include <cairo.h>
 
-#include "absl/strings/str_cat.h"
+#include "sim/cairo_png.h"
 
 namespace stitchlab::sim {
 namespace {
@@ -194,14 +194,7 @@ absl::Status RenderScenePng(const ManipulationTask& task, const SceneFigure& fig
     Text(cr, x + 32, y, figure.legend[g], 13, false);
   }
 
-  cairo_destroy(cr);
-  const cairo_status_t written = cairo_surface_write_to_png(surface, path.c_str());
-  cairo_surface_destroy(surface);
-  if (written != CAIRO_STATUS_SUCCESS) {
-    return absl::UnavailableError(
-        absl::StrCat("cannot write ", path, ": ", cairo_status_to_string(written)));
-  }
-  return absl::OkStatus();
+  return FinishPng(cr, surface, path);
 }
 
 }  // namespace stitchlab::sim

@@ -26,6 +26,18 @@ class CliTest : public ::testing::Test {
     std::ofstream(dir_.File(name)) << text;
     return dir_.File(name);
   }
+  // What NumPy reads from an exported dataset: "states shape, successes, primitives shape".
+  std::string NumpyShapes(const std::string& npz) {
+    std::ofstream(dir_.File("check.py"))
+        << "import numpy as np\nd = np.load('" << npz << "')\n"
+        << "print(d['states'].shape, int(d['succeeded'].sum()), d['primitives'].shape)\n";
+    FILE* pipe = popen(("/usr/bin/python3 " + dir_.File("check.py") + " 2>&1").c_str(), "r");
+    char buffer[256] = {0};
+    std::string printed;
+    while (pipe && fgets(buffer, sizeof(buffer), pipe)) printed += buffer;
+    if (pipe) pclose(pipe);
+    return printed;
+  }
   testing::TempDir dir_;
   Cluster cluster_{dir_};
 };
@@ -141,15 +153,7 @@ stages:
   ASSERT_EQ(cluster_.RunCli({"dataset", "export", out.substr(at + 12, 64), "-o", npz}, &out), 0)
       << out;
   EXPECT_THAT(out, HasSubstr("20 trajectories, state_dim 2"));
-  std::ofstream(dir_.File("check.py"))
-      << "import numpy as np\nd = np.load('" << npz << "')\n"
-      << "print(d['states'].shape, int(d['succeeded'].sum()), d['primitives'].shape)\n";
-  FILE* pipe = popen(("/usr/bin/python3 " + dir_.File("check.py") + " 2>&1").c_str(), "r");
-  char buffer[256] = {0};
-  std::string printed;
-  while (pipe && fgets(buffer, sizeof(buffer), pipe)) printed += buffer;
-  if (pipe) pclose(pipe);
-  EXPECT_THAT(printed, HasSubstr("(20, 501, 2) 20 (20, 36)"));
+  EXPECT_THAT(NumpyShapes(npz), HasSubstr("(20, 501, 2) 20 (20, 36)"));
 }
 
 // Manipulation datasets come out of the service the same way: Block-Stack with its 36
@@ -184,15 +188,7 @@ stages:
     ASSERT_EQ(cluster_.RunCli({"dataset", "export", out.substr(at + 12, 64), "-o", npz}, &out), 0)
         << out;
     EXPECT_THAT(out, HasSubstr("state_dim 4"));
-    std::ofstream(dir_.File("check.py"))
-        << "import numpy as np\nd = np.load('" << npz << "')\n"
-        << "print(d['states'].shape, int(d['succeeded'].sum()), d['primitives'].shape)\n";
-    FILE* pipe = popen(("/usr/bin/python3 " + dir_.File("check.py") + " 2>&1").c_str(), "r");
-    char buffer[256] = {0};
-    std::string printed;
-    while (pipe && fgets(buffer, sizeof(buffer), pipe)) printed += buffer;
-    if (pipe) pclose(pipe);
-    EXPECT_THAT(printed, HasSubstr(shape)) << stage;
+    EXPECT_THAT(NumpyShapes(npz), HasSubstr(shape)) << stage;
   }
 }
 
