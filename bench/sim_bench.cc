@@ -71,7 +71,8 @@ void BenchScoring(int repetitions) {
     auto scorer = sim::NoveltyScorer::Create(training, maze->primitive_universe());
     auto summary = scorer->Summarize(outcomes, succeeded, sim::LogSpacedCounts(10000));
     seconds.push_back(SecondsSince(start));
-    if (!summary.ok() || summary->num_rollouts != 10000) std::fprintf(stderr, "bench: scoring failed\n");
+    if (!summary.ok() || summary->num_rollouts != 10000)
+      std::fprintf(stderr, "bench: scoring failed\n");
   }
   std::printf("%-44s %14.4f\n", "score 10,000 rollouts vs 1,000 sets, s", Median(seconds));
 }

@@ -37,8 +37,9 @@ class BlockStack final : public ManipulationTask {
   static std::vector<int32_t> StackPrimitives(const std::vector<int>& order);
   // The demonstrator's keypoints for stacking `order` (bottom first; any prefix of an order is
   // allowed). `offsets[k]`, when given, shifts where the k-th cube is released (x, y).
-  std::vector<Keypoint> StackKeypoints(const std::vector<int>& order,
-                                       const std::vector<std::pair<double, double>>& offsets = {}) const;
+  std::vector<Keypoint> StackKeypoints(
+      const std::vector<int>& order,
+      const std::vector<std::pair<double, double>>& offsets = {}) const;
   double cube_side() const { return scene().cubes[0].side; }
   std::pair<double, double> stack_spot() const { return {0.0, 0.12}; }
 

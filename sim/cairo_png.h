@@ -1,8 +1,8 @@
 #pragma once
 
-#include <string>
-
 #include <cairo.h>
+
+#include <string>
 
 #include "absl/status/status.h"
 

@@ -30,7 +30,7 @@ ManipulationScene Scene() {
 
 std::vector<Keypoint> PickPlace(double from, double to) {
   const double rest = kSide / 2;
-  return {{{from, 0, kHigh, kOpen}, false}, {{from, 0, rest, kOpen}}, {{from, 0, rest, 0}},
+  return {{{from, 0, kHigh, kOpen}, false}, {{from, 0, rest, kOpen}},   {{from, 0, rest, 0}},
           {{from, 0, kHigh, 0}, false},     {{to, 0, kHigh, 0}, false}, {{to, 0, rest + kDrop, 0}},
           {{to, 0, rest + kDrop, kOpen}},   {{to, 0, kHigh, kOpen}}};
 }
@@ -74,8 +74,9 @@ Demonstration Didactic::DemonstrationAt(int index, uint64_t seed) const {
 bool Didactic::RestsIn(const GripperWorld& world, int cube, int area) const {
   const CubePose pose = world.cube(cube);
   const AreaSpec& a = scene().areas[area];
-  return pose.up > 0.9 && std::abs(pose.x - a.x) <= a.half_x && std::abs(pose.y - a.y) <= a.half_y &&
-         std::abs(pose.z - kSide / 2) <= kSide / 4 && world.held() != cube;
+  return pose.up > 0.9 && std::abs(pose.x - a.x) <= a.half_x &&
+         std::abs(pose.y - a.y) <= a.half_y && std::abs(pose.z - kSide / 2) <= kSide / 4 &&
+         world.held() != cube;
 }
 
 bool Didactic::Succeeded(const GripperWorld& world, const std::vector<int32_t>&) const {

@@ -1,11 +1,11 @@
 #include "sim/gripper_world.h"
 
-#include <algorithm>
-#include <cmath>
-
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/ConstraintSolver/btFixedConstraint.h>
 #include <BulletDynamics/ConstraintSolver/btGeneric6DofSpring2Constraint.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <cmath>
 
 namespace stitchlab::sim {
 namespace {
@@ -99,8 +99,8 @@ GripperWorld::GripperWorld(const ManipulationScene& scene, const GripperState& s
   shapes_.push_back(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0));
   add_body(shapes_.back().get(), 0, At(0, 0, 0), kStatic, kMoving);
   for (const SlabSpec& slab : scene.slabs) {
-    shapes_.push_back(std::make_unique<btBoxShape>(
-        btVector3(slab.half_x, slab.half_y, slab.height / 2)));
+    shapes_.push_back(
+        std::make_unique<btBoxShape>(btVector3(slab.half_x, slab.half_y, slab.height / 2)));
     add_body(shapes_.back().get(), 0, At(slab.x, slab.y, slab.height / 2), kStatic, kMoving);
   }
   for (const CubeSpec& cube : scene.cubes) {
@@ -119,8 +119,8 @@ GripperWorld::GripperWorld(const ManipulationScene& scene, const GripperState& s
     // writes to the bodies it solves, and worlds run on several threads at once.
     btRigidBody* anchor = add_body(shapes_.front().get(), 0, At(0, 0, 0), 0, 0);
     for (const ButtonSpec& button : scene.buttons) {
-      btRigidBody* cap = add_body(cap_shape, kCapMass, At(button.x, button.y, RestZ(scene)),
-                                  kCap, kMoving | kKinematic);
+      btRigidBody* cap = add_body(cap_shape, kCapMass, At(button.x, button.y, RestZ(scene)), kCap,
+                                  kMoving | kKinematic);
       // Only vertical travel, between pressed (−travel) and rest (0), sprung toward rest.
       auto spring = std::make_unique<btGeneric6DofSpring2Constraint>(
           *anchor, *cap, cap->getWorldTransform(), btTransform::getIdentity());

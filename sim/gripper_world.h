@@ -35,7 +35,7 @@ struct CubePose {
 class GripperWorld {
  public:
   static constexpr double kControlPeriod = 0.02;  // seconds per control step (50 Hz).
-  static constexpr int kSubsteps = 8;              // physics steps per control step.
+  static constexpr int kSubsteps = 8;             // physics steps per control step.
 
   GripperWorld(const ManipulationScene& scene, const GripperState& start);
   ~GripperWorld();

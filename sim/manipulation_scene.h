@@ -13,7 +13,7 @@ struct GripperState {
 // How far the gripper may go and how fast: the controller caps each control step's motion, the
 // world clamps the gripper into its workspace (its "joint limits").
 struct GripperLimits {
-  double max_step = 0.01;          // xyz motion per control step (0.5 m/s at 50 Hz).
+  double max_step = 0.01;           // xyz motion per control step (0.5 m/s at 50 Hz).
   double max_opening_step = 0.004;  // finger gap change per control step.
   double max_opening = 0.08;
   double min_x = -0.35, max_x = 0.35, min_y = -0.35, max_y = 0.35;

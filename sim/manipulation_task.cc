@@ -34,8 +34,8 @@ GripperState Toward(const GripperState& from, const GripperState& to, const Grip
 }
 
 void Append(Trajectory& t, const GripperState& s) {
-  const float state[4] = {static_cast<float>(s.x), static_cast<float>(s.y),
-                          static_cast<float>(s.z), static_cast<float>(s.opening)};
+  const float state[4] = {static_cast<float>(s.x), static_cast<float>(s.y), static_cast<float>(s.z),
+                          static_cast<float>(s.opening)};
   t.Append(state);
 }
 
@@ -48,16 +48,16 @@ bool Finite(const float* state) {
 
 absl::Status CheckManipulationOptions(const ManipulationOptions& options) {
   if (options.episode_steps < 0 || options.episode_steps > 100000) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "task.episode_steps: must be in [0, 100000], got ", options.episode_steps));
+    return absl::InvalidArgumentError(
+        absl::StrCat("task.episode_steps: must be in [0, 100000], got ", options.episode_steps));
   }
   if (!(options.keypoint_noise >= 0 && options.keypoint_noise <= 0.01)) {
     return absl::InvalidArgumentError(absl::StrCat(
         "task.keypoint_noise: must be in [0, 0.01] metres, got ", options.keypoint_noise));
   }
   if (options.dwell_steps < 0 || options.dwell_steps > 100) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "task.dwell_steps: must be in [0, 100], got ", options.dwell_steps));
+    return absl::InvalidArgumentError(
+        absl::StrCat("task.dwell_steps: must be in [0, 100], got ", options.dwell_steps));
   }
   return absl::OkStatus();
 }
@@ -119,9 +119,9 @@ Rollout ManipulationTask::FollowKeypoints(const std::vector<Keypoint>& keypoints
     const GripperState now = world.gripper();
     if (next < keypoints.size()) {
       const GripperState& goal = keypoints[next].target;
-      const double position_error = std::sqrt((goal.x - now.x) * (goal.x - now.x) +
-                                              (goal.y - now.y) * (goal.y - now.y) +
-                                              (goal.z - now.z) * (goal.z - now.z));
+      const double position_error =
+          std::sqrt((goal.x - now.x) * (goal.x - now.x) + (goal.y - now.y) * (goal.y - now.y) +
+                    (goal.z - now.z) * (goal.z - now.z));
       // A held cube stops the fingers short of a closing keypoint: that counts as reached.
       const bool gap_reached = std::abs(goal.opening - now.opening) < kReached ||
                                (world.held() >= 0 && goal.opening < now.opening);
@@ -134,7 +134,8 @@ Rollout ManipulationTask::FollowKeypoints(const std::vector<Keypoint>& keypoints
         }
       }
     }
-    const GripperState& goal = keypoints.empty() ? start : keypoints[std::min(next, keypoints.size() - 1)].target;
+    const GripperState& goal =
+        keypoints.empty() ? start : keypoints[std::min(next, keypoints.size() - 1)].target;
     world.Step(Toward(now, goal, scene_.gripper, kGain));
     Append(executed, world.gripper());
   }

@@ -79,8 +79,7 @@ class ManipulationTask {
   Rollout Execute(const Trajectory& plan) const;
   // The scripted demonstrator: from `start`, drives the gripper to each keypoint in turn with
   // an impedance-style law (a step of half the remaining error, capped), then holds the last one.
-  Rollout FollowKeypoints(const std::vector<Keypoint>& keypoints,
-                          const GripperState& start) const;
+  Rollout FollowKeypoints(const std::vector<Keypoint>& keypoints, const GripperState& start) const;
   // FollowKeypoints from `start` (default: the scene's home) with the demonstrator's noise,
   // drawn from `seed`.
   Rollout RunDemonstrator(std::vector<Keypoint> keypoints, uint64_t seed,

@@ -1,10 +1,10 @@
 #include "sim/scene_render.h"
 
+#include <cairo.h>
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
-
-#include <cairo.h>
 
 #include "sim/cairo_png.h"
 
@@ -17,10 +17,10 @@ constexpr int kLegendWidth = 200;
 
 // Maps world metres to pixels for one view: horizontal world axis to x, vertical to y (up).
 struct View {
-  double left, top;             // pixel origin of the view's box.
-  double world_x0, world_y0;    // world coordinates at the box's bottom-left.
-  double scale;                 // pixels per metre.
-  double height;                // pixels.
+  double left, top;           // pixel origin of the view's box.
+  double world_x0, world_y0;  // world coordinates at the box's bottom-left.
+  double scale;               // pixels per metre.
+  double height;              // pixels.
   double X(double wx) const { return left + (wx - world_x0) * scale; }
   double Y(double wy) const { return top + height - (wy - world_y0) * scale; }
 };
@@ -48,9 +48,9 @@ Rgb FigureColour(const SceneFigure& figure, int group) {
 }  // namespace
 
 Rgb CubeColour(int colour) {
-  constexpr Rgb kColours[] = {{0.85, 0.15, 0.15}, {0.15, 0.65, 0.2},  {0.15, 0.35, 0.85},
-                              {0.95, 0.8, 0.1},   {0.75, 0.2, 0.75},  {0.1, 0.75, 0.8},
-                              {1.0, 0.55, 0.1},   {0.55, 0.35, 0.2},  {0.98, 0.6, 0.75}};
+  constexpr Rgb kColours[] = {{0.85, 0.15, 0.15}, {0.15, 0.65, 0.2}, {0.15, 0.35, 0.85},
+                              {0.95, 0.8, 0.1},   {0.75, 0.2, 0.75}, {0.1, 0.75, 0.8},
+                              {1.0, 0.55, 0.1},   {0.55, 0.35, 0.2}, {0.98, 0.6, 0.75}};
   if (colour >= 0 && colour < static_cast<int>(std::size(kColours))) return kColours[colour];
   return {0.5, 0.5, 0.5};
 }
@@ -66,8 +66,8 @@ absl::Status RenderScenePng(const ManipulationTask& task, const SceneFigure& fig
   const double side_bottom_z = -0.01, side_top_z = 0.3;
   const double side_h = (side_top_z - side_bottom_z) * scale;
   const bool legend = !figure.legend.empty();
-  const int width = static_cast<int>(2 * figure.pixels + kGap + 2 * kMargin) +
-                    (legend ? kLegendWidth : 0);
+  const int width =
+      static_cast<int>(2 * figure.pixels + kGap + 2 * kMargin) + (legend ? kLegendWidth : 0);
   const int height = static_cast<int>(std::max(top_h, side_h)) + 2 * kMargin + 20;
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
   cairo_t* cr = cairo_create(surface);
@@ -75,8 +75,12 @@ absl::Status RenderScenePng(const ManipulationTask& task, const SceneFigure& fig
   cairo_paint(cr);
 
   const View above{kMargin, kMargin + 10, limits.min_x, limits.min_y, scale, top_h};
-  const View side{kMargin + figure.pixels + kGap, kMargin + 10 + (top_h - side_h) / 2,
-                  limits.min_x, side_bottom_z, scale, side_h};
+  const View side{kMargin + figure.pixels + kGap,
+                  kMargin + 10 + (top_h - side_h) / 2,
+                  limits.min_x,
+                  side_bottom_z,
+                  scale,
+                  side_h};
   cairo_set_source_rgb(cr, 0.96, 0.95, 0.92);  // the table.
   cairo_rectangle(cr, above.left, above.top, figure.pixels, top_h);
   cairo_fill(cr);

@@ -51,7 +51,8 @@ absl::StatusOr<WellPlate> WellPlate::Create(const ManipulationOptions& options) 
   return WellPlate(options);
 }
 
-WellPlate::WellPlate(const ManipulationOptions& options) : ManipulationTask(Scene(), options, 600) {}
+WellPlate::WellPlate(const ManipulationOptions& options)
+    : ManipulationTask(Scene(), options, 600) {}
 
 std::pair<double, double> WellPlate::StartCell(int cell) const { return Cell(-kPlateX, cell); }
 std::pair<double, double> WellPlate::GoalCell(int cell) const { return Cell(kPlateX, cell); }
@@ -151,8 +152,8 @@ std::vector<int32_t> WellPlate::Primitives(const GripperWorld& world) const {
 }
 
 bool WellPlate::Succeeded(const GripperWorld&, const std::vector<int32_t>& primitives) const {
-  const auto emptied = std::count_if(primitives.begin(), primitives.end(),
-                                     [](int32_t id) { return id < kCells; });
+  const auto emptied =
+      std::count_if(primitives.begin(), primitives.end(), [](int32_t id) { return id < kCells; });
   return emptied == 3 && primitives.size() == 6;
 }
 

@@ -160,7 +160,7 @@ TaskRuntime::Demonstrations TaskRuntime::Demonstrate(
     for (int i = 0; i < count; ++i) {
       if (kind_ == v1::TASK_KIND_DIDACTIC) {
         // Inside A, inside B, from A to B (sim::Didactic::Demonstrate).
-        out.endpoints.push_back(i % 3 == 0 ? std::pair{0, 0}
+        out.endpoints.push_back(i % 3 == 0   ? std::pair{0, 0}
                                 : i % 3 == 1 ? std::pair{1, 1}
                                              : std::pair{0, 1});
       } else {

@@ -88,7 +88,7 @@ class TaskRuntime {
   TaskRuntime() = default;
 
   v1::TaskKind kind_ = v1::TASK_KIND_UNSPECIFIED;
-  std::optional<sim::MazeGoalConditioned> gc_;            // Maze and Maze-GC.
+  std::optional<sim::MazeGoalConditioned> gc_;           // Maze and Maze-GC.
   std::unique_ptr<sim::ManipulationTask> manipulation_;  // the others.
   bool goal_conditioned_ = false;
   std::vector<std::pair<int, int>> pairs_;

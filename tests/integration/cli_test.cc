@@ -166,9 +166,9 @@ stages:
   lights: {kind: collect, task: {kind: lights, presses: 3}, count: 4, seed: 1}
 )");
   ASSERT_EQ(cluster_.RunCli({"sweep", "submit", sweep, "--watch"}, &out), 0) << out;
-  ASSERT_EQ(cluster_.RunCli({"--format", "csv", "results", "manipulation", "--order-by", "stage"},
-                            &out),
-            0);
+  ASSERT_EQ(
+      cluster_.RunCli({"--format", "csv", "results", "manipulation", "--order-by", "stage"}, &out),
+      0);
   std::vector<std::string> lines = absl::StrSplit(out, '\n', absl::SkipEmpty());
   ASSERT_EQ(lines.size(), 3u) << out;
   EXPECT_EQ(lines[0], "trial,stage,job,state,distinct_paths,success_rate,trajectories");

@@ -1,10 +1,10 @@
 #include "sim/block_stack.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <limits>
 #include <set>
-
-#include <gtest/gtest.h>
 
 namespace stitchlab::sim {
 namespace {
@@ -51,8 +51,7 @@ TEST(BlockStackTest, ACubeReleasedOffCentreFallsAndIsAtNoLevel) {
   EXPECT_EQ(fallen.primitives, (std::vector<int32_t>{3 * 6 + 0}));
   EXPECT_FALSE(fallen.succeeded);
   // Released centred, the same two cubes stand.
-  const Rollout standing =
-      task.FollowKeypoints(task.StackKeypoints({3, 1}), task.scene().home);
+  const Rollout standing = task.FollowKeypoints(task.StackKeypoints({3, 1}), task.scene().home);
   EXPECT_EQ(standing.primitives, (std::vector<int32_t>{1 * 6 + 1, 3 * 6 + 0}));
 }
 

@@ -1,9 +1,9 @@
 #include "sim/lights.h"
 
+#include <gtest/gtest.h>
+
 #include <set>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 namespace stitchlab::sim {
 namespace {

@@ -13,8 +13,8 @@ namespace {
 Rgb PixelAt(cairo_surface_t* image, double x, double y) {
   const unsigned char* data = cairo_image_surface_get_data(image);
   const int stride = cairo_image_surface_get_stride(image);
-  const uint32_t pixel = *reinterpret_cast<const uint32_t*>(
-      data + static_cast<int>(y) * stride + 4 * static_cast<int>(x));
+  const uint32_t pixel = *reinterpret_cast<const uint32_t*>(data + static_cast<int>(y) * stride +
+                                                            4 * static_cast<int>(x));
   return {((pixel >> 16) & 0xff) / 255.0, ((pixel >> 8) & 0xff) / 255.0, (pixel & 0xff) / 255.0};
 }
 

@@ -1,8 +1,8 @@
 #include "sim/well_plate.h"
 
-#include <set>
-
 #include <gtest/gtest.h>
+
+#include <set>
 
 namespace stitchlab::sim {
 namespace {

@@ -257,7 +257,7 @@ TEST(ManipulationStudyTest, CollectTrainAndSampleBlockStackAndDidactic) {
   for (const v1::TrajectoryRecord& plan : samples.plans()) {
     EXPECT_EQ(plan.start(), 0);
     EXPECT_EQ(plan.goal(), 1);
-    EXPECT_NEAR(plan.states(0), -0.2f, 1e-5);                      // above A ...
+    EXPECT_NEAR(plan.states(0), -0.2f, 1e-5);                       // above A ...
     EXPECT_NEAR(plan.states(4 * (plan.length() - 1)), 0.2f, 1e-5);  // ... to above B
   }
   EXPECT_EQ(ResultValue(Read(didactic + "/sample/result.json"), "evaluation_pairs"), 1);
