@@ -22,6 +22,7 @@ add_library(stitchlab_sim
   maze_gc.cc
   maze_render.cc
   maze_world.cc
+  rollout_figure.cc
   scene_render.cc
   well_plate.cc
 )

@@ -38,13 +38,6 @@ void Text(cairo_t* cr, double x, double y, const std::string& text, double size,
   cairo_show_text(cr, text.c_str());
 }
 
-Rgb FigureColour(const SceneFigure& figure, int group) {
-  if (group >= 0 && static_cast<size_t>(group) < figure.colours.size()) {
-    return figure.colours[group];
-  }
-  return GroupColour(group);
-}
-
 }  // namespace
 
 Rgb CubeColour(int colour) {

@@ -5,19 +5,14 @@
 
 #include "absl/status/status.h"
 #include "sim/manipulation_task.h"
-#include "sim/maze_render.h"
+#include "sim/rollout_figure.h"
 
 namespace stitchlab::sim {
 
-struct SceneFigure {
-  std::string title;
+// A scene figure: the gripper paths of the rollouts; the cubes and lights as the first rollout
+// left them, their start poses faintly.
+struct SceneFigure : RolloutFigure {
   int pixels = 480;  // width of each view.
-  // Gripper paths to draw, each in its group's colour (successful solid, failed dashed); the
-  // cubes and lights are drawn as the first rollout left them, the start poses faintly.
-  std::vector<Rollout> rollouts;
-  std::vector<std::string> legend;
-  std::vector<int> groups;
-  std::vector<Rgb> colours;  // optional: group g's colour, replacing GroupColour(g).
 };
 
 // Writes a PNG of a manipulation scene, from above (x right, y up) and from the side (x right,

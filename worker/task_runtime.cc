@@ -11,6 +11,7 @@
 #include "sim/block_stack.h"
 #include "sim/didactic.h"
 #include "sim/lights.h"
+#include "sim/maze_render.h"
 #include "sim/scene_render.h"
 #include "sim/well_plate.h"
 
@@ -188,19 +189,11 @@ TaskRuntime::Demonstrations TaskRuntime::Demonstrate(
 absl::Status TaskRuntime::RenderPng(const RolloutFigure& figure, const std::string& path) const {
   if (manipulation_) {
     sim::SceneFigure scene;
-    scene.title = figure.title;
-    scene.rollouts = figure.rollouts;
-    scene.groups = figure.groups;
-    scene.legend = figure.legend;
-    scene.colours = figure.colours;
+    static_cast<RolloutFigure&>(scene) = figure;
     return sim::RenderScenePng(*manipulation_, scene, path);
   }
   sim::MazeFigure maze;
-  maze.title = figure.title;
-  maze.rollouts = figure.rollouts;
-  maze.groups = figure.groups;
-  maze.legend = figure.legend;
-  maze.colours = figure.colours;
+  static_cast<RolloutFigure&>(maze) = figure;
   return sim::RenderMazePng(gc_->maze(), maze, path);
 }
 

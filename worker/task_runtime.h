@@ -11,7 +11,7 @@
 #include "absl/status/statusor.h"
 #include "sim/manipulation_task.h"
 #include "sim/maze_gc.h"
-#include "sim/maze_render.h"
+#include "sim/rollout_figure.h"
 #include "stitchlab/v1/config.pb.h"
 #include "stitchlab/v1/dataset.pb.h"
 
@@ -34,14 +34,7 @@ inline bool IsGoalConditioned(v1::TaskKind kind) {
 // Rebuilds a dataset's trajectories as simulator values.
 sim::Trajectory TrajectoryOf(const v1::TrajectoryRecord& record, int state_dim);
 
-// A figure of executed plans: rollout i in the colour of group groups[i].
-struct RolloutFigure {
-  std::string title;
-  std::vector<sim::Rollout> rollouts;
-  std::vector<int> groups;
-  std::vector<std::string> legend;
-  std::vector<sim::Rgb> colours;  // group g's colour.
-};
+using sim::RolloutFigure;
 
 // The simulated task a dataset came from, as collect and sample jobs need it: its state, where
 // plans start, which start-goal pairs a goal-conditioned evaluation uses, and the executor of
