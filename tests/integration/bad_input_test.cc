@@ -116,15 +116,8 @@ class BadRpcTest : public testing::CoordinatorFixture {
     *submit.mutable_spec() = testing::Sweep("base", {testing::ProbeStage("p", 1)});
     v1::SubmitSweepResponse submitted;
     ASSERT_TRUE(user_->SubmitSweep(Context(kUserToken).get(), submit, &submitted).ok());
-    v1::RegisterRequest reg;
-    reg.set_name("corpus");
-    v1::RegisterResponse registered;
-    ASSERT_TRUE(worker_->Register(Context(kWorkerToken).get(), reg, &registered).ok());
-    worker_id_ = registered.worker_id();
-    v1::LeaseRequest lease;
-    lease.set_worker_id(worker_id_);
-    v1::LeaseResponse leased;
-    ASSERT_TRUE(worker_->Lease(Context(kWorkerToken).get(), lease, &leased).ok());
+    worker_id_ = RegisterWorker("corpus");
+    const v1::LeaseResponse leased = Lease(worker_id_);
     ASSERT_TRUE(leased.has_leased());
     job_id_ = leased.leased().job().id();
     token_ = leased.leased().job().lease().token();

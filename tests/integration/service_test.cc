@@ -25,13 +25,6 @@ class ServiceTest : public testing::CoordinatorFixture {
     v1::SubmitSweepResponse ignored;
     return user_->SubmitSweep(Context(token).get(), request, response ? response : &ignored);
   }
-  std::string RegisterWorker() {
-    v1::RegisterRequest request;
-    request.set_name("test");
-    v1::RegisterResponse response;
-    EXPECT_TRUE(worker_->Register(Context(kWorkerToken).get(), request, &response).ok());
-    return response.worker_id();
-  }
   // Uploads raw chunk messages exactly as given.
   grpc::Status Upload(const std::vector<v1::BlobChunk>& chunks, v1::PutBlobResponse* response) {
     auto context = Context(kWorkerToken);

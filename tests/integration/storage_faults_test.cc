@@ -68,14 +68,7 @@ class StorageFaultsTest : public testing::CoordinatorFixture {
   }
   // Runs the one job of `sweep` to success with result value "v" = 1.5.
   void RunOneJob() {
-    v1::RegisterRequest request;
-    request.set_name("w");
-    v1::RegisterResponse registered;
-    ASSERT_TRUE(worker_->Register(Context(kWorkerToken).get(), request, &registered).ok());
-    v1::LeaseRequest lease;
-    lease.set_worker_id(registered.worker_id());
-    v1::LeaseResponse leased;
-    ASSERT_TRUE(worker_->Lease(Context(kWorkerToken).get(), lease, &leased).ok());
+    const v1::LeaseResponse leased = Lease(RegisterWorker("w"));
     ASSERT_TRUE(leased.has_leased());
     v1::CompleteRequest complete;
     complete.set_job_id(leased.leased().job().id());

@@ -59,6 +59,23 @@ class CoordinatorFixture : public ::testing::Test {
     return context;
   }
 
+  // Registers a worker with the worker token; its id.
+  std::string RegisterWorker(const std::string& name = "test") {
+    v1::RegisterRequest request;
+    request.set_name(name);
+    v1::RegisterResponse response;
+    EXPECT_TRUE(worker_->Register(Context(kWorkerToken).get(), request, &response).ok());
+    return response.worker_id();
+  }
+  // One Lease call for `worker` (expected to succeed; the reply may hold no job).
+  v1::LeaseResponse Lease(const std::string& worker) {
+    v1::LeaseRequest request;
+    request.set_worker_id(worker);
+    v1::LeaseResponse response;
+    EXPECT_TRUE(worker_->Lease(Context(kWorkerToken).get(), request, &response).ok());
+    return response;
+  }
+
   TempDir dir_;
   std::unique_ptr<server::Coordinator> coordinator_;
   std::shared_ptr<grpc::Channel> channel_;
