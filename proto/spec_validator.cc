@@ -83,6 +83,7 @@ void CheckModel(const v1::ModelConfig& m, Checker& k) {
 void CheckTrain(const v1::TrainSpec& s, Checker& k) {
   CheckModel(s.model(), k);
   k.Int(s.diffusion().train_steps(), 0, 100'000, "diffusion.train_steps");
+  k.Real(s.diffusion().time_scale(), 0, 1e6, "diffusion.time_scale");
   const v1::TrainConfig& t = s.train();
   k.Int(t.steps(), 1, 100'000'000, "train.steps");
   k.Int(t.batch_size(), 0, 65'536, "train.batch_size");

@@ -45,14 +45,16 @@ absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
   JobOutcome outcome;
   auto& values = *outcome.result.mutable_values();
 
+  STITCHLAB_ASSIGN_OR_RETURN(planner::Diffusion diffusion,
+                             planner::Diffusion::Create(trained.checkpoint.diffusion));
   if (config.shift_equivariance()) {
-    STITCHLAB_ASSIGN_OR_RETURN(
-        values["equivariance_error"],
-        planner::ShiftEquivarianceError(*trained.model, ProbeOptions(config, horizon, state_dim)));
+    planner::ShiftProbeOptions probe = ProbeOptions(config, horizon, state_dim);
+    // Halfway through the trained noise levels, in the network's own time units.
+    probe.network_time = (diffusion.MinNetworkTime() + diffusion.MaxNetworkTime()) / 2;
+    STITCHLAB_ASSIGN_OR_RETURN(values["equivariance_error"],
+                               planner::ShiftEquivarianceError(*trained.model, probe));
   }
   if (config.receptive_field()) {
-    STITCHLAB_ASSIGN_OR_RETURN(planner::Diffusion diffusion,
-                               planner::Diffusion::Create(trained.checkpoint.diffusion));
     planner::SamplerOptions sampler_options;
     sampler_options.steps = config.steps() > 0 ? config.steps() : 100;
     sampler_options.seed = config.seed();

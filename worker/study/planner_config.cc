@@ -80,6 +80,7 @@ planner::DiffusionOptions DiffusionOptionsFrom(const v1::DiffusionConfig& diffus
   options.prediction = diffusion.prediction() == v1::PREDICTION_TARGET_CLEAN
                            ? planner::Prediction::kClean
                            : planner::Prediction::kNoise;
+  options.time_scale = Or(diffusion.time_scale(), options.time_scale);
   return options;
 }
 

@@ -3,6 +3,7 @@
 #include "worker/planner/diffusion/diffusion.h"
 
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "gmock/gmock.h"
@@ -173,6 +174,31 @@ TEST_F(DiffusionTest, MaskedEntriesAreCleanAndOutOfTheLoss) {
   }
 }
 
+TEST_F(DiffusionTest, ContinuousNetworkTimeIsScaledTime) {
+  for (double scale : {1.0, kDefaultTimeScale, 250.0}) {
+    Diffusion diffusion = *Diffusion::Create({.time_scale = scale});
+    EXPECT_DOUBLE_EQ(diffusion.MinNetworkTime(), kMinTime * scale);
+    EXPECT_DOUBLE_EQ(diffusion.MaxNetworkTime(), kCosineMaxTime * scale);
+    // The level of network time s is that of t = s / scale, whatever the scale.
+    const NoiseLevel level = diffusion.Level(0.3 * scale);
+    EXPECT_DOUBLE_EQ(level.network_time, 0.3 * scale);
+    EXPECT_NEAR(level.alpha, Alpha(Schedule::kCosine, 0.3), 1e-12);
+    EXPECT_NEAR(level.sigma, Sigma(Schedule::kCosine, 0.3), 1e-12);
+    // Training draws network times in the same range, with α and σ of t = time / scale.
+    torch::Generator g = MakeGenerator(3);
+    const torch::Tensor x0 = torch::zeros({4096, 1, 1});
+    const NoisedBatch batch = diffusion.AddNoise(x0, {}, g);
+    EXPECT_GE(batch.network_time.min().item<double>(), kMinTime * scale * (1 - 1e-6));
+    EXPECT_LE(batch.network_time.max().item<double>(), kCosineMaxTime * scale * (1 + 1e-6));
+    EXPECT_GT(batch.network_time.max().item<double>(), 0.9 * scale);
+  }
+  for (double bad : {0.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    absl::StatusOr<Diffusion> refused = Diffusion::Create({.time_scale = bad});
+    ASSERT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument) << bad;
+    EXPECT_THAT(refused.status().message(), HasSubstr("diffusion.time_scale"));
+  }
+}
+
 TEST_F(DiffusionTest, DiscreteFormRejectsMoreStepsThanTrained) {
   Diffusion discrete = *Diffusion::Create({.form = TimeForm::kDiscrete, .train_steps = 100});
   absl::StatusOr<Sampler> too_many = Sampler::Create(discrete, {.steps = 101});
@@ -191,8 +217,8 @@ TEST_F(DiffusionTest, DiscreteFormRejectsMoreStepsThanTrained) {
   Diffusion continuous = *Diffusion::Create({});
   absl::StatusOr<Sampler> many = Sampler::Create(continuous, {.steps = 500, .temperature = 1.0});
   ASSERT_TRUE(many.ok()) << many.status();
-  EXPECT_DOUBLE_EQ(many->levels()[1].network_time, kMinTime);
-  EXPECT_DOUBLE_EQ(many->levels()[500].network_time, kCosineMaxTime);
+  EXPECT_DOUBLE_EQ(many->levels()[1].network_time, kMinTime * kDefaultTimeScale);
+  EXPECT_DOUBLE_EQ(many->levels()[500].network_time, kCosineMaxTime * kDefaultTimeScale);
   EXPECT_EQ(many->levels()[0].sigma, 0.0);
   auto model = MakeModel({});
   absl::StatusOr<torch::Tensor> samples = many->Sample(*model, 3, kHorizon, 1);

@@ -213,7 +213,7 @@ TEST_F(TrainTest, CheckpointRoundTripAndExactResume) {
 TEST_F(TrainTest, EncodeDecodeKeepsBinaryConfig) {
   Checkpoint checkpoint;
   checkpoint.model_config = std::string("a\0b\xff", 4);
-  checkpoint.diffusion = {Schedule::kLinear, TimeForm::kDiscrete, 50, Prediction::kClean};
+  checkpoint.diffusion = {Schedule::kLinear, TimeForm::kDiscrete, 50, Prediction::kClean, 250.0};
   checkpoint.train = SmallOptions(7);
   checkpoint.train.seed = ~0ull;
   checkpoint.step = 3;
@@ -227,6 +227,7 @@ TEST_F(TrainTest, EncodeDecodeKeepsBinaryConfig) {
   EXPECT_EQ(back.diffusion.form, TimeForm::kDiscrete);
   EXPECT_EQ(back.diffusion.train_steps, 50);
   EXPECT_EQ(back.diffusion.prediction, Prediction::kClean);
+  EXPECT_EQ(back.diffusion.time_scale, 250.0);
   EXPECT_EQ(back.train.seed, ~0ull);
   EXPECT_EQ(back.train.fixed_first_states, 1);
   EXPECT_DOUBLE_EQ(back.train.ema_rate, 0.9);

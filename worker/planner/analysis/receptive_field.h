@@ -61,7 +61,7 @@ struct ShiftProbeOptions {
   int64_t shift = 40;
   int64_t horizon = 128;
   int64_t state_dim = 2;
-  double network_time = 0.5;  // the diffusion time the denoiser is run at.
+  double network_time = 0.5;  // the time the denoiser is given (Diffusion::Level units).
 };
 
 // The appendix's shift-equivariance probe: a zero trajectory with a Gaussian patch, and the same

@@ -13,6 +13,10 @@ absl::StatusOr<Diffusion> Diffusion::Create(const DiffusionOptions& options) {
     return absl::InvalidArgumentError(absl::StrCat(
         "diffusion.train_steps must be >= 1 in the discrete form, got ", options.train_steps));
   }
+  if (!(options.time_scale > 0) || !std::isfinite(options.time_scale)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("diffusion.time_scale must be a positive number, got ", options.time_scale));
+  }
   Diffusion diffusion(options);
   if (options.form == TimeForm::kDiscrete) {
     std::vector<double> alpha, sigma;
@@ -31,17 +35,17 @@ NoiseLevel Diffusion::Level(double network_time) const {
   const double t =
       options_.form == TimeForm::kDiscrete
           ? DiscreteTime(static_cast<int64_t>(std::llround(network_time)), options_.train_steps)
-          : network_time;
+          : network_time / options_.time_scale;
   return NoiseLevel{network_time, Alpha(options_.schedule, t), Sigma(options_.schedule, t)};
 }
 
 double Diffusion::MinNetworkTime() const {
-  return options_.form == TimeForm::kDiscrete ? 0.0 : kMinTime;
+  return options_.form == TimeForm::kDiscrete ? 0.0 : kMinTime * options_.time_scale;
 }
 
 double Diffusion::MaxNetworkTime() const {
   return options_.form == TimeForm::kDiscrete ? static_cast<double>(options_.train_steps - 1)
-                                              : MaxTime(options_.schedule);
+                                              : MaxTime(options_.schedule) * options_.time_scale;
 }
 
 NoisedBatch Diffusion::AddNoise(const torch::Tensor& x0, const torch::Tensor& mask,
@@ -57,9 +61,11 @@ NoisedBatch Diffusion::AddNoise(const torch::Tensor& x0, const torch::Tensor& ma
     sigma = grid_sigma_.index_select(0, k);
   } else {
     const double t_max = MaxTime(options_.schedule);
-    network_time = torch::rand({batch}, generator, float_options) * (t_max - kMinTime) + kMinTime;
+    const torch::Tensor t =
+        torch::rand({batch}, generator, float_options) * (t_max - kMinTime) + kMinTime;
+    network_time = t * options_.time_scale;
     // α and σ in double: 1 − α² loses most of its digits in float32 near t = 0.
-    const torch::Tensor alpha64 = Alpha(options_.schedule, network_time.to(torch::kFloat64));
+    const torch::Tensor alpha64 = Alpha(options_.schedule, t.to(torch::kFloat64));
     alpha = alpha64.to(torch::kFloat32);
     sigma = torch::sqrt(torch::clamp_min(1.0 - alpha64 * alpha64, 0.0)).to(torch::kFloat32);
   }

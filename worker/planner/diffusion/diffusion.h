@@ -11,6 +11,8 @@
 
 namespace stitchlab::planner {
 
+inline constexpr double kDefaultTimeScale = 1000;
+
 // What the network predicts (SPEC §4): the noise ε (the paper's maze setting) or the clean
 // trajectory x_0 (manipulation; the released maze runs).
 enum class Prediction { kNoise, kClean };
@@ -21,6 +23,11 @@ struct DiffusionOptions {
   TimeForm form = TimeForm::kContinuous;
   int64_t train_steps = 100;  // T of the discrete grid; ignored by the continuous form.
   Prediction prediction = Prediction::kNoise;
+  // Continuous form: the network is given time_scale · t, so that its sinusoidal time embedding
+  // (frequencies 1 … 1e-4 rad per unit) resolves the noise levels, as score-based VP models give
+  // 999 t. With t itself (scale 1) every feature is a near-linear function of t and the
+  // network learns the noise level slowly. Checkpoints from before this option read as 1.
+  double time_scale = kDefaultTimeScale;
 };
 
 // A noise level of the process: the time value the network is given (t, or k as a float) and
@@ -48,14 +55,15 @@ struct NoisedBatch {
 // undefined tensor means no mask.
 class Diffusion {
  public:
-  // InvalidArgumentError naming the field when `train_steps` < 1 in the discrete form.
+  // InvalidArgumentError naming the field when `train_steps` < 1 in the discrete form, or when
+  // `time_scale` is not a positive finite number.
   static absl::StatusOr<Diffusion> Create(const DiffusionOptions& options);
 
   const DiffusionOptions& options() const { return options_; }
 
-  // The level the network sees as `network_time`: t itself (continuous) or grid point k.
+  // The level the network sees as `network_time`: time_scale · t (continuous) or grid point k.
   NoiseLevel Level(double network_time) const;
-  // The trained range of network times: [kMinTime, MaxTime] or [0, T − 1].
+  // The trained range of network times: time_scale · [kMinTime, MaxTime] or [0, T − 1].
   double MinNetworkTime() const;
   double MaxNetworkTime() const;
 

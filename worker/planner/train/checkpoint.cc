@@ -1,5 +1,6 @@
 #include "worker/planner/train/checkpoint.h"
 
+#include <cmath>
 #include <cstring>
 #include <sstream>
 
@@ -95,6 +96,7 @@ void WriteOptions(const Checkpoint& c, OutputArchive& archive) {
   put("diffusion_form", static_cast<int64_t>(c.diffusion.form));
   put("diffusion_train_steps", c.diffusion.train_steps);
   put("diffusion_prediction", static_cast<int64_t>(c.diffusion.prediction));
+  put("diffusion_time_scale", c.diffusion.time_scale);
   const TrainOptions& t = c.train;
   put("train_steps", t.steps);
   put("train_batch_size", t.batch_size);
@@ -116,6 +118,10 @@ void ReadOptions(InputArchive& archive, Checkpoint& c) {
   c.diffusion.form = static_cast<TimeForm>(ReadInt(archive, "diffusion_form"));
   c.diffusion.train_steps = ReadInt(archive, "diffusion_train_steps");
   c.diffusion.prediction = static_cast<Prediction>(ReadInt(archive, "diffusion_prediction"));
+  // Absent from checkpoints written before the option: their networks were given t itself.
+  c10::IValue time_scale;
+  c.diffusion.time_scale =
+      archive.try_read("diffusion_time_scale", time_scale) ? time_scale.toDouble() : 1.0;
   TrainOptions& t = c.train;
   t.steps = ReadInt(archive, "train_steps");
   t.batch_size = ReadInt(archive, "train_batch_size");
@@ -195,6 +201,9 @@ absl::StatusOr<Checkpoint> DecodeCheckpoint(std::string_view bytes) {
         static_cast<int>(d.form) < 0 || static_cast<int>(d.form) > 1 ||
         static_cast<int>(d.prediction) < 0 || static_cast<int>(d.prediction) > 1) {
       return absl::DataLossError("checkpoint: unknown diffusion schedule, form or prediction");
+    }
+    if (!(d.time_scale > 0) || !std::isfinite(d.time_scale)) {
+      return absl::DataLossError("checkpoint: diffusion time_scale is not a positive number");
     }
     checkpoint.step = ReadInt(archive, "step");
     torch::Tensor min, max;
