@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   p->add_option("--only", planner.only, "only the model whose name starts with this");
   p->add_flag("--bf16", planner.bf16, "also time BF16 compute (CPU autocast)");
+  p->add_option("--reference", planner.reference,
+                "JSON lines of bench/python_reference/reference_bench.py run on this machine");
   p->callback([&] { code = stitchlab::bench::RunPlannerBench(planner); });
   CLI11_PARSE(app, argc, argv);
   return code;

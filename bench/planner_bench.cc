@@ -3,8 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <utility>
 #include <vector>
 
+#include "absl/status/statusor.h"
 #include "worker/planner/diffusion/diffusion.h"
 #include "worker/planner/models/model_factory.h"
 #include "worker/planner/precision.h"
@@ -20,7 +25,8 @@ double Median(std::vector<double> values) {
 struct Case {
   const char* name;
   planner::ModelOptions options;
-  // CleanDiffuser on Debian's python3-torch 1.13 with OpenBLAS, 2 threads, on this machine class.
+  // CleanDiffuser on Debian's python3-torch 1.13 with OpenBLAS, 2 threads, on this machine class
+  // at full speed; a --reference file measured in the same session replaces them.
   double reference_train, reference_forward;
 };
 
@@ -47,12 +53,46 @@ double RatePerSecond(int repetitions, int per_run, F&& run) {
   return Median(rates);
 }
 
+struct ReferenceRate {
+  double train = 0, forward = 0;
+};
+using ReferenceRates = std::map<std::pair<std::string, int>, ReferenceRate>;
+
+// The JSON lines of bench/python_reference/reference_bench.py, keyed by (model, threads).
+absl::StatusOr<ReferenceRates> ReadReference(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return absl::NotFoundError("--reference: cannot read " + path);
+  static const std::regex line_pattern(
+      R"re("model": "([^"]+)", "threads": (\d+),.*"train": ([0-9.eE+-]+), "forward": ([0-9.eE+-]+))re");
+  ReferenceRates rates;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    std::smatch m;
+    if (!std::regex_search(line, m, line_pattern)) {
+      return absl::InvalidArgumentError("--reference " + path + ":" + std::to_string(number) +
+                                        ": not a reference_bench.py line");
+    }
+    rates[{m[1].str(), std::stoi(m[2].str())}] = {std::stod(m[3].str()), std::stod(m[4].str())};
+  }
+  return rates;
+}
+
 }  // namespace
 
 int RunPlannerBench(const PlannerBenchOptions& options) {
   constexpr int64_t kStateDim = 2, kHorizon = 128, kTrainBatch = 64, kForwardBatch = 50;
   auto diffusion = planner::Diffusion::Create({});
   if (!diffusion.ok()) return 1;
+  ReferenceRates reference;
+  if (!options.reference.empty()) {
+    auto read = ReadReference(options.reference);
+    if (!read.ok()) {
+      std::fprintf(stderr, "bench: %s\n", read.status().ToString().c_str());
+      return 1;
+    }
+    reference = *std::move(read);
+  }
   std::printf("planner benchmark: state_dim %lld, horizon %lld; medians of %d runs\n",
               static_cast<long long>(kStateDim), static_cast<long long>(kHorizon),
               options.repetitions);
@@ -96,7 +136,9 @@ int RunPlannerBench(const PlannerBenchOptions& options) {
         });
         std::printf("%-28s %7s %14.2f %14.2f", c.name,
                     (std::to_string(threads) + (bf16 ? " bf16" : "")).c_str(), train, forward);
-        if (threads == 2) {
+        if (const auto it = reference.find({c.name, threads}); it != reference.end()) {
+          std::printf(" %9.2fx %9.2fx", train / it->second.train, forward / it->second.forward);
+        } else if (options.reference.empty() && threads == 2) {
           std::printf(" %9.2fx %9.2fx", train / c.reference_train, forward / c.reference_forward);
         }
         std::printf("\n");
@@ -104,8 +146,14 @@ int RunPlannerBench(const PlannerBenchOptions& options) {
       }
     }
   }
+  if (!options.reference.empty()) {
+    std::printf("reference: %s (Python, same machine; ratios per thread count)\n",
+                options.reference.c_str());
+    return 0;
+  }
   std::printf(
-      "reference (Python, 2 threads): train U-Net 1.24, DiT 0.36, Eq-Net 0.60 steps/s; "
+      "reference (Python, 2 threads, full-speed machine): train U-Net 1.24, DiT 0.36, Eq-Net 0.60 "
+      "steps/s; "
       "forward U-Net 5.6, DiT 1.3, Eq-Net 1.8 calls/s\n");
   return 0;
 }
