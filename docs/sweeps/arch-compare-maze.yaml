@@ -6,7 +6,7 @@
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0: ≈ 42 of the 252 paths);
 #   Eq-Net 64 ch, 6 hidden blocks, KER 4 (kernels 3,3,3,3,5,5,5,5: receptive field 49 of the
 #   64-state plan, the paper's 97/128 ratio); U-Net model_dim 16 (×1,2,4,8); DiT d_model 64,
-#   depth 4, 4 heads; continuous time, clean prediction; 3000 steps, batch 64, lr 1e-3, EMA 0.995,
+#   depth 4, 4 heads; continuous time, ε-prediction; 3000 steps, batch 64, lr 1e-3, EMA 0.995,
 #   horizon 64 × skip 8 (505 states cover the 500-step episode); 200 samples, 50 DDPM steps,
 #   temperature 0.5; receptive-field and shift-equivariance analyses of each model.
 # Trials: 3 architectures × 3 training seeds = 9 (1 collect, 9 train, 9 sample, 9 analyze jobs).
@@ -19,7 +19,6 @@
 #   DiT {d_model: 256, depth: 8, heads: 4}
 #   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
 #   sample: steps 500, temperature 0.5, count 10000 (the paper evaluated 10,000 rollouts)
-#   diffusion.prediction: noise (the paper's navigation setting; the released runs used clean)
 #   Maze 11×11 with 316 demonstrations (the override below).
 #
 # Maze 11×11 (the paper's main maze; episodes of 1000 steps): add under `parameters`
@@ -39,7 +38,7 @@ stages:
     kind: train
     after: collect
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
-    diffusion: {form: continuous, prediction: clean}
+    diffusion: {form: continuous, prediction: noise}
     train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
             horizon: 64, skip: 8}
   sample:

@@ -10,7 +10,7 @@
 #   the 5×5 maze has only 252 paths: from a few hundred demonstrations on, nearly every path is a
 #   training path and nothing can be novel), 10 to 10,000 demonstrations
 #   (collect seed 0); Eq-Net 64 ch, 6 hidden blocks, KER 2 (kernels 3,3,5,5,7,7,9,9: receptive
-#   field 81 of the 128-state plan); U-Net model_dim 16 (×1,2,4,8); continuous time, clean
+#   field 81 of the 128-state plan); U-Net model_dim 16 (×1,2,4,8); continuous time, ε-
 #   prediction; 3000 steps, batch 64, lr 1e-3, EMA 0.995, horizon 128 × skip 8 (1017 states cover
 #   the episode; the paper's horizon); 200 samples, 50 DDPM steps, temperature 0.5;
 #   receptive-field and shift-equivariance analyses.
@@ -26,7 +26,6 @@
 #   DiT {d_model: 256, depth: 8, heads: 4}
 #   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
 #   sample: steps 500, temperature 0.5, count 1000 or more; analyze: samples 50 (the default)
-#   diffusion.prediction: noise (the paper's navigation setting; the released runs used clean)
 name: data-scaling
 stages:
   collect:
@@ -38,7 +37,7 @@ stages:
     kind: train
     after: collect
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 2}}
-    diffusion: {form: continuous, prediction: clean}
+    diffusion: {form: continuous, prediction: noise}
     train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
             horizon: 128, skip: 8}
   sample:

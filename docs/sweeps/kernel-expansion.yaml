@@ -8,7 +8,7 @@
 #   depth of 15 hidden blocks (at the 6 blocks of the other files KER 8, 10, 12 and 16 would all
 #   build the same all-3 kernels), with horizon 128 × skip 4 (509 states cover the 500-step
 #   episode) so that the receptive field to horizon ratio is the paper's: receptive fields 133,
-#   105, 97, 89 and 69 of 128 for KER 6, 8, 10, 12, 16; continuous time, clean prediction; 3000
+#   105, 97, 89 and 69 of 128 for KER 6, 8, 10, 12, 16; continuous time, ε-prediction; 3000
 #   steps, batch 64, lr 1e-3, EMA 0.995; 200 samples, 50 DDPM steps, temperature 0.5;
 #   receptive-field and shift-equivariance analyses.
 # Trials: 5 rates × 3 training seeds = 15 (1 collect, 15 train, 15 sample, 15 analyze jobs). Each
@@ -20,7 +20,6 @@
 #   (collect.task.maze.size: 11, collect.count: 316) at horizon 128 × skip 8
 #   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
 #   sample: steps 500, temperature 0.5, count 1000
-#   diffusion.prediction: noise (the paper's navigation setting; the released runs used clean)
 name: kernel-expansion
 stages:
   collect:
@@ -32,7 +31,7 @@ stages:
     kind: train
     after: collect
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 15, kernel_expansion_rate: 10}}
-    diffusion: {form: continuous, prediction: clean}
+    diffusion: {form: continuous, prediction: noise}
     train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
             horizon: 128, skip: 4}
   sample:

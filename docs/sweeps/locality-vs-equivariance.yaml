@@ -8,7 +8,7 @@
 #
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0); Eq-Net 64 ch, 6 hidden blocks,
 #   KER 4 (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); continuous
-#   time, clean prediction; 3000 steps, batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8; 200
+#   time, ε-prediction; 3000 steps, batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8; 200
 #   samples, 50 DDPM steps, temperature 0.5; receptive-field and shift-equivariance analyses.
 # Trials: 4 variants × 3 training seeds = 12 (1 collect, 12 train, 12 sample, 12 analyze jobs; the
 # Eq-Net and U-Net train jobs are the same jobs as in arch-compare-maze.yaml).
@@ -21,7 +21,6 @@
 #   {model_dim: 64}
 #   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
 #   sample: steps 500, temperature 0.5, count 6400 (the memorization curve runs 10 → 6400 rollouts)
-#   diffusion.prediction: noise (the paper's navigation setting; the released runs used clean)
 name: locality-vs-equivariance
 stages:
   collect:
@@ -33,7 +32,7 @@ stages:
     kind: train
     after: collect
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
-    diffusion: {form: continuous, prediction: clean}
+    diffusion: {form: continuous, prediction: noise}
     train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
             horizon: 64, skip: 8}
   sample:

@@ -10,8 +10,8 @@
 #   and their 3 mirror images, plus 80 border-to-corner walks: 280 trajectories; collect seed 0;
 #   the collect result reports the evaluation pairs); Eq-Net 64 ch, 6 hidden blocks, KER 4
 #   (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); continuous time,
-#   clean prediction (as released); 3000 steps, batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8
-#   (covers the 500-step walks); 200 goal-conditioned samples spread over the evaluation pairs,
+#   ε-prediction (the released runs predicted clean); 3000 steps, batch 64, lr 1e-3, EMA 0.995,
+#   horizon 64 × skip 8 (covers the 500-step walks); 200 goal-conditioned samples spread over the evaluation pairs,
 #   50 DDPM steps, temperature 0.5; receptive-field and shift-equivariance analyses.
 # Trials: 4 variants × 3 training seeds = 12 (1 collect, 12 train, 12 sample, 12 analyze jobs).
 #
@@ -33,7 +33,7 @@ stages:
     kind: train
     after: collect
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
-    diffusion: {form: continuous, prediction: clean}
+    diffusion: {form: continuous, prediction: noise}
     train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
             horizon: 64, skip: 8}
   sample:

@@ -9,7 +9,7 @@
 #   time; 3000 steps, batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8; 200 samples, 50 DDPM
 #   steps, temperature 0.5; receptive-field and shift-equivariance analyses.
 # Trials: 2 architectures × 2 targets × 3 training seeds = 12 (1 collect, 12 train, 12 sample,
-# 12 analyze jobs; the clean-prediction train jobs are those of arch-compare-maze.yaml).
+# 12 analyze jobs; the noise-prediction train jobs are those of arch-compare-maze.yaml).
 #
 # Paper scale (edit the values below, or fix them under `parameters`, e.g.
 #   train.train.steps: {value: 500000}):
@@ -28,7 +28,7 @@ stages:
     kind: train
     after: collect
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
-    diffusion: {form: continuous, prediction: clean}
+    diffusion: {form: continuous, prediction: noise}
     train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
             horizon: 64, skip: 8}
   sample:

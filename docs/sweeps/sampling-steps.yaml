@@ -5,7 +5,7 @@
 # valid on a model trained once.
 #
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0); Eq-Net 64 ch, 6 hidden blocks,
-#   KER 4 (receptive field 49 of the 64-state plan); continuous time, clean prediction; 3000 steps,
+#   KER 4 (receptive field 49 of the 64-state plan); continuous time, ε-prediction; 3000 steps,
 #   batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8; 200 samples, temperature 0.5, DDPM steps
 #   10, 20, 50, 100, 200, 500, 1000; receptive-field and shift-equivariance analyses.
 # Trials: 7 step counts × 3 training seeds = 21, but only the sample stage varies: the trials of a
@@ -21,7 +21,6 @@
 #   demonstrations at horizon 128 × skip 8 (see arch-compare-maze.yaml)
 #   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
 #   sample: temperature 0.5, count 1000; the table's step counts are 10, 50, 100, 500, 1000
-#   diffusion.prediction: noise (the paper's navigation setting; the released runs used clean)
 name: sampling-steps
 stages:
   collect:
@@ -33,7 +32,7 @@ stages:
     kind: train
     after: collect
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
-    diffusion: {form: continuous, prediction: clean}
+    diffusion: {form: continuous, prediction: noise}
     train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
             horizon: 64, skip: 8}
   sample:

@@ -5,7 +5,7 @@
 #
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0); Eq-Net 64 ch, 6 hidden blocks,
 #   KER 4 (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); DiT d_model 64,
-#   depth 4, 4 heads; continuous time, clean prediction; 3000 steps, batch 64, lr 1e-3, EMA 0.995,
+#   depth 4, 4 heads; continuous time, ε-prediction; 3000 steps, batch 64, lr 1e-3, EMA 0.995,
 #   horizon 64 × skip 8; 200 samples, 50 DDPM steps, temperature 0.1, 0.25, 0.5, 1, 2, 4;
 #   receptive-field and shift-equivariance analyses.
 # Trials: 3 architectures × 3 training seeds × 6 temperatures = 54, but only the sample stage
@@ -19,7 +19,6 @@
 #   skip 8 (see arch-compare-maze.yaml)
 #   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
 #   sample: steps 500, count 1000; the table's temperatures are 0.1, 0.5, 1, 2, 4
-#   diffusion.prediction: noise (the paper's navigation setting; the released runs used clean)
 name: temperature
 stages:
   collect:
@@ -31,7 +30,7 @@ stages:
     kind: train
     after: collect
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
-    diffusion: {form: continuous, prediction: clean}
+    diffusion: {form: continuous, prediction: noise}
     train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
             horizon: 64, skip: 8}
   sample:

@@ -4,7 +4,7 @@
 # completion 98.9 / 93.3 % and 100 / 100 % (SPEC §6).
 #
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0); Eq-Net 64 ch, 6 hidden blocks,
-#   KER 4 (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); clean
+#   KER 4 (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); ε-
 #   prediction; the discrete form uses T = 100 training levels (diffusion.train_steps default);
 #   3000 steps, batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8; 200 samples, 50 DDPM steps
 #   (a discrete-form model samples at most T = 100 steps), temperature 0.5; receptive-field and
@@ -19,7 +19,6 @@
 #   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
 #   sample: temperature 0.5, count 1000, steps 100 (the most a discrete model with T = 100 takes;
 #   the continuous runs may use 500, the paper's navigation setting)
-#   diffusion.prediction: noise (the paper's navigation setting; the released runs used clean)
 name: time-form
 stages:
   collect:
@@ -31,7 +30,7 @@ stages:
     kind: train
     after: collect
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
-    diffusion: {form: continuous, prediction: clean}
+    diffusion: {form: continuous, prediction: noise}
     train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
             horizon: 64, skip: 8}
   sample:
