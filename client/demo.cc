@@ -97,6 +97,14 @@ int RunDemo(const DemoOptions& options) {
   if (run.ok()) {
     std::printf("\nper configuration (mean over seeds):\n%s\nreport: %s/report.md\n",
                 SummaryTable(*run, "table").c_str(), report.out_dir.c_str());
+    if (options.sweep_file.empty()) {
+      std::printf(
+          "\nAt this budget the U-Net is grounded and memorizes its training paths, and\n"
+          "the Eq-Net is not yet grounded (its plans cross blocks): the paper's effect\n"
+          "needs longer training. docs/reproduction.md names the sweep for it\n"
+          "(docs/sweeps/arch-compare-maze.yaml), its compute, and the configurations\n"
+          "measured so far.\n");
+    }
   } else {
     listed = ReportError(run.status());
   }
