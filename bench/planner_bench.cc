@@ -152,9 +152,8 @@ int RunPlannerBench(const PlannerBenchOptions& options) {
     return 0;
   }
   std::printf(
-      "reference (Python, 2 threads, full-speed machine): train U-Net 1.24, DiT 0.36, Eq-Net 0.60 "
-      "steps/s; "
-      "forward U-Net 5.6, DiT 1.3, Eq-Net 1.8 calls/s\n");
+      "reference (Python, 2 threads, full-speed machine): train U-Net 1.24, DiT 0.36, "
+      "Eq-Net 0.60 steps/s; forward U-Net 5.6, DiT 1.3, Eq-Net 1.8 calls/s\n");
   return 0;
 }
 
