@@ -8,7 +8,7 @@
 #   64-state plan, the paper's 97/128 ratio); U-Net model_dim 16 (×1,2,4,8); DiT d_model 64,
 #   depth 4, 4 heads; continuous time, ε-prediction; 3000 steps, batch 64, lr 1e-3, EMA 0.995,
 #   horizon 64 × skip 8 (505 states cover the 500-step episode); 200 samples, 50 DDPM steps,
-#   temperature 0.5; receptive-field and shift-equivariance analyses of each model.
+#   temperature 0.5; receptive-field and shift-equivariance analyses (16 samples of 50 steps) of each model.
 # Trials: 3 architectures × 3 training seeds = 9 (1 collect, 9 train, 9 sample, 9 analyze jobs).
 # The stages are written the same way in every Maze 5×5 file of this folder, so identical train
 # jobs are shared with them (sampling-steps, temperature, time-form, prediction-target, ...).
@@ -39,23 +39,27 @@ stages:
     after: collect
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
     diffusion: {form: continuous, prediction: noise}
-    train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
+    train: {steps: 10000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
             horizon: 64, skip: 8}
   sample:
     kind: sample
     after: train
     count: 200
-    steps: 50
+    steps: 100
     temperature: 0.5
   analyze:
     kind: analyze
     after: train
     receptive_field: true
     shift_equivariance: true
+    samples: 16
+    steps: 50
 zip:
+  # The Eq-Net trains first: it is the slowest per step, so starting it first shortens the sweep.
   - train.model:
       - {architecture: unet, unet: {model_dim: 16}}
       - {architecture: dit, dit: {d_model: 64, depth: 4, heads: 4}}
       - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
+    train.priority: [0, 0, 10]
 parameters:
   train.train.seed: {values: [0, 1, 2]}

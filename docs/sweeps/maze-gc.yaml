@@ -10,9 +10,10 @@
 #   and their 3 mirror images, plus 80 border-to-corner walks: 280 trajectories; collect seed 0;
 #   the collect result reports the evaluation pairs); Eq-Net 64 ch, 6 hidden blocks, KER 4
 #   (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); continuous time,
-#   ε-prediction (the released runs predicted clean); 3000 steps, batch 64, lr 1e-3, EMA 0.995,
-#   horizon 64 × skip 8 (covers the 500-step walks); 200 goal-conditioned samples spread over the evaluation pairs,
-#   50 DDPM steps, temperature 0.5; receptive-field and shift-equivariance analyses.
+#   ε-prediction (the released runs predicted clean); 10,000 steps, batch 64, lr 1e-3, EMA 0.995,
+#   horizon 64 × skip 8 (covers the 500-step walks); 200 goal-conditioned samples spread over
+#   the evaluation pairs, 100 DDPM steps, temperature 0.5; receptive-field and shift-equivariance
+#   analyses (16 samples of 50 steps).
 # Trials: 4 variants × 3 training seeds = 12 (1 collect, 12 train, 12 sample, 12 analyze jobs).
 #
 # Paper scale (edit the values below, or fix them under `parameters`, e.g.
@@ -34,13 +35,13 @@ stages:
     after: collect
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
     diffusion: {form: continuous, prediction: noise}
-    train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
+    train: {steps: 10000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
             horizon: 64, skip: 8}
   sample:
     kind: sample
     after: train
     count: 200
-    steps: 50
+    steps: 100
     temperature: 0.5
     goal_conditioned: true
   analyze:
@@ -48,6 +49,8 @@ stages:
     after: train
     receptive_field: true
     shift_equivariance: true
+    samples: 16
+    steps: 50
 zip:
   # U-Net, U-Net+Aug, Eq-Net+PosEnc, Eq-Net (the table's columns).
   - train.model:

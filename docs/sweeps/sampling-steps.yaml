@@ -5,9 +5,10 @@
 # valid on a model trained once.
 #
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0); Eq-Net 64 ch, 6 hidden blocks,
-#   KER 4 (receptive field 49 of the 64-state plan); continuous time, ε-prediction; 3000 steps,
+#   KER 4 (receptive field 49 of the 64-state plan); continuous time, ε-prediction; 10,000 steps,
 #   batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8; 200 samples, temperature 0.5, DDPM steps
-#   10, 20, 50, 100, 200, 500, 1000; receptive-field and shift-equivariance analyses.
+#   10, 20, 50, 100, 200, 500, 1000; receptive-field and shift-equivariance analyses (16 samples
+#   of 50 steps).
 # Trials: 7 step counts × 3 training seeds = 21, but only the sample stage varies: the trials of a
 # seed share one collect, train and analyze job (identical specs are one job), so this is
 # 1 collect, 3 train, 21 sample and 3 analyze jobs; the train jobs are also those of the Eq-Net
@@ -33,19 +34,21 @@ stages:
     after: collect
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
     diffusion: {form: continuous, prediction: noise}
-    train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
+    train: {steps: 10000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
             horizon: 64, skip: 8}
   sample:
     kind: sample
     after: train
     count: 200
-    steps: 50
+    steps: 100
     temperature: 0.5
   analyze:
     kind: analyze
     after: train
     receptive_field: true
     shift_equivariance: true
+    samples: 16
+    steps: 50
 parameters:
   train.train.seed: {values: [0, 1, 2]}
   sample.steps: {values: [10, 20, 50, 100, 200, 500, 1000]}

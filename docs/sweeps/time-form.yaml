@@ -6,9 +6,9 @@
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0); Eq-Net 64 ch, 6 hidden blocks,
 #   KER 4 (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); ε-
 #   prediction; the discrete form uses T = 100 training levels (diffusion.train_steps default);
-#   3000 steps, batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8; 200 samples, 50 DDPM steps
+#   10,000 steps, batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8; 200 samples, 100 DDPM steps
 #   (a discrete-form model samples at most T = 100 steps), temperature 0.5; receptive-field and
-#   shift-equivariance analyses.
+#   shift-equivariance analyses (16 samples of 50 steps).
 # Trials: 2 architectures × 2 forms × 3 training seeds = 12 (1 collect, 12 train, 12 sample,
 # 12 analyze jobs; the continuous-form train jobs are those of arch-compare-maze.yaml).
 #
@@ -31,19 +31,21 @@ stages:
     after: collect
     model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
     diffusion: {form: continuous, prediction: noise}
-    train: {steps: 3000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
+    train: {steps: 10000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
             horizon: 64, skip: 8}
   sample:
     kind: sample
     after: train
     count: 200
-    steps: 50
+    steps: 100
     temperature: 0.5
   analyze:
     kind: analyze
     after: train
     receptive_field: true
     shift_equivariance: true
+    samples: 16
+    steps: 50
 zip:
   - train.model:
       - {architecture: unet, unet: {model_dim: 16}}

@@ -12,6 +12,7 @@
 #include "gmock/gmock.h"
 #include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
+#include "proto/job_key.h"
 #include "proto/names.h"
 #include "proto/spec_validator.h"
 
@@ -641,6 +642,48 @@ TEST(SweepFileTest, EveryShippedSweepFileParses) {
     }
   }
   EXPECT_GE(files, 13);
+}
+
+// The ids of the jobs of one stage over all trials of a shipped sweep file.
+std::set<std::string> StageJobIds(const std::string& file, const std::string& stage_name) {
+  const absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(RepoPath("docs/sweeps/" + file));
+  EXPECT_TRUE(spec.ok()) << file << ": " << spec.status();
+  std::set<std::string> ids;
+  if (!spec.ok()) return ids;
+  for (const v1::TrialSpec& trial : spec->trials()) {
+    for (const StageJob& job : TrialJobs(trial)) {
+      if (job.stage->name() == stage_name) ids.insert(job.id);
+    }
+  }
+  return ids;
+}
+
+size_t CountShared(const std::set<std::string>& a, const std::set<std::string>& b) {
+  size_t shared = 0;
+  for (const std::string& id : a) shared += b.count(id);
+  return shared;
+}
+
+// The Maze 5×5 files write their stages alike, so a model trained for one experiment is reused by
+// the others: a changed default in one file without the others would silently retrain.
+TEST(SweepFileTest, MazeStudyFilesShareTheirTrainAndAnalyzeJobs) {
+  const std::set<std::string> arch_train = StageJobIds("arch-compare-maze.yaml", "train");
+  const std::set<std::string> arch_analyze = StageJobIds("arch-compare-maze.yaml", "analyze");
+  ASSERT_EQ(arch_train.size(), 9u);  // 3 architectures × 3 seeds
+  // Sampling steps and temperature vary the sample stage only: all their models are the
+  // comparison's.
+  for (const char* file : {"sampling-steps.yaml", "temperature.yaml"}) {
+    const std::set<std::string> train = StageJobIds(file, "train");
+    EXPECT_EQ(CountShared(train, arch_train), train.size()) << file;
+    EXPECT_EQ(CountShared(StageJobIds(file, "analyze"), arch_analyze), train.size()) << file;
+  }
+  EXPECT_EQ(StageJobIds("sampling-steps.yaml", "train").size(), 3u);
+  EXPECT_EQ(StageJobIds("temperature.yaml", "train").size(), 9u);
+  // The ablations share their plain Eq-Net and U-Net variants (2 models × 3 seeds).
+  for (const char* file :
+       {"locality-vs-equivariance.yaml", "prediction-target.yaml", "time-form.yaml"}) {
+    EXPECT_EQ(CountShared(StageJobIds(file, "train"), arch_train), 6u) << file;
+  }
 }
 
 TEST(SweepFileTest, ProbeDemoFileParses) {
