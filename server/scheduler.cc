@@ -314,6 +314,11 @@ absl::Status Scheduler::CompleteInTransaction(const std::string& job_id, uint64_
   STITCHLAB_RETURN_IF_ERROR(storage::JobStore(db_).SetOutputs(job_id, outputs));
   STITCHLAB_RETURN_IF_ERROR(storage::ResultStore(db_).Put(job_id, result, clock_->NowMs()));
   job.mutable_lease()->set_expires_unix_ms(0);
+  // A succeeded job did all its steps; its last heartbeat may predate the final ones.
+  if (job.progress().total_steps() > 0) {
+    job.mutable_progress()->set_step(job.progress().total_steps());
+    job.mutable_progress()->set_eta_seconds(0);
+  }
   STITCHLAB_RETURN_IF_ERROR(Transition(job, v1::JOB_STATE_SUCCEEDED,
                                        absl::StrCat("completed by ", job.lease().worker_id())));
   STITCHLAB_RETURN_IF_ERROR(

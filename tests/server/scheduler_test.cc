@@ -89,6 +89,28 @@ TEST_F(SchedulerTest, ChildBecomesReadyOnlyWhenParentSucceedsAndGetsItsOutputs) 
   EXPECT_EQ(child.inputs().at("dataset"), digest);
 }
 
+// The last heartbeat of a long job comes a few steps before its end; once it succeeded, its
+// progress reads as finished.
+TEST_F(SchedulerTest, SucceededJobShowsAllItsSteps) {
+  ASSERT_TRUE(scheduler_->Submit(Sweep("progress", {ProbeStage("p", 1)})).ok());
+  v1::LeasedJob leased = MustLease();
+  v1::Progress progress;
+  progress.set_step(9996);
+  progress.set_total_steps(10000);
+  progress.set_loss(0.03);
+  progress.set_eta_seconds(0.9);
+  ASSERT_TRUE(
+      scheduler_->Heartbeat(worker_, leased.job().id(), leased.job().lease().token(), progress)
+          .ok());
+  EXPECT_EQ(Job(leased.job().id()).progress().step(), 9996);
+  ASSERT_TRUE(Complete(leased).ok());
+  const v1::Job done = Job(leased.job().id());
+  EXPECT_EQ(done.progress().step(), 10000);
+  EXPECT_EQ(done.progress().total_steps(), 10000);
+  EXPECT_EQ(done.progress().eta_seconds(), 0);
+  EXPECT_EQ(done.progress().loss(), 0.03);  // the last loss reported stays.
+}
+
 TEST_F(SchedulerTest, ExpiredLeaseIsReapedAndStaleTokenIsFenced) {
   ASSERT_TRUE(scheduler_->Submit(Sweep("lease", {ProbeStage("p", 1)})).ok());
   v1::LeasedJob first = MustLease();
