@@ -46,15 +46,28 @@ absl::StatusOr<v1::SweepStatus> Catalog::Status(const std::string& sweep_ref) {
     for (const std::string& job_id : failed) {
       STITCHLAB_ASSIGN_OR_RETURN(*status.add_failed_jobs(), jobs.GetRow(job_id));
     }
-    // ETA: the slowest running job's own estimate, plus the waiting jobs at the mean run time
-    // of those finished so far, spread over the jobs running now.
-    const v1::SweepCounts& c = status.sweep().counts();
-    const int waiting = c.pending() + c.ready();
-    STITCHLAB_ASSIGN_OR_RETURN(storage::SweepStore::RunTimes runs, sweeps.SucceededRunTimes(id));
-    double eta = longest_eta;
-    if (runs.count > 0 && waiting > 0) {
-      eta += runs.mean_ms / 1000.0 * waiting / std::max(1, c.leased());
+    // ETA: the slowest running job's own estimate, plus the waiting jobs, each at the mean run
+    // time of the finished jobs of its kind (a train job takes minutes where a sample job takes
+    // seconds; of all finished jobs while none of its kind has finished), spread over the jobs
+    // running now.
+    STITCHLAB_ASSIGN_OR_RETURN(std::vector<storage::SweepStore::KindRunTimes> kinds,
+                               sweeps.RunTimesByKind(id));
+    double finished_ms = 0;
+    int64_t finished = 0;
+    for (const auto& kind : kinds) {
+      finished_ms += kind.mean_ms * static_cast<double>(kind.succeeded);
+      finished += kind.succeeded;
     }
+    double waiting_ms = 0;
+    if (finished > 0) {
+      for (const auto& kind : kinds) {
+        const double mean_ms =
+            kind.succeeded > 0 ? kind.mean_ms : finished_ms / static_cast<double>(finished);
+        waiting_ms += mean_ms * static_cast<double>(kind.waiting);
+      }
+    }
+    const double eta =
+        longest_eta + waiting_ms / 1000.0 / std::max(1, status.sweep().counts().leased());
     status.set_eta_seconds(eta);
     return status;
   });

@@ -168,14 +168,25 @@ absl::StatusOr<std::vector<std::string>> SweepStore::JobIdsInState(int64_t sweep
   return query.TextColumn();
 }
 
-absl::StatusOr<SweepStore::RunTimes> SweepStore::SucceededRunTimes(int64_t sweep_id) {
+absl::StatusOr<std::vector<SweepStore::KindRunTimes>> SweepStore::RunTimesByKind(int64_t sweep_id) {
   Statement query = db_->Prepare(
-      "SELECT COALESCE(AVG(updated_ms - started_ms), 0), COUNT(*) FROM jobs WHERE state=? AND "
-      "started_ms > 0 AND id IN (SELECT tj.job_id FROM trial_jobs tj JOIN trials t ON "
-      "t.id = tj.trial_id WHERE t.sweep_id=?)");
-  query.Bind(1, int64_t{v1::JOB_STATE_SUCCEEDED}).Bind(2, sweep_id);
-  STITCHLAB_RETURN_IF_ERROR(query.Step().status());
-  return RunTimes{query.Real(0), query.Int(1)};
+      "SELECT kind, SUM(state IN (?, ?)), SUM(state = ? AND started_ms > 0), "
+      "COALESCE(AVG(CASE WHEN state = ? AND started_ms > 0 THEN updated_ms - started_ms END), 0) "
+      "FROM jobs WHERE id IN (SELECT tj.job_id FROM trial_jobs tj JOIN trials t ON "
+      "t.id = tj.trial_id WHERE t.sweep_id=?) GROUP BY kind ORDER BY kind");
+  query.Bind(1, int64_t{v1::JOB_STATE_PENDING})
+      .Bind(2, int64_t{v1::JOB_STATE_READY})
+      .Bind(3, int64_t{v1::JOB_STATE_SUCCEEDED})
+      .Bind(4, int64_t{v1::JOB_STATE_SUCCEEDED})
+      .Bind(5, sweep_id);
+  std::vector<KindRunTimes> kinds;
+  while (true) {
+    STITCHLAB_ASSIGN_OR_RETURN(bool row, query.Step());
+    if (!row) break;
+    kinds.push_back(
+        KindRunTimes{static_cast<int>(query.Int(0)), query.Int(1), query.Int(2), query.Real(3)});
+  }
+  return kinds;
 }
 
 absl::StatusOr<bool> SweepStore::UsedElsewhere(const std::string& job_id, int64_t sweep_id) {

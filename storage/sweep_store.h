@@ -31,12 +31,15 @@ class SweepStore {
   // Ids of the sweep's jobs in `state`, oldest first, at most `limit`.
   absl::StatusOr<std::vector<std::string>> JobIdsInState(int64_t sweep_id, v1::JobState state,
                                                          int limit);
-  // Mean run time (lease to success) of the sweep's succeeded jobs, and how many there are.
-  struct RunTimes {
+  // For each job kind among the sweep's jobs (ascending): how many wait (pending or ready), how
+  // many succeeded, and the mean run time (lease to success) of those.
+  struct KindRunTimes {
+    int kind = 0;
+    int64_t waiting = 0;
+    int64_t succeeded = 0;
     double mean_ms = 0;
-    int64_t count = 0;
   };
-  absl::StatusOr<RunTimes> SucceededRunTimes(int64_t sweep_id);
+  absl::StatusOr<std::vector<KindRunTimes>> RunTimesByKind(int64_t sweep_id);
   // True if a sweep other than `sweep_id`, and not cancelled, uses the job.
   absl::StatusOr<bool> UsedElsewhere(const std::string& job_id, int64_t sweep_id);
 

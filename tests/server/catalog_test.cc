@@ -72,5 +72,54 @@ TEST_F(CatalogTest, StatusCountsJobsListsRunningOnesAndEstimatesTimeLeft) {
   EXPECT_DOUBLE_EQ(results->rows(0).values().at("completion"), 0.5);
 }
 
+// Waiting jobs are estimated at the mean run time of their own kind: a sweep's short jobs do
+// not make its long ones look short, nor the other way round.
+TEST_F(CatalogTest, EtaCountsEachWaitingJobAtTheRunTimeOfItsKind) {
+  v1::StageSpec collect;
+  collect.set_name("c");
+  v1::CollectConfig* config = collect.mutable_spec()->mutable_collect()->mutable_collect();
+  config->mutable_task()->set_kind(v1::TASK_KIND_MAZE);
+  config->mutable_task()->mutable_maze()->set_size(5);
+  config->set_count(1);
+  v1::SweepSpec spec = testing::Sweep("kinds", {collect, testing::ProbeStage("p", 1, {"c"})}, 3);
+  for (int t = 0; t < 3; ++t) {  // three collect jobs, each with its own probe after it.
+    spec.mutable_trials(t)
+        ->mutable_stages(0)
+        ->mutable_spec()
+        ->mutable_collect()
+        ->mutable_collect()
+        ->set_seed(t);
+    spec.mutable_trials(t)
+        ->mutable_stages(1)
+        ->mutable_spec()
+        ->mutable_probe()
+        ->mutable_probe()
+        ->set_seed(t + 1);
+  }
+  ASSERT_TRUE(scheduler_->Submit(spec).ok());
+  auto run = [&](v1::JobKind kind, int64_t ms) {
+    auto leased = *scheduler_->Lease(worker_, {kind});
+    ASSERT_TRUE(leased.has_value());
+    clock_.AdvanceMs(ms);
+    ASSERT_TRUE(
+        scheduler_->Complete(leased->job().id(), leased->job().lease().token(), {}, {}).ok());
+  };
+  run(v1::JOB_KIND_COLLECT, 1'000);  // collects take 1 s,
+  run(v1::JOB_KIND_PROBE, 10'000);   // probes 10 s.
+  auto running = *scheduler_->Lease(worker_, {v1::JOB_KIND_COLLECT});
+  ASSERT_TRUE(running.has_value());
+  v1::Progress progress;
+  progress.set_eta_seconds(0.5);
+  ASSERT_TRUE(
+      scheduler_->Heartbeat(worker_, running->job().id(), running->job().lease().token(), progress)
+          .ok());
+  auto status = catalog_->Status("kinds");
+  ASSERT_TRUE(status.ok()) << status.status();
+  EXPECT_EQ(status->sweep().counts().leased(), 1);
+  // 0.5 s left, one collect waiting at 1 s, two probes waiting (one blocked on the running
+  // collect) at 10 s; a mean over all finished jobs (5.5 s) would say 17 s.
+  EXPECT_DOUBLE_EQ(status->eta_seconds(), 0.5 + 1.0 + 2 * 10.0);
+}
+
 }  // namespace
 }  // namespace stitchlab::server
