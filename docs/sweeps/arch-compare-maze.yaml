@@ -6,9 +6,12 @@
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0: ≈ 42 of the 252 paths);
 #   Eq-Net 64 ch, 6 hidden blocks, KER 4 (kernels 3,3,3,3,5,5,5,5: receptive field 49 of the
 #   64-state plan, the paper's 97/128 ratio); U-Net model_dim 16 (×1,2,4,8); DiT d_model 64,
-#   depth 4, 4 heads; continuous time, ε-prediction; 3000 steps, batch 64, lr 1e-3, EMA 0.995,
-#   horizon 64 × skip 8 (505 states cover the 500-step episode); 200 samples, 50 DDPM steps,
-#   temperature 0.5; receptive-field and shift-equivariance analyses (16 samples of 50 steps) of each model.
+#   depth 4, 4 heads; continuous time, ε-prediction; 10,000 steps, batch 64, lr 1e-3, EMA 0.995
+#   (the longest Eq-Net run of docs/calibration.md, and the first to compose); horizon 64 × skip
+#   8 (505 states cover the 500-step episode); 200 samples, 100 DDPM steps, temperature 0.5;
+#   receptive-field and shift-equivariance analyses (16 samples of 50 steps) of each model.
+#   A 10,000-step train job of the Eq-Net or the U-Net takes about 37 minutes on one core; two
+#   workers with --threads 1 run the file in about 3 hours (docs/reproduction.md).
 # Trials: 3 architectures × 3 training seeds = 9 (1 collect, 9 train, 9 sample, 9 analyze jobs).
 # The stages are written the same way in every Maze 5×5 file of this folder, so identical train
 # jobs are shared with them (sampling-steps, temperature, time-form, prediction-target, ...).
