@@ -91,12 +91,19 @@ absl::StatusOr<bool> Scheduler::Upsert(const v1::StageSpec& stage, const std::st
   storage::JobStore jobs(db_);
   STITCHLAB_ASSIGN_OR_RETURN(std::optional<v1::Job> existing, jobs.Find(id));
   if (existing) {
-    // Resubmitting work that failed or was cancelled gives it fresh attempts.
+    // Resubmitting work that failed or was cancelled gives it fresh attempts at the priority it
+    // is asked for now; work still waiting runs at the higher of the priorities asking for it.
     if (existing->state() == v1::JOB_STATE_FAILED || existing->state() == v1::JOB_STATE_CANCELLED) {
       existing->set_attempt(0);
       existing->set_not_before_unix_ms(0);
+      existing->set_priority(stage.priority());
       STITCHLAB_ASSIGN_OR_RETURN(v1::JobState state, InitialState(*existing));
       STITCHLAB_RETURN_IF_ERROR(Transition(*existing, state, "resubmitted"));
+    } else if ((existing->state() == v1::JOB_STATE_PENDING ||
+                existing->state() == v1::JOB_STATE_READY) &&
+               stage.priority() > existing->priority()) {
+      existing->set_priority(stage.priority());
+      STITCHLAB_RETURN_IF_ERROR(jobs.Update(*existing));
     }
     return false;
   }

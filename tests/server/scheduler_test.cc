@@ -1,8 +1,11 @@
 #include "server/scheduler.h"
 
+#include <set>
+
 #include "common/sha256.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "proto/job_key.h"
 #include "storage/blob_store.h"
 #include "storage/event_log.h"
 #include "storage/job_store.h"
@@ -206,6 +209,33 @@ TEST_F(SchedulerTest, HigherPriorityAndOlderJobsLeaseFirst) {
   ASSERT_TRUE(scheduler_->Submit(Sweep("later", {ProbeStage("later", 3)})).ok());
   EXPECT_EQ(MustLease().job().spec().probe().probe().seed(), 2u);
   EXPECT_EQ(MustLease().job().spec().probe().probe().seed(), 1u);
+  EXPECT_EQ(MustLease().job().spec().probe().probe().seed(), 3u);
+}
+
+// A sweep that asks again for waiting or cancelled work at a higher priority moves it forward;
+// asking at a lower priority does not hold it back.
+TEST_F(SchedulerTest, ResubmissionAtHigherPriorityMovesWaitingAndCancelledWorkForward) {
+  v1::StageSpec waiting = ProbeStage("waiting", 1), cancelled = ProbeStage("cancelled", 2);
+  waiting.set_priority(-10);
+  cancelled.set_priority(-10);
+  const v1::StageSpec other = ProbeStage("other", 3);
+  ASSERT_TRUE(scheduler_->Submit(Sweep("first", {waiting, cancelled, other})).ok());
+  const std::string waiting_id = JobKey(waiting.spec(), {});
+  const std::string cancelled_id = JobKey(cancelled.spec(), {});
+  const std::string other_id = JobKey(other.spec(), {});
+  ASSERT_TRUE(scheduler_->CancelJob(cancelled_id).ok());
+  waiting.set_priority(5);
+  cancelled.set_priority(5);
+  v1::StageSpec other_lower = other;
+  other_lower.set_priority(-20);
+  ASSERT_TRUE(scheduler_->Submit(Sweep("again", {waiting, cancelled, other_lower})).ok());
+  EXPECT_EQ(Job(waiting_id).priority(), 5);
+  EXPECT_EQ(Job(cancelled_id).priority(), 5);
+  EXPECT_EQ(Job(cancelled_id).state(), v1::JOB_STATE_READY);
+  EXPECT_EQ(Job(other_id).priority(), 0);
+  std::set<uint64_t> first_two = {MustLease().job().spec().probe().probe().seed(),
+                                  MustLease().job().spec().probe().probe().seed()};
+  EXPECT_EQ(first_two, (std::set<uint64_t>{1, 2}));
   EXPECT_EQ(MustLease().job().spec().probe().probe().seed(), 3u);
 }
 
