@@ -10,8 +10,9 @@
 #   (the longest Eq-Net run of docs/calibration.md, and the first to compose); horizon 64 × skip
 #   8 (505 states cover the 500-step episode); 200 samples, 100 DDPM steps, temperature 0.5;
 #   receptive-field and shift-equivariance analyses (16 samples of 50 steps) of each model.
-#   A 10,000-step train job of the Eq-Net or the U-Net takes about 37 minutes on one core; two
-#   workers with --threads 1 run the file in about 3 hours (docs/reproduction.md).
+#   A 10,000-step train job takes about 25 minutes on one core for the U-Net, 37 for the
+#   Eq-Net and 83 for the DiT; two workers with --threads 1 run the file in about 3.7 hours
+#   (docs/reproduction.md).
 # Trials: 3 architectures × 3 training seeds = 9 (1 collect, 9 train, 9 sample, 9 analyze jobs).
 # The stages are written the same way in every Maze 5×5 file of this folder, so identical train
 # jobs are shared with them (sampling-steps, temperature, time-form, prediction-target, ...).
