@@ -33,12 +33,20 @@ bool IsSeedParameter(const std::string& key) {
   return key == "seed" || absl::EndsWith(key, ".seed");
 }
 
+bool IsSchedulingParameter(const std::string& key) {
+  const std::vector<std::string> path = absl::StrSplit(key, '.');
+  return path.size() == 2 && (path[1] == "priority" || path[1] == "max_attempts");
+}
+
 std::string GroupLabel(const std::map<std::string, std::string>& params,
                        const std::vector<std::string>& skip) {
   static const std::regex kArchitecture(R"(architecture:\s*([A-Za-z_]+))");
   std::vector<std::string> parts;
   for (const auto& [key, value] : params) {
-    if (IsSeedParameter(key) || std::count(skip.begin(), skip.end(), key) > 0) continue;
+    if (IsSeedParameter(key) || IsSchedulingParameter(key) ||
+        std::count(skip.begin(), skip.end(), key) > 0) {
+      continue;
+    }
     std::smatch match;
     if (absl::EndsWith(key, "architecture")) {
       parts.push_back(value);
@@ -93,7 +101,7 @@ absl::StatusOr<SweepRun> LoadSweepRun(const CliContext& cli, const std::string& 
   for (auto& [index, trial] : trials) {
     std::map<std::string, std::string> key;
     for (const auto& [k, v] : trial.params) {
-      if (!IsSeedParameter(k)) key[k] = v;
+      if (!IsSeedParameter(k) && !IsSchedulingParameter(k)) key[k] = v;
     }
     auto group = std::find_if(run.groups.begin(), run.groups.end(),
                               [&](const TrialGroup& g) { return g.params == key; });

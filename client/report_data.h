@@ -48,6 +48,10 @@ struct SweepRun {
 // groups average over.
 bool IsSeedParameter(const std::string& key);
 
+// Whether a sweep parameter only schedules its stage ("train.priority", "sample.max_attempts"):
+// it changes when a job runs, not what it computes, so it neither forms groups nor labels them.
+bool IsSchedulingParameter(const std::string& key);
+
 // A short label for a set of parameters: an architecture inside a model map stands for the
 // map ("{architecture: eqnet, eqnet: {...}}" → "eqnet"), other values read "leaf=value";
 // `skip` names keys to leave out. "default" when nothing is left.
