@@ -132,6 +132,18 @@ TEST(HeatmapPngTest, WritesAnImageOfTheExpectedSize) {
   ASSERT_EQ(cairo_surface_status(image), CAIRO_STATUS_SUCCESS);
   EXPECT_EQ(cairo_image_surface_get_width(image), 70 + 640 + 90);
   EXPECT_EQ(cairo_image_surface_get_height(image), 50 + 420 + 60);
+  // The y label stands rotated in the left margin, beside the plot (x < 30, within its height).
+  cairo_surface_flush(image);
+  const unsigned char* data = cairo_image_surface_get_data(image);
+  const int stride = cairo_image_surface_get_stride(image);
+  int dark = 0;
+  for (int y = 50; y < 50 + 420; ++y) {
+    for (int x = 0; x < 30; ++x) {
+      const uint32_t pixel = *reinterpret_cast<const uint32_t*>(data + y * stride + 4 * x);
+      dark += ((pixel >> 16 & 0xff) + (pixel >> 8 & 0xff) + (pixel & 0xff)) < 300;
+    }
+  }
+  EXPECT_GT(dark, 20);
   cairo_surface_destroy(image);
   h.values.pop_back();
   EXPECT_FALSE(WriteHeatmapPng(h, path).ok());

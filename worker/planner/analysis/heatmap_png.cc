@@ -85,7 +85,7 @@ absl::Status WriteHeatmapPng(const Heatmap& h, const std::string& path) {
   cairo_set_font_size(cr, 14);
   Text(cr, kLeft + kPlotWidth / 2.0, height - 18, h.x_label, 0.5);
   cairo_save(cr);
-  cairo_move_to(cr, 22, kTop + kPlotHeight / 2.0);
+  cairo_translate(cr, 22, kTop + kPlotHeight / 2.0);
   cairo_rotate(cr, -M_PI / 2);
   Text(cr, 0, 0, h.y_label, 0.5);
   cairo_restore(cr);
