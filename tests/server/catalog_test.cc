@@ -17,6 +17,14 @@ class CatalogTest : public ::testing::Test {
     v1::RegisterRequest request;
     worker_ = *scheduler_->RegisterWorker(request);
   }
+  // Reports `eta_seconds` left on a leased job.
+  void HeartbeatEta(const v1::LeasedJob& leased, double eta_seconds) {
+    v1::Progress progress;
+    progress.set_eta_seconds(eta_seconds);
+    ASSERT_TRUE(
+        scheduler_->Heartbeat(worker_, leased.job().id(), leased.job().lease().token(), progress)
+            .ok());
+  }
   testing::TempDir dir_;
   FakeClock clock_;
   std::unique_ptr<storage::Database> db_;
@@ -44,11 +52,7 @@ TEST_F(CatalogTest, StatusCountsJobsListsRunningOnesAndEstimatesTimeLeft) {
   ASSERT_TRUE(
       scheduler_->Complete(first->job().id(), first->job().lease().token(), {}, result).ok());
   auto second = *scheduler_->Lease(worker_, {});
-  v1::Progress progress;
-  progress.set_eta_seconds(3);
-  ASSERT_TRUE(
-      scheduler_->Heartbeat(worker_, second->job().id(), second->job().lease().token(), progress)
-          .ok());
+  HeartbeatEta(*second, 3);
 
   auto status = catalog_->Status("eta");
   ASSERT_TRUE(status.ok()) << status.status();
@@ -108,11 +112,7 @@ TEST_F(CatalogTest, EtaCountsEachWaitingJobAtTheRunTimeOfItsKind) {
   run(v1::JOB_KIND_PROBE, 10'000);   // probes 10 s.
   auto running = *scheduler_->Lease(worker_, {v1::JOB_KIND_COLLECT});
   ASSERT_TRUE(running.has_value());
-  v1::Progress progress;
-  progress.set_eta_seconds(0.5);
-  ASSERT_TRUE(
-      scheduler_->Heartbeat(worker_, running->job().id(), running->job().lease().token(), progress)
-          .ok());
+  HeartbeatEta(*running, 0.5);
   auto status = catalog_->Status("kinds");
   ASSERT_TRUE(status.ok()) << status.status();
   EXPECT_EQ(status->sweep().counts().leased(), 1);
