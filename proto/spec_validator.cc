@@ -59,6 +59,7 @@ void CheckModel(const v1::ModelConfig& m, Checker& k) {
   k.Int(e.depth(), 0, 1000, "model.eqnet.depth");
   k.Int(e.kernel_expansion_rate(), 0, 1000, "model.eqnet.kernel_expansion_rate");
   k.Int(e.base_kernel(), 0, 255, "model.eqnet.base_kernel");
+  k.Int(e.fourier_features(), 0, 256, "model.eqnet.fourier_features");
   k.Require(e.base_kernel() == 0 || e.base_kernel() % 2 == 1, "model.eqnet.base_kernel",
             absl::StrCat("must be odd (same-length convolution), got ", e.base_kernel()));
   const v1::UNetConfig& u = m.unet();
@@ -68,6 +69,7 @@ void CheckModel(const v1::ModelConfig& m, Checker& k) {
     k.Int(u.dim_mults(i), 1, 64, absl::StrCat("model.unet.dim_mults[", i, "]"));
   }
   k.Int(u.kernel_size(), 0, 255, "model.unet.kernel_size");
+  k.Int(u.fourier_features(), 0, 256, "model.unet.fourier_features");
   k.Require(u.kernel_size() == 0 || u.kernel_size() % 2 == 1, "model.unet.kernel_size",
             absl::StrCat("must be odd, got ", u.kernel_size()));
   const v1::DiTConfig& d = m.dit();

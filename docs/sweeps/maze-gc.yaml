@@ -14,7 +14,7 @@
 #   horizon 64 × skip 8 (covers the 500-step walks); 200 goal-conditioned samples spread over
 #   the evaluation pairs, 100 DDPM steps, temperature 0.5; receptive-field and shift-equivariance
 #   analyses (16 samples of 50 steps).
-# Trials: 4 variants × 3 training seeds = 12 (1 collect, 12 train, 12 sample, 12 analyze jobs).
+# Trials: 5 variants × 3 training seeds = 15 (1 collect, 15 train, 15 sample, 15 analyze jobs).
 #
 # Paper scale (edit the values below, or fix them under `parameters`, e.g.
 #   train.train.steps: {value: 500000}):
@@ -52,13 +52,16 @@ stages:
     samples: 16
     steps: 50
 zip:
-  # U-Net, U-Net+Aug, Eq-Net+PosEnc, Eq-Net (the table's columns).
+  # U-Net, U-Net+Aug, Eq-Net+PosEnc, Eq-Net (the table's columns), and beyond the paper the
+  # Eq-Net with Fourier state features (fourier-features.yaml).
   - train.model:
       - {architecture: unet, unet: {model_dim: 16}}
       - {architecture: unet, unet: {model_dim: 16}}
       - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4,
                                       positional_encoding: released}}
       - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
-    train.train.shift_augmentation: [false, true, false, false]
+      - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4,
+                                      fourier_features: 8}}
+    train.train.shift_augmentation: [false, true, false, false, false]
 parameters:
   train.train.seed: {values: [0, 1, 2]}

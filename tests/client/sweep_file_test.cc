@@ -548,7 +548,7 @@ TEST(SweepFileErrorTest, BadParameterPaths) {
   EXPECT_EQ(ErrorOf(text), Where(text, "train.model.eqnet.width") +
                                ": train.model.eqnet.width: unknown field 'width' of EqNetConfig "
                                "(valid: channels, depth, kernel_expansion_rate, base_kernel, "
-                               "padding, positional_encoding)");
+                               "padding, positional_encoding, fourier_features)");
   text = std::string(kPipeline) + "parameters:\n  collect.count.x: {values: [1]}\n";
   EXPECT_EQ(ErrorOf(text), Where(text, "collect.count.x") +
                                ": collect.count.x: 'count' is not a message, so it has no field "
@@ -684,6 +684,10 @@ TEST(SweepFileTest, MazeStudyFilesShareTheirTrainAndAnalyzeJobs) {
        {"locality-vs-equivariance.yaml", "prediction-target.yaml", "time-form.yaml"}) {
     EXPECT_EQ(CountShared(StageJobIds(file, "train"), arch_train), 6u) << file;
   }
+  // K = 0 of the Fourier-feature file is the comparison's plain Eq-Net (3 seeds).
+  const std::set<std::string> fourier_train = StageJobIds("fourier-features.yaml", "train");
+  EXPECT_EQ(fourier_train.size(), 6u);
+  EXPECT_EQ(CountShared(fourier_train, arch_train), 3u);
 }
 
 TEST(SweepFileTest, ProbeDemoFileParses) {

@@ -56,11 +56,13 @@ planner::ModelOptions ModelOptionsFrom(const v1::ModelConfig& model,
   options.eqnet.base_kernel = Or<int64_t>(e.base_kernel(), options.eqnet.base_kernel);
   options.eqnet.padding = PaddingFrom(e.padding());
   options.eqnet.positional_encoding = EncodingFrom(e.positional_encoding());
+  options.eqnet.fourier_features = e.fourier_features();
   const v1::UNetConfig& u = model.unet();
   options.unet.model_dim = Or<int64_t>(u.model_dim(), options.unet.model_dim);
   if (u.dim_mults_size() > 0)
     options.unet.dim_mults.assign(u.dim_mults().begin(), u.dim_mults().end());
   options.unet.kernel_size = Or<int64_t>(u.kernel_size(), options.unet.kernel_size);
+  options.unet.fourier_features = u.fourier_features();
   const v1::DiTConfig& d = model.dit();
   options.dit.d_model = Or<int64_t>(d.d_model(), options.dit.d_model);
   options.dit.depth = Or<int64_t>(d.depth(), options.dit.depth);

@@ -124,6 +124,54 @@ TEST_F(ModelsTest, EqNetCircularIsExactlyShiftEquivariant) {
   }
 }
 
+TEST_F(ModelsTest, StateFourierFeaturesAreTheFourierBasisOfEachCoordinate) {
+  const torch::Tensor x = torch::tensor({0.5f, -0.25f}).reshape({1, 1, 2});
+  EXPECT_TRUE(torch::equal(StateFourierFeatures(x, 0), x));
+  const torch::Tensor f = StateFourierFeatures(x, 2).flatten();
+  ASSERT_EQ(f.numel(), 2 * (1 + 2 * 2));
+  // x, then per coordinate (sin πx, cos πx, sin 2πx, cos 2πx).
+  const std::vector<double> expected = {
+      0.5, -0.25, 1.0, 0.0, 0.0, -1.0, -std::sqrt(0.5), std::sqrt(0.5), -1.0, 0.0};
+  for (size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_NEAR(f[static_cast<int64_t>(i)].item<double>(), expected[i], 1e-6) << "entry " << i;
+  }
+}
+
+TEST_F(ModelsTest, EqNetWithFourierFeaturesStaysShiftEquivariantAndWidensOnlyItsFirstConv) {
+  torch::NoGradGuard no_grad;
+  ModelOptions options = SmallEqNet(Padding::kCircular);
+  const int64_t plain = CountParameters(*Make(options, 2, 64));
+  options.eqnet.fourier_features = 4;
+  std::shared_ptr<DenoiserImpl> model = Make(options, 2, 64);
+  // The first conv (k 3, 32 outputs) sees 2 + 2·2·4 = 18 channels instead of 2.
+  EXPECT_EQ(CountParameters(*model) - plain, (18 - 2) * 32 * 3);
+  EXPECT_EQ(model->receptive_field(), 49);
+  const torch::Tensor x = torch::randn({2, 64, 2});
+  const torch::Tensor t = torch::tensor({0.3f, 0.8f});
+  const torch::Tensor y = model->forward(x, t);
+  ASSERT_EQ(y.sizes(), x.sizes());
+  for (int64_t shift : {1, 9}) {
+    const torch::Tensor shifted = model->forward(torch::roll(x, shift, 1), t);
+    EXPECT_LT(MaxAbs(shifted - torch::roll(y, shift, 1)), 1e-5) << "shift " << shift;
+  }
+  options.eqnet.fourier_features = -1;
+  absl::StatusOr<std::shared_ptr<DenoiserImpl>> bad = MakeDenoiser(options, 2, 64);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(std::string(bad.status().message()), HasSubstr("fourier_features -1"));
+}
+
+TEST_F(ModelsTest, UNetWithFourierFeaturesWidensOnlyItsFirstBlock) {
+  torch::NoGradGuard no_grad;
+  ModelOptions options = SmallUNet();
+  const int64_t plain = CountParameters(*Make(options, 2, 64));
+  options.unet.fourier_features = 4;
+  std::shared_ptr<DenoiserImpl> model = Make(options, 2, 64);
+  // 18 input channels instead of 2 into the first block's conv (k 5) and 1×1 skip, 16 outputs.
+  EXPECT_EQ(CountParameters(*model) - plain, (18 - 2) * 16 * (5 + 1));
+  const torch::Tensor x = torch::randn({2, 64, 2});
+  EXPECT_EQ(model->forward(x, torch::tensor({0.3f, 0.8f})).sizes(), x.sizes());
+}
+
 TEST_F(ModelsTest, EqNetReplicateIsShiftEquivariantAwayFromTheEnds) {
   torch::NoGradGuard no_grad;
   std::shared_ptr<DenoiserImpl> model = Make(SmallEqNet(Padding::kReplicate), 2, 64);

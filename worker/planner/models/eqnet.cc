@@ -67,7 +67,7 @@ EqNetImpl::EqNetImpl(const EqNetOptions& options, int64_t state_dim) : options_(
   receptive_field_ = 1;
   for (size_t i = 0; i < kernels.size(); ++i) {
     const bool first = i == 0, last = i + 1 == kernels.size();
-    const int64_t in = first ? state_dim : options.channels;
+    const int64_t in = first ? state_dim * (1 + 2 * options.fourier_features) : options.channels;
     const int64_t out = last ? state_dim : options.channels;
     blocks_.push_back(register_module("block" + std::to_string(i),
                                       EqNetBlock(in, out, kernels[i], e, options.padding, last)));
@@ -77,7 +77,7 @@ EqNetImpl::EqNetImpl(const EqNetOptions& options, int64_t state_dim) : options_(
 
 torch::Tensor EqNetImpl::forward(const torch::Tensor& x, const torch::Tensor& t) {
   const torch::Tensor emb = time_mlp_(t);
-  torch::Tensor h = x.permute({0, 2, 1});
+  torch::Tensor h = StateFourierFeatures(x, options_.fourier_features).permute({0, 2, 1});
   for (size_t i = 0; i < blocks_.size(); ++i) {
     if (i == 1 && options_.positional_encoding != PositionalEncoding::kNone) {
       const int64_t horizon = h.size(2);

@@ -31,6 +31,9 @@ struct EqNetOptions {
   int64_t base_kernel = 3;             // odd; the first block's kernel.
   Padding padding = Padding::kReplicate;
   PositionalEncoding positional_encoding = PositionalEncoding::kNone;
+  // K > 0: the first block also sees sin(πkx), cos(πkx), k = 1..K, of each state coordinate
+  // (StateFourierFeatures); 0 is the paper's network.
+  int64_t fourier_features = 0;
   int64_t time_embedding_dim = 64;      // E, even.
   bool integer_time_embedding = false;  // the reference's defect (SPEC §4).
 };

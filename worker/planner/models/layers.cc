@@ -1,6 +1,17 @@
 #include "worker/planner/models/layers.h"
 
+#include <cmath>
+
 namespace stitchlab::planner {
+
+torch::Tensor StateFourierFeatures(const torch::Tensor& x, int64_t bands) {
+  if (bands == 0) return x;
+  // angle [batch, horizon, D, K] = π·k·x_d; sin and cos interleave per band.
+  torch::Tensor k = torch::arange(1, bands + 1, x.options()) * M_PI;
+  torch::Tensor angle = x.unsqueeze(-1) * k;
+  torch::Tensor waves = torch::stack({angle.sin(), angle.cos()}, -1).flatten(2);
+  return torch::cat({x, waves}, -1);
+}
 
 torch::nn::Conv1d SamePaddedConv1d(int64_t in, int64_t out, int64_t kernel, Padding padding) {
   auto options = torch::nn::Conv1dOptions(in, out, kernel).stride(1).padding((kernel - 1) / 2);

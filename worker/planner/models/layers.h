@@ -25,6 +25,11 @@ torch::Tensor Mish(const torch::Tensor& x);
 // tensor when it already is): normalisations and activations stay float32.
 inline torch::Tensor Float32(const torch::Tensor& x) { return x.to(torch::kFloat32); }
 
+// x [batch, horizon, D] → [batch, horizon, D·(1 + 2K)]: x, then for each coordinate d the
+// pairs sin(πk·x_d), cos(πk·x_d) for k = 1..K (a Fourier basis on the normalised range [-1, 1]).
+// Pointwise in time, so it commutes with time shifts. K = 0 returns x.
+torch::Tensor StateFourierFeatures(const torch::Tensor& x, int64_t bands);
+
 // LayerNorm across channels at each time step of x [batch, channels, horizon] (biased variance,
 // eps inside the square root), with a per-channel gain (init 1) and bias (init 0): the released
 // Eq-Net's LayerNorm. Stateless in forward; one thread at a time, as any module.

@@ -28,6 +28,9 @@ absl::Status CheckEqNet(const EqNetOptions& o, int64_t horizon) {
   if (o.base_kernel <= 0 || o.base_kernel % 2 == 0) {
     return Invalid(absl::StrCat("eqnet: base_kernel ", o.base_kernel, " must be odd and > 0"));
   }
+  if (o.fourier_features < 0) {
+    return Invalid(absl::StrCat("eqnet: fourier_features ", o.fourier_features, " must be >= 0"));
+  }
   const std::vector<int64_t> kernels = EqNetKernels(o);
   const int64_t pad = (*std::max_element(kernels.begin(), kernels.end()) - 1) / 2;
   if (o.padding == Padding::kCircular && horizon < pad) {
@@ -45,6 +48,9 @@ absl::Status CheckUNet(const UNetOptions& o, int64_t horizon) {
   if (o.dim_mults.empty()) return Invalid("unet: dim_mults must not be empty");
   for (int64_t m : o.dim_mults) {
     if (m <= 0) return Invalid(absl::StrCat("unet: dim_mults entry ", m, " must be > 0"));
+  }
+  if (o.fourier_features < 0) {
+    return Invalid(absl::StrCat("unet: fourier_features ", o.fourier_features, " must be >= 0"));
   }
   if (o.kernel_size <= 0 || o.kernel_size % 2 == 0) {
     return Invalid(absl::StrCat("unet: kernel_size ", o.kernel_size, " must be odd and > 0"));

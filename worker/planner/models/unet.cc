@@ -46,7 +46,7 @@ UNetImpl::UNetImpl(const UNetOptions& options, int64_t state_dim) : options_(opt
   const int64_t md = options.model_dim, k = options.kernel_size;
   time_first_ = register_module("time_first", nn::Linear(options.time_embedding_dim, 4 * md));
   time_second_ = register_module("time_second", nn::Linear(4 * md, md));
-  std::vector<int64_t> dims = {state_dim};
+  std::vector<int64_t> dims = {state_dim * (1 + 2 * options.fourier_features)};
   for (int64_t m : options.dim_mults) dims.push_back(md * m);
   const size_t levels = options.dim_mults.size();
   auto add_block = [&](std::vector<UNetResidualBlock>& to, const std::string& name, int64_t in,
@@ -81,7 +81,7 @@ torch::Tensor UNetImpl::forward(const torch::Tensor& x, const torch::Tensor& t) 
   torch::Tensor emb =
       SinusoidalEmbedding(t, options_.time_embedding_dim, options_.integer_time_embedding);
   emb = Float32(time_second_(Mish(time_first_(emb))));
-  torch::Tensor h = x.permute({0, 2, 1});
+  torch::Tensor h = StateFourierFeatures(x, options_.fourier_features).permute({0, 2, 1});
   std::vector<torch::Tensor> skips;
   for (size_t level = 0; level < options_.dim_mults.size(); ++level) {
     h = down_blocks_[2 * level](h, emb);

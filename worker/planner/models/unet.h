@@ -14,6 +14,7 @@ struct UNetOptions {
   // is the cumulative-product notation of the same (1, 2, 4, 8)).
   std::vector<int64_t> dim_mults = {1, 2, 4, 8};
   int64_t kernel_size = 5;              // odd; of every residual block's convolutions.
+  int64_t fourier_features = 0;         // K > 0: the input also carries StateFourierFeatures(x, K).
   int64_t time_embedding_dim = 64;      // E of the sinusoidal embedding, even.
   bool integer_time_embedding = false;  // the reference's defect (SPEC §4).
 };

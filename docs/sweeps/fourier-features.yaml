@@ -1,0 +1,46 @@
+# Fourier state features for Eq-Net (beyond the paper; docs/calibration.md, docs/reproduction.md).
+# The plain Eq-Net of arch-compare-maze.yaml sees raw (x, y) and has to build the maze's
+# periodic corridor grid out of linear maps and Mish; at CPU scale its plans follow corridors
+# but die turning a little past an intersection. `fourier_features: K` also feeds it
+# sin(πkx), cos(πkx), k = 1..K, of each normalised coordinate (k = 5 has the grid's period).
+# The map is pointwise in time, so the network stays shift-equivariant and its receptive
+# field is unchanged (49 of the 64-state plan); it adds (2·2K)·C·3 weights to the first conv.
+#
+# CPU-scale default: the comparison's Eq-Net (64 ch, 6 hidden blocks, KER 4) with K = 0 and
+# K = 8, everything else as in arch-compare-maze.yaml, so the K = 0 trials are that file's
+# Eq-Net train, sample and analyze jobs. A 10,000-step train job takes about 35 minutes on one
+# core either way; the 3 new ones run in about 1.2 hours on two workers of one thread each.
+# Trials: 2 feature settings × 3 training seeds = 6 (3 shared with arch-compare-maze.yaml).
+#
+# Paper scale: as in arch-compare-maze.yaml (Eq-Net {channels: 256, depth: 15,
+#   kernel_expansion_rate: 10}, 500,000 steps of batch 256, 500 sampling steps).
+name: fourier-features
+stages:
+  collect:
+    kind: collect
+    task: {kind: maze, maze: {size: 5}}
+    count: 50
+    seed: 0
+  train:
+    kind: train
+    after: collect
+    model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
+    diffusion: {form: continuous, prediction: noise}
+    train: {steps: 10000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
+            horizon: 64, skip: 8}
+  sample:
+    kind: sample
+    after: train
+    count: 200
+    steps: 100
+    temperature: 0.5
+  analyze:
+    kind: analyze
+    after: train
+    receptive_field: true
+    shift_equivariance: true
+    samples: 16
+    steps: 50
+parameters:
+  train.model.eqnet.fourier_features: {values: [0, 8]}
+  train.train.seed: {values: [0, 1, 2]}
