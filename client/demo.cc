@@ -101,9 +101,10 @@ int RunDemo(const DemoOptions& options) {
       std::printf(
           "\nAt this budget the U-Net is grounded and memorizes its training paths, and\n"
           "the Eq-Net is not yet grounded (its plans cross blocks): the paper's effect\n"
-          "needs longer training. docs/reproduction.md names the sweep for it\n"
-          "(docs/sweeps/arch-compare-maze.yaml), its compute, and the configurations\n"
-          "measured so far.\n");
+          "needs longer training. docs/reproduction.md names the sweeps for it, with\n"
+          "their compute: docs/sweeps/arch-compare-maze.yaml (10,000 steps) and\n"
+          "docs/sweeps/fourier-features.yaml, whose Eq-Net with Fourier state features\n"
+          "composes at that budget (three seeds: 44 % of plans novel and complete).\n");
     }
   } else {
     listed = ReportError(run.status());

@@ -7,10 +7,14 @@
 # field is unchanged (49 of the 64-state plan); it adds (2·2K)·C·3 weights to the first conv.
 #
 # CPU-scale default: the comparison's Eq-Net (64 ch, 6 hidden blocks, KER 4) with K = 0 and
-# K = 8, everything else as in arch-compare-maze.yaml, so the K = 0 trials are that file's
-# Eq-Net train, sample and analyze jobs. A 10,000-step train job takes about 35 minutes on one
-# core either way; the 3 new ones run in about 1.2 hours on two workers of one thread each.
-# Trials: 2 feature settings × 3 training seeds = 6 (3 shared with arch-compare-maze.yaml).
+# K = 8, and as the control the comparison's U-Net with K = 8 (do the features alone make a
+# network compose?); everything else as in arch-compare-maze.yaml except the sampler, which
+# takes the paper's 500 DDPM steps (100 in the other Maze files), so the K = 0 trials are that
+# file's Eq-Net train and analyze jobs, and sampling-steps.yaml's 500-step sample jobs. A
+# 10,000-step train job takes about 35 minutes on one core for the Eq-Net and 25 for the U-Net,
+# a 500-step sample job about 3; the 6 new trials run in about 2.5 hours on two workers of one
+# thread each.
+# Trials: 3 models × 3 training seeds = 9 (3 shared with arch-compare-maze.yaml).
 #
 # Paper scale: as in arch-compare-maze.yaml (Eq-Net {channels: 256, depth: 15,
 #   kernel_expansion_rate: 10}, 500,000 steps of batch 256, 500 sampling steps).
@@ -32,7 +36,7 @@ stages:
     kind: sample
     after: train
     count: 200
-    steps: 100
+    steps: 500
     temperature: 0.5
   analyze:
     kind: analyze
@@ -41,6 +45,11 @@ stages:
     shift_equivariance: true
     samples: 16
     steps: 50
+zip:
+  - train.model:
+      - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
+      - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4,
+                                      fourier_features: 8}}
+      - {architecture: unet, unet: {model_dim: 16, fourier_features: 8}}
 parameters:
-  train.model.eqnet.fourier_features: {values: [0, 8]}
   train.train.seed: {values: [0, 1, 2]}

@@ -686,7 +686,7 @@ TEST(SweepFileTest, MazeStudyFilesShareTheirTrainAndAnalyzeJobs) {
   }
   // K = 0 of the Fourier-feature file is the comparison's plain Eq-Net (3 seeds).
   const std::set<std::string> fourier_train = StageJobIds("fourier-features.yaml", "train");
-  EXPECT_EQ(fourier_train.size(), 6u);
+  EXPECT_EQ(fourier_train.size(), 9u);
   EXPECT_EQ(CountShared(fourier_train, arch_train), 3u);
 }
 
