@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <regex>
+#include <set>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "proto/rpc_client.h"
+#include "yaml-cpp/yaml.h"
 
 namespace stitchlab::client {
 
@@ -58,6 +60,64 @@ std::string GroupLabel(const std::map<std::string, std::string>& params,
     }
   }
   return parts.empty() ? "default" : absl::StrJoin(parts, ", ");
+}
+
+namespace {
+
+// "leaf path" → scalar for every scalar under a parameter value that parses as a YAML map
+// ("{architecture: eqnet, eqnet: {channels: 64}}" → eqnet.channels = 64, ...).
+void CollectLeaves(const YAML::Node& node, const std::string& path,
+                   std::map<std::string, std::string>& leaves) {
+  if (node.IsMap()) {
+    for (const auto& entry : node) {
+      const std::string key = entry.first.as<std::string>();
+      CollectLeaves(entry.second, path.empty() ? key : absl::StrCat(path, ".", key), leaves);
+    }
+  } else if (node.IsScalar()) {
+    leaves[path] = node.as<std::string>();
+  }
+}
+
+std::map<std::string, std::string> MapLeaves(const std::map<std::string, std::string>& params) {
+  std::map<std::string, std::string> leaves;
+  for (const auto& [key, value] : params) {
+    try {
+      const YAML::Node node = YAML::Load(value);
+      if (node.IsMap()) CollectLeaves(node, key, leaves);
+    } catch (const YAML::Exception&) {
+      // Not YAML: a plain value, which GroupLabel already shows.
+    }
+  }
+  return leaves;
+}
+
+}  // namespace
+
+void DistinguishGroupLabels(std::vector<TrialGroup>& groups) {
+  std::map<std::string, std::vector<TrialGroup*>> by_label;
+  for (TrialGroup& group : groups) by_label[group.label].push_back(&group);
+  for (auto& [label, same] : by_label) {
+    if (same.size() < 2) continue;
+    std::vector<std::map<std::string, std::string>> leaves;
+    std::set<std::string> keys;
+    for (const TrialGroup* group : same) {
+      leaves.push_back(MapLeaves(group->params));
+      for (const auto& [key, value] : leaves.back()) keys.insert(key);
+    }
+    for (size_t i = 0; i < same.size(); ++i) {
+      for (const std::string& key : keys) {
+        const auto mine = leaves[i].find(key);
+        if (mine == leaves[i].end()) continue;
+        const bool differs = std::any_of(leaves.begin(), leaves.end(), [&](const auto& other) {
+          const auto it = other.find(key);
+          return it == other.end() || it->second != mine->second;
+        });
+        if (!differs) continue;
+        const std::vector<std::string> path = absl::StrSplit(key, '.');
+        absl::StrAppend(&same[i]->label, ", ", path.back(), "=", mine->second);
+      }
+    }
+  }
 }
 
 absl::StatusOr<SweepRun> LoadSweepRun(const CliContext& cli, const std::string& sweep) {
@@ -111,6 +171,7 @@ absl::StatusOr<SweepRun> LoadSweepRun(const CliContext& cli, const std::string& 
     group->trials.push_back(std::move(trial));
     ++run.trials;
   }
+  DistinguishGroupLabels(run.groups);
   return run;
 }
 

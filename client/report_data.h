@@ -52,6 +52,11 @@ bool IsSeedParameter(const std::string& key);
 // it changes when a job runs, not what it computes, so it neither forms groups nor labels them.
 bool IsSchedulingParameter(const std::string& key);
 
+// Groups whose labels collide (two Eq-Nets that differ only inside their model map) get the
+// leaves that tell them apart appended: "eqnet" and "eqnet, fourier_features=8". Values that
+// are flow maps are compared leaf by leaf; a leaf absent from a group is left out of its label.
+void DistinguishGroupLabels(std::vector<TrialGroup>& groups);
+
 // A short label for a set of parameters: an architecture inside a model map stands for the
 // map ("{architecture: eqnet, eqnet: {...}}" → "eqnet"), other values read "leaf=value";
 // `skip` names keys to leave out. "default" when nothing is left.
