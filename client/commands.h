@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "client/cli_context.h"
 
@@ -9,7 +10,7 @@ namespace stitchlab::client {
 // Each verb returns the process exit code: 0 on success, 1 on error (printed to stderr),
 // and for watch, 3 when the sweep ended with failed or cancelled jobs.
 int SweepSubmit(const CliContext& cli, const std::string& file, bool watch);
-int SweepValidate(const CliContext& cli, const std::string& file);
+int SweepValidate(const CliContext& cli, const std::vector<std::string>& files);
 int SweepList(const CliContext& cli, int limit);
 int SweepStatus(const CliContext& cli, const std::string& sweep);
 int SweepWatch(const CliContext& cli, const std::string& sweep);

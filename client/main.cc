@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   int code = 0;
 
+  std::vector<std::string> files;
   std::string file, sweep, job, state, filter, order_by, digest, out, key;
   int limit = 0;
   bool watch = false;
@@ -41,10 +42,12 @@ int main(int argc, char** argv) {
   submit->add_option("FILE", file)->required()->check(CLI::ExistingFile);
   submit->add_flag("--watch", watch, "follow progress until the sweep ends");
   submit->callback([&] { code = SweepSubmit(cli, file, watch); });
-  auto* validate =
-      sweep_cmd->add_subcommand("validate", "print the expanded trials; submit nothing");
-  validate->add_option("FILE", file)->required()->check(CLI::ExistingFile);
-  validate->callback([&] { code = SweepValidate(cli, file); });
+  auto* validate = sweep_cmd->add_subcommand(
+      "validate", "print the expanded trials and their jobs; submit nothing");
+  validate->add_option("FILE", files, "one or more sweep files")
+      ->required()
+      ->check(CLI::ExistingFile);
+  validate->callback([&] { code = SweepValidate(cli, files); });
   auto* list = sweep_cmd->add_subcommand("list", "the newest sweeps");
   list->add_option("--limit", limit, "how many")->check(CLI::NonNegativeNumber);
   list->callback([&] { code = SweepList(cli, limit); });

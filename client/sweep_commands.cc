@@ -1,6 +1,9 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "client/commands.h"
@@ -30,30 +33,47 @@ std::string Counts(const v1::SweepCounts& c) {
 
 }  // namespace
 
-int SweepValidate(const CliContext& cli, const std::string& file) {
-  absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(file);
-  if (!spec.ok()) return ReportError(spec.status());
+int SweepValidate(const CliContext& cli, const std::vector<std::string>& files) {
+  std::vector<v1::SweepSpec> specs;
+  for (const std::string& file : files) {
+    absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(file);
+    if (!spec.ok()) return ReportError(spec.status());
+    specs.push_back(*std::move(spec));
+  }
+  // Several files: one JSON object per line, in the order given.
   if (cli.format == "json") {
-    std::printf("%s\n", ToJson(*spec).c_str());
+    for (const v1::SweepSpec& spec : specs) std::printf("%s\n", ToJson(spec).c_str());
     return 0;
   }
-  std::printf("%s", DescribeTrials(*spec).c_str());
-  std::printf("%s: valid, %d trials\n", file.c_str(), spec->trials_size());
+  int trials = 0;
+  for (size_t i = 0; i < specs.size(); ++i) {
+    std::printf("%s", DescribeTrials(specs[i]).c_str());
+    std::printf("%s: valid, %d trials\n", files[i].c_str(), specs[i].trials_size());
+    trials += specs[i].trials_size();
+  }
+  if (specs.size() > 1) {
+    std::printf("%zu files together: %d trials, %s\n", specs.size(), trials,
+                DescribeDistinctJobs(specs).c_str());
+  }
   if (cli.channel.address.empty()) return 0;
   // With a coordinator at hand, also say how much of the work is stored already.
   auto stub = cli.Stub();
   if (!stub.ok()) return ReportError(stub.status());
-  grpc::ClientContext context;
-  cli.Prepare(&context);
-  v1::ValidateSweepRequest request;
-  *request.mutable_spec() = *std::move(spec);
-  v1::ValidateSweepResponse response;
-  if (absl::Status s = FromGrpc((*stub)->ValidateSweep(&context, request, &response)); !s.ok()) {
-    return ReportError(s);
+  for (size_t i = 0; i < specs.size(); ++i) {
+    grpc::ClientContext context;
+    cli.Prepare(&context);
+    v1::ValidateSweepRequest request;
+    *request.mutable_spec() = std::move(specs[i]);
+    v1::ValidateSweepResponse response;
+    if (absl::Status s = FromGrpc((*stub)->ValidateSweep(&context, request, &response)); !s.ok()) {
+      return ReportError(s);
+    }
+    std::printf(
+        "coordinator %s: %s: %d distinct jobs, %d of them stored already (reused on "
+        "submit)\n",
+        cli.channel.address.c_str(), files[i].c_str(), response.distinct_jobs(),
+        response.jobs_already_stored());
   }
-  std::printf("coordinator %s: %d distinct jobs, %d of them stored already (reused on submit)\n",
-              cli.channel.address.c_str(), response.distinct_jobs(),
-              response.jobs_already_stored());
   return 0;
 }
 

@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
@@ -20,6 +22,7 @@
 #include "client/sweep_stages.h"
 #include "client/yaml_to_proto.h"
 #include "common/status_macros.h"
+#include "proto/job_key.h"
 #include "proto/names.h"
 #include "proto/spec_validator.h"
 #include "yaml-cpp/yaml.h"
@@ -180,17 +183,40 @@ std::string DescribeTrials(const v1::SweepSpec& spec) {
     if (params.empty()) absl::StrAppend(&out, "  (no parameters)");
     for (const auto& [key, value] : params) absl::StrAppend(&out, "  ", key, "=", value);
     out += '\n';
-    for (const v1::StageSpec& stage : trial.stages()) {
+    for (const StageJob& job : TrialJobs(trial)) {
+      const v1::StageSpec& stage = *job.stage;
       absl::StrAppend(&out, "  ", stage.name(), " (", KindName(KindOf(stage.spec())), ")");
       if (stage.depends_on_size() > 0) {
         absl::StrAppend(&out, " after ", absl::StrJoin(stage.depends_on(), ", "));
       }
       if (stage.priority() != 0) absl::StrAppend(&out, " priority ", stage.priority());
       if (stage.max_attempts() != 0) absl::StrAppend(&out, " max_attempts ", stage.max_attempts());
-      out += '\n';
+      absl::StrAppend(&out, "  job ", job.id, "\n");
     }
   }
+  absl::StrAppend(&out, DescribeDistinctJobs({spec}), "\n");
   return out;
+}
+
+std::string DescribeDistinctJobs(const std::vector<v1::SweepSpec>& specs) {
+  std::set<std::string> seen;
+  std::vector<std::pair<std::string, int>> per_kind;  // in order of first appearance
+  for (const v1::SweepSpec& spec : specs) {
+    for (const v1::TrialSpec& trial : spec.trials()) {
+      for (const StageJob& job : TrialJobs(trial)) {
+        if (!seen.insert(job.id).second) continue;
+        const std::string kind = KindName(KindOf(job.stage->spec()));
+        auto it = std::find_if(per_kind.begin(), per_kind.end(),
+                               [&](const auto& entry) { return entry.first == kind; });
+        if (it == per_kind.end()) it = per_kind.insert(per_kind.end(), {kind, 0});
+        ++it->second;
+      }
+    }
+  }
+  std::vector<std::string> parts;
+  for (const auto& [kind, count] : per_kind) parts.push_back(absl::StrCat(count, " ", kind));
+  return absl::StrCat(seen.size(), seen.size() == 1 ? " distinct job: " : " distinct jobs: ",
+                      absl::StrJoin(parts, ", "));
 }
 
 }  // namespace stitchlab

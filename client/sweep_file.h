@@ -4,6 +4,7 @@
 // shape of W&B sweeps and Hydra multirun. docs/sweep-files.md describes the format.
 
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "stitchlab/v1/sweep.pb.h"
@@ -20,7 +21,12 @@ absl::StatusOr<v1::SweepSpec> ParseSweepFile(const std::string& path);
 absl::StatusOr<v1::SweepSpec> ParseSweepText(const std::string& text, const std::string& origin);
 
 // A human-readable listing of the expanded trials, one block per trial: its index and params,
-// then its stages with their kinds and dependencies (for `stitchlab sweep validate`).
+// then its stages with their kinds, dependencies and job ids, and last the distinct jobs (for
+// `stitchlab sweep validate`).
 std::string DescribeTrials(const v1::SweepSpec& spec);
+
+// "N distinct jobs: A collect, B train, ..." over all trials of all `specs`: the work they ask
+// for once identical stages are one job (proto/job_key.h), kinds in order of first appearance.
+std::string DescribeDistinctJobs(const std::vector<v1::SweepSpec>& specs);
 
 }  // namespace stitchlab

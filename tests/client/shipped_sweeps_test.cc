@@ -77,7 +77,7 @@ TEST(SweepFileTest, EveryShippedSweepFileParses) {
           << entry.path() << " trial " << trial.index();
     }
   }
-  EXPECT_GE(files, 13);
+  EXPECT_GE(files, 15);
 }
 
 // The ids of the jobs of one stage over all trials of a shipped sweep file.
@@ -124,6 +124,13 @@ TEST(SweepFileTest, MazeStudyFilesShareTheirTrainAndAnalyzeJobs) {
   const std::set<std::string> fourier_train = StageJobIds("fourier-features.yaml", "train");
   EXPECT_EQ(fourier_train.size(), 9u);
   EXPECT_EQ(CountShared(fourier_train, arch_train), 3u);
+  // The 10,000-step trials of the training-budget file are the Fourier file's Eq-Net + K = 8.
+  const std::set<std::string> steps_train = StageJobIds("training-steps.yaml", "train");
+  EXPECT_EQ(steps_train.size(), 6u);
+  EXPECT_EQ(CountShared(steps_train, fourier_train), 3u);
+  EXPECT_EQ(CountShared(StageJobIds("training-steps.yaml", "sample"),
+                        StageJobIds("fourier-features.yaml", "sample")),
+            3u);
 }
 
 TEST(SweepFileTest, ProbeDemoFileParses) {

@@ -2,12 +2,14 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
+#include "proto/job_key.h"
 
 namespace stitchlab {
 namespace {
@@ -349,23 +351,58 @@ parameters:
   EXPECT_EQ(StageOf(spec.trials(0), "collect").max_attempts(), 0);
 }
 
-TEST(SweepFileTest, DescribeTrialsListsParamsAndStages) {
+TEST(SweepFileTest, DescribeTrialsListsParamsStagesJobsAndDistinctJobs) {
   const v1::SweepSpec spec = Parse(std::string(kPipeline) + R"(parameters:
   collect.seed: {values: [0, 1]}
   train.model.architecture: {values: [unet]}
 )");
+  std::vector<std::string> ids;
+  for (const v1::TrialSpec& trial : spec.trials()) {
+    for (const StageJob& job : TrialJobs(trial)) ids.push_back(job.id);
+  }
+  ASSERT_EQ(ids.size(), 6u);
   EXPECT_EQ(DescribeTrials(spec),
-            "sweep t: 2 trials\n"
-            "trial 0  collect.seed=0  train.model.architecture=unet\n"
-            "  collect (collect)\n"
-            "  train (train) after collect\n"
-            "  sample (sample) after train\n"
-            "trial 1  collect.seed=1  train.model.architecture=unet\n"
-            "  collect (collect)\n"
-            "  train (train) after collect\n"
-            "  sample (sample) after train\n");
-  EXPECT_EQ(DescribeTrials(Parse("name: p\nstages:\n  p: {kind: probe, priority: 3}\n")),
-            "sweep p: 1 trial\ntrial 0  (no parameters)\n  p (probe) priority 3\n");
+            absl::StrCat("sweep t: 2 trials\n"
+                         "trial 0  collect.seed=0  train.model.architecture=unet\n"
+                         "  collect (collect)  job ",
+                         ids[0],
+                         "\n"
+                         "  train (train) after collect  job ",
+                         ids[1],
+                         "\n"
+                         "  sample (sample) after train  job ",
+                         ids[2],
+                         "\n"
+                         "trial 1  collect.seed=1  train.model.architecture=unet\n"
+                         "  collect (collect)  job ",
+                         ids[3],
+                         "\n"
+                         "  train (train) after collect  job ",
+                         ids[4],
+                         "\n"
+                         "  sample (sample) after train  job ",
+                         ids[5],
+                         "\n"
+                         "6 distinct jobs: 2 collect, 2 train, 2 sample\n"));
+  const v1::SweepSpec probe = Parse("name: p\nstages:\n  p: {kind: probe, priority: 3}\n");
+  EXPECT_EQ(DescribeTrials(probe),
+            absl::StrCat("sweep p: 1 trial\ntrial 0  (no parameters)\n  p (probe) priority 3  job ",
+                         TrialJobs(probe.trials(0))[0].id, "\n1 distinct job: 1 probe\n"));
+}
+
+// Trials that ask for the same work share its job, within a file and across files.
+TEST(SweepFileTest, DistinctJobsCountSharedWorkOnce) {
+  // Two seeds of train over one dataset: one collect job, two of each other stage.
+  const v1::SweepSpec seeds = Parse(std::string(kPipeline) + R"(parameters:
+  train.train.seed: {values: [0, 1]}
+)");
+  EXPECT_EQ(DescribeDistinctJobs({seeds}), "5 distinct jobs: 1 collect, 2 train, 2 sample");
+  // A second file with seed 1 and 2: seed 1's three jobs and the dataset are already counted.
+  const v1::SweepSpec more = Parse(std::string(kPipeline) + R"(parameters:
+  train.train.seed: {values: [1, 2]}
+)");
+  EXPECT_EQ(DescribeDistinctJobs({seeds, more}), "7 distinct jobs: 1 collect, 3 train, 3 sample");
+  EXPECT_EQ(DescribeDistinctJobs({}), "0 distinct jobs: ");
 }
 
 // Errors: each names the file, the line and column, and the field.

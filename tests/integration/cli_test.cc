@@ -83,6 +83,33 @@ TEST_F(CliTest, SubmitWatchResultsAndBlobDownload) {
   EXPECT_EQ(Sha256Hex(bytes), digest);
 }
 
+// Validating several files lists every stage's job and counts the work once, across files and
+// against what the coordinator already stores.
+TEST_F(CliTest, ValidateCountsJobsSharedAcrossFilesAndStoredAlready) {
+  std::string out;
+  const std::string first = Write("first.yaml", kSweep);  // probe seeds 1-4
+  const std::string second = Write("second.yaml", R"(name: second
+stages:
+  probe: {kind: probe, sleep_seconds: 0.05, blob_bytes: 100}
+parameters:
+  probe.seed: {values: [3, 4, 5]}
+)");
+  ASSERT_EQ(cluster_.RunCli({"sweep", "submit", first, "--watch"}, &out), 0) << out;
+  ASSERT_EQ(cluster_.RunCli({"sweep", "validate", first, second}, &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("4 distinct jobs: 4 probe\n"));
+  EXPECT_THAT(out, HasSubstr("3 distinct jobs: 3 probe\n"));
+  EXPECT_THAT(out, HasSubstr("2 files together: 7 trials, 5 distinct jobs: 5 probe\n"));
+  EXPECT_THAT(out, HasSubstr("first.yaml: 4 distinct jobs, 4 of them stored already"));
+  EXPECT_THAT(out, HasSubstr("second.yaml: 3 distinct jobs, 2 of them stored already"));
+  // The job ids listed are the coordinator's.
+  ASSERT_EQ(cluster_.RunCli({"--format", "csv", "results", "cli"}, &out), 0);
+  std::vector<std::string> lines = absl::StrSplit(out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 5u) << out;
+  const std::string id = lines[1].substr(lines[1].find(",probe,") + 7, 16);
+  ASSERT_EQ(cluster_.RunCli({"sweep", "validate", first}, &out), 0);
+  EXPECT_THAT(out, HasSubstr("  job " + id + "\n"));
+}
+
 TEST_F(CliTest, BadInputGetsClearErrorsAndExitCodes) {
   std::string out;
   const std::string bad = Write("bad.yaml", "name: bad\nstages:\n  p: {kind: probe, steps: -3}\n");

@@ -18,6 +18,13 @@ absl::Status CheckTimeEmbedding(const char* model, int64_t e) {
   return absl::OkStatus();
 }
 
+absl::Status CheckFourierFeatures(const char* model, int64_t k) {
+  if (k < 0) {
+    return Invalid(absl::StrCat(model, ": fourier_features ", k, " must be >= 0"));
+  }
+  return absl::OkStatus();
+}
+
 absl::Status CheckEqNet(const EqNetOptions& o, int64_t horizon) {
   if (o.channels <= 0) return Invalid(absl::StrCat("eqnet: channels ", o.channels, " must be > 0"));
   if (o.depth < 0) return Invalid(absl::StrCat("eqnet: depth ", o.depth, " must be >= 0"));
@@ -28,9 +35,7 @@ absl::Status CheckEqNet(const EqNetOptions& o, int64_t horizon) {
   if (o.base_kernel <= 0 || o.base_kernel % 2 == 0) {
     return Invalid(absl::StrCat("eqnet: base_kernel ", o.base_kernel, " must be odd and > 0"));
   }
-  if (o.fourier_features < 0) {
-    return Invalid(absl::StrCat("eqnet: fourier_features ", o.fourier_features, " must be >= 0"));
-  }
+  if (absl::Status s = CheckFourierFeatures("eqnet", o.fourier_features); !s.ok()) return s;
   const std::vector<int64_t> kernels = EqNetKernels(o);
   const int64_t pad = (*std::max_element(kernels.begin(), kernels.end()) - 1) / 2;
   if (o.padding == Padding::kCircular && horizon < pad) {
@@ -49,9 +54,7 @@ absl::Status CheckUNet(const UNetOptions& o, int64_t horizon) {
   for (int64_t m : o.dim_mults) {
     if (m <= 0) return Invalid(absl::StrCat("unet: dim_mults entry ", m, " must be > 0"));
   }
-  if (o.fourier_features < 0) {
-    return Invalid(absl::StrCat("unet: fourier_features ", o.fourier_features, " must be >= 0"));
-  }
+  if (absl::Status s = CheckFourierFeatures("unet", o.fourier_features); !s.ok()) return s;
   if (o.kernel_size <= 0 || o.kernel_size % 2 == 0) {
     return Invalid(absl::StrCat("unet: kernel_size ", o.kernel_size, " must be odd and > 0"));
   }
