@@ -104,7 +104,9 @@ int RunDemo(const DemoOptions& options) {
           "needs longer training. docs/reproduction.md names the sweeps for it, with\n"
           "their compute: docs/sweeps/arch-compare-maze.yaml (10,000 steps) and\n"
           "docs/sweeps/fourier-features.yaml, whose Eq-Net with Fourier state features\n"
-          "composes at that budget (three seeds: 44 % of plans novel and complete).\n");
+          "composes at that budget (three seeds: 44 % of plans novel and complete), and\n"
+          "docs/sweeps/training-steps.yaml, which trains it 20,000 steps (71 minutes of\n"
+          "one core per seed): 94 % of its plans complete, 62 % novel and complete.\n");
     }
   } else {
     listed = ReportError(run.status());

@@ -1,13 +1,15 @@
 # Training budget of the Eq-Net with Fourier state features (beyond the paper;
-# docs/reproduction.md, "Fourier state features").
+# docs/reproduction.md, "Training budget").
 # At 10,000 steps (fourier-features.yaml) the Eq-Net + Fourier K = 8 composes (43.7 % novel and
 # complete over three seeds at 500 DDPM steps) but stays short of the issue's target of 50 % with
 # completion of at least 90 %: a fifth of its plans still die cutting a corner into a block, and
 # its training loss is still falling when the cosine schedule ends. This file trains the same
 # model for 10,000 and 20,000 steps (the schedule stretches with the steps), everything else as
 # in fourier-features.yaml, so the 10,000-step trials are that file's jobs.
-# A 20,000-step train job takes 70-90 minutes on one core, a 500-step sample job about 3; the
-# three new trials run in about 3 hours on two workers of one thread each.
+# Measured: at 20,000 steps 94 % of the plans complete and 62 % are novel and complete (seeds 0
+# and 1), the issue's target. A 20,000-step train job took 71 minutes on one core (4.7 steps/s
+# beside another job), a 500-step sample job about 3; the three new trials run in about 2.5 hours
+# on two workers of one thread each.
 # Trials: 2 budgets × 3 training seeds = 6 (3 shared with fourier-features.yaml).
 #
 # Paper scale: 500,000 steps of batch 256 (arch-compare-maze.yaml's header), 100 times the
