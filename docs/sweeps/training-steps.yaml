@@ -6,8 +6,8 @@
 # its training loss is still falling when the cosine schedule ends. This file trains the same
 # model for 10,000 and 20,000 steps (the schedule stretches with the steps), everything else as
 # in fourier-features.yaml, so the 10,000-step trials are that file's jobs.
-# Measured: at 20,000 steps 94 % of the plans complete and 62 % are novel and complete (seeds 0
-# and 1), the issue's target. A 20,000-step train job took 71 minutes on one core (4.7 steps/s
+# Measured: at 20,000 steps 94 % of the plans complete and 62 % are novel and complete (three
+# seeds), the issue's target. A 20,000-step train job took 71 minutes on one core (4.7 steps/s
 # beside another job), a 500-step sample job about 3; the three new trials run in about 2.5 hours
 # on two workers of one thread each.
 # Trials: 2 budgets × 3 training seeds = 6 (3 shared with fourier-features.yaml).
