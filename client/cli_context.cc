@@ -7,7 +7,7 @@
 
 namespace stitchlab::client {
 
-absl::StatusOr<std::unique_ptr<v1::UserService::Stub>> CliContext::Stub() const {
+absl::StatusOr<std::unique_ptr<UserStub>> CliContext::Stub() const {
   if (channel.token.empty()) {
     return absl::InvalidArgumentError("token: required (--token or STITCHLAB_TOKEN)");
   }

@@ -39,12 +39,8 @@ int JobsList(const CliContext& cli, const std::string& sweep, const std::string&
     }
     request.set_state(static_cast<v1::JobState>(*parsed));
   }
-  auto stub = cli.Stub();
-  if (!stub.ok()) return ReportError(stub.status());
-  grpc::ClientContext context;
-  cli.Prepare(&context);
   v1::ListJobsResponse response;
-  if (absl::Status s = FromGrpc((*stub)->ListJobs(&context, request, &response)); !s.ok()) {
+  if (absl::Status s = cli.Call(&UserStub::ListJobs, request, &response); !s.ok()) {
     return ReportError(s);
   }
   Table table({"id", "kind", "state", "attempt", "worker", "progress", "updated", "error"});
@@ -59,14 +55,10 @@ int JobsList(const CliContext& cli, const std::string& sweep, const std::string&
 }
 
 int JobsDescribe(const CliContext& cli, const std::string& job_id) {
-  auto stub = cli.Stub();
-  if (!stub.ok()) return ReportError(stub.status());
-  grpc::ClientContext context;
-  cli.Prepare(&context);
   v1::DescribeJobRequest request;
   request.set_job_id(job_id);
   v1::DescribeJobResponse response;
-  if (absl::Status s = FromGrpc((*stub)->DescribeJob(&context, request, &response)); !s.ok()) {
+  if (absl::Status s = cli.Call(&UserStub::DescribeJob, request, &response); !s.ok()) {
     return ReportError(s);
   }
   google::protobuf::util::JsonPrintOptions json;
@@ -106,14 +98,10 @@ int JobsDescribe(const CliContext& cli, const std::string& job_id) {
 }
 
 int JobsRetry(const CliContext& cli, const std::string& job_id) {
-  auto stub = cli.Stub();
-  if (!stub.ok()) return ReportError(stub.status());
-  grpc::ClientContext context;
-  cli.Prepare(&context);
   v1::RetryJobRequest request;
   request.set_job_id(job_id);
   v1::RetryJobResponse response;
-  if (absl::Status s = FromGrpc((*stub)->RetryJob(&context, request, &response)); !s.ok()) {
+  if (absl::Status s = cli.Call(&UserStub::RetryJob, request, &response); !s.ok()) {
     return ReportError(s);
   }
   std::printf("job %s: %s again; %d descendants reset\n", response.job().id().c_str(),
@@ -122,14 +110,10 @@ int JobsRetry(const CliContext& cli, const std::string& job_id) {
 }
 
 int JobsCancel(const CliContext& cli, const std::string& job_id) {
-  auto stub = cli.Stub();
-  if (!stub.ok()) return ReportError(stub.status());
-  grpc::ClientContext context;
-  cli.Prepare(&context);
   v1::CancelJobRequest request;
   request.set_job_id(job_id);
   v1::CancelJobResponse response;
-  if (absl::Status s = FromGrpc((*stub)->CancelJob(&context, request, &response)); !s.ok()) {
+  if (absl::Status s = cli.Call(&UserStub::CancelJob, request, &response); !s.ok()) {
     return ReportError(s);
   }
   std::printf("%d jobs cancelled\n", response.jobs_cancelled());
@@ -137,15 +121,11 @@ int JobsCancel(const CliContext& cli, const std::string& job_id) {
 }
 
 int Metrics(const CliContext& cli, const std::string& job_id, const std::string& key) {
-  auto stub = cli.Stub();
-  if (!stub.ok()) return ReportError(stub.status());
-  grpc::ClientContext context;
-  cli.Prepare(&context);
   v1::GetMetricsRequest request;
   request.set_job_id(job_id);
   request.set_key(key);
   v1::GetMetricsResponse response;
-  if (absl::Status s = FromGrpc((*stub)->GetMetrics(&context, request, &response)); !s.ok()) {
+  if (absl::Status s = cli.Call(&UserStub::GetMetrics, request, &response); !s.ok()) {
     return ReportError(s);
   }
   Table table({"key", "step", "value"});
@@ -160,14 +140,10 @@ int Results(const CliContext& cli, const std::string& sweep, const std::string& 
             const std::string& order_by) {
   absl::StatusOr<ResultFilter> parsed = ResultFilter::Parse(filter);
   if (!parsed.ok()) return ReportError(parsed.status());
-  auto stub = cli.Stub();
-  if (!stub.ok()) return ReportError(stub.status());
-  grpc::ClientContext context;
-  cli.Prepare(&context);
   v1::QueryResultsRequest request;
   request.mutable_sweep()->set_ref(sweep);
   v1::QueryResultsResponse response;
-  if (absl::Status s = FromGrpc((*stub)->QueryResults(&context, request, &response)); !s.ok()) {
+  if (absl::Status s = cli.Call(&UserStub::QueryResults, request, &response); !s.ok()) {
     return ReportError(s);
   }
   std::vector<v1::ResultRow> rows;
@@ -210,12 +186,9 @@ int BlobGet(const CliContext& cli, const std::string& digest, const std::string&
 }
 
 int Workers(const CliContext& cli) {
-  auto stub = cli.Stub();
-  if (!stub.ok()) return ReportError(stub.status());
-  grpc::ClientContext context;
-  cli.Prepare(&context);
   v1::ListWorkersResponse response;
-  if (absl::Status s = FromGrpc((*stub)->ListWorkers(&context, {}, &response)); !s.ok()) {
+  if (absl::Status s = cli.Call(&UserStub::ListWorkers, v1::ListWorkersRequest(), &response);
+      !s.ok()) {
     return ReportError(s);
   }
   Table table({"id", "name", "host", "threads", "jobs_done", "current_job", "last_seen"});

@@ -125,11 +125,9 @@ absl::StatusOr<SweepRun> LoadSweepRun(const CliContext& cli, const std::string& 
   if (!stub.ok()) return stub.status();
   v1::QueryResultsResponse results;
   {
-    grpc::ClientContext context;
-    cli.Prepare(&context);
     v1::QueryResultsRequest request;
     request.mutable_sweep()->set_ref(sweep);
-    if (absl::Status s = FromGrpc((*stub)->QueryResults(&context, request, &results)); !s.ok()) {
+    if (absl::Status s = cli.Call(**stub, &UserStub::QueryResults, request, &results); !s.ok()) {
       return s;
     }
   }
@@ -140,12 +138,10 @@ absl::StatusOr<SweepRun> LoadSweepRun(const CliContext& cli, const std::string& 
     TrialRun& trial = trials[row.trial_index()];
     trial.index = row.trial_index();
     trial.params.insert(row.params().begin(), row.params().end());
-    grpc::ClientContext context;
-    cli.Prepare(&context);
     v1::DescribeJobRequest request;
     request.set_job_id(row.job_id());
     v1::DescribeJobResponse described;
-    if (absl::Status s = FromGrpc((*stub)->DescribeJob(&context, request, &described)); !s.ok()) {
+    if (absl::Status s = cli.Call(**stub, &UserStub::DescribeJob, request, &described); !s.ok()) {
       return s;
     }
     const v1::Job& job = described.job();
@@ -178,15 +174,11 @@ absl::StatusOr<SweepRun> LoadSweepRun(const CliContext& cli, const std::string& 
 absl::StatusOr<std::vector<std::pair<int64_t, double>>> LoadSeries(const CliContext& cli,
                                                                    const std::string& job_id,
                                                                    const std::string& key) {
-  auto stub = cli.Stub();
-  if (!stub.ok()) return stub.status();
-  grpc::ClientContext context;
-  cli.Prepare(&context);
   v1::GetMetricsRequest request;
   request.set_job_id(job_id);
   request.set_key(key);
   v1::GetMetricsResponse response;
-  if (absl::Status s = FromGrpc((*stub)->GetMetrics(&context, request, &response)); !s.ok()) {
+  if (absl::Status s = cli.Call(&UserStub::GetMetrics, request, &response); !s.ok()) {
     return s;
   }
   std::vector<std::pair<int64_t, double>> series;

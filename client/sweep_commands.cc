@@ -65,7 +65,7 @@ int SweepValidate(const CliContext& cli, const std::vector<std::string>& files) 
     v1::ValidateSweepRequest request;
     *request.mutable_spec() = std::move(specs[i]);
     v1::ValidateSweepResponse response;
-    if (absl::Status s = FromGrpc((*stub)->ValidateSweep(&context, request, &response)); !s.ok()) {
+    if (absl::Status s = cli.Call(&UserStub::ValidateSweep, request, &response); !s.ok()) {
       return ReportError(s);
     }
     std::printf(
@@ -80,14 +80,10 @@ int SweepValidate(const CliContext& cli, const std::vector<std::string>& files) 
 int SweepSubmit(const CliContext& cli, const std::string& file, bool watch) {
   absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(file);
   if (!spec.ok()) return ReportError(spec.status());
-  auto stub = cli.Stub();
-  if (!stub.ok()) return ReportError(stub.status());
-  grpc::ClientContext context;
-  cli.Prepare(&context);
   v1::SubmitSweepRequest request;
   *request.mutable_spec() = *std::move(spec);
   v1::SubmitSweepResponse response;
-  if (absl::Status s = FromGrpc((*stub)->SubmitSweep(&context, request, &response)); !s.ok()) {
+  if (absl::Status s = cli.Call(&UserStub::SubmitSweep, request, &response); !s.ok()) {
     return ReportError(s);
   }
   if (cli.format == "json") {
@@ -102,14 +98,10 @@ int SweepSubmit(const CliContext& cli, const std::string& file, bool watch) {
 }
 
 int SweepList(const CliContext& cli, int limit) {
-  auto stub = cli.Stub();
-  if (!stub.ok()) return ReportError(stub.status());
-  grpc::ClientContext context;
-  cli.Prepare(&context);
   v1::ListSweepsRequest request;
   request.set_limit(limit);
   v1::ListSweepsResponse response;
-  if (absl::Status s = FromGrpc((*stub)->ListSweeps(&context, request, &response)); !s.ok()) {
+  if (absl::Status s = cli.Call(&UserStub::ListSweeps, request, &response); !s.ok()) {
     return ReportError(s);
   }
   Table table({"id", "name", "jobs", "succeeded", "failed", "running", "waiting", "done"});
@@ -125,14 +117,10 @@ int SweepList(const CliContext& cli, int limit) {
 }
 
 int SweepStatus(const CliContext& cli, const std::string& sweep) {
-  auto stub = cli.Stub();
-  if (!stub.ok()) return ReportError(stub.status());
-  grpc::ClientContext context;
-  cli.Prepare(&context);
   v1::GetSweepStatusRequest request;
   request.mutable_sweep()->set_ref(sweep);
   v1::SweepStatus status;
-  if (absl::Status s = FromGrpc((*stub)->GetSweepStatus(&context, request, &status)); !s.ok()) {
+  if (absl::Status s = cli.Call(&UserStub::GetSweepStatus, request, &status); !s.ok()) {
     return ReportError(s);
   }
   if (cli.format == "json") {
@@ -194,14 +182,10 @@ int SweepWatch(const CliContext& cli, const std::string& sweep) {
 }
 
 int SweepCancel(const CliContext& cli, const std::string& sweep) {
-  auto stub = cli.Stub();
-  if (!stub.ok()) return ReportError(stub.status());
-  grpc::ClientContext context;
-  cli.Prepare(&context);
   v1::CancelSweepRequest request;
   request.mutable_sweep()->set_ref(sweep);
   v1::CancelSweepResponse response;
-  if (absl::Status s = FromGrpc((*stub)->CancelSweep(&context, request, &response)); !s.ok()) {
+  if (absl::Status s = cli.Call(&UserStub::CancelSweep, request, &response); !s.ok()) {
     return ReportError(s);
   }
   std::printf("sweep %s: %d jobs cancelled\n", sweep.c_str(), response.jobs_cancelled());

@@ -11,6 +11,8 @@ endfunction()
 
 stitchlab_test(sweep_file_test client/sweep_file_test.cc)
 target_link_libraries(sweep_file_test PRIVATE stitchlab_sweep)
+stitchlab_test(sweep_file_errors_test client/sweep_file_errors_test.cc)
+target_link_libraries(sweep_file_errors_test PRIVATE stitchlab_sweep)
 stitchlab_test(shipped_sweeps_test client/shipped_sweeps_test.cc)
 target_link_libraries(shipped_sweeps_test PRIVATE stitchlab_sweep)
 
