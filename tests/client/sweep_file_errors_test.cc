@@ -15,6 +15,7 @@ namespace {
 
 using sweep_text::ErrorOf;
 using sweep_text::kPipeline;
+using sweep_text::PipelineWith;
 using sweep_text::Where;
 using ::testing::HasSubstr;
 
@@ -44,13 +45,11 @@ TEST(SweepFileErrorTest, MissingNameAndStages) {
 }
 
 TEST(SweepFileErrorTest, UnknownFieldNamesItAndListsValidFields) {
-  std::string text = kPipeline;
-  text.replace(text.find("    seed: 0"), 11, "    sede: 0");
+  std::string text = PipelineWith("    seed: 0", "    sede: 0");
   EXPECT_EQ(ErrorOf(text), Where(text, "sede") +
                                ": collect.sede: unknown field 'sede' of CollectConfig (valid: "
                                "kind, after, priority, max_attempts, task, count, seed)");
-  text = kPipeline;
-  text.replace(text.find("size: 5"), 7, "sizes: 5");
+  text = PipelineWith("size: 5", "sizes: 5");
   EXPECT_EQ(ErrorOf(text), Where(text, "sizes") +
                                ": collect.task.maze.sizes: unknown field 'sizes' of MazeConfig "
                                "(valid: size, episode_steps, strict_collision, kill_after_steps, "
@@ -58,41 +57,33 @@ TEST(SweepFileErrorTest, UnknownFieldNamesItAndListsValidFields) {
 }
 
 TEST(SweepFileErrorTest, WrongTypes) {
-  std::string text = kPipeline;
-  text.replace(text.find("count: 50"), 9, "count: fifty");
+  std::string text = PipelineWith("count: 50", "count: fifty");
   EXPECT_EQ(ErrorOf(text), Where(text, "fifty") +
                                ": collect.count: expected an integer in [-2147483648, "
                                "2147483647], got 'fifty'");
-  text = kPipeline;
-  text.replace(text.find("count: 50"), 9, "count: \"50\"");
+  text = PipelineWith("count: 50", "count: \"50\"");
   EXPECT_THAT(ErrorOf(text), HasSubstr(Where(text, "\"50\"") +
                                        ": collect.count: expected an "
                                        "integer in [-2147483648, 2147483647], got the string"));
-  text = kPipeline;
-  text.replace(text.find("count: 50"), 9, "count: 2.5");
+  text = PipelineWith("count: 50", "count: 2.5");
   EXPECT_THAT(ErrorOf(text),
               HasSubstr(Where(text, "2.5") + ": collect.count: expected an integer"));
-  text = kPipeline;
-  text.replace(text.find("count: 50"), 9, "count: 3000000000");
+  text = PipelineWith("count: 50", "count: 3000000000");
   EXPECT_EQ(ErrorOf(text), Where(text, "3000000000") +
                                ": collect.count: must be in [-2147483648, 2147483647], got "
                                "3000000000");
-  text = kPipeline;
-  text.replace(text.find("seed: 0"), 7, "seed: -1");
+  text = PipelineWith("seed: 0", "seed: -1");
   EXPECT_EQ(ErrorOf(text),
             Where(text, "-1") + ": collect.seed: expected a non-negative integer, got '-1'");
-  text = kPipeline;
-  text.replace(text.find("size: 5"), 7, "strict_collision: yes");
+  text = PipelineWith("size: 5", "strict_collision: yes");
   EXPECT_EQ(ErrorOf(text), Where(text, "yes") +
                                ": collect.task.maze.strict_collision: expected true or false, "
                                "got 'yes'");
-  text = kPipeline;
-  text.replace(text.find("{kind: maze, maze: {size: 5}}"), 29, "maze");
+  text = PipelineWith("{kind: maze, maze: {size: 5}}", "maze");
   EXPECT_EQ(ErrorOf(text), Where(text, "maze\n") +
                                ": collect.task: expected a map of TaskConfig fields, got a "
                                "scalar");
-  text = kPipeline;
-  text.replace(text.find("steps: 3000"), 11, "steps: [3000]");
+  text = PipelineWith("steps: 3000", "steps: [3000]");
   EXPECT_EQ(ErrorOf(text), Where(text, "[3000]") +
                                ": train.train.steps: expected an integer in [-2147483648, "
                                "2147483647], got a sequence");
@@ -134,46 +125,39 @@ TEST(SweepFileErrorTest, SweptStageSettingOutOfRangeReportsTheParameterLine) {
 }
 
 TEST(SweepFileErrorTest, NegativeCountIsCaughtByTheValidator) {
-  std::string text = kPipeline;
-  text.replace(text.find("count: 50"), 9, "count: -5");
+  std::string text = PipelineWith("count: 50", "count: -5");
   EXPECT_EQ(ErrorOf(text), Where(text, "-5") + ": collect.count: must be in [1, 1000000], got -5");
 }
 
 TEST(SweepFileErrorTest, MissingFieldReportsTheStageLine) {
-  std::string text = kPipeline;
-  text.replace(text.find("architecture: eqnet, "), 21, "");
+  std::string text = PipelineWith("architecture: eqnet, ", "");
   EXPECT_EQ(ErrorOf(text),
             Where(text, "train:\n") + ": train.model.architecture: required (eqnet, unet, dit)");
 }
 
 TEST(SweepFileErrorTest, StageKinds) {
-  std::string text = kPipeline;
-  text.replace(text.find("kind: sample"), 12, "kind: evaluate");
+  std::string text = PipelineWith("kind: sample", "kind: evaluate");
   EXPECT_EQ(ErrorOf(text), Where(text, "evaluate") +
                                ": sample.kind: unknown stage kind 'evaluate' (valid: collect, "
                                "train, sample, analyze, probe)");
-  text = kPipeline;
-  text.replace(text.find("kind: sample, "), 14, "");
+  text = PipelineWith("kind: sample, ", "");
   EXPECT_EQ(ErrorOf(text), Where(text, "sample:") +
                                ": sample.kind: required (collect, train, sample, analyze, probe)");
 }
 
 TEST(SweepFileErrorTest, AfterMustNameAnEarlierStage) {
-  std::string text = kPipeline;
-  text.replace(text.find("after: train"), 12, "after: trian");
+  std::string text = PipelineWith("after: train", "after: trian");
   EXPECT_EQ(ErrorOf(text), Where(text, "trian") +
                                ": sample.after: 'trian' is not an earlier stage (earlier: "
                                "collect, train)");
-  text = kPipeline;
-  text.replace(text.find("after: [collect]"), 16, "after: [sample]");
+  text = PipelineWith("after: [collect]", "after: [sample]");
   EXPECT_EQ(ErrorOf(text), Where(text, "sample]") +
                                ": train.after: 'sample' comes later; a stage can only depend on "
                                "earlier stages");
 }
 
 TEST(SweepFileErrorTest, TrainWithoutCollect) {
-  std::string text = kPipeline;
-  text.replace(text.find("    after: [collect]\n"), 21, "");
+  std::string text = PipelineWith("    after: [collect]\n", "");
   EXPECT_EQ(ErrorOf(text),
             Where(text, "train:\n") + ": train.after: a train stage needs a collect stage");
   text = "name: t\nstages:\n  sample: {kind: sample, count: 1}\n";

@@ -19,6 +19,7 @@ using ::google::protobuf::util::MessageDifferencer;
 using sweep_text::ErrorOf;
 using sweep_text::kPipeline;
 using sweep_text::Parse;
+using sweep_text::PipelineWith;
 using sweep_text::Where;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
@@ -255,8 +256,7 @@ stages:
 }
 
 TEST(SweepFileTest, UnknownEnumValueListsShortNames) {
-  std::string text = kPipeline;
-  text.replace(text.find("architecture: eqnet"), 19, "architecture: resnet");
+  std::string text = PipelineWith("architecture: eqnet", "architecture: resnet");
   EXPECT_EQ(ErrorOf(text), Where(text, "resnet") +
                                ": train.model.architecture: unknown Architecture 'resnet' "
                                "(valid: eqnet, unet, dit)");

@@ -28,6 +28,15 @@ stages:
   sample: {kind: sample, after: train, count: 200}
 )";
 
+// kPipeline with the first occurrence of `from` replaced by `to`.
+inline std::string PipelineWith(const std::string& from, const std::string& to) {
+  std::string text = kPipeline;
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
 inline v1::SweepSpec Parse(const std::string& text) {
   absl::StatusOr<v1::SweepSpec> spec = ParseSweepText(text, "t.yaml");
   EXPECT_TRUE(spec.ok()) << spec.status();
