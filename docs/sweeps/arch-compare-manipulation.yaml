@@ -17,9 +17,9 @@
 #   shift-equivariance analyses.
 # Trials: 3 tasks × 3 architectures × 3 training seeds = 27 (3 collect, 27 train, 27 sample,
 # 27 analyze jobs).
-# Measured (docs/reproduction.md, seed 0): at this default no architecture is grounded (at most
-#   5 % of the plans complete), so novelty compares on a few plans; the Eq-Net is the most local
-#   in every task. With train.train.steps: 10000 the U-Net completes 29 % of its Well-Plate
+# Measured (docs/reproduction-manipulation.md, seed 0): at this default no architecture is
+#   grounded (at most 5 % of the plans complete), so novelty compares on a few plans; the Eq-Net
+#   is the most local in every task. With train.train.steps: 10000 the U-Net completes 29 % of its Well-Plate
 #   plans, every one a demonstration's, while the Eq-Net's fewer complete plans are all novel.
 #
 # Paper scale (edit the values below, or fix them under `parameters`, e.g.
