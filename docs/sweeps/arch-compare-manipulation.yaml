@@ -19,8 +19,10 @@
 # 27 analyze jobs).
 # Measured (docs/reproduction-manipulation.md, seed 0): at this default no architecture is
 #   grounded (at most 5 % of the plans complete), so novelty compares on a few plans; the Eq-Net
-#   is the most local in every task. With train.train.steps: 10000 the U-Net completes 29 % of its Well-Plate
-#   plans, every one a demonstration's, while the Eq-Net's fewer complete plans are all novel.
+#   is the most local in every task. With train.train.steps: 10000 (seeds 0-2) the U-Net
+#   completes 31.5 % of its Well-Plate plans, every one a demonstration's, while the Eq-Net's
+#   few complete plans are all novel; on Lights the Eq-Net is 9.2 % novel and complete against
+#   the U-Net's 2.2 % (the DiT's seed 0: 9 %).
 #
 # Paper scale (edit the values below, or fix them under `parameters`, e.g.
 #   train.train.steps: {value: 500000}):
