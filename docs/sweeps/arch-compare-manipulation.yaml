@@ -21,8 +21,9 @@
 #   grounded (at most 5 % of the plans complete), so novelty compares on a few plans; the Eq-Net
 #   is the most local in every task. With train.train.steps: 10000 (seeds 0-2) the U-Net
 #   completes 31.5 % of its Well-Plate plans, every one a demonstration's, while the Eq-Net's
-#   few complete plans (and the DiT's, seed 0) are all novel; on Lights the Eq-Net is 9.2 %
-#   novel and complete against the U-Net's 2.2 % (the DiT's seed 0: 9 %).
+#   few complete plans (and the DiT's) are all novel; on Lights the Eq-Net is 9.2 % novel and
+#   complete against the U-Net's 2.2 %, but the DiT (BF16) 12.7 %. With
+#   train.model.eqnet.fourier_features: 8 and 20000 steps the Lights Eq-Net reaches 16.7 %.
 #
 # Paper scale (edit the values below, or fix them under `parameters`, e.g.
 #   train.train.steps: {value: 500000}):
