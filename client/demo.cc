@@ -98,7 +98,7 @@ int RunDemo(const DemoOptions& options) {
     std::printf("\nper configuration (mean over seeds):\n%s\nreport: %s/report.md\n",
                 SummaryTable(*run, "table").c_str(), report.out_dir.c_str());
     if (options.sweep_file.empty()) {
-      std::printf(
+      std::fputs(
           "\nAt this budget the U-Net is grounded and memorizes its training paths, and\n"
           "the Eq-Net is not yet grounded (its plans cross blocks): the paper's effect\n"
           "needs longer training. docs/reproduction.md names the sweeps for it, with\n"
@@ -106,7 +106,8 @@ int RunDemo(const DemoOptions& options) {
           "docs/sweeps/fourier-features.yaml, whose Eq-Net with Fourier state features\n"
           "composes at that budget (three seeds: 44 % of plans novel and complete), and\n"
           "docs/sweeps/training-steps.yaml, which trains it 20,000 steps (71 minutes of\n"
-          "one core per seed): 94 % of its plans complete, 62 % novel and complete.\n");
+          "one core per seed): 94 % of its plans complete, 62 % novel and complete.\n",
+          stdout);
     }
   } else {
     listed = ReportError(run.status());

@@ -136,10 +136,15 @@ absl::StatusOr<SweepRun> WriteReport(const CliContext& cli, const ReportOptions&
   Figure(md, WriteMemorizationCurves(cli, *run, dir), "memorization curves");
   absl::StrAppend(&md, "## Training\n\n");
   Figure(md, WriteLossCurves(cli, *run, dir), "training loss");
-  absl::StatusOr<std::string> locality = WriteLocalityVsData(*run, dir);
-  if (!locality.ok() || !locality->empty()) {
-    absl::StrAppend(&md, "## Locality vs data size\n\n");
-    Figure(md, locality, "locality vs data size");
+  absl::StatusOr<std::vector<std::string>> scaling = WriteDataScaling(*run, dir);
+  if (!scaling.ok() || !scaling->empty()) {
+    absl::StrAppend(&md,
+                    "## Data scaling\n\nEach configuration against its number of "
+                    "demonstrations (log axis), mean over seeds with the 95 % interval.\n\n");
+    if (!scaling.ok()) Figure(md, scaling.status(), "data scaling");
+    for (const std::string& name : scaling.value_or(std::vector<std::string>{})) {
+      Figure(md, name, name.substr(0, name.size() - 4));
+    }
   }
   absl::StrAppend(&md,
                   "## Receptive fields\n\nx: denoising step from noise to clean; y: "

@@ -1,5 +1,6 @@
 #include "client/report_figures.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -127,35 +128,78 @@ absl::StatusOr<std::string> WriteLossCurves(const CliContext& cli, const SweepRu
   return name;
 }
 
-absl::StatusOr<std::string> WriteLocalityVsData(const SweepRun& run, const std::string& dir) {
+std::vector<Series> SeriesVsData(const SweepRun& run, v1::JobKind kind, const std::string& key) {
   const std::string kCount = "collect.count";
-  std::map<std::string, Series> lines;
+  std::map<std::string, std::vector<std::pair<double, sim::MeanInterval>>> points;
   for (const TrialGroup& group : run.groups) {
     auto count_it = group.params.find(kCount);
     double count = 0;
     if (count_it == group.params.end() || !absl::SimpleAtod(count_it->second, &count)) continue;
-    const sim::MeanInterval v = group.Value(v1::JOB_KIND_ANALYZE, "locality_mean");
+    if (count <= 0) continue;  // the log axis has no place for it
+    const sim::MeanInterval v = group.Value(kind, key);
     if (v.n == 0) continue;
-    Series& line = lines[GroupLabel(group.params, {kCount})];
-    line.x.push_back(count);
-    line.y.push_back(v.mean);
-    line.y_low.push_back(v.mean - v.half_width);
-    line.y_high.push_back(v.mean + v.half_width);
+    points[GroupLabel(group.params, {kCount})].emplace_back(count, v);
   }
-  LineChart chart;
-  chart.title = "locality vs data size (lower = more local)";
-  chart.x_label = "demonstrations (collect.count)";
-  chart.y_label = "50 % window / horizon, mean over steps";
-  chart.log_x = true;
-  for (auto& [label, line] : lines) {
-    if (line.x.size() < 2) continue;
+  std::vector<Series> lines;
+  for (auto& [label, at] : points) {
+    if (at.size() < 2) continue;
+    // Groups come in trial order, which need not be the order of their sizes.
+    std::sort(at.begin(), at.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    Series line;
     line.label = label;
-    chart.series.push_back(std::move(line));
+    for (const auto& [count, v] : at) {
+      line.x.push_back(count);
+      line.y.push_back(v.mean);
+      line.y_low.push_back(v.mean - v.half_width);
+      line.y_high.push_back(v.mean + v.half_width);
+    }
+    lines.push_back(std::move(line));
   }
-  if (chart.series.empty()) return std::string();
-  const std::string name = "locality-vs-data.png";
-  if (absl::Status s = WriteLineChartPng(chart, dir + "/" + name); !s.ok()) return s;
-  return name;
+  return lines;
+}
+
+absl::StatusOr<std::vector<std::string>> WriteDataScaling(const SweepRun& run,
+                                                          const std::string& dir) {
+  struct Figure {
+    Metric metric;
+    const char* title;
+    const char* y_label;
+    const char* file;
+    bool rate;
+  };
+  const Figure kFigures[] = {
+      {{v1::JOB_KIND_SAMPLE, "novelty_rate", "novelty"},
+       "novelty vs data size (the paper's data-scaling figure)", "novel plans / executed plans",
+       "novelty-vs-data.png", true},
+      {{v1::JOB_KIND_SAMPLE, "novel_and_complete_rate", "novel and complete"},
+       "novel and complete vs data size", "novel and complete plans / executed plans",
+       "novel-and-complete-vs-data.png", true},
+      {{v1::JOB_KIND_SAMPLE, "completion_rate", "completion"}, "completion vs data size",
+       "complete plans / executed plans", "completion-vs-data.png", true},
+      {{v1::JOB_KIND_ANALYZE, "locality_mean", "locality"},
+       "locality vs data size (lower = more local)", "50 % window / horizon, mean over steps",
+       "locality-vs-data.png", false},
+  };
+  std::vector<std::string> names;
+  for (const Figure& figure : kFigures) {
+    LineChart chart;
+    chart.title = figure.title;
+    chart.x_label = "demonstrations (collect.count)";
+    chart.y_label = figure.y_label;
+    chart.log_x = true;
+    chart.series = SeriesVsData(run, figure.metric.kind, figure.metric.key);
+    if (chart.series.empty()) continue;
+    if (figure.rate) {
+      for (Series& line : chart.series) {
+        for (double& low : line.y_low) low = std::max(0.0, low);
+        for (double& high : line.y_high) high = std::min(1.0, high);
+      }
+    }
+    if (absl::Status s = WriteLineChartPng(chart, dir + "/" + figure.file); !s.ok()) return s;
+    names.push_back(figure.file);
+  }
+  return names;
 }
 
 // Copies a figure a job stored as its output `output`.

@@ -1,8 +1,10 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
+#include "client/charts.h"
 #include "client/cli_context.h"
 #include "client/report_data.h"
 
@@ -18,9 +20,15 @@ absl::StatusOr<std::string> WriteMemorizationCurves(const CliContext& cli, const
 // Training loss per group (the first seed's train job).
 absl::StatusOr<std::string> WriteLossCurves(const CliContext& cli, const SweepRun& run,
                                             const std::string& dir);
-// The locality integral against collect.count, one line per group of the other parameters;
-// empty when the sweep does not vary collect.count.
-absl::StatusOr<std::string> WriteLocalityVsData(const SweepRun& run, const std::string& dir);
+// One line per group of the parameters other than collect.count: a job kind's result value
+// `key` (mean and 95 % interval over seeds) against collect.count, in increasing order of
+// count. Lines with fewer than two sizes are left out; empty when the sweep does not vary
+// collect.count.
+std::vector<Series> SeriesVsData(const SweepRun& run, v1::JobKind kind, const std::string& key);
+// The data-scaling figures: novelty, novel-and-complete, completion and locality against
+// collect.count. Returns the names of those written (none when collect.count does not vary).
+absl::StatusOr<std::vector<std::string>> WriteDataScaling(const SweepRun& run,
+                                                          const std::string& dir);
 // The receptive-field heat map of a group's first analyzed trial (the analyze job's PNG).
 absl::StatusOr<std::string> WriteReceptiveField(const CliContext& cli, const TrialGroup& group,
                                                 int group_index, const std::string& dir);

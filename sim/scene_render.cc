@@ -68,7 +68,7 @@ absl::Status RenderScenePng(const ManipulationTask& task, const SceneFigure& fig
   cairo_paint(cr);
 
   const View above{kMargin, kMargin + 10, limits.min_x, limits.min_y, scale, top_h};
-  const View side{kMargin + figure.pixels + kGap,
+  const View side{static_cast<double>(kMargin + figure.pixels + kGap),
                   kMargin + 10 + (top_h - side_h) / 2,
                   limits.min_x,
                   side_bottom_z,

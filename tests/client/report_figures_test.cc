@@ -1,0 +1,97 @@
+#include "client/report_figures.h"
+
+#include <cairo.h>
+
+#include <filesystem>
+
+#include "gtest/gtest.h"
+#include "testing/temp_dir.h"
+
+namespace stitchlab::client {
+namespace {
+
+constexpr char kEqNet[] = "{architecture: eqnet, eqnet: {channels: 64}}";
+constexpr char kUNet[] = "{architecture: unet, unet: {model_dim: 16}}";
+
+// A group of one architecture at one data size whose seeds sampled `novelty` and analysed
+// `locality` (one value per seed).
+TrialGroup Group(const std::string& model, const std::string& count,
+                 const std::vector<double>& novelty, const std::vector<double>& locality) {
+  TrialGroup group;
+  group.params = {{"train.model", model}, {"collect.count", count}};
+  group.label = GroupLabel(group.params);
+  for (size_t seed = 0; seed < novelty.size(); ++seed) {
+    TrialRun trial;
+    trial.params = group.params;
+    trial.params["train.train.seed"] = std::to_string(seed);
+    trial.stages[v1::JOB_KIND_SAMPLE] =
+        StageRun{"sample", "s", v1::JOB_STATE_SUCCEEDED, {{"novelty_rate", novelty[seed]}}, {}};
+    trial.stages[v1::JOB_KIND_ANALYZE] = StageRun{
+        "analyze", "a", v1::JOB_STATE_SUCCEEDED, {{"locality_mean", locality[seed]}}, {}};
+    group.trials.push_back(std::move(trial));
+  }
+  return group;
+}
+
+// Trial order is the sweep file's, here not the order of sizes: each line still runs from the
+// smallest dataset to the largest, one point per size, averaged over seeds.
+TEST(ReportFiguresTest, DataScalingLinesRunInIncreasingDataSizePerArchitecture) {
+  SweepRun run;
+  run.groups = {Group(kEqNet, "300", {0.5, 0.7}, {0.2, 0.2}),
+                Group(kEqNet, "10", {0.1, 0.3}, {0.5, 0.7}),
+                Group(kUNet, "300", {0.0, 0.0}, {0.4, 0.4}),
+                Group(kEqNet, "30", {0.2, 0.2}, {0.3, 0.3}),
+                Group(kUNet, "1000", {0.2, 0.4}, {0.3, 0.3}),
+                // One size only: no line to draw.
+                Group("{architecture: dit, dit: {d_model: 64}}", "100", {0.1}, {0.5})};
+  const std::vector<Series> novelty = SeriesVsData(run, v1::JOB_KIND_SAMPLE, "novelty_rate");
+  ASSERT_EQ(novelty.size(), 2u);
+  EXPECT_EQ(novelty[0].label, "eqnet");
+  EXPECT_EQ(novelty[0].x, (std::vector<double>{10, 30, 300}));
+  ASSERT_EQ(novelty[0].y.size(), 3u);
+  EXPECT_NEAR(novelty[0].y[0], 0.2, 1e-12);
+  EXPECT_NEAR(novelty[0].y[1], 0.2, 1e-12);
+  EXPECT_NEAR(novelty[0].y[2], 0.6, 1e-12);
+  // Two seeds 0.2 apart: the 95 % Student-t half-width is t(1) · 0.1414 / √2 = 12.706 · 0.1.
+  EXPECT_NEAR(novelty[0].y_high[2] - novelty[0].y[2], 1.2706, 1e-3);
+  EXPECT_NEAR(novelty[0].y_low[1], 0.2, 1e-12);  // equal seeds: no width
+  EXPECT_EQ(novelty[1].label, "unet");
+  EXPECT_EQ(novelty[1].x, (std::vector<double>{300, 1000}));
+  EXPECT_NEAR(novelty[1].y[1], 0.3, 1e-12);
+
+  const std::vector<Series> locality = SeriesVsData(run, v1::JOB_KIND_ANALYZE, "locality_mean");
+  ASSERT_EQ(locality.size(), 2u);
+  EXPECT_NEAR(locality[0].y[0], 0.6, 1e-12);
+  EXPECT_NEAR(locality[0].y[2], 0.2, 1e-12);
+  // A value no job reported has no line.
+  EXPECT_TRUE(SeriesVsData(run, v1::JOB_KIND_SAMPLE, "success_rate").empty());
+}
+
+TEST(ReportFiguresTest, DataScalingFiguresAreDrawnOnlyWhenDataSizeVaries) {
+  testing::TempDir dir;
+  SweepRun scaling;
+  scaling.groups = {Group(kEqNet, "10", {0.1, 0.3}, {0.5, 0.7}),
+                    Group(kEqNet, "100", {0.5, 0.7}, {0.2, 0.2})};
+  absl::StatusOr<std::vector<std::string>> names = WriteDataScaling(scaling, dir.path());
+  ASSERT_TRUE(names.ok()) << names.status();
+  // Sample jobs here report novelty only; the analyze jobs locality.
+  ASSERT_EQ(*names, (std::vector<std::string>{"novelty-vs-data.png", "locality-vs-data.png"}));
+  for (const std::string& name : *names) {
+    cairo_surface_t* png = cairo_image_surface_create_from_png(dir.File(name).c_str());
+    EXPECT_EQ(cairo_surface_status(png), CAIRO_STATUS_SUCCESS) << name;
+    EXPECT_GT(cairo_image_surface_get_width(png), 0) << name;
+    cairo_surface_destroy(png);
+  }
+
+  testing::TempDir other;
+  SweepRun fixed;
+  fixed.groups = {Group(kEqNet, "50", {0.1, 0.3}, {0.5, 0.7}),
+                  Group(kUNet, "50", {0.0, 0.0}, {0.4, 0.4})};
+  names = WriteDataScaling(fixed, other.path());
+  ASSERT_TRUE(names.ok()) << names.status();
+  EXPECT_TRUE(names->empty());
+  EXPECT_TRUE(std::filesystem::is_empty(other.path()));
+}
+
+}  // namespace
+}  // namespace stitchlab::client
