@@ -144,8 +144,7 @@ std::vector<Series> SeriesVsData(const SweepRun& run, v1::JobKind kind, const st
   for (auto& [label, at] : points) {
     if (at.size() < 2) continue;
     // Groups come in trial order, which need not be the order of their sizes.
-    std::sort(at.begin(), at.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::sort(at.begin(), at.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     Series line;
     line.label = label;
     for (const auto& [count, v] : at) {
@@ -170,16 +169,25 @@ absl::StatusOr<std::vector<std::string>> WriteDataScaling(const SweepRun& run,
   };
   const Figure kFigures[] = {
       {{v1::JOB_KIND_SAMPLE, "novelty_rate", "novelty"},
-       "novelty vs data size (the paper's data-scaling figure)", "novel plans / executed plans",
-       "novelty-vs-data.png", true},
+       "novelty vs data size (the paper's data-scaling figure)",
+       "novel plans / executed plans",
+       "novelty-vs-data.png",
+       true},
       {{v1::JOB_KIND_SAMPLE, "novel_and_complete_rate", "novel and complete"},
-       "novel and complete vs data size", "novel and complete plans / executed plans",
-       "novel-and-complete-vs-data.png", true},
-      {{v1::JOB_KIND_SAMPLE, "completion_rate", "completion"}, "completion vs data size",
-       "complete plans / executed plans", "completion-vs-data.png", true},
+       "novel and complete vs data size",
+       "novel and complete plans / executed plans",
+       "novel-and-complete-vs-data.png",
+       true},
+      {{v1::JOB_KIND_SAMPLE, "completion_rate", "completion"},
+       "completion vs data size",
+       "complete plans / executed plans",
+       "completion-vs-data.png",
+       true},
       {{v1::JOB_KIND_ANALYZE, "locality_mean", "locality"},
-       "locality vs data size (lower = more local)", "50 % window / horizon, mean over steps",
-       "locality-vs-data.png", false},
+       "locality vs data size (lower = more local)",
+       "50 % window / horizon, mean over steps",
+       "locality-vs-data.png",
+       false},
   };
   std::vector<std::string> names;
   for (const Figure& figure : kFigures) {

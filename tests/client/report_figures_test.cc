@@ -26,8 +26,8 @@ TrialGroup Group(const std::string& model, const std::string& count,
     trial.params["train.train.seed"] = std::to_string(seed);
     trial.stages[v1::JOB_KIND_SAMPLE] =
         StageRun{"sample", "s", v1::JOB_STATE_SUCCEEDED, {{"novelty_rate", novelty[seed]}}, {}};
-    trial.stages[v1::JOB_KIND_ANALYZE] = StageRun{
-        "analyze", "a", v1::JOB_STATE_SUCCEEDED, {{"locality_mean", locality[seed]}}, {}};
+    trial.stages[v1::JOB_KIND_ANALYZE] =
+        StageRun{"analyze", "a", v1::JOB_STATE_SUCCEEDED, {{"locality_mean", locality[seed]}}, {}};
     group.trials.push_back(std::move(trial));
   }
   return group;
@@ -37,13 +37,12 @@ TrialGroup Group(const std::string& model, const std::string& count,
 // smallest dataset to the largest, one point per size, averaged over seeds.
 TEST(ReportFiguresTest, DataScalingLinesRunInIncreasingDataSizePerArchitecture) {
   SweepRun run;
-  run.groups = {Group(kEqNet, "300", {0.5, 0.7}, {0.2, 0.2}),
-                Group(kEqNet, "10", {0.1, 0.3}, {0.5, 0.7}),
-                Group(kUNet, "300", {0.0, 0.0}, {0.4, 0.4}),
-                Group(kEqNet, "30", {0.2, 0.2}, {0.3, 0.3}),
-                Group(kUNet, "1000", {0.2, 0.4}, {0.3, 0.3}),
-                // One size only: no line to draw.
-                Group("{architecture: dit, dit: {d_model: 64}}", "100", {0.1}, {0.5})};
+  run.groups = {
+      Group(kEqNet, "300", {0.5, 0.7}, {0.2, 0.2}), Group(kEqNet, "10", {0.1, 0.3}, {0.5, 0.7}),
+      Group(kUNet, "300", {0.0, 0.0}, {0.4, 0.4}), Group(kEqNet, "30", {0.2, 0.2}, {0.3, 0.3}),
+      Group(kUNet, "1000", {0.2, 0.4}, {0.3, 0.3}),
+      // One size only: no line to draw.
+      Group("{architecture: dit, dit: {d_model: 64}}", "100", {0.1}, {0.5})};
   const std::vector<Series> novelty = SeriesVsData(run, v1::JOB_KIND_SAMPLE, "novelty_rate");
   ASSERT_EQ(novelty.size(), 2u);
   EXPECT_EQ(novelty[0].label, "eqnet");
