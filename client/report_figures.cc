@@ -161,33 +161,23 @@ std::vector<Series> SeriesVsData(const SweepRun& run, v1::JobKind kind, const st
 absl::StatusOr<std::vector<std::string>> WriteDataScaling(const SweepRun& run,
                                                           const std::string& dir) {
   struct Figure {
-    Metric metric;
+    v1::JobKind kind;
+    const char* key;
     const char* title;
     const char* y_label;
     const char* file;
     bool rate;
   };
   const Figure kFigures[] = {
-      {{v1::JOB_KIND_SAMPLE, "novelty_rate", "novelty"},
-       "novelty vs data size (the paper's data-scaling figure)",
-       "novel plans / executed plans",
-       "novelty-vs-data.png",
-       true},
-      {{v1::JOB_KIND_SAMPLE, "novel_and_complete_rate", "novel and complete"},
-       "novel and complete vs data size",
-       "novel and complete plans / executed plans",
-       "novel-and-complete-vs-data.png",
-       true},
-      {{v1::JOB_KIND_SAMPLE, "completion_rate", "completion"},
-       "completion vs data size",
-       "complete plans / executed plans",
-       "completion-vs-data.png",
-       true},
-      {{v1::JOB_KIND_ANALYZE, "locality_mean", "locality"},
-       "locality vs data size (lower = more local)",
-       "50 % window / horizon, mean over steps",
-       "locality-vs-data.png",
-       false},
+      {v1::JOB_KIND_SAMPLE, "novelty_rate",
+       "novelty vs data size (the paper's data-scaling figure)", "novel plans / executed plans",
+       "novelty-vs-data.png", true},
+      {v1::JOB_KIND_SAMPLE, "novel_and_complete_rate", "novel and complete vs data size",
+       "novel and complete plans / executed plans", "novel-and-complete-vs-data.png", true},
+      {v1::JOB_KIND_SAMPLE, "completion_rate", "completion vs data size",
+       "complete plans / executed plans", "completion-vs-data.png", true},
+      {v1::JOB_KIND_ANALYZE, "locality_mean", "locality vs data size (lower = more local)",
+       "50 % window / horizon, mean over steps", "locality-vs-data.png", false},
   };
   std::vector<std::string> names;
   for (const Figure& figure : kFigures) {
@@ -196,7 +186,7 @@ absl::StatusOr<std::vector<std::string>> WriteDataScaling(const SweepRun& run,
     chart.x_label = "demonstrations (collect.count)";
     chart.y_label = figure.y_label;
     chart.log_x = true;
-    chart.series = SeriesVsData(run, figure.metric.kind, figure.metric.key);
+    chart.series = SeriesVsData(run, figure.kind, figure.key);
     if (chart.series.empty()) continue;
     if (figure.rate) {
       for (Series& line : chart.series) {
