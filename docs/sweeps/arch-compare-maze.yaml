@@ -3,11 +3,11 @@
 # paths (paper, 11×11: novel 0 % and ≈ 1–3 %), while Eq-Net composes new ones (novel ≈ 80 %), all
 # at ≈ 97–100 % completion (SPEC §6).
 #
-# CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0: ≈ 42 of the 252 paths);
+# CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0: 44 of the 252 paths);
 #   Eq-Net 64 ch, 6 hidden blocks, KER 4 (kernels 3,3,3,3,5,5,5,5: receptive field 49 of the
 #   64-state plan, the paper's 97/128 ratio); U-Net model_dim 16 (×1,2,4,8); DiT d_model 64,
 #   depth 4, 4 heads; continuous time, ε-prediction; 10,000 steps, batch 64, lr 1e-3, EMA 0.995
-#   (the longest Eq-Net run of docs/calibration.md, and the first to compose); horizon 64 × skip
+#   (the budget at which the plain Eq-Net first composed in docs/calibration.md); horizon 64 × skip
 #   8 (505 states cover the 500-step episode); 200 samples, 100 DDPM steps, temperature 0.5;
 #   receptive-field and shift-equivariance analyses (16 samples of 50 steps) of each model.
 #   A 10,000-step train job takes about 25 minutes on one core for the U-Net, 37 for the

@@ -14,7 +14,8 @@
 #   prediction; 3000 steps, batch 64, lr 1e-3, EMA 0.995, horizon 128 × skip 8 (1017 states cover
 #   the episode; the paper's horizon); 200 samples, 50 DDPM steps, temperature 0.5;
 #   receptive-field and shift-equivariance analyses.
-# Measured (docs/reproduction.md, "Data scaling", seed 0 of sizes 10 to 3000): at this default
+# Measured (docs/reproduction-data-scaling.md, "Maze 11×11", seed 0 of sizes 10, 100, 300,
+#   1000 and 3000): at this default
 #   only the U-Net at 10 demonstrations is grounded, and it memorizes; no Eq-Net plan completes.
 #   The Eq-Net is the most local at every size (locality integral 8.7-9.0 against 34.2-37.5).
 # Trials: 2 architectures × 7 data sizes × 3 training seeds = 42 (7 collect, 42 train, 42 sample,

@@ -12,8 +12,8 @@
 #   (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); continuous time,
 #   ε-prediction (the released runs predicted clean); 10,000 steps, batch 64, lr 1e-3, EMA 0.995,
 #   horizon 64 × skip 8 (covers the 500-step walks); 200 goal-conditioned samples spread over
-#   the evaluation pairs, 500 DDPM steps as in the paper (about 2 minutes of one core; with
-#   sample.steps 100 in a fifth of that the Fourier Eq-Net succeeds 45 % instead of 58 %,
+#   the evaluation pairs, 500 DDPM steps as in the paper (1–2 minutes of one core; with
+#   sample.steps 100, about 1 minute, the Fourier Eq-Net succeeds 45 % instead of 58 %,
 #   docs/reproduction.md), temperature 0.5; receptive-field and shift-equivariance analyses (16
 #   samples of 50 steps).
 # Trials: 5 variants × 3 training seeds = 15 (1 collect, 15 train, 15 sample, 15 analyze jobs).
@@ -23,8 +23,8 @@
 #   Eq-Net entries {channels: 256, depth: 15, kernel_expansion_rate: 10}; U-Net entries
 #   {model_dim: 64}
 #   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
-#   sample: temperature 0.5, count 5500 (the released 500 rollouts for each of the 11
-#   evaluation pairs of seed 0)
+#   sample: temperature 0.5, count 5500 (as the paper's released arrays: 500 rollouts for each
+#   of their 11 evaluation pairs)
 name: maze-gc
 stages:
   collect:

@@ -131,6 +131,15 @@ TEST(SweepFileTest, MazeStudyFilesShareTheirTrainAndAnalyzeJobs) {
   EXPECT_EQ(CountShared(StageJobIds("training-steps.yaml", "sample"),
                         StageJobIds("fourier-features.yaml", "sample")),
             3u);
+  // The 5×5 data-scaling file's 50-demonstration point is the comparison's U-Net and the Fourier
+  // file's Eq-Net + K = 8, seed 0 of each; its other sizes are new datasets, so new models.
+  const std::set<std::string> scaling_train = StageJobIds("data-scaling-maze5.yaml", "train");
+  EXPECT_EQ(scaling_train.size(), 10u);  // 2 architectures × 5 sizes
+  EXPECT_EQ(CountShared(scaling_train, arch_train), 1u);
+  EXPECT_EQ(CountShared(scaling_train, fourier_train), 1u);
+  EXPECT_EQ(CountShared(StageJobIds("data-scaling-maze5.yaml", "sample"),
+                        StageJobIds("fourier-features.yaml", "sample")),
+            1u);
 }
 
 TEST(SweepFileTest, ProbeDemoFileParses) {
