@@ -13,6 +13,9 @@
 #   within the demonstrator's 8-step dwell at grasps and places, task.dwell_steps); 100
 #   goal-conditioned samples (the paper's 100 evaluations), 50 DDPM steps, temperature 0.5;
 #   receptive-field and shift-equivariance analyses.
+# Measured (docs/reproduction-manipulation.md, "Didactic", three seeds, 3,000 steps): success
+#   U-Net 0 %, DiT 0 % (both memorize, as in the paper), Eq-Net 0.3 % (one plan in 300), far
+#   from the paper's 77 %; trained 10,000 steps (seed 0) it still succeeds 0 %.
 # Trials: 3 architectures × 3 training seeds = 9 (1 collect, 9 train, 9 sample, 9 analyze jobs).
 #
 # Paper scale (edit the values below, or fix them under `parameters`, e.g.

@@ -14,6 +14,10 @@
 # 10,000-step train job takes about 35 minutes on one core for the Eq-Net and 25 for the U-Net,
 # a 500-step sample job about 3; the 6 new trials run in about 2.5 hours on two workers of one
 # thread each.
+# Measured (docs/reproduction.md, "Fourier state features", seeds 0–2, 10,000 steps, 500 DDPM
+#   steps): Eq-Net + Fourier completion 63.2 %, novel and complete 43.7 %; plain Eq-Net 5.5 % and
+#   0.8 %; the U-Net + Fourier control completes 100 % and 0 % is novel: the features ground a
+#   network without making it compose.
 # Trials: 3 models × 3 training seeds = 9 (3 shared with arch-compare-maze.yaml).
 #
 # Paper scale: as in arch-compare-maze.yaml (Eq-Net {channels: 256, depth: 15,

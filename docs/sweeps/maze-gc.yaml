@@ -13,9 +13,13 @@
 #   ε-prediction (the released runs predicted clean); 10,000 steps, batch 64, lr 1e-3, EMA 0.995,
 #   horizon 64 × skip 8 (covers the 500-step walks); 200 goal-conditioned samples spread over
 #   the evaluation pairs, 500 DDPM steps as in the paper (1–2 minutes of one core; with
-#   sample.steps 100, about 1 minute, the Fourier Eq-Net succeeds 45 % instead of 58 %,
+#   sample.steps 100, about 1 minute, the Fourier Eq-Net succeeds 44.8 % instead of 58.0 %,
 #   docs/reproduction.md), temperature 0.5; receptive-field and shift-equivariance analyses (16
 #   samples of 50 steps).
+# Measured (docs/reproduction.md, "Maze-GC", seeds 0–2, 10,000 steps, 500 DDPM steps): success
+#   U-Net 1.7 %, U-Net+Aug 3.5 %, Eq-Net+PosEnc 10.8 %, Eq-Net 10.8 %, Eq-Net + Fourier 58.0 %.
+#   Unlike the paper's (83.8 %), the plain Eq-Net is not grounded at this scale, too far from it
+#   for the gap to +PosEnc to show.
 # Trials: 5 variants × 3 training seeds = 15 (1 collect, 15 train, 15 sample, 15 analyze jobs).
 #
 # Paper scale (edit the values below, or fix them under `parameters`, e.g.
