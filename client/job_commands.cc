@@ -1,6 +1,8 @@
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <set>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
@@ -26,25 +28,46 @@ std::string ProgressText(const v1::Job& job) {
 
 }  // namespace
 
+// The job states that `--state NAME` selects: a JobState name, or the words `sweep status` and
+// the progress line count jobs by ("running" for leased, "waiting" for pending and ready).
+std::optional<std::vector<v1::JobState>> StatesNamed(const std::string& name) {
+  if (name == "running") return std::vector<v1::JobState>{v1::JOB_STATE_LEASED};
+  if (name == "waiting") {
+    return std::vector<v1::JobState>{v1::JOB_STATE_PENDING, v1::JOB_STATE_READY};
+  }
+  std::optional<int> parsed = ParseEnumName(v1::JobState_descriptor(), name);
+  if (!parsed) return std::nullopt;
+  return std::vector<v1::JobState>{static_cast<v1::JobState>(*parsed)};
+}
+
 int JobsList(const CliContext& cli, const std::string& sweep, const std::string& state, int limit) {
   v1::ListJobsRequest request;
   request.mutable_sweep()->set_ref(sweep);
   request.set_limit(limit);
+  std::vector<v1::JobState> states = {v1::JOB_STATE_UNSPECIFIED};  // unspecified: every state
   if (!state.empty()) {
-    std::optional<int> parsed = ParseEnumName(v1::JobState_descriptor(), state);
-    if (!parsed) {
+    std::optional<std::vector<v1::JobState>> named = StatesNamed(state);
+    if (!named) {
       return ReportError(absl::InvalidArgumentError(
           "--state: '" + state +
-          "' is not pending, ready, leased, succeeded, failed or cancelled"));
+          "' is not pending, ready, leased, succeeded, failed or cancelled (or running: leased; "
+          "waiting: pending or ready)"));
     }
-    request.set_state(static_cast<v1::JobState>(*parsed));
+    states = *named;
   }
-  v1::ListJobsResponse response;
-  if (absl::Status s = cli.Call(&UserStub::ListJobs, request, &response); !s.ok()) {
-    return ReportError(s);
+  std::vector<v1::Job> jobs;
+  for (v1::JobState one : states) {
+    if (limit > 0 && static_cast<int>(jobs.size()) >= limit) break;
+    request.set_state(one);
+    if (limit > 0) request.set_limit(limit - static_cast<int>(jobs.size()));
+    v1::ListJobsResponse response;
+    if (absl::Status s = cli.Call(&UserStub::ListJobs, request, &response); !s.ok()) {
+      return ReportError(s);
+    }
+    jobs.insert(jobs.end(), response.jobs().begin(), response.jobs().end());
   }
   Table table({"id", "kind", "state", "attempt", "worker", "progress", "updated", "error"});
-  for (const v1::Job& job : response.jobs()) {
+  for (const v1::Job& job : jobs) {
     table.AddRow({job.id(), KindName(job.kind()), StateName(job.state()),
                   absl::StrCat(job.attempt(), "/", job.max_attempts()),
                   job.state() == v1::JOB_STATE_LEASED ? job.lease().worker_id() : "",

@@ -65,7 +65,9 @@ int main(int argc, char** argv) {
   jobs_cmd->require_subcommand(1);
   auto* jobs_list = jobs_cmd->add_subcommand("list", "jobs, of one sweep or all");
   jobs_list->add_option("--sweep", sweep, "sweep id or name");
-  jobs_list->add_option("--state", state, "pending|ready|leased|succeeded|failed|cancelled");
+  jobs_list->add_option("--state", state,
+                        "pending|ready|leased|succeeded|failed|cancelled, or running (leased) or "
+                        "waiting (pending and ready)");
   jobs_list->add_option("--limit", limit, "how many")->check(CLI::NonNegativeNumber);
   jobs_list->callback([&] { code = JobsList(cli, sweep, state, limit); });
   auto* describe = jobs_cmd->add_subcommand("describe", "a job's spec, outputs, result, events");

@@ -15,6 +15,7 @@ namespace {
 
 using testing::Cluster;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 class CliTest : public ::testing::Test {
  protected:
@@ -136,20 +137,29 @@ TEST_F(CliTest, BadInputGetsClearErrorsAndExitCodes) {
 TEST_F(CliTest, CancellingASweepStopsItsHangingJobAndFreesTheWorker) {
   std::string out;
   const std::string hang =
-      Write("hang.yaml", "name: hang\nstages:\n  p: {kind: probe, hang: true}\n");
+      Write("hang.yaml",
+            "name: hang\nstages:\n  p: {kind: probe, hang: true}\n  q: {kind: probe, after: p}\n");
   ASSERT_EQ(cluster_.RunCli({"sweep", "submit", hang}, &out), 0) << out;
   for (int i = 0; i < 100 && out.find("leased") == std::string::npos; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     cluster_.RunCli({"jobs", "list", "--sweep", "hang"}, &out);
   }
   ASSERT_THAT(out, HasSubstr("leased"));
+  // `sweep status` counts p as running and q, which waits for it, as waiting; --state takes
+  // those words as well as the states' own names.
+  ASSERT_EQ(cluster_.RunCli({"jobs", "list", "--sweep", "hang", "--state", "running"}, &out), 0);
+  EXPECT_THAT(out, HasSubstr(" leased "));
+  EXPECT_THAT(out, Not(HasSubstr(" pending ")));
+  ASSERT_EQ(cluster_.RunCli({"jobs", "list", "--sweep", "hang", "--state", "waiting"}, &out), 0);
+  EXPECT_THAT(out, HasSubstr(" pending "));
+  EXPECT_THAT(out, Not(HasSubstr(" leased ")));
   ASSERT_EQ(cluster_.RunCli({"sweep", "cancel", "hang"}, &out), 0);
-  EXPECT_THAT(out, HasSubstr("1 jobs cancelled"));
+  EXPECT_THAT(out, HasSubstr("2 jobs cancelled"));
   // The worker learns of it from its next heartbeat (every 10/3 s) and takes the next sweep.
   ASSERT_EQ(cluster_.RunCli({"sweep", "submit", Write("next.yaml", kSweep), "--watch"}, &out), 0)
       << out;
   ASSERT_EQ(cluster_.RunCli({"sweep", "status", "hang"}, &out), 0);
-  EXPECT_THAT(out, HasSubstr("1 cancelled"));
+  EXPECT_THAT(out, HasSubstr("2 cancelled"));
 }
 
 TEST_F(CliTest, CollectJobsRecordMazeDatasetsThatExportToNumpy) {
