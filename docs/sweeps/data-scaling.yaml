@@ -15,9 +15,10 @@
 #   the episode; the paper's horizon); 200 samples, 50 DDPM steps, temperature 0.5;
 #   receptive-field and shift-equivariance analyses.
 # Measured (docs/reproduction-data-scaling.md, "Maze 11×11", seed 0 of sizes 10, 100, 300,
-#   1000 and 3000): at this default
-#   only the U-Net at 10 demonstrations is grounded, and it memorizes; no Eq-Net plan completes.
-#   The Eq-Net is the most local at every size (locality integral 8.7-9.0 against 34.2-37.5).
+#   1000 and 3000): at this default only the U-Net at 10 demonstrations is grounded, and it
+#   memorizes; no Eq-Net plan completes. The Eq-Net is the most local at every size (locality
+#   integral 8.7-9.0 against 34.2-37.5). data-scaling-maze5.yaml asks the same question where
+#   both architectures are grounded at CPU scale.
 # Trials: 2 architectures × 7 data sizes × 3 training seeds = 42 (7 collect, 42 train, 42 sample,
 # 42 analyze jobs). The paper's figures also have DiT: add
 #   - {architecture: dit, dit: {d_model: 64, depth: 4, heads: 4}}

@@ -19,6 +19,7 @@ stages:
             samples: 16, steps: 50}
 zip:
   # Eq-Net: 64 channels, 6 hidden blocks, kernels 3,3,3,3,5,5,5,5 (input, hidden and output
-  # blocks): receptive field 49 of the 64-state plan, the paper's 97/128 ratio. U-Net: model_dim 16, ×(1, 2, 4, 8): 1.0 M parameters.
+  # blocks): receptive field 49 of the 64-state plan, the paper's 97/128 ratio.
+  # U-Net: model_dim 16, ×(1, 2, 4, 8): 1.0 M parameters.
   - train.model: [{architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}},
                   {architecture: unet, unet: {model_dim: 16}}]
