@@ -26,8 +26,6 @@ std::string ProgressText(const v1::Job& job) {
   return absl::StrCat(job.progress().step(), "/", job.progress().total_steps());
 }
 
-}  // namespace
-
 // The job states that `--state NAME` selects: a JobState name, or the words `sweep status` and
 // the progress line count jobs by ("running" for leased, "waiting" for pending and ready).
 std::optional<std::vector<v1::JobState>> StatesNamed(const std::string& name) {
@@ -39,6 +37,8 @@ std::optional<std::vector<v1::JobState>> StatesNamed(const std::string& name) {
   if (!parsed) return std::nullopt;
   return std::vector<v1::JobState>{static_cast<v1::JobState>(*parsed)};
 }
+
+}  // namespace
 
 int JobsList(const CliContext& cli, const std::string& sweep, const std::string& state, int limit) {
   v1::ListJobsRequest request;
