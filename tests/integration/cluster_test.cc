@@ -243,10 +243,11 @@ stages:
   EXPECT_EQ(described.job().attempt(), 2);
   const auto& values = described.result().values();
   EXPECT_EQ(values.at("steps"), 1200);
-  // Resumed from the newest checkpoint before the kill (every 50 steps): fewer steps redone
-  // than the first attempt had completed.
+  // Resumed from a checkpoint (every 50 steps) no older than the last one before the step seen
+  // running. It may be newer: the worker trains on between its progress beat and the kill.
   EXPECT_GE(values.at("resumed_from"), completed - 50);
-  EXPECT_LE(values.at("resumed_from"), completed);
+  EXPECT_LT(values.at("resumed_from"), 1200);
+  EXPECT_EQ(static_cast<int64_t>(values.at("resumed_from")) % 50, 0);
   EXPECT_EQ(values.at("steps_run"), 1200 - values.at("resumed_from"));
   v1::QueryResultsRequest query;
   query.mutable_sweep()->set_ref("kill-train");
