@@ -43,7 +43,6 @@ std::optional<std::vector<v1::JobState>> StatesNamed(const std::string& name) {
 int JobsList(const CliContext& cli, const std::string& sweep, const std::string& state, int limit) {
   v1::ListJobsRequest request;
   request.mutable_sweep()->set_ref(sweep);
-  request.set_limit(limit);
   std::vector<v1::JobState> states = {v1::JOB_STATE_UNSPECIFIED};  // unspecified: every state
   if (!state.empty()) {
     std::optional<std::vector<v1::JobState>> named = StatesNamed(state);
