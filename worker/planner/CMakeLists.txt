@@ -10,6 +10,7 @@ include(models/sources.cmake)
 include(diffusion/sources.cmake)
 include(train/sources.cmake)
 include(analysis/sources.cmake)
+include(fast/sources.cmake)
 target_link_libraries(stitchlab_planner PUBLIC ${TORCH_LIBRARIES} absl::status absl::statusor
   absl::strings)
 target_compile_options(stitchlab_planner PUBLIC -Wno-unused-parameter -Wno-sign-compare)

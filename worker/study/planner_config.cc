@@ -48,6 +48,8 @@ planner::ModelOptions ModelOptionsFrom(const v1::ModelConfig& model,
     default:
       options.architecture = planner::Architecture::kEqNet;
   }
+  options.kernels = model.kernels() == v1::KERNELS_REFERENCE ? planner::Kernels::kReference
+                                                             : planner::Kernels::kFast;
   const v1::EqNetConfig& e = model.eqnet();
   options.eqnet.channels = Or<int64_t>(e.channels(), options.eqnet.channels);
   options.eqnet.depth = Or<int64_t>(e.depth(), options.eqnet.depth);

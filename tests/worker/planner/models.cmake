@@ -3,3 +3,4 @@
 # them through stitchlab_planner, so this directory needs them too.
 find_package(Torch REQUIRED)
 stitchlab_planner_test(models_test worker/planner/models_test.cc)
+stitchlab_planner_test(fast_path_test worker/planner/fast_path_test.cc)

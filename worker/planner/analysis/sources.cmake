@@ -1,5 +1,6 @@
 # Sources of worker/planner/analysis, added to stitchlab_planner.
-target_sources(stitchlab_planner PRIVATE analysis/heatmap_png.cc analysis/receptive_field.cc)
+target_sources(stitchlab_planner PRIVATE analysis/flop_count.cc analysis/heatmap_png.cc
+  analysis/receptive_field.cc)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLANNER_CAIRO REQUIRED IMPORTED_TARGET cairo)
 target_link_libraries(stitchlab_planner PUBLIC PkgConfig::PLANNER_CAIRO)

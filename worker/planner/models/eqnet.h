@@ -76,7 +76,7 @@ class EqNetImpl : public DenoiserImpl {
   int64_t receptive_field() const override { return receptive_field_; }
   const EqNetOptions& options() const { return options_; }
 
- private:
+ protected:  // read by FastEqNetImpl (fast/fast_eqnet.h), which computes the same network.
   EqNetOptions options_;
   int64_t receptive_field_;
   TimeMlp time_mlp_{nullptr};

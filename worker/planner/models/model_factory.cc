@@ -5,6 +5,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "worker/planner/fast/fast_eqnet.h"
 
 namespace stitchlab::planner {
 namespace {
@@ -99,6 +100,10 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeDenoiser(const ModelOptions& o
       case Architecture::kEqNet: {
         const EqNetOptions o = WithTimeEmbedding(options.eqnet, options);
         if (absl::Status s = CheckEqNet(o, horizon); !s.ok()) return s;
+        if (options.kernels == Kernels::kFast && HasFastPath(options, state_dim)) {
+          return std::static_pointer_cast<DenoiserImpl>(
+              std::make_shared<FastEqNetImpl>(o, state_dim));
+        }
         return std::static_pointer_cast<DenoiserImpl>(std::make_shared<EqNetImpl>(o, state_dim));
       }
       case Architecture::kUNet: {
@@ -118,6 +123,15 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeDenoiser(const ModelOptions& o
         absl::StrCat("model: LibTorch failed building the network: ", e.what_without_backtrace()));
   }
   return Invalid("model: unknown architecture");
+}
+
+bool HasFastPath(const ModelOptions& options, int64_t state_dim) {
+  if (options.architecture != Architecture::kEqNet) return false;
+  // A block whose input and output widths agree adds its input back. The fast path assumes that
+  // of the hidden blocks only: the first block must widen (else it would carry both the residual
+  // and the positional encoding), and the final block must narrow.
+  const EqNetOptions& o = options.eqnet;
+  return state_dim * (1 + 2 * o.fourier_features) != o.channels && state_dim != o.channels;
 }
 
 int64_t CountParameters(const torch::nn::Module& module) {

@@ -13,6 +13,14 @@ namespace stitchlab::planner {
 
 enum class Architecture { kEqNet, kUNet, kDiT };
 
+// Which implementation computes the network. Both build the same module tree, parameters and
+// initialisation, so checkpoints and seeds carry over; the reference is LibTorch modules
+// composed op by op (the numerical oracle), the fast path hand-fused CPU code (fast/).
+enum class Kernels {
+  kFast,       // fast/ where it covers the architecture and options, else the reference.
+  kReference,  // the LibTorch modules of models/.
+};
+
 // Which network to build and how. Only the chosen architecture's options are read. The two
 // time-embedding fields apply to whichever is built: time_embedding_dim > 0 replaces the
 // options struct's own E (0 keeps it: 64 for Eq-Net and U-Net, 128 for DiT), and
@@ -24,6 +32,7 @@ struct ModelOptions {
   DiTOptions dit;
   int64_t time_embedding_dim = 0;
   bool integer_time_embedding = false;
+  Kernels kernels = Kernels::kFast;
 };
 
 // Builds the denoiser for trajectories [batch, horizon, state_dim], freshly initialised from
@@ -32,6 +41,10 @@ struct ModelOptions {
 // for this horizon (e.g. "unet: horizon 100 must be divisible by 8").
 absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeDenoiser(const ModelOptions& options,
                                                            int64_t state_dim, int64_t horizon);
+
+// Whether options.kernels == kFast builds a fast-path network for these options (else it builds
+// the reference).
+bool HasFastPath(const ModelOptions& options, int64_t state_dim);
 
 // The number of trainable parameter elements of a module.
 int64_t CountParameters(const torch::nn::Module& module);

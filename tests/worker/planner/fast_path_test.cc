@@ -1,0 +1,228 @@
+// The fast path (worker/planner/fast/) against the reference modules it must reproduce: same
+// weights from the same seed, outputs, gradients and one AdamW step within stated tolerances,
+// for every padding mode, with and without Fourier features and positional encodings, in
+// float32 and under BF16 compute; checkpoints of either path load in the other.
+#include <memory>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "worker/planner/diffusion/diffusion.h"
+#include "worker/planner/fast/fast_eqnet.h"
+#include "worker/planner/models/model_factory.h"
+#include "worker/planner/precision.h"
+#include "worker/planner/torch.h"
+#include "worker/planner/train/trainer.h"
+
+namespace stitchlab::planner {
+namespace {
+
+constexpr int64_t kStateDim = 2, kHorizon = 24, kBatch = 3;
+
+ModelOptions EqNetOptionsFor(Padding padding, PositionalEncoding encoding, int64_t fourier,
+                             Kernels kernels) {
+  ModelOptions options;
+  options.eqnet.channels = 16;
+  options.eqnet.depth = 3;
+  options.eqnet.kernel_expansion_rate = 2;  // kernels 3, 3, 5, 5, 5
+  options.eqnet.padding = padding;
+  options.eqnet.positional_encoding = encoding;
+  options.eqnet.fourier_features = fourier;
+  options.time_embedding_dim = 8;
+  options.kernels = kernels;
+  return options;
+}
+
+std::shared_ptr<DenoiserImpl> Build(const ModelOptions& options) {
+  torch::manual_seed(7);
+  absl::StatusOr<std::shared_ptr<DenoiserImpl>> model = MakeDenoiser(options, kStateDim, kHorizon);
+  EXPECT_TRUE(model.ok()) << model.status();
+  return model.ok() ? *model : nullptr;
+}
+
+double MaxAbs(const torch::Tensor& t) { return t.abs().max().item<double>(); }
+
+// max |a − b| / max(max |b|, floor): a relative error against the reference's scale.
+double RelativeError(const torch::Tensor& a, const torch::Tensor& b, double floor = 1e-3) {
+  return MaxAbs(a - b) / std::max(MaxAbs(b), floor);
+}
+
+struct Pass {
+  torch::Tensor output, x_grad;
+  std::vector<torch::Tensor> grads;
+};
+
+// Forward on fixed inputs, then backward of Σ output·r: the output, dL/dx and every dL/dθ.
+Pass ForwardBackward(DenoiserImpl& model, bool bf16) {
+  torch::manual_seed(11);
+  torch::Tensor x = torch::randn({kBatch, kHorizon, kStateDim}).requires_grad_(true);
+  const torch::Tensor t = torch::tensor({3.0f, 250.0f, 999.0f});
+  const torch::Tensor r = torch::randn({kBatch, kHorizon, kStateDim});
+  model.zero_grad();
+  Pass pass;
+  {
+    ScopedBf16Compute compute(bf16);
+    pass.output = model.forward(x, t);
+  }
+  (pass.output * r).sum().backward();
+  pass.x_grad = x.grad().clone();
+  for (const torch::Tensor& p : model.parameters()) pass.grads.push_back(p.grad().clone());
+  pass.output = pass.output.detach();
+  return pass;
+}
+
+using Case = std::tuple<Padding, PositionalEncoding, int64_t>;
+
+class FastEqNetTest : public ::testing::TestWithParam<Case> {
+ protected:
+  void SetUp() override { torch::set_num_threads(1); }
+  ModelOptions Options(Kernels kernels) const {
+    const auto& [padding, encoding, fourier] = GetParam();
+    return EqNetOptionsFor(padding, encoding, fourier, kernels);
+  }
+};
+
+TEST_P(FastEqNetTest, BuildsTheSameParametersAsTheReference) {
+  auto fast = Build(Options(Kernels::kFast));
+  auto reference = Build(Options(Kernels::kReference));
+  ASSERT_NE(dynamic_cast<FastEqNetImpl*>(fast.get()), nullptr);
+  ASSERT_EQ(dynamic_cast<FastEqNetImpl*>(reference.get()), nullptr);
+  const auto a = fast->named_parameters(true), b = reference->named_parameters(true);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].key(), b[i].key());
+    EXPECT_TRUE(torch::equal(a[i].value(), b[i].value())) << a[i].key();
+  }
+}
+
+TEST_P(FastEqNetTest, Float32OutputsAndGradientsMatchTheReference) {
+  auto fast = Build(Options(Kernels::kFast));
+  auto reference = Build(Options(Kernels::kReference));
+  const Pass f = ForwardBackward(*fast, false), r = ForwardBackward(*reference, false);
+  // Float32 with another summation order: agreement to a few ulps of the values' scale.
+  EXPECT_LT(RelativeError(f.output, r.output), 2e-5);
+  EXPECT_LT(RelativeError(f.x_grad, r.x_grad), 2e-5);
+  const auto names = reference->named_parameters(true);
+  for (size_t i = 0; i < r.grads.size(); ++i) {
+    EXPECT_LT(RelativeError(f.grads[i], r.grads[i]), 5e-5) << names[i].key();
+  }
+  // Inference (no autograd, no saved buffers) gives the training forward's output exactly.
+  torch::manual_seed(11);
+  const torch::Tensor x = torch::randn({kBatch, kHorizon, kStateDim});
+  torch::InferenceMode inference;
+  EXPECT_TRUE(torch::equal(fast->forward(x, torch::tensor({3.0f, 250.0f, 999.0f})), f.output));
+}
+
+TEST_P(FastEqNetTest, OneAdamWStepMatchesTheReference) {
+  auto fast = Build(Options(Kernels::kFast));
+  auto reference = Build(Options(Kernels::kReference));
+  std::vector<std::unique_ptr<torch::optim::AdamW>> optimizers;
+  for (auto* model : {fast.get(), reference.get()}) {
+    ForwardBackward(*model, false);
+    optimizers.push_back(std::make_unique<torch::optim::AdamW>(
+        model->parameters(), torch::optim::AdamWOptions(1e-3).weight_decay(1e-5)));
+    optimizers.back()->step();
+  }
+  const auto a = fast->named_parameters(true), b = reference->named_parameters(true);
+  for (size_t i = 0; i < a.size(); ++i) {
+    // Adam's first step moves each weight by ≈ lr·sign(grad): the paths agree wherever the
+    // gradient is not ~0, and everywhere to well under one step.
+    EXPECT_LT(MaxAbs(a[i].value() - b[i].value()), 1e-4) << a[i].key();
+  }
+}
+
+TEST_P(FastEqNetTest, Bf16ComputeStaysCloseToTheReferenceFloat32) {
+  auto fast = Build(Options(Kernels::kFast));
+  auto reference = Build(Options(Kernels::kReference));
+  const Pass f = ForwardBackward(*fast, true), r = ForwardBackward(*reference, false),
+             rb = ForwardBackward(*reference, true);
+  // bfloat16 keeps 8 bits of mantissa; both BF16 paths stay within a few percent of float32.
+  EXPECT_LT(RelativeError(f.output, r.output), 0.05);
+  EXPECT_LT(RelativeError(rb.output, r.output), 0.05);
+  EXPECT_LT(RelativeError(f.x_grad, r.x_grad), 0.08);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    PaddingEncodingFourier, FastEqNetTest,
+    ::testing::Values(Case{Padding::kReplicate, PositionalEncoding::kNone, 0},
+                      Case{Padding::kReplicate, PositionalEncoding::kNone, 3},
+                      Case{Padding::kCircular, PositionalEncoding::kNone, 0},
+                      Case{Padding::kZeros, PositionalEncoding::kNone, 2},
+                      Case{Padding::kReplicate, PositionalEncoding::kReleased, 0},
+                      Case{Padding::kCircular, PositionalEncoding::kStandard, 1}));
+
+TEST(FastPathTest, TwoThreadsComputeWhatOneThreadComputes) {
+  auto fast =
+      Build(EqNetOptionsFor(Padding::kReplicate, PositionalEncoding::kNone, 2, Kernels::kFast));
+  torch::set_num_threads(1);
+  const Pass one = ForwardBackward(*fast, false);
+  torch::set_num_threads(2);
+  const Pass two = ForwardBackward(*fast, false);
+  torch::set_num_threads(1);
+  EXPECT_LT(RelativeError(two.output, one.output), 2e-5);
+  for (size_t i = 0; i < one.grads.size(); ++i) {
+    EXPECT_LT(RelativeError(two.grads[i], one.grads[i]), 5e-5);
+  }
+}
+
+TEST(FastPathTest, OnlyTheEqNetHasOne) {
+  ModelOptions options;
+  EXPECT_TRUE(HasFastPath(options, 2));
+  options.architecture = Architecture::kUNet;
+  EXPECT_FALSE(HasFastPath(options, 2));
+  options.architecture = Architecture::kDiT;
+  EXPECT_FALSE(HasFastPath(options, 2));
+  // A first block as wide as the network would carry a residual: the reference handles it.
+  options.architecture = Architecture::kEqNet;
+  options.eqnet.channels = 6;
+  options.eqnet.fourier_features = 1;
+  EXPECT_FALSE(HasFastPath(options, 2));
+}
+
+std::vector<torch::Tensor> Trajectories() {
+  torch::manual_seed(3);
+  std::vector<torch::Tensor> out;
+  for (int i = 0; i < 4; ++i) out.push_back(torch::randn({40, kStateDim}).cumsum(0));
+  return out;
+}
+
+TEST(FastPathTest, CheckpointsOfEitherPathLoadInTheOther) {
+  const std::vector<torch::Tensor> data = Trajectories();
+  TrainOptions train;
+  train.steps = 6;
+  train.batch_size = 4;
+  train.horizon = kHorizon;
+  for (Kernels writer : {Kernels::kFast, Kernels::kReference}) {
+    const Kernels reader = writer == Kernels::kFast ? Kernels::kReference : Kernels::kFast;
+    const ModelOptions written =
+        EqNetOptionsFor(Padding::kReplicate, PositionalEncoding::kNone, 1, writer);
+    const ModelOptions read =
+        EqNetOptionsFor(Padding::kReplicate, PositionalEncoding::kNone, 1, reader);
+    auto trainer = Trainer::Create(Build(written), "config", data, {}, train);
+    ASSERT_TRUE(trainer.ok()) << trainer.status();
+    for (int i = 0; i < 3; ++i) ASSERT_TRUE((*trainer)->Step().ok());
+    absl::StatusOr<std::string> bytes = (*trainer)->SaveCheckpoint();
+    ASSERT_TRUE(bytes.ok()) << bytes.status();
+    auto resumed = Trainer::Resume(
+        *bytes, [&](const Checkpoint&) { return MakeDenoiser(read, kStateDim, kHorizon); }, data);
+    ASSERT_TRUE(resumed.ok()) << resumed.status();
+    EXPECT_EQ((*resumed)->step(), 3);
+    // The reader's network holds the writer's weights: the same output to float tolerance.
+    torch::manual_seed(5);
+    const torch::Tensor x = torch::randn({2, kHorizon, kStateDim});
+    const torch::Tensor t = torch::tensor({10.0f, 500.0f});
+    {
+      torch::NoGradGuard no_grad;
+      EXPECT_LT(
+          RelativeError((*resumed)->model()->forward(x, t), (*trainer)->model()->forward(x, t)),
+          2e-5);
+    }
+    const absl::Status trained = (*resumed)->Train();
+    EXPECT_TRUE(trained.ok()) << trained;
+    EXPECT_EQ((*resumed)->step(), 6);
+  }
+}
+
+}  // namespace
+}  // namespace stitchlab::planner
