@@ -2,11 +2,15 @@
 add_executable(stitchlab-bench
   main.cc
   planner_bench.cc
+  planner_cases.cc
+  roofline.cc
   queue_bench.cc
   sim_bench.cc
 )
 target_link_libraries(stitchlab-bench PRIVATE stitchlab_server stitchlab_sim stitchlab_planner
-  CLI11::CLI11)
+  stitchlab_study stitchlab_sweep dnnl CLI11::CLI11)
+# The checkout: the study-scale models come from its docs/sweeps, the Python peer from bench/.
+target_compile_definitions(stitchlab-bench PRIVATE STITCHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Only planner_bench.cc includes torch (the planner library's precompiled header cannot be
 # reused here: gRPC's flags define _REENTRANT).
 find_package(Torch REQUIRED)

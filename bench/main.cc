@@ -20,11 +20,16 @@ int main(int argc, char** argv) {
   s->add_option("--repetitions", sim.repetitions, "runs per figure")->check(CLI::PositiveNumber);
   s->callback([&] { code = stitchlab::bench::RunSimBench(sim); });
   stitchlab::bench::PlannerBenchOptions planner;
+  planner.source_dir = STITCHLAB_SOURCE_DIR;
+  planner.sweeps = std::string(STITCHLAB_SOURCE_DIR) + "/docs/sweeps";
   auto* p = app.add_subcommand("planner", "model train steps/s and denoiser calls/s");
   p->add_option("--repetitions", planner.repetitions, "runs per figure")
       ->check(CLI::PositiveNumber);
   p->add_option("--only", planner.only, "only the model whose name starts with this");
   p->add_flag("--bf16", planner.bf16, "also time BF16 compute (CPU autocast)");
+  p->add_flag("--python", planner.python,
+              "run the Python peer (bench/python_reference, Debian's python3-torch) in this run");
+  p->add_option("--sweeps", planner.sweeps, "the sweep files of the study-scale models");
   p->add_option("--reference", planner.reference,
                 "JSON lines of bench/python_reference/reference_bench.py run on this machine");
   p->callback([&] { code = stitchlab::bench::RunPlannerBench(planner); });

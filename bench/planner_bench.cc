@@ -2,14 +2,20 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <regex>
+#include <sstream>
 #include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
+#include "bench/planner_cases.h"
+#include "bench/roofline.h"
+#include "worker/planner/analysis/flop_count.h"
 #include "worker/planner/diffusion/diffusion.h"
 #include "worker/planner/models/model_factory.h"
 #include "worker/planner/precision.h"
@@ -17,32 +23,16 @@
 namespace stitchlab::bench {
 namespace {
 
+using planner::Kernels;
+
 double Median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   return values[values.size() / 2];
 }
 
-struct Case {
-  const char* name;
-  planner::ModelOptions options;
-  // CleanDiffuser on Debian's python3-torch 1.13 with OpenBLAS, 2 threads, on this machine class
-  // at full speed; a --reference file measured in the same session replaces them.
-  double reference_train, reference_forward;
-};
-
-std::vector<Case> Cases() {
-  Case unet{"U-Net 64 x(1,2,4,8)", {}, 1.24, 5.6};
-  unet.options.architecture = planner::Architecture::kUNet;
-  Case dit{"DiT 256x8, 4 heads, E 128", {}, 0.36, 1.3};
-  dit.options.architecture = planner::Architecture::kDiT;
-  Case eqnet{"Eq-Net 256/15/10", {}, 0.60, 1.8};
-  eqnet.options.architecture = planner::Architecture::kEqNet;
-  return {unet, dit, eqnet};
-}
-
 template <typename F>
 double RatePerSecond(int repetitions, int per_run, F&& run) {
-  run();  // warm-up: allocator, oneDNN primitives.
+  run();  // warm-up: allocator, oneDNN primitives, packed weights.
   std::vector<double> rates;
   for (int r = 0; r < repetitions; ++r) {
     const auto start = std::chrono::steady_clock::now();
@@ -59,9 +49,7 @@ struct ReferenceRate {
 using ReferenceRates = std::map<std::pair<std::string, int>, ReferenceRate>;
 
 // The JSON lines of bench/python_reference/reference_bench.py, keyed by (model, threads).
-absl::StatusOr<ReferenceRates> ReadReference(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError("--reference: cannot read " + path);
+absl::StatusOr<ReferenceRates> ParseReference(std::istream& in, const std::string& origin) {
   static const std::regex line_pattern(
       R"re("model": "([^"]+)", "threads": (\d+),.*"train": ([0-9.eE+-]+), "forward": ([0-9.eE+-]+))re");
   ReferenceRates rates;
@@ -70,91 +58,234 @@ absl::StatusOr<ReferenceRates> ReadReference(const std::string& path) {
     if (line.empty()) continue;
     std::smatch m;
     if (!std::regex_search(line, m, line_pattern)) {
-      return absl::InvalidArgumentError("--reference " + path + ":" + std::to_string(number) +
-                                        ": not a reference_bench.py line");
+      return absl::InvalidArgumentError(
+          absl::StrCat(origin, ":", number, ": not a reference_bench.py line: ", line));
     }
     rates[{m[1].str(), std::stoi(m[2].str())}] = {std::stod(m[3].str()), std::stod(m[4].str())};
   }
   return rates;
 }
 
-}  // namespace
+absl::StatusOr<ReferenceRates> RunPythonPeer(const PlannerBenchOptions& options) {
+  const std::string command =
+      absl::StrCat("/usr/bin/python3 ", options.source_dir,
+                   "/bench/python_reference/reference_bench.py --repetitions ", options.repetitions,
+                   " --only '", options.only, "'");
+  std::fprintf(stderr, "bench: running the Python peer: %s\n", command.c_str());
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return absl::InternalError("bench: cannot start " + command);
+  std::string output;
+  char buffer[4096];
+  for (size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
+  if (pclose(pipe) != 0) {
+    return absl::FailedPreconditionError(
+        "bench: the Python peer failed (Debian's python3-torch installed?): " + command);
+  }
+  std::istringstream in(output);
+  return ParseReference(in, "python peer");
+}
 
-int RunPlannerBench(const PlannerBenchOptions& options) {
-  constexpr int64_t kStateDim = 2, kHorizon = 128, kTrainBatch = 64, kForwardBatch = 50;
+// One timed configuration's figures.
+struct Figures {
+  double train = 0, forward = 0;  // steps/s, calls/s
+};
+
+struct Row {
+  int threads;
+  bool bf16;
+  Kernels kernels;
+};
+
+std::string Label(const Row& row) {
+  return absl::StrCat(row.threads, "t ", row.bf16 ? "bf16" : "f32 ",
+                      row.kernels == Kernels::kFast ? " fast" : " ref");
+}
+
+class Bench {
+ public:
+  explicit Bench(const PlannerBenchOptions& options) : options_(options) {}
+
+  int Run();
+
+ private:
+  // Times one case on one row; the model is rebuilt from seed 0 for each kernels choice.
+  absl::StatusOr<Figures> Time(const PlannerCase& c, const Row& row);
+  void Target(const std::string& key, double value) { targets_.emplace_back(key, value); }
+
+  PlannerBenchOptions options_;
+  Roofline roofline_;
+  std::vector<std::pair<std::string, double>> targets_;
+};
+
+absl::StatusOr<Figures> Bench::Time(const PlannerCase& c, const Row& row) {
+  planner::ModelOptions model_options = c.model;
+  model_options.kernels = row.kernels;
+  torch::manual_seed(0);
+  auto model = planner::MakeDenoiser(model_options, c.state_dim, c.horizon);
+  if (!model.ok()) return model.status();
   auto diffusion = planner::Diffusion::Create({});
-  if (!diffusion.ok()) return 1;
-  ReferenceRates reference;
-  if (!options.reference.empty()) {
-    auto read = ReadReference(options.reference);
+  if (!diffusion.ok()) return diffusion.status();
+  torch::optim::AdamW optimizer((*model)->parameters(),
+                                torch::optim::AdamWOptions(2e-4).weight_decay(1e-5));
+  torch::Generator generator = at::detail::createCPUGenerator(1);
+  const torch::Tensor x0 = torch::randn({c.train_batch, c.horizon, c.state_dim}) * 0.5;
+  const torch::Tensor noisy = torch::randn({c.forward_batch, c.horizon, c.state_dim});
+  const torch::Tensor t = torch::full({c.forward_batch}, 500.0);
+  torch::set_num_threads(row.threads);
+  Figures f;
+  (*model)->train();
+  f.train = RatePerSecond(options_.repetitions, options_.train_steps, [&] {
+    optimizer.zero_grad();
+    torch::Tensor loss;
+    {
+      planner::ScopedBf16Compute compute(row.bf16);
+      loss = diffusion->Loss(**model, x0, torch::Tensor(), generator);
+    }
+    loss.backward();
+    optimizer.step();
+  });
+  (*model)->eval();
+  f.forward = RatePerSecond(options_.repetitions, options_.forward_calls, [&] {
+    torch::InferenceMode inference;
+    planner::ScopedBf16Compute compute(row.bf16);
+    (*model)->forward(noisy, t);
+  });
+  return f;
+}
+
+int Bench::Run() {
+  absl::StatusOr<std::vector<PlannerCase>> cases = PlannerCases(options_.sweeps);
+  if (!cases.ok()) {
+    std::fprintf(stderr, "bench: %s\n", cases.status().ToString().c_str());
+    return 1;
+  }
+  ReferenceRates python;
+  if (!options_.reference.empty()) {
+    std::ifstream in(options_.reference);
+    if (!in) {
+      std::fprintf(stderr, "bench: --reference: cannot read %s\n", options_.reference.c_str());
+      return 1;
+    }
+    auto read = ParseReference(in, options_.reference);
     if (!read.ok()) {
       std::fprintf(stderr, "bench: %s\n", read.status().ToString().c_str());
       return 1;
     }
-    reference = *std::move(read);
-  }
-  std::printf("planner benchmark: state_dim %lld, horizon %lld; medians of %d runs\n",
-              static_cast<long long>(kStateDim), static_cast<long long>(kHorizon),
-              options.repetitions);
-  std::printf("%-28s %7s %14s %14s %10s %10s\n", "model", "threads", "train steps/s", "forward/s",
-              "vs py train", "vs py fwd");
-  for (const Case& c : Cases()) {
-    if (std::string(c.name).rfind(options.only, 0) != 0) continue;
-    torch::manual_seed(0);
-    auto model = planner::MakeDenoiser(c.options, kStateDim, kHorizon);
-    if (!model.ok()) {
-      std::fprintf(stderr, "bench: %s\n", model.status().ToString().c_str());
+    python = *std::move(read);
+  } else if (options_.python) {
+    auto read = RunPythonPeer(options_);
+    if (!read.ok()) {
+      std::fprintf(stderr, "bench: %s\n", read.status().ToString().c_str());
       return 1;
     }
-    torch::optim::AdamW optimizer((*model)->parameters(),
-                                  torch::optim::AdamWOptions(2e-4).weight_decay(1e-5));
-    torch::Generator generator = at::detail::createCPUGenerator(1);
-    const torch::Tensor x0 = torch::randn({kTrainBatch, kHorizon, kStateDim}) * 0.5;
-    const torch::Tensor mask = torch::zeros({kTrainBatch, kHorizon, kStateDim}, torch::kBool);
-    const torch::Tensor noisy = torch::randn({kForwardBatch, kHorizon, kStateDim});
-    const torch::Tensor t = torch::full({kForwardBatch}, 0.5);
-    for (int threads : {1, 2}) {
-      for (bool bf16 : {false, true}) {
-        if (bf16 && !options.bf16) continue;
-        torch::set_num_threads(threads);
-        (*model)->train();
-        const double train = RatePerSecond(options.repetitions, options.train_steps, [&] {
-          optimizer.zero_grad();
-          torch::Tensor loss;
-          {
-            planner::ScopedBf16Compute compute(bf16);
-            loss = diffusion->Loss(**model, x0, mask, generator);
-          }
-          loss.backward();
-          optimizer.step();
-        });
-        (*model)->eval();
-        const double forward = RatePerSecond(options.repetitions, options.forward_calls, [&] {
-          torch::InferenceMode inference;
-          planner::ScopedBf16Compute compute(bf16);
-          (*model)->forward(noisy, t);
-        });
-        std::printf("%-28s %7s %14.2f %14.2f", c.name,
-                    (std::to_string(threads) + (bf16 ? " bf16" : "")).c_str(), train, forward);
-        if (const auto it = reference.find({c.name, threads}); it != reference.end()) {
-          std::printf(" %9.2fx %9.2fx", train / it->second.train, forward / it->second.forward);
-        } else if (options.reference.empty() && threads == 2) {
-          std::printf(" %9.2fx %9.2fx", train / c.reference_train, forward / c.reference_forward);
-        }
-        std::printf("\n");
-        std::fflush(stdout);
-      }
-    }
-  }
-  if (!options.reference.empty()) {
-    std::printf("reference: %s (Python, same machine; ratios per thread count)\n",
-                options.reference.c_str());
-    return 0;
+    python = *std::move(read);
   }
   std::printf(
-      "reference (Python, 2 threads, full-speed machine): train U-Net 1.24, DiT 0.36, "
-      "Eq-Net 0.60 steps/s; forward U-Net 5.6, DiT 1.3, Eq-Net 1.8 calls/s\n");
+      "planner benchmark: medians of %d runs; train = forward + ε-loss + backward + AdamW at the "
+      "case's batch, forward = one call at batch 50 (inference mode); GFLOP counted from the "
+      "convolutions and matrix products the reference path dispatches; roofline = those ops at "
+      "each shape's fastest kernel, this run\n",
+      options_.repetitions);
+  for (const PlannerCase& c : *cases) {
+    if (c.name.rfind(options_.only, 0) != 0 && c.key.rfind(options_.only, 0) != 0) continue;
+    torch::set_num_threads(1);
+    planner::ModelOptions counted = c.model;
+    counted.kernels = Kernels::kReference;
+    torch::manual_seed(0);
+    auto model = planner::MakeDenoiser(counted, c.state_dim, c.horizon);
+    auto diffusion = planner::Diffusion::Create({});
+    if (!model.ok() || !diffusion.ok()) {
+      std::fprintf(stderr, "bench: %s: %s\n", c.name.c_str(),
+                   (model.ok() ? diffusion.status() : model.status()).ToString().c_str());
+      return 1;
+    }
+    torch::Generator generator = at::detail::createCPUGenerator(1);
+    const torch::Tensor x0 = torch::randn({c.train_batch, c.horizon, c.state_dim});
+    const torch::Tensor noisy = torch::randn({c.forward_batch, c.horizon, c.state_dim});
+    const std::vector<planner::CountedOp> train_ops = planner::CountOps(
+        [&] { diffusion->Loss(**model, x0, torch::Tensor(), generator).backward(); });
+    const std::vector<planner::CountedOp> forward_ops = planner::CountOps([&] {
+      torch::InferenceMode inference;
+      (*model)->forward(noisy, torch::full({c.forward_batch}, 500.0));
+    });
+    const double train_gflop = planner::TotalFlops(train_ops) / 1e9;
+    const double forward_gflop = planner::TotalFlops(forward_ops) / 1e9;
+    const bool fast = planner::HasFastPath(c.model, c.state_dim);
+    std::printf(
+        "\n%s [%s] (%s): %.2fM parameters, horizon %lld, train batch %lld: %.3f GFLOP per train "
+        "step, %.3f per forward call\n",
+        c.name.c_str(), c.key.c_str(), c.source.c_str(), planner::CountParameters(**model) / 1e6,
+        static_cast<long long>(c.horizon), static_cast<long long>(c.train_batch), train_gflop,
+        forward_gflop);
+    std::printf("  %-13s %8s %8s %7s %7s %8s %8s %7s %7s %9s %9s\n", "", "train/s", "GFLOP/s",
+                "%roof", "x ref", "fwd/s", "GFLOP/s", "%roof", "x ref", "x py trn", "x py fwd");
+    std::map<std::tuple<int, bool, Kernels>, Figures> figures;
+    for (int threads : {1, 2}) {
+      for (bool bf16 : {false, true}) {
+        if (bf16 && !options_.bf16) continue;
+        torch::set_num_threads(threads);
+        const double roof_train = roofline_.ModelRate(train_ops, bf16);
+        const double roof_forward = roofline_.ModelRate(forward_ops, bf16);
+        for (Kernels kernels : {Kernels::kReference, Kernels::kFast}) {
+          if (kernels == Kernels::kFast && !fast) continue;
+          const Row row{threads, bf16, kernels};
+          absl::StatusOr<Figures> f = Time(c, row);
+          if (!f.ok()) {
+            std::fprintf(stderr, "bench: %s: %s\n", c.name.c_str(), f.status().ToString().c_str());
+            return 1;
+          }
+          figures[{threads, bf16, kernels}] = *f;
+          const Figures& base = figures[{threads, false, Kernels::kReference}];
+          const double train_rate = f->train * train_gflop,
+                       forward_rate = f->forward * forward_gflop;
+          std::printf("  %-13s %8.2f %8.1f %6.1f%% %6.2fx %8.2f %8.1f %6.1f%% %6.2fx",
+                      Label(row).c_str(), f->train, train_rate, 100 * train_rate / roof_train,
+                      f->train / base.train, f->forward, forward_rate,
+                      100 * forward_rate / roof_forward, f->forward / base.forward);
+          const std::string level = bf16 ? "bf16" : "f32";
+          const std::string prefix = absl::StrCat(c.key, "_", level, "_", threads, "t_");
+          if (const auto it = python.find({c.name, threads}); it != python.end()) {
+            std::printf(" %8.2fx %8.2fx", f->train / it->second.train,
+                        f->forward / it->second.forward);
+            if (kernels == Kernels::kFast || !fast) {
+              Target(prefix + "train_speedup_vs_python", f->train / it->second.train);
+              Target(prefix + "forward_speedup_vs_python", f->forward / it->second.forward);
+            }
+          }
+          std::printf("\n");
+          std::fflush(stdout);
+          if (kernels == Kernels::kFast || !fast) {
+            Target(prefix + "train_pct_roofline", 100 * train_rate / roof_train);
+            Target(prefix + "forward_pct_roofline", 100 * forward_rate / roof_forward);
+            if (fast) {
+              Target(prefix + "train_speedup_vs_reference", f->train / base.train);
+              Target(prefix + "forward_speedup_vs_reference", f->forward / base.forward);
+            }
+          }
+        }
+        std::printf("  %-13s %8s %8.1f %7s %7s %8s %8.1f   (roofline, %dt %s)\n", "", "",
+                    roof_train, "", "", "", roof_forward, threads, bf16 ? "bf16" : "f32");
+      }
+    }
+    const Kernels best = fast ? Kernels::kFast : Kernels::kReference;
+    Target(c.key + "_f32_2t_train_gflop_per_step", train_gflop);
+    Target(c.key + "_f32_train_2t_over_1t",
+           figures[{2, false, best}].train / figures[{1, false, best}].train);
+    for (bool bf16 : {false, true}) {
+      if (bf16 && !options_.bf16) continue;
+      // A sample job of 200 plans × 500 DDPM steps on one core, in batches of 50, from the
+      // forward rate (the sampler's own arithmetic per step is negligible beside the network).
+      Target(absl::StrCat(c.key, bf16 ? "_bf16" : "_f32", "_1t_sample_job_seconds"),
+             4 * 500 / figures[{1, bf16, best}].forward);
+    }
+  }
+  std::printf("\n");
+  for (const auto& [key, value] : targets_) std::printf("target %s %.4g\n", key.c_str(), value);
   return 0;
 }
+
+}  // namespace
+
+int RunPlannerBench(const PlannerBenchOptions& options) { return Bench(options).Run(); }
 
 }  // namespace stitchlab::bench

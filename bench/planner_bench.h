@@ -5,21 +5,29 @@
 namespace stitchlab::bench {
 
 struct PlannerBenchOptions {
-  int repetitions = 5;    // timed runs per figure (after one warm-up).
-  int train_steps = 3;    // optimiser steps per timed run.
-  int forward_calls = 5;  // denoiser calls per timed run.
-  std::string only;       // only the model whose name starts with this (e.g. "Eq-Net").
-  bool bf16 = false;      // also time each model under BF16 compute (planner/precision.h).
-  std::string reference;  // JSON lines of bench/python_reference/reference_bench.py, if any.
+  int repetitions = 5;     // timed runs per figure (after one warm-up).
+  int train_steps = 3;     // optimiser steps per timed run.
+  int forward_calls = 5;   // denoiser calls per timed run.
+  std::string only;        // only the models whose name or key starts with this.
+  bool bf16 = false;       // also time each model under BF16 compute (planner/precision.h).
+  std::string reference;   // JSON lines of bench/python_reference/reference_bench.py, if any.
+  bool python = false;     // run that script first, in this process's run (/usr/bin/python3).
+  std::string sweeps;      // the committed sweep files (docs/sweeps) the study-scale models use.
+  std::string source_dir;  // the checkout, for the Python peer's script.
 };
 
-// Prints, for U-Net (64, ×1,2,4,8), DiT (256×8, 4 heads, E 128) and Eq-Net (256/15/10) at
-// state_dim 2 and horizon 128: train steps/s (forward + backward + AdamW, ε-prediction, batch
-// 64) and denoiser forward calls/s at batch 50 under InferenceMode, with 1 and 2 threads; each
-// the median of `repetitions` runs, with ratios to the Python reference beside them: the
-// `reference` file's figures for the same thread count when given (the same machine, the same
-// session), else the recorded 2-thread figures. With bf16,
-// a second row per thread count times the same work under BF16 compute. Returns the exit code.
+// For each model of bench/planner_cases.h, on 1 and 2 threads, in float32 (and with bf16 under
+// BF16 compute), on the reference path and, where the model has one, the fast path:
+// - FLOPs per train step (forward, ε-loss, backward; batch the sweep's) and per forward call
+//   (batch 50, inference mode), counted from the convolutions and matrix products the
+//   reference model dispatches (planner/analysis/flop_count.h);
+// - train steps/s (with AdamW) and forward calls/s, medians of `repetitions` runs; GFLOP/s;
+// - the same run's roofline (bench/roofline.h): the rate of those ops at each shape's fastest
+//   kernel, and the percentage of it reached;
+// - ratios: fast path against the reference path, and reference sizes against the Python peer
+//   (when `reference` or `python` gives its figures).
+// Ends with one `target KEY VALUE` line per figure the speed goals name (docs/operations.md).
+// Returns the exit code.
 int RunPlannerBench(const PlannerBenchOptions& options);
 
 }  // namespace stitchlab::bench

@@ -17,9 +17,17 @@ namespace stitchlab::planner::fast {
 namespace {
 
 // exp(x) to about 2 ulp on [-87, 88] (Cephes' expf polynomial after a Cody–Waite reduction).
+// Comparisons instead of fmin/fmax and a truncating conversion instead of floor: those vectorise
+// without -ffast-math (libm's keep NaN and errno semantics, which make GCC call them).
+STITCHLAB_INLINE float Min(float a, float b) { return a < b ? a : b; }
+STITCHLAB_INLINE float Max(float a, float b) { return a > b ? a : b; }
+
 STITCHLAB_INLINE float Exp(float x) {
-  x = std::fmin(std::fmax(x, -87.0f), 88.0f);
-  const float n = std::floor(x * 1.44269504088896341f + 0.5f);
+  x = Min(Max(x, -87.0f), 88.0f);
+  const float scaled = x * 1.44269504088896341f;
+  // Round to nearest by adding and subtracting 1.5·2^23 (|scaled| < 2^22; without -ffast-math
+  // the compiler keeps both): r then stays within ±ln2/2, and no select keeps the loop scalar.
+  const float n = (scaled + 12582912.0f) - 12582912.0f;
   float r = x - n * 0.693359375f;
   r = r + n * 2.12194440e-4f;
   float p = 1.9875691500e-4f;
@@ -40,7 +48,7 @@ struct MishTerms {
   float slope;  // dMish/dz
 };
 STITCHLAB_INLINE MishTerms Mish(float z) {
-  const float w = Exp(std::fmin(z, 20.0f));
+  const float w = Exp(Min(z, 20.0f));
   const float n = w * (w + 2.0f);
   const float inv = 1.0f / (n + 2.0f);
   const float ratio = n * inv;
@@ -75,7 +83,12 @@ STITCHLAB_ROW_KERNEL void NormMishRow(const float* y, const float* gain, const f
 #pragma omp simd
   for (int64_t i = 0; i < c; ++i) {
     const float z = (y[i] - mean) * rstd * gain[i] + beta[i];
-    out[i] = z * Mish(z).ratio + (add ? add[i] : 0.0f);
+    out[i] = z * Mish(z).ratio;
+  }
+  // A separate loop: a load under a condition inside the loop above would keep it scalar.
+  if (add != nullptr) {
+#pragma omp simd
+    for (int64_t i = 0; i < c; ++i) out[i] += add[i];
   }
   *mean_out = mean;
   *rstd_out = rstd;
@@ -110,8 +123,12 @@ STITCHLAB_ROW_KERNEL void NormMishBackwardRow(const float* grad_out, const float
 }
 
 STITCHLAB_ROW_KERNEL void AddRow(const float* a, const float* b, float* out, int64_t n) {
+  if (b == nullptr) {
+    std::memcpy(out, a, n * sizeof(float));
+    return;
+  }
 #pragma omp simd
-  for (int64_t i = 0; i < n; ++i) out[i] = a[i] + (b ? b[i] : 0.0f);
+  for (int64_t i = 0; i < n; ++i) out[i] = a[i] + b[i];
 }
 
 STITCHLAB_ROW_KERNEL void AccumulateRow(const float* a, float* out, int64_t n) {

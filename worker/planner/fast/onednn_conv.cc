@@ -117,10 +117,13 @@ Conv1dPrimitives::Conv1dPrimitives(const ConvShape& shape)
 Conv1dPrimitives::~Conv1dPrimitives() = default;
 
 const Conv1dPrimitives& Conv1dPrimitives::Get(const ConvShape& shape) {
-  using Key = std::tuple<int64_t, int64_t, int64_t, int64_t, int64_t, bool>;
+  // oneDNN fixes a primitive's split of the work over threads when it creates it, so the thread
+  // count is part of the key: a primitive made for one thread runs on one thread only.
+  using Key = std::tuple<int64_t, int64_t, int64_t, int64_t, int64_t, bool, int>;
   static std::mutex mutex;
   static std::map<Key, std::unique_ptr<Conv1dPrimitives>> cache;  // never shrinks: few shapes.
-  const Key key{shape.batch, shape.in, shape.out, shape.kernel, shape.length, shape.bf16};
+  const Key key{shape.batch,          shape.in, shape.out, shape.kernel, shape.length, shape.bf16,
+                at::get_num_threads()};
   std::lock_guard<std::mutex> lock(mutex);
   std::unique_ptr<Conv1dPrimitives>& entry = cache[key];
   if (!entry) {
