@@ -2,6 +2,7 @@
 add_executable(stitchlab-bench
   main.cc
   planner_bench.cc
+  op_profile.cc
   planner_cases.cc
   roofline.cc
   queue_bench.cc

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   p->add_option("--only", planner.only, "only the model whose name starts with this");
   p->add_flag("--bf16", planner.bf16, "also time BF16 compute (CPU autocast)");
+  p->add_flag("--profile", planner.profile, "per-op time profile of one-thread train steps");
   p->add_flag("--python", planner.python,
               "run the Python peer (bench/python_reference, Debian's python3-torch) in this run");
   p->add_option("--sweeps", planner.sweeps, "the sweep files of the study-scale models");

@@ -13,6 +13,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
+#include "bench/op_profile.h"
 #include "bench/planner_cases.h"
 #include "bench/roofline.h"
 #include "worker/planner/analysis/flop_count.h"
@@ -110,6 +111,8 @@ class Bench {
  private:
   // Times one case on one row; the model is rebuilt from seed 0 for each kernels choice.
   absl::StatusOr<Figures> Time(const PlannerCase& c, const Row& row);
+  // Prints where one thread's train step spends its time, per LibTorch op (self time).
+  absl::Status Profile(const PlannerCase& c, Kernels kernels);
   void Target(const std::string& key, double value) { targets_.emplace_back(key, value); }
 
   PlannerBenchOptions options_;
@@ -151,6 +154,49 @@ absl::StatusOr<Figures> Bench::Time(const PlannerCase& c, const Row& row) {
     (*model)->forward(noisy, t);
   });
   return f;
+}
+
+absl::Status Bench::Profile(const PlannerCase& c, Kernels kernels) {
+  planner::ModelOptions model_options = c.model;
+  model_options.kernels = kernels;
+  torch::set_num_threads(1);
+  torch::manual_seed(0);
+  auto model = planner::MakeDenoiser(model_options, c.state_dim, c.horizon);
+  if (!model.ok()) return model.status();
+  auto diffusion = planner::Diffusion::Create({});
+  if (!diffusion.ok()) return diffusion.status();
+  torch::optim::AdamW optimizer((*model)->parameters(),
+                                torch::optim::AdamWOptions(2e-4).weight_decay(1e-5));
+  torch::Generator generator = at::detail::createCPUGenerator(1);
+  const torch::Tensor x0 = torch::randn({c.train_batch, c.horizon, c.state_dim}) * 0.5;
+  const auto step = [&] {
+    optimizer.zero_grad();
+    diffusion->Loss(**model, x0, torch::Tensor(), generator).backward();
+    optimizer.step();
+  };
+  step();
+  constexpr int kSteps = 5;
+  const OpProfile profile = ProfileOps([&] {
+    for (int i = 0; i < kSteps; ++i) step();
+  });
+  std::printf("  profile, %s path, 1 thread: %.1f ms per train step\n",
+              kernels == Kernels::kFast ? "fast" : "reference",
+              1e3 * profile.total_seconds / kSteps);
+  double shown = 0;
+  for (size_t i = 0; i < profile.ops.size() && i < 14; ++i) {
+    const OpTime& op = profile.ops[i];
+    shown += op.seconds;
+    std::printf("    %-44s %6.1f%% %8.2f ms %6d calls\n", op.name.c_str(),
+                100 * op.seconds / profile.total_seconds, 1e3 * op.seconds / kSteps,
+                op.calls / kSteps);
+  }
+  const double rest = profile.total_seconds - profile.other_seconds - shown;
+  std::printf("    %-44s %6.1f%% %8.2f ms\n", "(other LibTorch ops)",
+              100 * rest / profile.total_seconds, 1e3 * rest / kSteps);
+  std::printf("    %-44s %6.1f%% %8.2f ms\n", "(outside LibTorch ops: fast-path kernels, glue)",
+              100 * profile.other_seconds / profile.total_seconds,
+              1e3 * profile.other_seconds / kSteps);
+  return absl::OkStatus();
 }
 
 int Bench::Run() {
@@ -265,6 +311,15 @@ int Bench::Run() {
         }
         std::printf("  %-13s %8s %8.1f %7s %7s %8s %8.1f   (roofline, %dt %s)\n", "", "",
                     roof_train, "", "", "", roof_forward, threads, bf16 ? "bf16" : "f32");
+      }
+    }
+    if (options_.profile) {
+      for (Kernels kernels : {Kernels::kReference, Kernels::kFast}) {
+        if (kernels == Kernels::kFast && !fast) continue;
+        if (absl::Status status = Profile(c, kernels); !status.ok()) {
+          std::fprintf(stderr, "bench: %s: %s\n", c.name.c_str(), status.ToString().c_str());
+          return 1;
+        }
       }
     }
     const Kernels best = fast ? Kernels::kFast : Kernels::kReference;
