@@ -1,7 +1,8 @@
 // The fast path (worker/planner/fast/) against the reference modules it must reproduce: same
 // weights from the same seed, outputs, gradients and one AdamW step within stated tolerances,
 // for every padding mode, with and without Fourier features and positional encodings, in
-// float32 and under BF16 compute; checkpoints of either path load in the other.
+// float32 and under BF16 compute; checkpoints of either path load in the other. Eq-Net and
+// U-Net.
 #include <memory>
 #include <string>
 #include <tuple>
@@ -10,6 +11,7 @@
 #include "gtest/gtest.h"
 #include "worker/planner/diffusion/diffusion.h"
 #include "worker/planner/fast/fast_eqnet.h"
+#include "worker/planner/fast/fast_unet.h"
 #include "worker/planner/models/model_factory.h"
 #include "worker/planner/precision.h"
 #include "worker/planner/torch.h"
@@ -166,11 +168,51 @@ TEST(FastPathTest, TwoThreadsComputeWhatOneThreadComputes) {
   }
 }
 
-TEST(FastPathTest, OnlyTheEqNetHasOne) {
+ModelOptions UNetOptionsFor(int64_t fourier, Kernels kernels) {
+  ModelOptions options;
+  options.architecture = Architecture::kUNet;
+  options.unet.model_dim = 8;
+  options.unet.dim_mults = {1, 2, 3};  // widths 8, 16, 24: GroupNorm groups 2, 4, 6
+  options.unet.fourier_features = fourier;
+  options.time_embedding_dim = 8;
+  options.kernels = kernels;
+  return options;
+}
+
+class FastUNetTest : public ::testing::TestWithParam<int64_t> {
+ protected:
+  void SetUp() override { torch::set_num_threads(1); }
+};
+
+TEST_P(FastUNetTest, MatchesTheReferenceInFloat32AndStaysCloseUnderBf16) {
+  auto fast = Build(UNetOptionsFor(GetParam(), Kernels::kFast));
+  auto reference = Build(UNetOptionsFor(GetParam(), Kernels::kReference));
+  ASSERT_NE(dynamic_cast<FastUNetImpl*>(fast.get()), nullptr);
+  ASSERT_EQ(dynamic_cast<FastUNetImpl*>(reference.get()), nullptr);
+  const auto a = fast->named_parameters(true), b = reference->named_parameters(true);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].key(), b[i].key());
+    EXPECT_TRUE(torch::equal(a[i].value(), b[i].value())) << a[i].key();
+  }
+  const Pass f = ForwardBackward(*fast, false), r = ForwardBackward(*reference, false);
+  EXPECT_LT(RelativeError(f.output, r.output), 2e-5);
+  EXPECT_LT(RelativeError(f.x_grad, r.x_grad), 2e-5);
+  for (size_t i = 0; i < r.grads.size(); ++i) {
+    EXPECT_LT(RelativeError(f.grads[i], r.grads[i]), 5e-5) << b[i].key();
+  }
+  const Pass fb = ForwardBackward(*fast, true);
+  EXPECT_LT(RelativeError(fb.output, r.output), 0.05);
+  EXPECT_LT(RelativeError(fb.x_grad, r.x_grad), 0.08);
+}
+
+INSTANTIATE_TEST_SUITE_P(Fourier, FastUNetTest, ::testing::Values(0, 2));
+
+TEST(FastPathTest, TheEqNetAndTheUNetHaveOne) {
   ModelOptions options;
   EXPECT_TRUE(HasFastPath(options, 2));
   options.architecture = Architecture::kUNet;
-  EXPECT_FALSE(HasFastPath(options, 2));
+  EXPECT_TRUE(HasFastPath(options, 2));
   options.architecture = Architecture::kDiT;
   EXPECT_FALSE(HasFastPath(options, 2));
   // A first block as wide as the network would carry a residual: the reference handles it.
@@ -185,6 +227,33 @@ std::vector<torch::Tensor> Trajectories() {
   std::vector<torch::Tensor> out;
   for (int i = 0; i < 4; ++i) out.push_back(torch::randn({40, kStateDim}).cumsum(0));
   return out;
+}
+
+TEST(FastPathTest, UNetCheckpointsLoadInTheReference) {
+  const std::vector<torch::Tensor> data = Trajectories();
+  TrainOptions train;
+  train.steps = 4;
+  train.batch_size = 4;
+  train.horizon = kHorizon;
+  auto trainer =
+      Trainer::Create(Build(UNetOptionsFor(1, Kernels::kFast)), "config", data, {}, train);
+  ASSERT_TRUE(trainer.ok()) << trainer.status();
+  ASSERT_TRUE((*trainer)->Train().ok());
+  absl::StatusOr<std::string> bytes = (*trainer)->SaveCheckpoint();
+  ASSERT_TRUE(bytes.ok()) << bytes.status();
+  auto resumed = Trainer::Resume(
+      *bytes,
+      [&](const Checkpoint&) {
+        return MakeDenoiser(UNetOptionsFor(1, Kernels::kReference), kStateDim, kHorizon);
+      },
+      data);
+  ASSERT_TRUE(resumed.ok()) << resumed.status();
+  torch::manual_seed(5);
+  const torch::Tensor x = torch::randn({2, kHorizon, kStateDim});
+  const torch::Tensor t = torch::tensor({10.0f, 500.0f});
+  torch::NoGradGuard no_grad;
+  EXPECT_LT(RelativeError((*resumed)->model()->forward(x, t), (*trainer)->model()->forward(x, t)),
+            2e-5);
 }
 
 TEST(FastPathTest, CheckpointsOfEitherPathLoadInTheOther) {

@@ -136,6 +136,65 @@ STITCHLAB_ROW_KERNEL void AccumulateRow(const float* a, float* out, int64_t n) {
   for (int64_t i = 0; i < n; ++i) out[i] += a[i];
 }
 
+// Σ x and Σ (x − mean)² over n values.
+STITCHLAB_ROW_KERNEL float SumRow(const float* x, int64_t n) {
+  float sum = 0;
+#pragma omp simd reduction(+ : sum)
+  for (int64_t i = 0; i < n; ++i) sum += x[i];
+  return sum;
+}
+STITCHLAB_ROW_KERNEL float SquaredDeviationRow(const float* x, float mean, int64_t n) {
+  float sum = 0;
+#pragma omp simd reduction(+ : sum)
+  for (int64_t i = 0; i < n; ++i) sum += (x[i] - mean) * (x[i] - mean);
+  return sum;
+}
+
+// One channel of a group: out = Mish((x − mean)·rstd·gain + beta) + add, scalars per channel.
+STITCHLAB_ROW_KERNEL void ChannelNormMishRow(const float* x, float mean, float rstd, float gain,
+                                             float beta, float add, float* out, int64_t n) {
+#pragma omp simd
+  for (int64_t i = 0; i < n; ++i) {
+    const float z = (x[i] - mean) * rstd * gain + beta;
+    out[i] = z * Mish(z).ratio + add;
+  }
+}
+
+// One channel's backward, first pass: grad_xhat (into grad_x) and the sums the channel adds to
+// its parameters and its group.
+struct ChannelSums {
+  float grad_gain = 0, grad_beta = 0, grad_out = 0, grad_xhat = 0, grad_xhat_xhat = 0;
+};
+STITCHLAB_ROW_KERNEL ChannelSums ChannelNormMishBackwardRow(const float* grad_out,
+                                                             const float* x, float mean,
+                                                             float rstd, float gain, float beta,
+                                                             float* grad_x, int64_t n) {
+  float gg = 0, gb = 0, go = 0, gx = 0, gxx = 0;
+#pragma omp simd reduction(+ : gg, gb, go, gx, gxx)
+  for (int64_t i = 0; i < n; ++i) {
+    const float xhat = (x[i] - mean) * rstd;
+    const float grad_z = grad_out[i] * Mish(xhat * gain + beta).slope;
+    gg += grad_z * xhat;
+    gb += grad_z;
+    go += grad_out[i];
+    const float grad_xhat = grad_z * gain;
+    grad_x[i] = grad_xhat;
+    gx += grad_xhat;
+    gxx += grad_xhat * xhat;
+  }
+  return {gg, gb, go, gx, gxx};
+}
+
+// Second pass: grad_x = rstd·(grad_xhat − m1 − xhat·m2) with the group's means m1, m2.
+STITCHLAB_ROW_KERNEL void ChannelNormFinishRow(const float* x, float mean, float rstd, float m1,
+                                               float m2, float* grad_x, int64_t n) {
+#pragma omp simd
+  for (int64_t i = 0; i < n; ++i) {
+    const float xhat = (x[i] - mean) * rstd;
+    grad_x[i] = rstd * (grad_x[i] - m1 - xhat * m2);
+  }
+}
+
 const float* AddendRow(const Addend& addend, int64_t b, int64_t h) {
   return addend.data ? addend.data + b * addend.batch_stride + h * addend.time_stride : nullptr;
 }
@@ -364,6 +423,69 @@ void ScaleBiasBackward(const float* grad, const float* y, float scale, float* gr
 void ScaleBiasBackward(const float* grad, const float* y, float scale, Bf16* grad_y, int64_t n,
                        double* grad_scale, double* grad_bias) {
   ScaleBiasBackwardTo(grad, y, scale, grad_y, n, grad_scale, grad_bias);
+}
+
+void GroupNormMishForward(const float* x, int64_t batch, int64_t channels, int64_t length,
+                          int64_t groups, const float* gain, const float* beta, float eps,
+                          const float* addend, float* out, float* mean, float* rstd) {
+  const int64_t per_group = channels / groups, l = length;
+  at::parallel_for(0, batch * groups, 1, [&](int64_t begin, int64_t end) {
+    for (int64_t bg = begin; bg < end; ++bg) {
+      const int64_t b = bg / groups, c0 = (bg % groups) * per_group;
+      const float* group = x + (b * channels + c0) * l;
+      const int64_t n = per_group * l;
+      const float m = SumRow(group, n) / static_cast<float>(n);
+      const float r = 1.0f / std::sqrt(SquaredDeviationRow(group, m, n) / n + eps);
+      for (int64_t c = c0; c < c0 + per_group; ++c) {
+        const int64_t row = (b * channels + c) * l;
+        ChannelNormMishRow(x + row, m, r, gain[c], beta[c],
+                           addend ? addend[b * channels + c] : 0.0f, out + row, l);
+      }
+      mean[bg] = m;
+      rstd[bg] = r;
+    }
+  });
+}
+
+void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch, int64_t channels,
+                           int64_t length, int64_t groups, const float* mean, const float* rstd,
+                           const float* gain, const float* beta, float* grad_x,
+                           float* grad_gain, float* grad_beta, float* grad_addend) {
+  const int64_t per_group = channels / groups, l = length;
+  const int threads = at::get_num_threads();
+  // Per-thread partial sums of the parameter gradients, added in thread order (deterministic
+  // for a given thread count).
+  std::vector<float> partial(static_cast<size_t>(threads) * 2 * channels, 0.0f);
+  at::parallel_for(0, batch * groups, 1, [&](int64_t begin, int64_t end) {
+    float* gain_sum = partial.data() + at::get_thread_num() * 2 * channels;
+    float* beta_sum = gain_sum + channels;
+    for (int64_t bg = begin; bg < end; ++bg) {
+      const int64_t b = bg / groups, c0 = (bg % groups) * per_group;
+      float sum_gx = 0, sum_gxx = 0;
+      for (int64_t c = c0; c < c0 + per_group; ++c) {
+        const int64_t row = (b * channels + c) * l;
+        const ChannelSums sums = ChannelNormMishBackwardRow(
+            grad_out + row, x + row, mean[bg], rstd[bg], gain[c], beta[c], grad_x + row, l);
+        gain_sum[c] += sums.grad_gain;
+        beta_sum[c] += sums.grad_beta;
+        if (grad_addend) grad_addend[b * channels + c] = sums.grad_out;
+        sum_gx += sums.grad_xhat;
+        sum_gxx += sums.grad_xhat_xhat;
+      }
+      const float n = static_cast<float>(per_group * l);
+      for (int64_t c = c0; c < c0 + per_group; ++c) {
+        const int64_t row = (b * channels + c) * l;
+        ChannelNormFinishRow(x + row, mean[bg], rstd[bg], sum_gx / n, sum_gxx / n, grad_x + row,
+                             l);
+      }
+    }
+  });
+  std::memset(grad_gain, 0, channels * sizeof(float));
+  std::memset(grad_beta, 0, channels * sizeof(float));
+  for (int t = 0; t < threads; ++t) {
+    AccumulateRow(partial.data() + t * 2 * channels, grad_gain, channels);
+    AccumulateRow(partial.data() + t * 2 * channels + channels, grad_beta, channels);
+  }
 }
 
 }  // namespace stitchlab::planner::fast

@@ -1,7 +1,7 @@
 # Sources of worker/planner/fast (the fast path: oneDNN convolutions and fused element-wise
 # passes), added to stitchlab_planner; only the planner library sees these headers.
 target_sources(stitchlab_planner PRIVATE fast/onednn_conv.cc fast/fused_ops.cc
-  fast/fast_eqnet.cc)
+  fast/fast_eqnet.cc fast/fast_unet.cc)
 # -O3 for the row kernels' vectorisation (the target_clones in fused_ops.cc pick the ISA);
 # -fopenmp-simd for their `omp simd` reductions, without OpenMP's runtime. Other flags than the
 # precompiled header's, so that file parses its headers itself.

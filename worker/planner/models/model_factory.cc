@@ -6,6 +6,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "worker/planner/fast/fast_eqnet.h"
+#include "worker/planner/fast/fast_unet.h"
 
 namespace stitchlab::planner {
 namespace {
@@ -109,6 +110,10 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeDenoiser(const ModelOptions& o
       case Architecture::kUNet: {
         const UNetOptions o = WithTimeEmbedding(options.unet, options);
         if (absl::Status s = CheckUNet(o, horizon); !s.ok()) return s;
+        if (options.kernels == Kernels::kFast && HasFastPath(options, state_dim)) {
+          return std::static_pointer_cast<DenoiserImpl>(
+              std::make_shared<FastUNetImpl>(o, state_dim));
+        }
         return std::static_pointer_cast<DenoiserImpl>(std::make_shared<UNetImpl>(o, state_dim));
       }
       case Architecture::kDiT: {
@@ -126,6 +131,7 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeDenoiser(const ModelOptions& o
 }
 
 bool HasFastPath(const ModelOptions& options, int64_t state_dim) {
+  if (options.architecture == Architecture::kUNet) return true;
   if (options.architecture != Architecture::kEqNet) return false;
   // A block whose input and output widths agree adds its input back. The fast path assumes that
   // of the hidden blocks only: the first block must widen (else it would carry both the residual

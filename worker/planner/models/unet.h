@@ -49,7 +49,7 @@ class UNetImpl : public DenoiserImpl {
   UNetImpl(const UNetOptions& options, int64_t state_dim);
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& t) override;
 
- private:
+ protected:  // read by FastUNetImpl (fast/fast_unet.h), which computes the same network.
   UNetOptions options_;
   torch::nn::Linear time_first_{nullptr}, time_second_{nullptr};
   std::vector<UNetResidualBlock> down_blocks_, mid_blocks_, up_blocks_;  // pairs per level.

@@ -1,0 +1,137 @@
+#include "worker/planner/fast/fast_unet.h"
+
+#include <string>
+
+#include "worker/planner/fast/fused_ops.h"
+#include "worker/planner/models/layers.h"
+#include "worker/planner/models/time_embedding.h"
+
+namespace stitchlab::planner {
+namespace {
+
+using ConvBlockParams = FastUNetImpl::ConvBlockParams;
+using ResidualParams = FastUNetImpl::ResidualParams;
+
+constexpr float kGroupNormEps = 1e-5f;  // torch::nn::GroupNorm's default.
+
+// GroupNorm → Mish (→ + e[b, c]) on y [B, C, L] float32, as one autograd node.
+class GroupNormMishFunction : public torch::autograd::Function<GroupNormMishFunction> {
+ public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& y,
+                               const torch::Tensor& gain, const torch::Tensor& beta,
+                               const torch::Tensor& e, int64_t groups) {
+    const int64_t b = y.size(0), c = y.size(1), l = y.size(2);
+    torch::Tensor out = torch::empty_like(y);
+    torch::Tensor mean = torch::empty({b * groups}), rstd = torch::empty({b * groups});
+    fast::GroupNormMishForward(y.data_ptr<float>(), b, c, l, groups, gain.data_ptr<float>(),
+                               beta.data_ptr<float>(), kGroupNormEps,
+                               e.defined() ? e.data_ptr<float>() : nullptr,
+                               out.data_ptr<float>(), mean.data_ptr<float>(),
+                               rstd.data_ptr<float>());
+    ctx->save_for_backward({y, gain, beta});
+    ctx->saved_data["mean"] = mean;
+    ctx->saved_data["rstd"] = rstd;
+    ctx->saved_data["groups"] = groups;
+    ctx->saved_data["has_e"] = e.defined();
+    return out;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grads) {
+    const auto saved = ctx->get_saved_variables();
+    const torch::Tensor &y = saved[0], &gain = saved[1], &beta = saved[2];
+    const torch::Tensor grad_out = grads[0].contiguous();
+    const int64_t b = y.size(0), c = y.size(1), l = y.size(2);
+    const int64_t groups = ctx->saved_data["groups"].toInt();
+    torch::Tensor grad_y = torch::empty_like(y), grad_gain = torch::empty_like(gain),
+                  grad_beta = torch::empty_like(beta), grad_e;
+    if (ctx->saved_data["has_e"].toBool()) grad_e = torch::empty({b, c});
+    fast::GroupNormMishBackward(
+        grad_out.data_ptr<float>(), y.data_ptr<float>(), b, c, l, groups,
+        ctx->saved_data["mean"].toTensor().data_ptr<float>(),
+        ctx->saved_data["rstd"].toTensor().data_ptr<float>(), gain.data_ptr<float>(),
+        beta.data_ptr<float>(), grad_y.data_ptr<float>(), grad_gain.data_ptr<float>(),
+        grad_beta.data_ptr<float>(), grad_e.defined() ? grad_e.data_ptr<float>() : nullptr);
+    return {grad_y, grad_gain, grad_beta, grad_e, torch::Tensor()};
+  }
+};
+
+// conv (zero padding k/2) → GroupNorm → Mish (→ + e): CleanDiffuser's conv block.
+torch::Tensor ConvBlock(const ConvBlockParams& p, const torch::Tensor& x,
+                        const torch::Tensor& e = torch::Tensor()) {
+  const int64_t k = p.weight.size(2);
+  const torch::Tensor y = Float32(torch::conv1d(x, p.weight, p.bias, 1, k / 2)).contiguous();
+  return GroupNormMishFunction::apply(y, p.gain, p.beta, e, p.groups);
+}
+
+torch::Tensor Residual(const ResidualParams& p, const torch::Tensor& x, const torch::Tensor& emb) {
+  const torch::Tensor e = Float32(torch::linear(Mish(emb), p.emb_weight, p.emb_bias)).contiguous();
+  torch::Tensor out = ConvBlock(p.block2, ConvBlock(p.block1, x, e));
+  return out + (p.residual_weight.defined()
+                    ? Float32(torch::conv1d(x, p.residual_weight, p.residual_bias))
+                    : x);
+}
+
+ConvBlockParams BlockParams(torch::OrderedDict<std::string, torch::Tensor>& named,
+                            const std::string& prefix, int64_t channels) {
+  return {named[prefix + ".0.weight"], named[prefix + ".0.bias"], named[prefix + ".1.weight"],
+          named[prefix + ".1.bias"], UNetGroups(channels)};
+}
+
+std::vector<ResidualParams> ResidualsOf(const std::vector<UNetResidualBlock>& blocks) {
+  std::vector<ResidualParams> out;
+  for (const UNetResidualBlock& block : blocks) {
+    auto named = block->named_parameters(true);
+    ResidualParams p;
+    p.block1 = BlockParams(named, "block1", named["block1.0.weight"].size(0));
+    p.block2 = BlockParams(named, "block2", named["block2.0.weight"].size(0));
+    p.emb_weight = named["emb_linear.weight"];
+    p.emb_bias = named["emb_linear.bias"];
+    if (named.contains("residual.weight")) {
+      p.residual_weight = named["residual.weight"];
+      p.residual_bias = named["residual.bias"];
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+}  // namespace
+
+FastUNetImpl::FastUNetImpl(const UNetOptions& options, int64_t state_dim)
+    : UNetImpl(options, state_dim) {
+  down_ = ResidualsOf(down_blocks_);
+  mid_ = ResidualsOf(mid_blocks_);
+  up_ = ResidualsOf(up_blocks_);
+  auto named = final_->named_parameters(true);
+  final_block_ = {named["0.weight"], named["0.bias"], named["1.weight"], named["1.bias"],
+                  UNetGroups(options.model_dim)};
+  final_weight_ = named["3.weight"];
+  final_bias_ = named["3.bias"];
+}
+
+torch::Tensor FastUNetImpl::forward(const torch::Tensor& x, const torch::Tensor& t) {
+  torch::Tensor emb =
+      SinusoidalEmbedding(t, options_.time_embedding_dim, options_.integer_time_embedding);
+  emb = Float32(time_second_(Mish(time_first_(emb))));
+  torch::Tensor h = StateFourierFeatures(x, options_.fourier_features).permute({0, 2, 1});
+  std::vector<torch::Tensor> skips;
+  for (size_t level = 0; level < options_.dim_mults.size(); ++level) {
+    h = Residual(down_[2 * level], h, emb);
+    h = Residual(down_[2 * level + 1], h, emb);
+    skips.push_back(h);
+    if (level < downsamples_.size()) h = downsamples_[level](h);
+  }
+  h = Residual(mid_[1], Residual(mid_[0], h, emb), emb);
+  for (size_t i = 0; i < upsamples_.size(); ++i) {
+    h = torch::cat({Float32(h), skips.back()}, 1);
+    skips.pop_back();
+    h = Residual(up_[2 * i], h, emb);
+    h = Residual(up_[2 * i + 1], h, emb);
+    h = upsamples_[i](h);
+  }
+  h = ConvBlock(final_block_, Float32(h));
+  return Float32(torch::conv1d(h, final_weight_, final_bias_)).permute({0, 2, 1});
+}
+
+}  // namespace stitchlab::planner
