@@ -496,6 +496,7 @@ void DrawErrorBars(Canvas& c, const BarChart& chart, const BarSlots& slots, cons
   for (size_t g = 0; g < slots.groups; ++g) {
     const BarGroup& group = chart.groups[g];
     for (size_t i = 0; i < group.low.size(); ++i) {
+      if (group.low[i] == group.high[i]) continue;  // an empty interval: no whisker
       const double x = slots.Centre(g, i), low = y.Map(group.low[i]), high = y.Map(group.high[i]);
       c.Line(kInk, 1.5, {x, low}, {x, high});
       c.Line(kInk, 1.5, {x - cap, low}, {x + cap, low});

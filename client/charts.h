@@ -28,7 +28,8 @@ struct LineChart {
 struct BarGroup {
   std::string label;              // e.g. "completion"
   std::vector<double> values;     // one value per bar series (same order as BarChart::series)
-  std::vector<double> low, high;  // optional 95 % interval per bar (empty = no error bars)
+  // Optional 95 % interval per bar (empty: no error bars; low == high: none on that bar).
+  std::vector<double> low, high;
 };
 
 struct BarChart {

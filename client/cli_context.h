@@ -18,7 +18,8 @@ using UnaryMethod = grpc::Status (UserStub::*)(grpc::ClientContext*, const Reque
 // What every verb shares: where the coordinator is, the token, the output format.
 struct CliContext {
   ChannelOptions channel;
-  std::string format = "table";  // table | csv | json
+  std::string format = "table";    // table | csv | json
+  std::string progress = "auto";  // auto | tty | plain | none (client/progress_log.h)
 
   absl::StatusOr<std::unique_ptr<UserStub>> Stub() const;
   // Downloads a blob from the coordinator and verifies its digest.

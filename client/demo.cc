@@ -88,6 +88,7 @@ int RunDemo(const DemoOptions& options) {
   CliContext cli;
   cli.channel.address = coordinator_address;
   cli.channel.token = user_token;
+  cli.progress = options.progress;
   const int watched = SweepSubmit(cli, sweep, /*watch=*/true);
   int listed = 0;
   ReportOptions report;
@@ -114,13 +115,18 @@ int RunDemo(const DemoOptions& options) {
   }
   worker->Stop(10'000);
   coordinator->Stop(10'000);
+  // A coordinator on a port the kernel picks (a fixed one may be taken), found again from its
+  // "listening on HOST:PORT" line.
+  const std::string query_log = base + ".query.log";
   std::printf(
       "\ndatabase: %s (logs: %s.*.log)\n"
-      "query it again:\n"
-      "  %s --db %s --tokens %s --listen 127.0.0.1:7070 &\n"
-      "  %s/stitchlab --coordinator 127.0.0.1:7070 --token %s results %s\n",
+      "query it again (a coordinator on a free port, then the results):\n"
+      "  %s --db %s --tokens %s --listen 127.0.0.1:0 > %s 2>&1 &\n"
+      "  until addr=$(sed -n 's/.*listening on //p' %s) && [ -n \"$addr\" ]; do sleep 0.2; done\n"
+      "  %s/stitchlab --coordinator \"$addr\" --token %s results %s\n",
       db.c_str(), base.c_str(), stitchlabd->c_str(), db.c_str(), tokens.c_str(),
-      SelfDirectory().c_str(), user_token.c_str(), parsed->name().c_str());
+      query_log.c_str(), query_log.c_str(), SelfDirectory().c_str(), user_token.c_str(),
+      parsed->name().c_str());
   return watched != 0 ? watched : listed;
 }
 

@@ -8,6 +8,7 @@ struct DemoOptions {
   std::string dir = "stitchlab-demo";  // database, tokens, logs and the sweep file go here.
   int threads = 2;
   std::string sweep_file;  // empty: the embedded demo study (docs/sweeps/demo.yaml).
+  std::string progress = "auto";  // as CliContext::progress.
 };
 
 // The embedded default: starts stitchlabd on a fresh SQLite file and one stitchlab-worker as

@@ -164,6 +164,7 @@ int Results(const CliContext& cli, const std::string& sweep, const std::string& 
   if (!parsed.ok()) return ReportError(parsed.status());
   v1::QueryResultsRequest request;
   request.mutable_sweep()->set_ref(sweep);
+  request.set_filter(filter);  // the coordinator filters; parsing here only fails early
   v1::QueryResultsResponse response;
   if (absl::Status s = cli.Call(&UserStub::QueryResults, request, &response); !s.ok()) {
     return ReportError(s);
@@ -171,7 +172,6 @@ int Results(const CliContext& cli, const std::string& sweep, const std::string& 
   std::vector<v1::ResultRow> rows;
   std::set<std::string> params, values;
   for (const v1::ResultRow& row : response.rows()) {
-    if (!parsed->Matches(row)) continue;
     for (const auto& [k, v] : row.params()) params.insert(k);
     for (const auto& [k, v] : row.values()) values.insert(k);
     rows.push_back(row);

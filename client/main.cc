@@ -1,5 +1,6 @@
 // stitchlab: the user's command line. Builds the verb tree and dispatches; the verbs live in
 // sweep_commands.cc, job_commands.cc and demo.cc.
+#include <cstdio>
 #include <cstdlib>
 
 #include "CLI/CLI.hpp"
@@ -12,12 +13,26 @@ std::string Env(const char* name) {
   const char* value = std::getenv(name);
   return value ? value : "";
 }
+
+
+// A verb group given without its verb ("stitchlab sweep") lists its verbs, one line each, as
+// --help does, and exits 1.
+void ListVerbsWhenNoneGiven(CLI::App* group, int& code) {
+  group->require_subcommand(0, 1);
+  group->callback([group, &code] {
+    if (!group->get_subcommands().empty()) return;
+    std::fprintf(stderr, "%s", group->help().c_str());
+    code = 1;
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace stitchlab::client;
   CLI::App app{"stitchlab: compositional-generalization experiments as a service"};
-  app.require_subcommand(1);
+  int code = 0;
+  ListVerbsWhenNoneGiven(&app, code);
   CliContext cli;
   cli.channel.address = Env("STITCHLAB_COORDINATOR");
   cli.channel.token = Env("STITCHLAB_TOKEN");
@@ -29,7 +44,12 @@ int main(int argc, char** argv) {
   app.add_option("--format", cli.format, "output of listings")
       ->check(CLI::IsMember({"table", "csv", "json"}))
       ->capture_default_str();
-  int code = 0;
+  app.add_option("--progress", cli.progress,
+                 "how watch and demo show progress: a live bar (tty), a line per job state "
+                 "change and per running job every 30 s (plain), or nothing; auto: tty on a "
+                 "terminal, plain otherwise")
+      ->check(CLI::IsMember({"auto", "tty", "plain", "none"}))
+      ->capture_default_str();
 
   std::vector<std::string> files;
   std::string file, sweep, job, state, filter, order_by, digest, out, key;
@@ -37,7 +57,7 @@ int main(int argc, char** argv) {
   bool watch = false;
 
   CLI::App* sweep_cmd = app.add_subcommand("sweep", "submit and follow sweeps");
-  sweep_cmd->require_subcommand(1);
+  ListVerbsWhenNoneGiven(sweep_cmd, code);
   auto* submit = sweep_cmd->add_subcommand("submit", "expand a sweep file and submit it");
   submit->add_option("FILE", file)->required()->check(CLI::ExistingFile);
   submit->add_flag("--watch", watch, "follow progress until the sweep ends");
@@ -62,7 +82,7 @@ int main(int argc, char** argv) {
   }
 
   CLI::App* jobs_cmd = app.add_subcommand("jobs", "inspect and steer jobs");
-  jobs_cmd->require_subcommand(1);
+  ListVerbsWhenNoneGiven(jobs_cmd, code);
   auto* jobs_list = jobs_cmd->add_subcommand("list", "jobs, of one sweep or all");
   jobs_list->add_option("--sweep", sweep, "sweep id or name");
   jobs_list->add_option("--state", state,
@@ -92,7 +112,7 @@ int main(int argc, char** argv) {
   results->callback([&] { code = Results(cli, sweep, filter, order_by); });
 
   auto* blob = app.add_subcommand("blob", "stored blobs");
-  blob->require_subcommand(1);
+  ListVerbsWhenNoneGiven(blob, code);
   auto* blob_get = blob->add_subcommand("get", "download and verify a blob");
   blob_get->add_option("DIGEST", digest)->required();
   blob_get->add_option("-o,--output", out, "file to write")->required();
@@ -106,7 +126,7 @@ int main(int argc, char** argv) {
   app.add_subcommand("workers", "registered workers")->callback([&] { code = Workers(cli); });
 
   auto* dataset = app.add_subcommand("dataset", "datasets of collect jobs");
-  dataset->require_subcommand(1);
+  ListVerbsWhenNoneGiven(dataset, code);
   auto* dataset_export = dataset->add_subcommand("export", "write a dataset blob as NumPy .npz");
   dataset_export->add_option("DIGEST", digest, "the collect job's dataset output")->required();
   dataset_export->add_option("-o,--output", out, "the .npz file to write")->required();
@@ -122,7 +142,10 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--threads", demo.threads, "worker threads")->check(CLI::Range(1, 256));
   demo_cmd->add_option("--sweep", demo.sweep_file, "run this sweep file instead of the demo study")
       ->check(CLI::ExistingFile);
-  demo_cmd->callback([&] { code = RunDemo(demo); });
+  demo_cmd->callback([&] {
+    demo.progress = cli.progress;
+    code = RunDemo(demo);
+  });
 
   CLI11_PARSE(app, argc, argv);
   return code;

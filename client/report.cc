@@ -29,7 +29,7 @@ constexpr Column kColumns[] = {
     {v1::JOB_KIND_SAMPLE, "unique_novel_and_complete", "unique n&c", false},
     {v1::JOB_KIND_SAMPLE, "success_rate", "success", true},
     {v1::JOB_KIND_ANALYZE, "equivariance_error", "equiv. error", false},
-    {v1::JOB_KIND_ANALYZE, "locality_mean", "locality", false},
+    {v1::JOB_KIND_ANALYZE, "locality_integral", "locality_integral", false},
     {v1::JOB_KIND_TRAIN, "final_loss", "final loss", false},
     {v1::JOB_KIND_TRAIN, "parameters", "parameters", false},
 };
@@ -127,8 +127,9 @@ absl::StatusOr<SweepRun> WriteReport(const CliContext& cli, const ReportOptions&
                   ".\n\n## Results\n\nMean over seeds, ± the half-width of the 95 % Student-t "
                   "interval. Rates are of executed plans; novelty by the sample job's rule (the "
                   "paper's subset rule unless the sweep chose the released equality rule); "
-                  "locality = the centred window holding 50 % of the receptive-field mass, over "
-                  "the horizon, averaged over denoising steps (lower is more local); "
+                  "locality_integral = Σ over denoising steps of the centred window holding 50 % "
+                  "of the receptive-field mass, over the horizon (lower is more local; the "
+                  "analyze job's locality_fraction is its mean over steps); "
                   "equivariance error = the appendix's shifted-patch probe (0 = exact).\n\n",
                   MarkdownTable(SummaryHeaders(), SummaryRows(*run)), "\n");
   Figure(md, WriteOutcomeBars(*run, dir), "outcomes per configuration");
@@ -148,12 +149,16 @@ absl::StatusOr<SweepRun> WriteReport(const CliContext& cli, const ReportOptions&
   }
   absl::StrAppend(&md,
                   "## Receptive fields\n\nx: denoising step from noise to clean; y: "
-                  "position in the plan; brightness: |∂x_next[centre]/∂x_t[j]| normalised "
-                  "per step; the outlined band is the 50 % window.\n\n");
+                  "position j in the plan; brightness: the gradient named under each figure, "
+                  "normalised per step; the outlined band is the 50 % window.\n\n");
   for (size_t i = 0; i < run->groups.size(); ++i) {
     absl::StrAppend(&md, "### ", run->groups[i].label, "\n\n");
-    Figure(md, WriteReceptiveField(cli, run->groups[i], static_cast<int>(i), dir),
-           run->groups[i].label + " receptive field");
+    const absl::StatusOr<std::string> figure =
+        WriteReceptiveField(cli, run->groups[i], static_cast<int>(i), dir);
+    Figure(md, figure, run->groups[i].label + " receptive field");
+    if (figure.ok() && !figure->empty()) {
+      absl::StrAppend(&md, ReceptiveFieldCaption(run->groups[i]), "\n\n");
+    }
   }
   absl::StrAppend(&md,
                   "## Sampled rollouts\n\nColours as in each figure's legend: novel and complete, "

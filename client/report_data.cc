@@ -153,6 +153,7 @@ absl::StatusOr<SweepRun> LoadSweepRun(const CliContext& cli, const std::string& 
     stage.state = job.state();
     stage.values.insert(row.values().begin(), row.values().end());
     stage.outputs.insert(job.outputs().begin(), job.outputs().end());
+    stage.spec = job.spec();
   }
   for (auto& [index, trial] : trials) {
     std::map<std::string, std::string> key;

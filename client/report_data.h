@@ -18,6 +18,7 @@ struct StageRun {
   v1::JobState state = v1::JOB_STATE_UNSPECIFIED;
   std::map<std::string, double> values;
   std::map<std::string, std::string> outputs;  // name → digest
+  v1::JobSpec spec;
 };
 
 struct TrialRun {

@@ -1,7 +1,9 @@
 #include "client/report_figures.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <map>
 
@@ -40,14 +42,29 @@ absl::Status WriteBytes(const std::string& path, const std::string& data) {
 
 }  // namespace
 
-absl::StatusOr<std::string> WriteOutcomeBars(const SweepRun& run, const std::string& dir) {
+BarChart OutcomeBarChart(const SweepRun& run) {
   BarChart chart;
-  chart.title = absl::StrCat(run.name, ": outcomes of executed plans (mean, 95 % CI over seeds)");
+  size_t fewest = SIZE_MAX, most = 0;
+  for (const TrialGroup& group : run.groups) {
+    fewest = std::min(fewest, group.trials.size());
+    most = std::max(most, group.trials.size());
+  }
+  if (most <= 1) {
+    chart.title = absl::StrCat(run.name, ": outcomes of executed plans (1 seed)");
+  } else if (fewest == most) {
+    chart.title = absl::StrCat(run.name, ": outcomes of executed plans (mean, 95 % CI over ",
+                               most, " seeds)");
+  } else {
+    chart.title = absl::StrCat(run.name, ": outcomes of executed plans (mean, 95 % CI over seeds)");
+  }
   chart.y_label = "fraction of rollouts";
   chart.y_min = 0;
   chart.y_max = 1;
+  for (const TrialGroup& group : run.groups) {
+    chart.series.push_back(most > 1 && group.trials.size() == 1 ? group.label + " (1 seed)"
+                                                                : group.label);
+  }
   bool any = false;
-  for (const TrialGroup& group : run.groups) chart.series.push_back(group.label);
   for (const Metric& metric : kOutcomes) {
     BarGroup bars;
     bars.label = metric.label;
@@ -55,12 +72,21 @@ absl::StatusOr<std::string> WriteOutcomeBars(const SweepRun& run, const std::str
       const sim::MeanInterval v = group.Value(metric.kind, metric.key);
       any = any || v.n > 0;
       bars.values.push_back(v.mean);
-      bars.low.push_back(std::max(0.0, v.mean - v.half_width));
-      bars.high.push_back(std::min(1.0, v.mean + v.half_width));
+      if (most <= 1) continue;
+      // A one-seed bar's interval is empty (low = high = mean), which draws no whisker.
+      const double half = v.n > 1 ? v.half_width : 0.0;
+      bars.low.push_back(std::max(0.0, v.mean - half));
+      bars.high.push_back(std::min(1.0, v.mean + half));
     }
     chart.groups.push_back(std::move(bars));
   }
-  if (!any) return std::string();
+  if (!any) chart.groups.clear();
+  return chart;
+}
+
+absl::StatusOr<std::string> WriteOutcomeBars(const SweepRun& run, const std::string& dir) {
+  const BarChart chart = OutcomeBarChart(run);
+  if (chart.groups.empty()) return std::string();
   const std::string name = "outcomes.png";
   if (absl::Status s = WriteBarChartPng(chart, dir + "/" + name); !s.ok()) return s;
   return name;
@@ -176,8 +202,9 @@ absl::StatusOr<std::vector<std::string>> WriteDataScaling(const SweepRun& run,
        "novel and complete plans / executed plans", "novel-and-complete-vs-data.png", true},
       {v1::JOB_KIND_SAMPLE, "completion_rate", "completion vs data size",
        "complete plans / executed plans", "completion-vs-data.png", true},
-      {v1::JOB_KIND_ANALYZE, "locality_mean", "locality vs data size (lower = more local)",
-       "50 % window / horizon, mean over steps", "locality-vs-data.png", false},
+      {v1::JOB_KIND_ANALYZE, "locality_integral",
+       "locality_integral vs data size (lower = more local)",
+       "sum over steps of the 50 % window / horizon", "locality-vs-data.png", false},
   };
   std::vector<std::string> names;
   for (const Figure& figure : kFigures) {
@@ -218,6 +245,18 @@ absl::StatusOr<std::string> WriteReceptiveField(const CliContext& cli, const Tri
                                                 int group_index, const std::string& dir) {
   return CopyFigure(cli, group, v1::JOB_KIND_ANALYZE, "receptive_field_png",
                     absl::StrCat("receptive-field-", group_index, ".png"), dir);
+}
+
+std::string ReceptiveFieldCaption(const TrialGroup& group) {
+  const StageRun* run = FirstSucceeded(group, v1::JOB_KIND_ANALYZE);
+  if (run == nullptr) return "";
+  const bool step =
+      run->spec.analyze().analysis().gradient_of() == v1::GRADIENT_TARGET_SAMPLER_STEP;
+  return absl::StrCat("Brightness: |∂", step ? "x_next" : "x̂0", "[centre]/∂x_t[j]|, the ",
+                      step ? "sampler step's output" : "denoiser's clean estimate",
+                      " at the plan's centre against the noisy plan (analyze job `",
+                      run->job_id.substr(0, 8), "`, gradient_of: ",
+                      step ? "sampler_step" : "clean_estimate", ").");
 }
 
 absl::StatusOr<std::string> WriteRollouts(const CliContext& cli, const TrialGroup& group,

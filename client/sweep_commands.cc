@@ -6,7 +6,9 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
 #include "client/commands.h"
+#include "client/progress_log.h"
 #include "client/progress_view.h"
 #include "client/sweep_file.h"
 #include "client/table.h"
@@ -146,26 +148,23 @@ int SweepWatch(const CliContext& cli, const std::string& sweep) {
   request.mutable_sweep()->set_ref(sweep);
   request.set_interval_ms(1000);
   auto reader = (*stub)->WatchSweep(&context, request);
-  const bool tty = isatty(fileno(stdout));
+  absl::StatusOr<ProgressMode> mode = ParseProgressMode(cli.progress, isatty(fileno(stdout)));
+  if (!mode.ok()) return ReportError(mode.status());
+  ProgressLog log(*mode);
   v1::SweepStatus status;
-  std::string last;
   bool any = false;
   while (reader->Read(&status)) {
     any = true;
-    const std::string line = ProgressLine(status);
     if (cli.format == "json") {
       std::printf("{\"succeeded\": %d, \"failed\": %d, \"total\": %d, \"eta_seconds\": %.1f}\n",
                   status.sweep().counts().succeeded(), status.sweep().counts().failed(),
                   status.sweep().counts().total(), status.eta_seconds());
-    } else if (tty) {
-      std::printf("\r\033[K%s", line.c_str());
-    } else if (line != last) {
-      std::printf("%s\n", line.c_str());
+    } else {
+      std::fputs(log.Update(status, absl::Now()).c_str(), stdout);
     }
-    last = line;
     std::fflush(stdout);
   }
-  if (tty && cli.format != "json") std::printf("\n");
+  if (cli.format != "json") std::fputs(log.Finish().c_str(), stdout);
   if (absl::Status s = FromGrpc(reader->Finish()); !s.ok()) return ReportError(s);
   if (!any) return ReportError(absl::UnavailableError("watch: no status received"));
   const v1::SweepCounts& c = status.sweep().counts();

@@ -11,7 +11,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libbullet-dev libcairo2-dev
   libtorch-dev libopenblas0-openmp libdnnl-dev
-  python3-numpy
+  python3-numpy python3-grpcio python3-protobuf python3-pandas python3-yaml
+  python3-matplotlib
   slurmctld slurmd slurm-client munge clang
 )
 

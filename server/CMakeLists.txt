@@ -14,7 +14,7 @@ add_library(stitchlab_server
   user_service.cc
   worker_service.cc
 )
-target_link_libraries(stitchlab_server PUBLIC stitchlab_storage stitchlab_proto gRPC::grpc++
+target_link_libraries(stitchlab_server PUBLIC stitchlab_storage stitchlab_proto stitchlab_sweep stitchlab_results gRPC::grpc++
   spdlog::spdlog absl::synchronization absl::time PRIVATE PkgConfig::HTTPLIB)
 
 add_executable(stitchlabd stitchlabd_main.cc)

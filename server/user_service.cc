@@ -1,5 +1,7 @@
 #include "server/user_service.h"
 
+#include "client/result_filter.h"
+#include "client/sweep_file.h"
 #include "server/blob_transfer.h"
 
 namespace stitchlab::server {
@@ -23,7 +25,17 @@ grpc::Status UserService::SubmitSweep(grpc::ServerContext* context,
                                       const v1::SubmitSweepRequest* request,
                                       v1::SubmitSweepResponse* response) {
   STITCHLAB_ALLOW(context);
-  absl::StatusOr<Scheduler::SubmitOutcome> outcome = scheduler_->Submit(request->spec());
+  v1::SweepSpec expanded;
+  const v1::SweepSpec* spec = &request->spec();
+  if (spec->trials_size() == 0 && !request->sweep_file_text().empty()) {
+    const std::string origin =
+        request->sweep_file_origin().empty() ? "sweep_file_text" : request->sweep_file_origin();
+    absl::StatusOr<v1::SweepSpec> parsed = ParseSweepText(request->sweep_file_text(), origin);
+    if (!parsed.ok()) return ToGrpc(parsed.status());
+    expanded = *std::move(parsed);
+    spec = &expanded;
+  }
+  absl::StatusOr<Scheduler::SubmitOutcome> outcome = scheduler_->Submit(*spec);
   if (!outcome.ok()) return ToGrpc(outcome.status());
   *response->mutable_sweep() = outcome->sweep;
   response->set_jobs_created(outcome->created);
@@ -132,7 +144,14 @@ grpc::Status UserService::QueryResults(grpc::ServerContext* context,
                                        const v1::QueryResultsRequest* request,
                                        v1::QueryResultsResponse* response) {
   STITCHLAB_ALLOW(context);
-  return Answer(response, [&] { return catalog_->Results(request->sweep().ref()); });
+  absl::StatusOr<client::ResultFilter> filter = client::ResultFilter::Parse(request->filter());
+  if (!filter.ok()) return ToGrpc(filter.status());
+  absl::StatusOr<v1::QueryResultsResponse> all = catalog_->Results(request->sweep().ref());
+  if (!all.ok()) return ToGrpc(all.status());
+  for (v1::ResultRow& row : *all->mutable_rows()) {
+    if (filter->Matches(row)) *response->add_rows() = std::move(row);
+  }
+  return grpc::Status::OK;
 }
 
 grpc::Status UserService::GetBlob(grpc::ServerContext* context, const v1::GetBlobRequest* request,

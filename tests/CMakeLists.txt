@@ -53,6 +53,8 @@ stitchlab_test(table_test client/table_test.cc)
 target_link_libraries(table_test PRIVATE stitchlab_client)
 stitchlab_test(report_data_test client/report_data_test.cc)
 target_link_libraries(report_data_test PRIVATE stitchlab_client)
+stitchlab_test(progress_log_test client/progress_log_test.cc)
+target_link_libraries(progress_log_test PRIVATE stitchlab_client)
 stitchlab_test(report_figures_test client/report_figures_test.cc)
 target_link_libraries(report_figures_test PRIVATE stitchlab_client)
 stitchlab_test(auth_test server/auth_test.cc)
@@ -109,3 +111,12 @@ add_test(NAME slurm_array_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_a
   $<TARGET_FILE:stitchlabd> $<TARGET_FILE:stitchlab-worker> $<TARGET_FILE:stitchlab>
   ${PROJECT_SOURCE_DIR}/deploy/slurm/stitchlab-workers.sbatch)
 set_tests_properties(slurm_array_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 420 RUN_SERIAL TRUE)
+
+# The Python client against a real coordinator and worker, compared with the CLI's JSON
+# (Debian's interpreter: its python3-grpcio, python3-pandas and python3-numpy).
+add_test(NAME python_client_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/client_test.py
+          $<TARGET_FILE:stitchlabd> $<TARGET_FILE:stitchlab-worker> $<TARGET_FILE:stitchlab>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(python_client_test PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python" TIMEOUT 600)

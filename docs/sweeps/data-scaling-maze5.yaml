@@ -11,7 +11,7 @@
 #
 # Measured (docs/reproduction-data-scaling.md, "Maze 5×5", seed 0): novel and complete, Eq-Net
 #   11 / 51 / 48 / 46.5 / 23.5 % at 10 / 30 / 50 / 100 / 300 demonstrations, U-Net 0 / 0 / 0 / 1 /
-#   8.5 %; locality integral U-Net 15.0 → 10.9, Eq-Net 6.9–8.5. Ten train jobs of 12–27 minutes:
+#   8.5 %; `locality_integral` U-Net 15.0 → 10.9, Eq-Net 6.9–8.5. Ten train jobs of 12–27 minutes:
 #   about 90 minutes on two workers of one thread each.
 # Trials: 2 architectures × 5 data sizes × 1 training seed = 10 (5 collect, 10 train, 10 sample,
 # 10 analyze jobs). Add seeds under `parameters` (train.train.seed: {values: [0, 1, 2]}) for

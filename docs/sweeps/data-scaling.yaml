@@ -1,10 +1,10 @@
 # Data scaling vs architecture: paper §4.4, Figures fig:data_scaling (novelty against the number
 # of training trajectories), fig:grads (receptive-field gradient maps at 10 and 10,000
-# trajectories), fig:total_locality (the locality integral against data scale) and Appendix
+# trajectories), fig:total_locality (the `locality_integral` against data scale) and Appendix
 # fig:appendix_complete (completion). Every architecture composes once it has enough data, Eq-Net
 # with far less (paper: Eq-Net from ≈ 10^1.75 trajectories, DiT ≈ 10^2.75, U-Net ≈ 10^3.75), and
 # more data makes every model's receptive field more local; Eq-Net is the most local at every
-# size (SPEC §6). The analyze stage gives the receptive field and locality integral at each size.
+# size (SPEC §6). The analyze stage gives the receptive field and `locality_integral` at each size.
 #
 # CPU-scale default: Maze 11×11 (the paper's maze: C(22,11) = 705,432 paths, 1000-step episodes;
 #   the 5×5 maze has only 252 paths: from a few hundred demonstrations on, nearly every path is a
@@ -16,8 +16,8 @@
 #   receptive-field and shift-equivariance analyses.
 # Measured (docs/reproduction-data-scaling.md, "Maze 11×11", seed 0 of sizes 10, 100, 300,
 #   1000 and 3000): at this default only the U-Net at 10 demonstrations is grounded, and it
-#   memorizes; no Eq-Net plan completes. The Eq-Net is the most local at every size (locality
-#   integral 8.7-9.0 against 34.2-37.5). data-scaling-maze5.yaml asks the same question where
+#   memorizes; no Eq-Net plan completes. The Eq-Net is the most local at every size
+#   (`locality_integral` 8.7-9.0 against 34.2-37.5). data-scaling-maze5.yaml asks the same question where
 #   both architectures are grounded at CPU scale.
 # Trials: 2 architectures × 7 data sizes × 3 training seeds = 42 (7 collect, 42 train, 42 sample,
 # 42 analyze jobs). The paper's figures also have DiT: add

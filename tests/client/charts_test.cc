@@ -121,6 +121,26 @@ TEST(ChartsTest, BarChartWithFixedRangeAndNegativeValues) {
   EXPECT_TRUE(WriteBarChartPng(chart, dir.File("auto.png")).ok());
 }
 
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// low == high is an empty interval: that bar is drawn exactly as without intervals.
+TEST(ChartsTest, AnEmptyIntervalDrawsNoWhisker) {
+  testing::TempDir dir;
+  BarChart bare = ThreeByFour();
+  for (BarGroup& group : bare.groups) group.low = group.high = {};
+  BarChart empty = ThreeByFour();
+  for (BarGroup& group : empty.groups) group.low = group.high = group.values;
+  BarChart whiskers = ThreeByFour();
+  ASSERT_TRUE(WriteBarChartPng(bare, dir.File("bare.png")).ok());
+  ASSERT_TRUE(WriteBarChartPng(empty, dir.File("empty.png")).ok());
+  ASSERT_TRUE(WriteBarChartPng(whiskers, dir.File("whiskers.png")).ok());
+  EXPECT_EQ(Bytes(dir.File("bare.png")), Bytes(dir.File("empty.png")));
+  EXPECT_NE(Bytes(dir.File("bare.png")), Bytes(dir.File("whiskers.png")));
+}
+
 TEST(ChartsTest, LineChartErrorsNameTheField) {
   LineChart chart = TwoLines();
   chart.series[1].y.pop_back();

@@ -27,7 +27,7 @@ TrialGroup Group(const std::string& model, const std::string& count,
     trial.stages[v1::JOB_KIND_SAMPLE] =
         StageRun{"sample", "s", v1::JOB_STATE_SUCCEEDED, {{"novelty_rate", novelty[seed]}}, {}};
     trial.stages[v1::JOB_KIND_ANALYZE] =
-        StageRun{"analyze", "a", v1::JOB_STATE_SUCCEEDED, {{"locality_mean", locality[seed]}}, {}};
+        StageRun{"analyze", "a", v1::JOB_STATE_SUCCEEDED, {{"locality_integral", locality[seed]}}, {}};
     group.trials.push_back(std::move(trial));
   }
   return group;
@@ -58,7 +58,7 @@ TEST(ReportFiguresTest, DataScalingLinesRunInIncreasingDataSizePerArchitecture) 
   EXPECT_EQ(novelty[1].x, (std::vector<double>{300, 1000}));
   EXPECT_NEAR(novelty[1].y[1], 0.3, 1e-12);
 
-  const std::vector<Series> locality = SeriesVsData(run, v1::JOB_KIND_ANALYZE, "locality_mean");
+  const std::vector<Series> locality = SeriesVsData(run, v1::JOB_KIND_ANALYZE, "locality_integral");
   ASSERT_EQ(locality.size(), 2u);
   EXPECT_NEAR(locality[0].y[0], 0.6, 1e-12);
   EXPECT_NEAR(locality[0].y[2], 0.2, 1e-12);
@@ -90,6 +90,61 @@ TEST(ReportFiguresTest, DataScalingFiguresAreDrawnOnlyWhenDataSizeVaries) {
   ASSERT_TRUE(names.ok()) << names.status();
   EXPECT_TRUE(names->empty());
   EXPECT_TRUE(std::filesystem::is_empty(other.path()));
+}
+
+// Outcome bars: a whisker is the 95 % Student-t interval over a group's seeds; a group of one
+// seed has no interval to draw, and the figure says "1 seed" rather than "CI over seeds".
+TEST(ReportFiguresTest, OneSeedOutcomeBarsHaveNoWhiskerAndSaySo) {
+  SweepRun one;
+  one.name = "demo";
+  one.groups = {Group(kEqNet, "50", {0.4}, {6.8}), Group(kUNet, "50", {0.1}, {12.1})};
+  BarChart chart = OutcomeBarChart(one);
+  EXPECT_EQ(chart.title, "demo: outcomes of executed plans (1 seed)");
+  EXPECT_EQ(chart.series, (std::vector<std::string>{"eqnet", "unet"}));
+  ASSERT_EQ(chart.groups.size(), 4u);
+  for (const BarGroup& bars : chart.groups) {
+    EXPECT_TRUE(bars.low.empty()) << bars.label;
+    EXPECT_TRUE(bars.high.empty()) << bars.label;
+  }
+  EXPECT_EQ(chart.groups[1].label, "novelty");
+  EXPECT_EQ(chart.groups[1].values, (std::vector<double>{0.4, 0.1}));
+
+  SweepRun three;
+  three.name = "study";
+  three.groups = {Group(kEqNet, "50", {0.4, 0.5, 0.6}, {7, 7, 7}),
+                  Group(kUNet, "50", {0.1, 0.1, 0.1}, {12, 12, 12})};
+  chart = OutcomeBarChart(three);
+  EXPECT_EQ(chart.title, "study: outcomes of executed plans (mean, 95 % CI over 3 seeds)");
+  // Seeds 0.4, 0.5, 0.6: half-width t(2) · 0.1 / √3 = 4.3027 · 0.05774.
+  EXPECT_NEAR(chart.groups[1].high[0] - chart.groups[1].values[0], 0.24841, 1e-4);
+  EXPECT_NEAR(chart.groups[1].low[0], 0.5 - 0.24841, 1e-4);
+
+  SweepRun mixed;
+  mixed.name = "mixed";
+  mixed.groups = {Group(kEqNet, "50", {0.4, 0.6}, {7, 7}), Group(kUNet, "50", {0.3}, {12})};
+  chart = OutcomeBarChart(mixed);
+  EXPECT_EQ(chart.series, (std::vector<std::string>{"eqnet", "unet (1 seed)"}));
+  EXPECT_LT(chart.groups[1].low[0], chart.groups[1].high[0]);
+  EXPECT_EQ(chart.groups[1].low[1], 0.3);  // an empty interval: no whisker
+  EXPECT_EQ(chart.groups[1].high[1], 0.3);
+}
+
+TEST(ReportFiguresTest, ReceptiveFieldCaptionNamesTheGradientTheAnalyzeJobTook) {
+  TrialGroup group = Group(kEqNet, "50", {0.4}, {6.8});
+  StageRun& analyze = group.trials[0].stages[v1::JOB_KIND_ANALYZE];
+  analyze.job_id = "0123456789abcdef";
+  EXPECT_EQ(ReceptiveFieldCaption(group),
+            "Brightness: |∂x̂0[centre]/∂x_t[j]|, the denoiser's clean estimate at the plan's "
+            "centre against the noisy plan (analyze job `01234567`, gradient_of: "
+            "clean_estimate).");
+  analyze.spec.mutable_analyze()->mutable_analysis()->set_gradient_of(
+      v1::GRADIENT_TARGET_SAMPLER_STEP);
+  EXPECT_EQ(ReceptiveFieldCaption(group),
+            "Brightness: |∂x_next[centre]/∂x_t[j]|, the sampler step's output at the plan's "
+            "centre against the noisy plan (analyze job `01234567`, gradient_of: "
+            "sampler_step).");
+  analyze.state = v1::JOB_STATE_FAILED;
+  EXPECT_EQ(ReceptiveFieldCaption(group), "");
 }
 
 }  // namespace

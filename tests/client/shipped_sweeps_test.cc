@@ -1,10 +1,13 @@
 // The sweep files the project ships (docs/sweep-files.md's example and docs/sweeps/) parse, run
 // the whole pipeline, and share the jobs they are meant to share.
+#include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "client/sweep_file.h"
@@ -162,6 +165,32 @@ TEST(SweepFileTest, ProbeDemoFileParses) {
     EXPECT_EQ(probe.blob_bytes(), 4096);
     EXPECT_EQ(probe.seed(), uint64_t(i + 1));
   }
+}
+
+// The analyze job's locality values go by their result names everywhere (docs/architecture.md,
+// "The study's jobs"): no doc or sweep header speaks of a "locality integral" or the old
+// locality_mean, which a reader could not match to a column.
+TEST(SweepFileTest, DocsNameTheLocalityQuantitiesAsTheResultValuesDo) {
+  std::vector<std::filesystem::path> files = {RepoPath("README.md")};
+  for (const char* folder : {"docs", "docs/sweeps"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(RepoPath(folder))) {
+      const std::string ext = entry.path().extension().string();
+      if (ext == ".md" || ext == ".yaml") files.push_back(entry.path());
+    }
+  }
+  ASSERT_GT(files.size(), 20u);
+  int named = 0;
+  for (const std::filesystem::path& file : files) {
+    std::ifstream in(file);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string lower = text.str();
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    EXPECT_FALSE(std::regex_search(lower, std::regex("locality[\\s#]+integral"))) << file;
+    EXPECT_EQ(lower.find("locality_mean"), std::string::npos) << file;
+    named += lower.find("locality_integral") != std::string::npos;
+  }
+  EXPECT_GT(named, 5);
 }
 
 }  // namespace

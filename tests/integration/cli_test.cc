@@ -1,6 +1,7 @@
 // The `stitchlab` command line against a real coordinator and worker: exit codes, error
 // messages, result formats, blob download, and the demo.
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <thread>
 
@@ -237,14 +238,36 @@ TEST(DemoTest, TinyStudyRunsEndToEndAndWritesTheReport) {
   const std::string log = dir.File("demo.log");
   const std::string here = __FILE__;
   const std::string sweep = here.substr(0, here.rfind('/')) + "/../testdata/tiny-study.yaml";
+  const auto start = std::chrono::steady_clock::now();
   auto demo = client::ChildProcess::Start(
       {STITCHLAB_CLI, "demo", "--dir", dir.File("demo"), "--threads", "1", "--sweep", sweep}, log);
   ASSERT_TRUE(demo.ok());
   ASSERT_EQ(demo->Wait(240'000).value_or(-1), 0);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::ifstream in(log);
   const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   // One collect job serves both trials: 1 + 2 × (train, sample, analyze).
   EXPECT_THAT(out, HasSubstr("succeeded: 7/7 succeeded")) << out;
+
+  // Not a terminal: no redrawn bar, a line per state change (each of the 7 jobs changes state at
+  // most 3 times: pending → ready → leased → succeeded; plus the first line), and per running job
+  // (one worker: one at a time) at most one line per 30 s.
+  EXPECT_EQ(out.find('\r'), std::string::npos);
+  int state_lines = 0, job_lines = 0;
+  std::string previous;
+  for (const std::string& line : absl::StrSplit(out, '\n')) {
+    if (line.rfind("[", 0) == 0) {
+      ++state_lines;
+      EXPECT_NE(line, previous) << "a repeated line is not a state change";
+      previous = line;
+    } else if (line.rfind("  ", 0) == 0 && line.find(" step ") != std::string::npos) {
+      ++job_lines;
+    }
+  }
+  EXPECT_GE(state_lines, 3) << out;
+  EXPECT_LE(state_lines, 1 + 3 * 7) << out;
+  EXPECT_LE(job_lines, static_cast<int>(seconds / 30) + 7) << out;
   EXPECT_THAT(out, HasSubstr("database: " + dir.File("demo") + "/demo-"));
   const size_t table = out.find("per configuration");
   ASSERT_NE(table, std::string::npos) << out;
@@ -267,6 +290,55 @@ TEST(DemoTest, TinyStudyRunsEndToEndAndWritesTheReport) {
     char signature[4] = {0};
     png.read(signature, 4);
     EXPECT_EQ(std::string(signature + 1, 3), "PNG") << figure;
+  }
+  EXPECT_THAT(md, HasSubstr("| model | seeds | completion |"));
+  EXPECT_THAT(md, HasSubstr("| locality_integral |"));
+  EXPECT_THAT(md, HasSubstr("Brightness: |∂x̂0[centre]/∂x_t[j]|"));
+  EXPECT_THAT(md, Not(HasSubstr("x_next")));
+
+  // The printed follow-up starts a coordinator on a free port and queries the stored results.
+  const size_t query = out.find("query it again");
+  ASSERT_NE(query, std::string::npos) << out;
+  std::vector<std::string> commands = absl::StrSplit(out.substr(query), '\n');
+  ASSERT_GE(commands.size(), 4u);
+  std::ofstream(dir.File("query.sh")) << "set -e\n"
+                                      << commands[1] << "\ncoordinator=$!\n"
+                                      << commands[2] << "\n"
+                                      << commands[3] << " > " << dir.File("query.out")
+                                      << "\nkill $coordinator\n";
+  EXPECT_THAT(out, Not(HasSubstr("7070")));
+  ASSERT_EQ(std::system(("timeout 60 bash " + dir.File("query.sh")).c_str()), 0) << out;
+  std::ifstream query_in(dir.File("query.out"));
+  const std::string results((std::istreambuf_iterator<char>(query_in)),
+                            std::istreambuf_iterator<char>());
+  EXPECT_THAT(results, HasSubstr("succeeded")) << results;
+  EXPECT_THAT(results, HasSubstr("eqnet")) << results;
+}
+
+// A verb group without its verb lists the verbs, one line each, as --help does.
+TEST(CliUsageTest, AGroupWithoutAVerbListsItsVerbs) {
+  testing::TempDir dir;
+  const std::string log = dir.File("usage.log");
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{STITCHLAB_CLI, "sweep"},
+        std::vector<std::string>{STITCHLAB_CLI}}) {
+    auto cli = client::ChildProcess::Start(args, log);
+    ASSERT_TRUE(cli.ok());
+    EXPECT_EQ(cli->Wait(10'000).value_or(-1), 1);
+    std::ifstream in(log);
+    const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_THAT(out, Not(HasSubstr("A subcommand is required"))) << out;
+    if (args.size() == 2) {
+      for (const char* verb : {"submit", "validate", "list", "status", "watch", "cancel"}) {
+        EXPECT_THAT(out, ::testing::ContainsRegex(std::string("\n  ") + verb + " +[a-z]"))
+            << verb << "\n" << out;
+      }
+    } else {
+      for (const char* verb : {"sweep", "jobs", "results", "report", "demo"}) {
+        EXPECT_THAT(out, ::testing::ContainsRegex(std::string("\n  ") + verb + " +[a-z]"))
+            << verb << "\n" << out;
+      }
+    }
   }
 }
 

@@ -111,8 +111,8 @@ TEST_F(StudyTest, EveryStageStoresItsOutputsAndResults) {
   EXPECT_EQ(field.window_size(), 10);
   EXPECT_EQ(Read(out + "/analyze/receptive_field_png.png").substr(1, 3), "PNG");
   const std::string analyze = Read(out + "/analyze/result.json");
-  EXPECT_GT(ResultValue(analyze, "locality_mean"), 0);
-  EXPECT_LE(ResultValue(analyze, "locality_mean"), 1);
+  EXPECT_GT(ResultValue(analyze, "locality_fraction"), 0);
+  EXPECT_LE(ResultValue(analyze, "locality_fraction"), 1);
 }
 
 TEST_F(StudyTest, EqNetIsShiftEquivariantWithABoundedFieldTheUNetIsNeither) {

@@ -81,15 +81,16 @@ absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
                                    gradient.data_ptr<float>() + gradient.numel());
     record.mutable_window()->Add(map.window.begin(), map.window.end());
     record.set_locality_integral(map.locality_integral);
-    record.set_locality_mean(map.locality_mean);
+    record.set_locality_fraction(map.locality_fraction);
     STITCHLAB_ASSIGN_OR_RETURN(outcome.outputs["receptive_field"],
                                context.PutBlob(record.SerializeAsString()));
 
     planner::Heatmap heatmap;
     heatmap.title =
-        absl::StrFormat("|d %s[%d] / d x_t|, locality %.3f (50 %% window / horizon, mean)",
+        absl::StrFormat("|d %s[%d] / d x_t[j]|, locality_integral %.2f (sum over steps of "
+                        "the 50 %% window / horizon)",
                         options.of == planner::GradientOf::kStep ? "x_next" : "x0_hat", map.centre,
-                        map.locality_mean);
+                        map.locality_integral);
     heatmap.x_label = "denoising step (from noise)";
     heatmap.y_label = "position in the plan";
     heatmap.columns = record.steps();
@@ -110,7 +111,7 @@ absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
     }
     STITCHLAB_RETURN_IF_ERROR(context.ReportMetrics(windows));
     values["locality_integral"] = map.locality_integral;
-    values["locality_mean"] = map.locality_mean;
+    values["locality_fraction"] = map.locality_fraction;
     if (!map.window.empty()) {
       values["rf_first_window"] = static_cast<double>(map.window.front());
       values["rf_last_window"] = static_cast<double>(map.window.back());

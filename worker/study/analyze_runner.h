@@ -13,7 +13,7 @@ namespace stitchlab::worker {
 // - shift_equivariance: the Gaussian-patch probe at the model's horizon. The appendix's patch
 //   (width 50, σ² 10, shift 40, at horizon 128) is scaled to the trained horizon unless the config
 //   sets its fields.
-// Result values: locality_integral, locality_mean, rf_first_window, rf_last_window,
+// Result values: locality_integral, locality_fraction, rf_first_window, rf_last_window,
 // equivariance_error.
 class AnalyzeRunner final : public Runner {
  public:

@@ -63,7 +63,7 @@ TEST(ReceptiveFieldTest, EqNetGradientVanishesBeyondItsFieldAndUNetsDoesNot) {
     EXPECT_LE(map->window[s], 2 * radius + 1);
   }
   EXPECT_GT(map->locality_integral, 0);
-  EXPECT_NEAR(map->locality_mean, map->locality_integral / 4, 1e-12);
+  EXPECT_NEAR(map->locality_fraction, map->locality_integral / 4, 1e-12);
 
   auto unet = Model(Architecture::kUNet, Padding::kZeros, horizon);
   auto unet_map = MeasureReceptiveField(*unet, FewStepSampler(), options);
@@ -96,7 +96,7 @@ TEST(ReceptiveFieldTest, TheStepJacobianIsDominatedByTheIdentityTheCleanEstimate
   for (int64_t w : output->window) output_ones += w == 1;
   EXPECT_GE(step_ones, 15);   // of 20 steps
   EXPECT_LE(output_ones, 2);  // x̂_0 spreads over the network's field
-  EXPECT_GT(output->locality_mean, step->locality_mean);
+  EXPECT_GT(output->locality_fraction, step->locality_fraction);
 }
 
 TEST(ShiftProbeTest, EqNetWithCircularPaddingIsEquivariantUNetIsNot) {

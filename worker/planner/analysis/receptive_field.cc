@@ -64,7 +64,7 @@ absl::StatusOr<ReceptiveFieldMap> MeasureReceptiveField(DenoiserImpl& model, con
     map.window.push_back(w);
     map.locality_integral += static_cast<double>(w) / static_cast<double>(options.horizon);
   }
-  map.locality_mean = map.locality_integral / static_cast<double>(map.window.size());
+  map.locality_fraction = map.locality_integral / static_cast<double>(map.window.size());
   return map;
 }
 

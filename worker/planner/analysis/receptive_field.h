@@ -40,10 +40,11 @@ struct ReceptiveFieldMap {
   // Per step: the width of the window centred on the centre that holds `mass` of the step's
   // gradient mass (odd, 1 … horizon).
   std::vector<int64_t> window;
-  // The locality measure: Σ over steps of window / horizon (lower is more local); and the same
-  // as a mean over steps, in [0, 1].
+  // The locality measure, locality_integral: Σ over steps of window / horizon, in [steps/horizon,
+  // steps] (lower is more local); and locality_fraction, the same as a mean over steps, in
+  // [0, 1]. Two names for two quantities: the result values, tables and figures use these.
   double locality_integral = 0;
-  double locality_mean = 0;
+  double locality_fraction = 0;
   int64_t centre = 0;
 };
 
