@@ -100,7 +100,7 @@ TEST(ReportFiguresTest, OneSeedOutcomeBarsHaveNoWhiskerAndSaySo) {
   one.groups = {Group(kEqNet, "50", {0.4}, {6.8}), Group(kUNet, "50", {0.1}, {12.1})};
   BarChart chart = OutcomeBarChart(one);
   EXPECT_EQ(chart.title, "demo: outcomes of executed plans (1 seed)");
-  EXPECT_EQ(chart.series, (std::vector<std::string>{"eqnet", "unet"}));
+  EXPECT_EQ(chart.series, (std::vector<std::string>{"count=50, eqnet", "count=50, unet"}));
   ASSERT_EQ(chart.groups.size(), 4u);
   for (const BarGroup& bars : chart.groups) {
     EXPECT_TRUE(bars.low.empty()) << bars.label;
@@ -123,7 +123,8 @@ TEST(ReportFiguresTest, OneSeedOutcomeBarsHaveNoWhiskerAndSaySo) {
   mixed.name = "mixed";
   mixed.groups = {Group(kEqNet, "50", {0.4, 0.6}, {7, 7}), Group(kUNet, "50", {0.3}, {12})};
   chart = OutcomeBarChart(mixed);
-  EXPECT_EQ(chart.series, (std::vector<std::string>{"eqnet", "unet (1 seed)"}));
+  EXPECT_EQ(chart.series,
+            (std::vector<std::string>{"count=50, eqnet", "count=50, unet (1 seed)"}));
   EXPECT_LT(chart.groups[1].low[0], chart.groups[1].high[0]);
   EXPECT_EQ(chart.groups[1].low[1], 0.3);  // an empty interval: no whisker
   EXPECT_EQ(chart.groups[1].high[1], 0.3);

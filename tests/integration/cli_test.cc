@@ -256,7 +256,8 @@ TEST(DemoTest, TinyStudyRunsEndToEndAndWritesTheReport) {
   EXPECT_EQ(out.find('\r'), std::string::npos);
   int state_lines = 0, job_lines = 0;
   std::string previous;
-  for (const std::string& line : absl::StrSplit(out, '\n')) {
+  const std::vector<std::string> lines = absl::StrSplit(out, '\n', absl::SkipEmpty());
+  for (const std::string& line : lines) {
     if (line.rfind("[", 0) == 0) {
       ++state_lines;
       EXPECT_NE(line, previous) << "a repeated line is not a state change";

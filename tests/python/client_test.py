@@ -22,7 +22,7 @@ import yaml
 import stitchlab
 
 STITCHLABD, WORKER, CLI, REPO = sys.argv[1:5]
-USER, ADMIN, WORKER_TOKEN = "py-user-token", "py-admin-token", "py-worker-token"
+USER, ADMIN, WORKER_TOKEN = "py-user-token-0123456789", "py-admin-token-0123456789", "py-worker-token-0123456789"
 
 
 class Coordinator:
@@ -157,10 +157,11 @@ class ClientTest(unittest.TestCase):
         probe = self.assert_results_equal_the_cli(self.probe["id"])
         self.assertEqual(sorted(probe["probe.seed"]), ["1", "2", "3", "4", "5", "6"])
         study = self.assert_results_equal_the_cli("python-tiny-study")
-        self.assertIn("novelty", study.columns)
+        self.assertIn("novelty_rate", study.columns)
         sample = study[study["stage"] == "sample"]
         self.assertEqual(len(sample), 2)
-        self.assertTrue(((sample["novelty"] >= 0) & (sample["novelty"] <= 1)).all())
+        self.assertTrue(((sample["novelty_rate"] >= 0) & (sample["novelty_rate"] <= 1)).all())
+        self.assertTrue((sample["samples"] == 20).all())
 
     def test_a_filter_narrows_the_results_as_the_cli_does(self):
         everything = self.client.results("python-tiny-study")
@@ -173,7 +174,7 @@ class ClientTest(unittest.TestCase):
 
     def test_jobs_equal_the_cli(self):
         ours = self.client.jobs("python-tiny-study").set_index("id")
-        theirs = cli(self.coordinator, "jobs", "list", "python-tiny-study")
+        theirs = cli(self.coordinator, "jobs", "list", "--sweep", "python-tiny-study")
         self.assertEqual(sorted(ours.index), sorted(row["id"] for row in theirs))
         for row in theirs:
             mine = ours.loc[row["id"]]
@@ -214,12 +215,12 @@ class ClientTest(unittest.TestCase):
         digest = jobs[jobs["kind"] == "collect"]["outputs"].iloc[0]["dataset"]
         path = os.path.join(self.directory, "blob.bin")
         subprocess.run([CLI, "--coordinator", self.coordinator.address, "--token", USER, "blob",
-                        "get", digest, "--out", path], check=True, capture_output=True)
+                        "get", digest, "--output", path], check=True, capture_output=True)
         with open(path, "rb") as f:
             self.assertEqual(self.client.blob(digest), f.read())
         npz = os.path.join(self.directory, "dataset.npz")
         subprocess.run([CLI, "--coordinator", self.coordinator.address, "--token", USER,
-                        "dataset", "export", digest, "--out", npz], check=True,
+                        "dataset", "export", digest, "--output", npz], check=True,
                        capture_output=True)
         exported = np.load(npz)
         ours = self.client.dataset(digest)

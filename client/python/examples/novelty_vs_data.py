@@ -56,13 +56,13 @@ def main():
 
     results["trajectories"] = results["collect.count"].astype(int)
     results["architecture"] = results["train.model"].str.extract(r"architecture\W+(\w+)")[0]
-    table = (results.groupby(["architecture", "trajectories"])[["novelty", "completion"]]
+    table = (results.groupby(["architecture", "trajectories"])[["novelty_rate", "completion_rate"]]
              .mean().reset_index())
     print(table.to_string(index=False))
 
     fig, ax = plt.subplots(figsize=(5, 3.5))
     for architecture, rows in table.groupby("architecture"):
-        ax.plot(rows["trajectories"], rows["novelty"], marker="o", label=architecture)
+        ax.plot(rows["trajectories"], rows["novelty_rate"], marker="o", label=architecture)
     ax.set_xscale("log")
     ax.set_xlabel("training trajectories")
     ax.set_ylabel("novelty (fraction of plans)")

@@ -14,7 +14,8 @@ using ResidualParams = FastUNetImpl::ResidualParams;
 
 constexpr float kGroupNormEps = 1e-5f;  // torch::nn::GroupNorm's default.
 
-// GroupNorm → Mish (→ + e[b, c]) on y [B, C, L] float32, as one autograd node.
+// GroupNorm → Mish (→ + e[b, c]) on y [B, C, L] float32, as one autograd node. Without a time
+// term `e` is empty (numel 0): autograd's apply cannot take an undefined tensor.
 class GroupNormMishFunction : public torch::autograd::Function<GroupNormMishFunction> {
  public:
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& y,
@@ -25,14 +26,14 @@ class GroupNormMishFunction : public torch::autograd::Function<GroupNormMishFunc
     torch::Tensor mean = torch::empty({b * groups}), rstd = torch::empty({b * groups});
     fast::GroupNormMishForward(y.data_ptr<float>(), b, c, l, groups, gain.data_ptr<float>(),
                                beta.data_ptr<float>(), kGroupNormEps,
-                               e.defined() ? e.data_ptr<float>() : nullptr,
+                               e.numel() > 0 ? e.data_ptr<float>() : nullptr,
                                out.data_ptr<float>(), mean.data_ptr<float>(),
                                rstd.data_ptr<float>());
     ctx->save_for_backward({y, gain, beta});
     ctx->saved_data["mean"] = mean;
     ctx->saved_data["rstd"] = rstd;
     ctx->saved_data["groups"] = groups;
-    ctx->saved_data["has_e"] = e.defined();
+    ctx->saved_data["has_e"] = e.numel() > 0;
     return out;
   }
 
@@ -58,7 +59,7 @@ class GroupNormMishFunction : public torch::autograd::Function<GroupNormMishFunc
 
 // conv (zero padding k/2) → GroupNorm → Mish (→ + e): CleanDiffuser's conv block.
 torch::Tensor ConvBlock(const ConvBlockParams& p, const torch::Tensor& x,
-                        const torch::Tensor& e = torch::Tensor()) {
+                        const torch::Tensor& e = torch::empty({0})) {
   const int64_t k = p.weight.size(2);
   const torch::Tensor y = Float32(torch::conv1d(x, p.weight, p.bias, 1, k / 2)).contiguous();
   return GroupNormMishFunction::apply(y, p.gain, p.beta, e, p.groups);
