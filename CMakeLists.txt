@@ -22,6 +22,8 @@ find_package(OpenSSL REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
+# LibTorch's imported targets are directory-scoped: found here once, they serve every folder.
+find_package(Torch REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(STITCHLAB_FUZZ)
@@ -32,17 +34,25 @@ if(STITCHLAB_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-include_directories(${PROJECT_SOURCE_DIR})
+# Includes are spelled from the repository root ("sweep/sweep_file.h"). Every target gets the
+# root through this interface target, never a global include path; which folders a target may
+# include is its link closure, checked by tests/layout (docs/architecture.md, "The targets").
+add_library(stitchlab_include_root INTERFACE)
+target_include_directories(stitchlab_include_root INTERFACE ${PROJECT_SOURCE_DIR})
 
-# Dependency order: common ← proto ← storage ← server; proto ← worker; proto ← client.
-# sim/ (Bullet tasks, metrics) depends on nothing of ours; deploy/ and docs/ hold scripts and text.
+# One folder a target, in dependency order (docs/architecture.md opens with the graph).
 add_subdirectory(common)
 add_subdirectory(proto)
+add_subdirectory(rpc)
+add_subdirectory(metrics)
+add_subdirectory(render)
+add_subdirectory(results)
+add_subdirectory(sweep)
 add_subdirectory(storage)
+add_subdirectory(sim)
 add_subdirectory(server)
 add_subdirectory(worker)
 add_subdirectory(client)
-add_subdirectory(sim)
 if(STITCHLAB_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -1,6 +1,6 @@
 # stitchlab-bench: performance goals are checked here, not in timed unit tests.
 add_executable(stitchlab-bench
-  main.cc
+  bench_main.cc
   planner_bench.cc
   op_profile.cc
   planner_cases.cc
@@ -12,6 +12,3 @@ target_link_libraries(stitchlab-bench PRIVATE stitchlab_server stitchlab_sim sti
   stitchlab_study stitchlab_sweep dnnl CLI11::CLI11)
 # The checkout: the study-scale models come from its docs/sweeps, the Python peer from bench/.
 target_compile_definitions(stitchlab-bench PRIVATE STITCHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Only planner_bench.cc includes torch (the planner library's precompiled header cannot be
-# reused here: gRPC's flags define _REENTRANT).
-find_package(Torch REQUIRED)

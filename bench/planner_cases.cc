@@ -3,7 +3,7 @@
 #include <functional>
 
 #include "absl/strings/str_cat.h"
-#include "client/sweep_file.h"
+#include "sweep/sweep_file.h"
 #include "worker/study/planner_config.h"
 
 namespace stitchlab::bench {
@@ -43,11 +43,11 @@ PlannerCase FromSpec(std::string name, std::string key, std::string source,
 
 absl::StatusOr<std::vector<PlannerCase>> PlannerCases(const std::string& sweeps_dir) {
   std::vector<PlannerCase> cases;
-  PlannerCase unet{"U-Net 64 x(1,2,4,8)", "unet_ref", "reference size (SPEC §3)"};
+  PlannerCase unet{"U-Net 64 x(1,2,4,8)", "unet_ref", "reference size (docs/spec.md §3)"};
   unet.model.architecture = planner::Architecture::kUNet;
-  PlannerCase dit{"DiT 256x8, 4 heads, E 128", "dit_ref", "reference size (SPEC §3)"};
+  PlannerCase dit{"DiT 256x8, 4 heads, E 128", "dit_ref", "reference size (docs/spec.md §3)"};
   dit.model.architecture = planner::Architecture::kDiT;
-  PlannerCase eqnet{"Eq-Net 256/15/10", "eqnet_ref", "reference size (SPEC §3)"};
+  PlannerCase eqnet{"Eq-Net 256/15/10", "eqnet_ref", "reference size (docs/spec.md §3)"};
   eqnet.model.architecture = planner::Architecture::kEqNet;
   cases = {unet, dit, eqnet};
 

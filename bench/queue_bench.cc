@@ -13,8 +13,8 @@
 #include "absl/strings/str_cat.h"
 #include "grpcpp/create_channel.h"
 #include "grpcpp/security/credentials.h"
-#include "proto/blob_stream.h"
-#include "proto/rpc_client.h"
+#include "rpc/blob_stream.h"
+#include "rpc/rpc_client.h"
 #include "server/coordinator.h"
 #include "spdlog/spdlog.h"
 

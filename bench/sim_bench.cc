@@ -7,11 +7,11 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "metrics/metrics.h"
 #include "sim/block_stack.h"
 #include "sim/didactic.h"
 #include "sim/lights.h"
 #include "sim/maze.h"
-#include "sim/metrics.h"
 #include "sim/well_plate.h"
 
 namespace stitchlab::bench {
@@ -68,8 +68,8 @@ void BenchScoring(int repetitions) {
   std::vector<double> seconds;
   for (int r = 0; r < repetitions; ++r) {
     const auto start = std::chrono::steady_clock::now();
-    auto scorer = sim::NoveltyScorer::Create(training, maze->primitive_universe());
-    auto summary = scorer->Summarize(outcomes, succeeded, sim::LogSpacedCounts(10000));
+    auto scorer = metrics::NoveltyScorer::Create(training, maze->primitive_universe());
+    auto summary = scorer->Summarize(outcomes, succeeded, metrics::LogSpacedCounts(10000));
     seconds.push_back(SecondsSince(start));
     if (!summary.ok() || summary->num_rollouts != 10000)
       std::fprintf(stderr, "bench: scoring failed\n");

@@ -4,8 +4,12 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "render/canvas.h"
 
 namespace stitchlab::client {
+
+using render::Colour;
 
 // PNG charts drawn with Cairo for reports: a white background, title, axis labels, "nice" ticks,
 // light grey grid lines and a legend inside the plot area.
@@ -26,8 +30,8 @@ struct LineChart {
 
 // One group of bars on the x axis, e.g. one metric.
 struct BarGroup {
-  std::string label;              // e.g. "completion"
-  std::vector<double> values;     // one value per bar series (same order as BarChart::series)
+  std::string label;           // e.g. "completion"
+  std::vector<double> values;  // one value per bar series (same order as BarChart::series)
   // Optional 95 % interval per bar (empty: no error bars; low == high: none on that bar).
   std::vector<double> low, high;
 };
@@ -40,15 +44,14 @@ struct BarChart {
   int width = 900, height = 560;
 };
 
-// Invalid input gives InvalidArgumentError naming the field ("series[1].y: length 3 != x length
-// 4"); a failure to write the file gives InternalError with Cairo's status string.
+// Charts as a PNG file or as PNG bytes (client/line_chart.cc, client/bar_chart.cc). Invalid input
+// gives InvalidArgumentError naming the field ("series[1].y: length 3 != x length 4"); a file
+// that cannot be written gives UnavailableError with Cairo's status string.
 absl::Status WriteLineChartPng(const LineChart& chart, const std::string& path);
+absl::StatusOr<std::string> LineChartPng(const LineChart& chart);
 absl::Status WriteBarChartPng(const BarChart& chart, const std::string& path);
+absl::StatusOr<std::string> BarChartPng(const BarChart& chart);
 
-// RGB in 0..1.
-struct Colour {
-  double r, g, b;
-};
 // The colour of series `index`: a qualitative palette (Tableau 10) that cycles.
 Colour SeriesColour(int index);
 

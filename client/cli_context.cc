@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "absl/strings/str_cat.h"
-#include "proto/blob_stream.h"
+#include "rpc/blob_stream.h"
 
 namespace stitchlab::client {
 

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "proto/rpc_client.h"
+#include "rpc/rpc_client.h"
 #include "stitchlab/v1/service.grpc.pb.h"
 
 namespace stitchlab::client {
@@ -18,7 +18,7 @@ using UnaryMethod = grpc::Status (UserStub::*)(grpc::ClientContext*, const Reque
 // What every verb shares: where the coordinator is, the token, the output format.
 struct CliContext {
   ChannelOptions channel;
-  std::string format = "table";    // table | csv | json
+  std::string format = "table";   // table | csv | json
   std::string progress = "auto";  // auto | tty | plain | none (client/progress_log.h)
 
   absl::StatusOr<std::unique_ptr<UserStub>> Stub() const;

@@ -13,7 +13,7 @@
 #include "client/child_process.h"
 #include "client/commands.h"
 #include "client/report.h"
-#include "client/sweep_file.h"
+#include "sweep/sweep_file.h"
 
 namespace stitchlab::client {
 namespace {
@@ -124,9 +124,8 @@ int RunDemo(const DemoOptions& options) {
       "  %s --db %s --tokens %s --listen 127.0.0.1:0 > %s 2>&1 &\n"
       "  until addr=$(sed -n 's/.*listening on //p' %s) && [ -n \"$addr\" ]; do sleep 0.2; done\n"
       "  %s/stitchlab --coordinator \"$addr\" --token %s results %s\n",
-      db.c_str(), base.c_str(), stitchlabd->c_str(), db.c_str(), tokens.c_str(),
-      query_log.c_str(), query_log.c_str(), SelfDirectory().c_str(), user_token.c_str(),
-      parsed->name().c_str());
+      db.c_str(), base.c_str(), stitchlabd->c_str(), db.c_str(), tokens.c_str(), query_log.c_str(),
+      query_log.c_str(), SelfDirectory().c_str(), user_token.c_str(), parsed->name().c_str());
   return watched != 0 ? watched : listed;
 }
 

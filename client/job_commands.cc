@@ -7,10 +7,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "client/commands.h"
-#include "client/result_filter.h"
-#include "client/table.h"
 #include "google/protobuf/util/json_util.h"
 #include "proto/names.h"
+#include "results/result_filter.h"
+#include "results/table.h"
 
 namespace stitchlab::client {
 namespace {

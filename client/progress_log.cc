@@ -2,8 +2,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "client/progress_view.h"
-#include "client/table.h"
 #include "proto/names.h"
+#include "results/table.h"
 
 namespace stitchlab::client {
 namespace {
@@ -11,8 +11,8 @@ namespace {
 // What changes exactly when some job changes state.
 std::string StateKey(const v1::SweepStatus& status) {
   const v1::SweepCounts& c = status.sweep().counts();
-  std::string key = absl::StrCat(c.pending(), ",", c.ready(), ",", c.leased(), ",",
-                                 c.succeeded(), ",", c.failed(), ",", c.cancelled(), ":");
+  std::string key = absl::StrCat(c.pending(), ",", c.ready(), ",", c.leased(), ",", c.succeeded(),
+                                 ",", c.failed(), ",", c.cancelled(), ":");
   for (const v1::Job& job : status.active_jobs()) absl::StrAppend(&key, job.id(), ",");
   return key;
 }

@@ -4,7 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "client/table.h"
+#include "results/table.h"
 
 namespace stitchlab::client {
 

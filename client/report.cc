@@ -10,8 +10,8 @@
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "client/report_figures.h"
-#include "client/table.h"
 #include "proto/names.h"
+#include "results/table.h"
 
 namespace stitchlab::client {
 namespace {
@@ -34,7 +34,7 @@ constexpr Column kColumns[] = {
     {v1::JOB_KIND_TRAIN, "parameters", "parameters", false},
 };
 
-std::string Cell(const sim::MeanInterval& v, bool rate) {
+std::string Cell(const metrics::MeanInterval& v, bool rate) {
   if (v.n == 0) return "-";
   const double scale = rate ? 100 : 1;
   std::string text = rate ? absl::StrFormat("%.1f%%", v.mean * scale) : FormatNumber(v.mean);

@@ -8,7 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
-#include "proto/rpc_client.h"
+#include "rpc/rpc_client.h"
 #include "yaml-cpp/yaml.h"
 
 namespace stitchlab::client {
@@ -18,7 +18,7 @@ const StageRun* TrialRun::Find(v1::JobKind kind) const {
   return it == stages.end() ? nullptr : &it->second;
 }
 
-sim::MeanInterval TrialGroup::Value(v1::JobKind kind, const std::string& key) const {
+metrics::MeanInterval TrialGroup::Value(v1::JobKind kind, const std::string& key) const {
   std::vector<double> values;
   for (const TrialRun& trial : trials) {
     const StageRun* run = trial.Find(kind);
@@ -27,8 +27,8 @@ sim::MeanInterval TrialGroup::Value(v1::JobKind kind, const std::string& key) co
     if (it != run->values.end()) values.push_back(it->second);
   }
   if (values.empty()) return {};
-  absl::StatusOr<sim::MeanInterval> interval = sim::MeanWithConfidence95(values);
-  return interval.ok() ? *interval : sim::MeanInterval{};
+  absl::StatusOr<metrics::MeanInterval> interval = metrics::MeanWithConfidence95(values);
+  return interval.ok() ? *interval : metrics::MeanInterval{};
 }
 
 bool IsSeedParameter(const std::string& key) {

@@ -6,7 +6,7 @@
 
 #include "absl/status/statusor.h"
 #include "client/cli_context.h"
-#include "sim/confidence.h"
+#include "metrics/confidence.h"
 #include "stitchlab/v1/job.pb.h"
 
 namespace stitchlab::client {
@@ -35,7 +35,7 @@ struct TrialGroup {
   std::vector<TrialRun> trials;
   // The mean and 95 % interval over the group's trials of a job kind's result value; n = 0
   // when no trial has it.
-  sim::MeanInterval Value(v1::JobKind kind, const std::string& key) const;
+  metrics::MeanInterval Value(v1::JobKind kind, const std::string& key) const;
 };
 
 struct SweepRun {

@@ -52,8 +52,8 @@ BarChart OutcomeBarChart(const SweepRun& run) {
   if (most <= 1) {
     chart.title = absl::StrCat(run.name, ": outcomes of executed plans (1 seed)");
   } else if (fewest == most) {
-    chart.title = absl::StrCat(run.name, ": outcomes of executed plans (mean, 95 % CI over ",
-                               most, " seeds)");
+    chart.title = absl::StrCat(run.name, ": outcomes of executed plans (mean, 95 % CI over ", most,
+                               " seeds)");
   } else {
     chart.title = absl::StrCat(run.name, ": outcomes of executed plans (mean, 95 % CI over seeds)");
   }
@@ -69,7 +69,7 @@ BarChart OutcomeBarChart(const SweepRun& run) {
     BarGroup bars;
     bars.label = metric.label;
     for (const TrialGroup& group : run.groups) {
-      const sim::MeanInterval v = group.Value(metric.kind, metric.key);
+      const metrics::MeanInterval v = group.Value(metric.kind, metric.key);
       any = any || v.n > 0;
       bars.values.push_back(v.mean);
       if (most <= 1) continue;
@@ -113,7 +113,7 @@ absl::StatusOr<std::string> WriteMemorizationCurves(const CliContext& cli, const
     line.label = group.label;
     for (const auto& [step, values] : at) {
       if (step <= 0) continue;
-      absl::StatusOr<sim::MeanInterval> m = sim::MeanWithConfidence95(values);
+      absl::StatusOr<metrics::MeanInterval> m = metrics::MeanWithConfidence95(values);
       if (!m.ok()) continue;
       line.x.push_back(static_cast<double>(step));
       line.y.push_back(m->mean);
@@ -156,13 +156,13 @@ absl::StatusOr<std::string> WriteLossCurves(const CliContext& cli, const SweepRu
 
 std::vector<Series> SeriesVsData(const SweepRun& run, v1::JobKind kind, const std::string& key) {
   const std::string kCount = "collect.count";
-  std::map<std::string, std::vector<std::pair<double, sim::MeanInterval>>> points;
+  std::map<std::string, std::vector<std::pair<double, metrics::MeanInterval>>> points;
   for (const TrialGroup& group : run.groups) {
     auto count_it = group.params.find(kCount);
     double count = 0;
     if (count_it == group.params.end() || !absl::SimpleAtod(count_it->second, &count)) continue;
     if (count <= 0) continue;  // the log axis has no place for it
-    const sim::MeanInterval v = group.Value(kind, key);
+    const metrics::MeanInterval v = group.Value(kind, key);
     if (v.n == 0) continue;
     points[GroupLabel(group.params, {kCount})].emplace_back(count, v);
   }
@@ -255,8 +255,8 @@ std::string ReceptiveFieldCaption(const TrialGroup& group) {
   return absl::StrCat("Brightness: |∂", step ? "x_next" : "x̂0", "[centre]/∂x_t[j]|, the ",
                       step ? "sampler step's output" : "denoiser's clean estimate",
                       " at the plan's centre against the noisy plan (analyze job `",
-                      run->job_id.substr(0, 8), "`, gradient_of: ",
-                      step ? "sampler_step" : "clean_estimate", ").");
+                      run->job_id.substr(0, 8),
+                      "`, gradient_of: ", step ? "sampler_step" : "clean_estimate", ").");
 }
 
 absl::StatusOr<std::string> WriteRollouts(const CliContext& cli, const TrialGroup& group,

@@ -10,10 +10,10 @@
 #include "client/commands.h"
 #include "client/progress_log.h"
 #include "client/progress_view.h"
-#include "client/sweep_file.h"
-#include "client/table.h"
 #include "google/protobuf/util/json_util.h"
 #include "proto/names.h"
+#include "results/table.h"
+#include "sweep/sweep_file.h"
 
 namespace stitchlab::client {
 namespace {

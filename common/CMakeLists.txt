@@ -5,5 +5,5 @@ add_library(stitchlab_common
   logging.cc
   sha256.cc
 )
-target_link_libraries(stitchlab_common PUBLIC absl::status absl::statusor absl::strings
+target_link_libraries(stitchlab_common PUBLIC stitchlab_include_root absl::status absl::statusor absl::strings
   absl::time absl::synchronization absl::str_format OpenSSL::Crypto PRIVATE spdlog::spdlog)

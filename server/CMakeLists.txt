@@ -10,11 +10,13 @@ add_library(stitchlab_server
   metrics_http.cc
   operator_metrics.cc
   scheduler.cc
+  scheduler_leases.cc
   scheduler_steering.cc
   user_service.cc
   worker_service.cc
 )
-target_link_libraries(stitchlab_server PUBLIC stitchlab_storage stitchlab_proto stitchlab_sweep stitchlab_results gRPC::grpc++
+target_link_libraries(stitchlab_server PUBLIC stitchlab_storage stitchlab_rpc stitchlab_proto stitchlab_sweep stitchlab_results
+  stitchlab_common gRPC::grpc++
   spdlog::spdlog absl::synchronization absl::time PRIVATE PkgConfig::HTTPLIB)
 
 add_executable(stitchlabd stitchlabd_main.cc)

@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "rpc/grpc_status.h"
 
 namespace stitchlab::server {
 
@@ -100,11 +101,6 @@ grpc::Status Authorize(const grpc::ServerContextBase& context, const TokenTable&
   }
   return grpc::Status(grpc::StatusCode::PERMISSION_DENIED,
                       absl::StrCat("the ", RoleName(*role), " role may not call this method"));
-}
-
-grpc::Status ToGrpc(const absl::Status& status) {
-  if (status.ok()) return grpc::Status::OK;
-  return grpc::Status(static_cast<grpc::StatusCode>(status.code()), std::string(status.message()));
 }
 
 }  // namespace stitchlab::server

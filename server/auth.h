@@ -37,7 +37,9 @@ absl::StatusOr<Role> CallerRole(const grpc::ServerContextBase& context, const To
 grpc::Status Authorize(const grpc::ServerContextBase& context, const TokenTable& tokens,
                        std::initializer_list<Role> allowed);
 
-// absl::Status → grpc::Status with the same code and message.
-grpc::Status ToGrpc(const absl::Status& status);
-
 }  // namespace stitchlab::server
+
+// In a service method: returns the refusal unless the caller's role may call it. The service
+// defines `grpc::Status Allow(context) const` with the roles its methods accept.
+#define STITCHLAB_ALLOW(context) \
+  if (grpc::Status denied = Allow(context); !denied.ok()) return denied

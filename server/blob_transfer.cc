@@ -3,6 +3,7 @@
 #include "absl/strings/str_cat.h"
 #include "common/sha256.h"
 #include "common/status_macros.h"
+#include "rpc/grpc_status.h"
 #include "server/auth.h"
 #include "storage/blob_store.h"
 
@@ -111,6 +112,17 @@ grpc::Status ReceiveBlob(storage::Database* db, const Clock* clock, int64_t max_
   response->set_size(declared);
   response->set_already_stored(put->existed);
   return grpc::Status::OK;
+}
+
+grpc::Status ServeGetBlob(const grpc::ServerContext& context, const TokenTable& tokens,
+                          const v1::GetBlobRequest& request, Scheduler* scheduler,
+                          storage::Database* db, grpc::ServerWriter<v1::BlobChunk>* writer) {
+  absl::StatusOr<Role> role = CallerRole(context, tokens);
+  if (!role.ok()) return ToGrpc(role.status());
+  if (grpc::Status denied = CheckBlobRead(*role, request, scheduler, db); !denied.ok()) {
+    return denied;
+  }
+  return SendBlob(db, request.digest(), writer);
 }
 
 }  // namespace stitchlab::server

@@ -21,6 +21,11 @@ inline constexpr int64_t kDefaultMaxBlobBytes = int64_t{4} << 30;
 grpc::Status CheckBlobRead(Role role, const v1::GetBlobRequest& request, Scheduler* scheduler,
                            storage::Database* db);
 
+// GetBlob of both services: CheckBlobRead for the caller's role, then SendBlob.
+grpc::Status ServeGetBlob(const grpc::ServerContext& context, const TokenTable& tokens,
+                          const v1::GetBlobRequest& request, Scheduler* scheduler,
+                          storage::Database* db, grpc::ServerWriter<v1::BlobChunk>* writer);
+
 // Streams a stored blob: the first message names the digest and size; chunks are verified as
 // they are read, so corruption ends the stream with DATA_LOSS before bad bytes are sent.
 grpc::Status SendBlob(storage::Database* db, const std::string& digest,

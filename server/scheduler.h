@@ -31,13 +31,13 @@ struct SchedulerOptions {
   int default_keep_checkpoints = 3;
 };
 
-// The job state machine of DESIGN.md over the SQLite stores: submission with deduplication,
-// leases with fencing tokens, heartbeats, retries with backoff, the dependency graph and
-// cancellation. Plain C++: no gRPC types; time comes from the injected clock.
-// Thread-safe: every operation is one Database transaction; the Database serialises them.
-// Invariants: a job is LEASED iff it has an unexpired-or-unreaped lease whose token is the one
-// stored; a job is READY only when all of its parents have SUCCEEDED; outputs and results of a
-// job are written only by the holder of its current lease, in the transaction that completes it.
+// The job state machine (docs/architecture.md §2–4) over the SQLite stores: submission with
+// deduplication, leases with fencing tokens, heartbeats, retries with backoff, the dependency graph
+// and cancellation. Plain C++: no gRPC types; time comes from the injected clock. Thread-safe:
+// every operation is one Database transaction; the Database serialises them. Invariants: a job is
+// LEASED iff it has an unexpired-or-unreaped lease whose token is the one stored; a job is READY
+// only when all of its parents have SUCCEEDED; outputs and results of a job are written only by the
+// holder of its current lease, in the transaction that completes it.
 class Scheduler {
  public:
   // `db` and `clock` must outlive the scheduler.
@@ -56,6 +56,23 @@ class Scheduler {
 
   absl::StatusOr<std::string> RegisterWorker(const v1::RegisterRequest& request);
 
+  // ---- Leases (server/scheduler_leases.cc) --------------------------------------------------
+  // The lifecycle of one attempt of a job:
+  //   grant      Lease picks the highest-priority READY job whose backoff has ended, in one
+  //              transaction: attempt + 1, a fencing token greater than every token issued
+  //              before (seeded from the database after a restart), expiry now + lease_ms.
+  //   heartbeat  Heartbeat extends the expiry and stores progress, only for the current token.
+  //   fencing    Every write of a leased job (metrics, checkpoints, Complete, Fail, Release)
+  //              goes through HeldJob: the token must be the stored one, the job LEASED and the
+  //              lease unexpired. A superseded attempt's writes are refused, never merged.
+  //   expiry     ReapExpiredLeases returns expired leases to READY with backoff, or FAILED when
+  //              attempts are spent (taking the job's unfinished descendants down with it). The
+  //              coordinator reaps once at start-up, before it serves, and then every
+  //              reap_interval_ms; leases still valid across a restart are honoured.
+  //   release    Release gives a job back unfinished: READY at once, the attempt not counted.
+  // Backoff after the n-th failed attempt: backoff_base_ms · 2^(n−1), capped at backoff_max_ms,
+  // times a uniform jitter factor in [1 − backoff_jitter, 1 + backoff_jitter].
+
   // The next ready job for the worker, leased to it; nullopt when none is ready.
   absl::StatusOr<std::optional<v1::LeasedJob>> Lease(const std::string& worker_id,
                                                      const std::vector<v1::JobKind>& kinds);
@@ -72,6 +89,19 @@ class Scheduler {
   absl::StatusOr<HeartbeatOutcome> Heartbeat(const std::string& worker_id,
                                              const std::string& job_id, uint64_t token,
                                              const v1::Progress& progress);
+  // Returns whether the job will be retried.
+  absl::StatusOr<bool> Fail(const std::string& job_id, uint64_t token, const std::string& error,
+                            bool non_retryable);
+  // The worker gives the job back unfinished (it is shutting down): ready again at once, and
+  // the attempt does not count.
+  absl::Status Release(const std::string& job_id, uint64_t token);
+  // Returns leases past their expiry to the queue (or fails the job when attempts are spent).
+  absl::StatusOr<int> ReapExpiredLeases();
+  // The job, if `token` is its current, unexpired lease; FAILED_PRECONDITION otherwise. Call
+  // inside a Database transaction or read.
+  absl::StatusOr<v1::Job> HeldJob(const std::string& job_id, uint64_t token);
+
+  // ---- Writes of the lease holder (server/scheduler.cc) --------------------------------------
   absl::StatusOr<int> ReportMetrics(const std::string& job_id, uint64_t token,
                                     const std::vector<v1::MetricPoint>& points);
   absl::StatusOr<int> SaveCheckpoint(const std::string& job_id, uint64_t token, int64_t step,
@@ -87,17 +117,8 @@ class Scheduler {
       const std::string& job_id, uint64_t token, const std::map<std::string, std::string>& outputs,
       const v1::JobResult& result, const std::string& worker_id,
       const std::vector<v1::JobKind>& kinds);
-  // Returns whether the job will be retried.
-  absl::StatusOr<bool> Fail(const std::string& job_id, uint64_t token, const std::string& error,
-                            bool non_retryable);
 
-  // The worker gives the job back unfinished (it is shutting down): ready again at once, and
-  // the attempt does not count.
-  absl::Status Release(const std::string& job_id, uint64_t token);
-
-  // Returns leases past their expiry to the queue (or fails the job when attempts are spent).
-  absl::StatusOr<int> ReapExpiredLeases();
-
+  // ---- Steering (server/scheduler_steering.cc) -----------------------------------------------
   // Cancels a job that has not finished, and its unfinished descendants.
   absl::StatusOr<int> CancelJob(const std::string& job_id);
   absl::StatusOr<int> CancelSweep(const std::string& sweep_ref);
@@ -108,10 +129,6 @@ class Scheduler {
   // Puts a failed or cancelled job back in the queue with fresh attempts, and resets the
   // descendants that it took down with it.
   absl::StatusOr<RetryOutcome> Retry(const std::string& job_id);
-
-  // The job, if `token` is its current, unexpired lease; FAILED_PRECONDITION otherwise. Call
-  // inside a Database transaction or read.
-  absl::StatusOr<v1::Job> HeldJob(const std::string& job_id, uint64_t token);
 
   // A counter that increases on every state change; WaitForChange blocks until it passes `seen`
   // or `timeout` elapses, and returns the current value.

@@ -1,8 +1,9 @@
 #include "server/user_service.h"
 
-#include "client/result_filter.h"
-#include "client/sweep_file.h"
+#include "results/result_filter.h"
+#include "rpc/grpc_status.h"
 #include "server/blob_transfer.h"
+#include "sweep/sweep_file.h"
 
 namespace stitchlab::server {
 namespace {
@@ -17,9 +18,6 @@ grpc::Status Answer(T* response, F&& fn) {
 }
 
 }  // namespace
-
-#define STITCHLAB_ALLOW(context) \
-  if (grpc::Status denied = Allow(context); !denied.ok()) return denied
 
 grpc::Status UserService::SubmitSweep(grpc::ServerContext* context,
                                       const v1::SubmitSweepRequest* request,
@@ -144,7 +142,7 @@ grpc::Status UserService::QueryResults(grpc::ServerContext* context,
                                        const v1::QueryResultsRequest* request,
                                        v1::QueryResultsResponse* response) {
   STITCHLAB_ALLOW(context);
-  absl::StatusOr<client::ResultFilter> filter = client::ResultFilter::Parse(request->filter());
+  absl::StatusOr<ResultFilter> filter = ResultFilter::Parse(request->filter());
   if (!filter.ok()) return ToGrpc(filter.status());
   absl::StatusOr<v1::QueryResultsResponse> all = catalog_->Results(request->sweep().ref());
   if (!all.ok()) return ToGrpc(all.status());
@@ -157,12 +155,7 @@ grpc::Status UserService::QueryResults(grpc::ServerContext* context,
 grpc::Status UserService::GetBlob(grpc::ServerContext* context, const v1::GetBlobRequest* request,
                                   grpc::ServerWriter<v1::BlobChunk>* writer) {
   STITCHLAB_ALLOW(context);
-  if (grpc::Status denied =
-          CheckBlobRead(*CallerRole(*context, *tokens_), *request, scheduler_, db_);
-      !denied.ok()) {
-    return denied;
-  }
-  return SendBlob(db_, request->digest(), writer);
+  return ServeGetBlob(*context, *tokens_, *request, scheduler_, db_, writer);
 }
 
 grpc::Status UserService::ListWorkers(grpc::ServerContext* context,

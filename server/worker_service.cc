@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "rpc/grpc_status.h"
 #include "server/blob_transfer.h"
 
 namespace stitchlab::server {
@@ -13,9 +14,6 @@ namespace {
 constexpr int kMaxLeaseWaitMs = 30'000;
 
 }  // namespace
-
-#define STITCHLAB_ALLOW(context) \
-  if (grpc::Status denied = Allow(context); !denied.ok()) return denied
 
 grpc::Status WorkerService::DoRegister(const grpc::ServerContextBase& context,
                                        const v1::RegisterRequest& request_ref,
@@ -114,12 +112,7 @@ grpc::Status WorkerService::PutBlob(grpc::ServerContext* context,
 grpc::Status WorkerService::GetBlob(grpc::ServerContext* context, const v1::GetBlobRequest* request,
                                     grpc::ServerWriter<v1::BlobChunk>* writer) {
   STITCHLAB_ALLOW(context);
-  if (grpc::Status denied =
-          CheckBlobRead(*CallerRole(*context, *tokens_), *request, scheduler_, db_);
-      !denied.ok()) {
-    return denied;
-  }
-  return SendBlob(db_, request->digest(), writer);
+  return ServeGetBlob(*context, *tokens_, *request, scheduler_, db_, writer);
 }
 
 grpc::Status WorkerService::DoComplete(const grpc::ServerContextBase& context,

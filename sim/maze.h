@@ -18,8 +18,8 @@ struct MazeOptions {
   double max_step = 0.01;         // the agent moves at most this far per step.
 };
 
-// The maze of the study, with geometry as released (SPEC §1): world [-1, 1]², N×N blocks of side
-// 1.2/N, interior corridors 0.8/N wide, border corridors 0.4/N; N+1 intersection coordinates
+// The maze of the study, with geometry as released (docs/spec.md §1): world [-1, 1]², N×N blocks of
+// side 1.2/N, interior corridors 0.8/N wide, border corridors 0.4/N; N+1 intersection coordinates
 // per axis evenly spaced from −1 + 0.2/N to 1 − 0.2/N; start top-left, goal bottom-right.
 // A Maze is an immutable description: Execute() and Demonstrate() build their own Bullet world
 // per call, so one Maze serves any number of rollouts on any number of threads.

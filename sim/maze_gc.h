@@ -17,9 +17,9 @@ struct GoalWalk {
   Rollout rollout;
 };
 
-// Maze-GC (SPEC §1): the maze, with walks between points on its edge. The dataset, as released:
-// one monotone walk from each border intersection to each of the four corners (choosing the
-// horizontal or the vertical step at random while both remain), plus the corner-to-corner
+// Maze-GC (docs/spec.md §1): the maze, with walks between points on its edge. The dataset, as
+// released: one monotone walk from each border intersection to each of the four corners (choosing
+// the horizontal or the vertical step at random while both remain), plus the corner-to-corner
 // demonstrations of the plain maze mirrored in x, in y and in both (for N = 5 and 50 corner
 // walks: 80 + 200 = 280 walks). Evaluation: the ordered border pairs (s, g) that no training
 // trajectory connects, i.e. none passes within 0.1 of s and later within 0.1 of g; success is

@@ -2,7 +2,7 @@
 
 #include <cairo.h>
 
-#include "sim/cairo_png.h"
+#include "render/canvas.h"
 
 namespace stitchlab::sim {
 namespace {
@@ -12,19 +12,18 @@ constexpr int kLegendWidth = 220;
 
 }  // namespace
 
-absl::Status RenderMazePng(const Maze& maze, const MazeFigure& figure, const std::string& path) {
+absl::Status RenderMazePng(const Maze& maze, const MazeFigure& figure,
+                           const render::PngTarget& target) {
   const int size = figure.pixels;
   const bool legend = !figure.legend.empty();
   const int width = size + 2 * kMargin + (legend ? kLegendWidth : 0);
   const int height = size + 2 * kMargin;
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
-  cairo_t* cr = cairo_create(surface);
+  render::Canvas canvas(width, height);
+  cairo_t* cr = canvas.cr();
   // World [-1, 1]² → pixels, y up.
   auto px = [&](double x) { return kMargin + (x + 1) / 2 * size; };
   auto py = [&](double y) { return kMargin + (1 - y) / 2 * size; };
 
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
   cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
   const double side = maze.block_side() / 2 * size;
   for (const auto& [x, y] : maze.blocks()) {
@@ -84,7 +83,7 @@ absl::Status RenderMazePng(const Maze& maze, const MazeFigure& figure, const std
     cairo_show_text(cr, figure.legend[g].c_str());
   }
 
-  return FinishPng(cr, surface, path);
+  return canvas.Write(target);
 }
 
 }  // namespace stitchlab::sim

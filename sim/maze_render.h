@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "render/png.h"
 #include "sim/maze.h"
 #include "sim/rollout_figure.h"
 
@@ -15,7 +16,9 @@ struct MazeFigure : RolloutFigure {
 };
 
 // Writes a PNG of the maze from above: blocks, intersections, start (green) and goal (red)
-// markers, and the rollouts, with a title and a legend. Returns the error Cairo reported.
-absl::Status RenderMazePng(const Maze& maze, const MazeFigure& figure, const std::string& path);
+// markers, and the rollouts, with a title and a legend, to a file or to bytes. Returns the
+// error Cairo reported.
+absl::Status RenderMazePng(const Maze& maze, const MazeFigure& figure,
+                           const render::PngTarget& target);
 
 }  // namespace stitchlab::sim

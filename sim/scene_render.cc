@@ -6,7 +6,7 @@
 #include <cmath>
 #include <functional>
 
-#include "sim/cairo_png.h"
+#include "render/canvas.h"
 
 namespace stitchlab::sim {
 namespace {
@@ -49,7 +49,7 @@ Rgb CubeColour(int colour) {
 }
 
 absl::Status RenderScenePng(const ManipulationTask& task, const SceneFigure& figure,
-                            const std::string& path) {
+                            const render::PngTarget& target) {
   const ManipulationScene& scene = task.scene();
   const GripperLimits& limits = scene.gripper;
   const double span_x = limits.max_x - limits.min_x;
@@ -62,10 +62,8 @@ absl::Status RenderScenePng(const ManipulationTask& task, const SceneFigure& fig
   const int width =
       static_cast<int>(2 * figure.pixels + kGap + 2 * kMargin) + (legend ? kLegendWidth : 0);
   const int height = static_cast<int>(std::max(top_h, side_h)) + 2 * kMargin + 20;
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
-  cairo_t* cr = cairo_create(surface);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
+  render::Canvas canvas(width, height);
+  cairo_t* cr = canvas.cr();
 
   const View above{kMargin, kMargin + 10, limits.min_x, limits.min_y, scale, top_h};
   const View side{static_cast<double>(kMargin + figure.pixels + kGap),
@@ -191,7 +189,7 @@ absl::Status RenderScenePng(const ManipulationTask& task, const SceneFigure& fig
     Text(cr, x + 32, y, figure.legend[g], 13, false);
   }
 
-  return FinishPng(cr, surface, path);
+  return canvas.Write(target);
 }
 
 }  // namespace stitchlab::sim

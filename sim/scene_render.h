@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "render/png.h"
 #include "sim/manipulation_task.h"
 #include "sim/rollout_figure.h"
 
@@ -19,7 +20,7 @@ struct SceneFigure : RolloutFigure {
 // z up) side by side: table areas, slabs, buttons (lit yellow), cubes in their colours (a cube
 // not upright outlined in black), and the gripper paths, with a title and a legend.
 absl::Status RenderScenePng(const ManipulationTask& task, const SceneFigure& figure,
-                            const std::string& path);
+                            const render::PngTarget& target);
 
 // The colour of cube colour index i (red, green, blue, yellow, magenta, cyan, orange, brown,
 // pink, then grey).

@@ -1,6 +1,3 @@
-# Torch's imported targets are directory-scoped; found here, they serve planner/, study/ and the binary.
-find_package(Torch REQUIRED)
-
 add_subdirectory(planner)
 
 # The worker: lease loop, job sessions (heartbeats, fenced writes), runners by job kind.
@@ -14,7 +11,8 @@ add_library(stitchlab_worker
   worker.cc
   worker_client.cc
 )
-target_link_libraries(stitchlab_worker PUBLIC stitchlab_proto stitchlab_sim spdlog::spdlog)
+target_link_libraries(stitchlab_worker PUBLIC stitchlab_rpc stitchlab_proto stitchlab_sim
+  stitchlab_common spdlog::spdlog)
 
 add_subdirectory(study)
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <thread>
 
+#include "absl/base/thread_annotations.h"
 #include "worker/runner.h"
 #include "worker/worker_client.h"
 
@@ -49,9 +50,9 @@ class JobSession final : public JobContext {
 
   std::mutex mu_;
   std::condition_variable wake_;
-  bool stop_heartbeats_ = false;  // guarded by mu_
-  v1::Progress progress_;         // guarded by mu_
-  bool progress_dirty_ = false;   // guarded by mu_: progress_ changed since the last beat.
+  bool stop_heartbeats_ ABSL_GUARDED_BY(mu_) = false;
+  v1::Progress progress_ ABSL_GUARDED_BY(mu_);
+  bool progress_dirty_ ABSL_GUARDED_BY(mu_) = false;  // progress_ changed since the last beat
   std::thread heartbeat_;
 };
 

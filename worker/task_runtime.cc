@@ -186,15 +186,21 @@ TaskRuntime::Demonstrations TaskRuntime::Demonstrate(
   return out;
 }
 
-absl::Status TaskRuntime::RenderPng(const RolloutFigure& figure, const std::string& path) const {
+absl::StatusOr<std::string> TaskRuntime::RenderPng(const RolloutFigure& figure) const {
+  std::string png;
+  const render::PngTarget target = render::PngTarget::Bytes(&png);
+  absl::Status drawn;
   if (manipulation_) {
     sim::SceneFigure scene;
     static_cast<RolloutFigure&>(scene) = figure;
-    return sim::RenderScenePng(*manipulation_, scene, path);
+    drawn = sim::RenderScenePng(*manipulation_, scene, target);
+  } else {
+    sim::MazeFigure maze;
+    static_cast<RolloutFigure&>(maze) = figure;
+    drawn = sim::RenderMazePng(gc_->maze(), maze, target);
   }
-  sim::MazeFigure maze;
-  static_cast<RolloutFigure&>(maze) = figure;
-  return sim::RenderMazePng(gc_->maze(), maze, path);
+  if (!drawn.ok()) return drawn;
+  return png;
 }
 
 }  // namespace stitchlab::worker

@@ -73,9 +73,9 @@ class TaskRuntime {
   };
   Demonstrations Demonstrate(int count, uint64_t seed, int threads = 1,
                              const std::function<bool(int)>& progress = {}) const;
-  // Writes the figure as a PNG: the maze from above, or a manipulation scene from above and the
+  // The figure as PNG bytes: the maze from above, or a manipulation scene from above and the
   // side.
-  absl::Status RenderPng(const RolloutFigure& figure, const std::string& path) const;
+  absl::StatusOr<std::string> RenderPng(const RolloutFigure& figure) const;
 
  private:
   TaskRuntime() = default;

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <thread>
 
-#include "proto/blob_stream.h"
+#include "rpc/blob_stream.h"
 
 namespace stitchlab::worker {
 namespace {

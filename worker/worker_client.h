@@ -6,7 +6,7 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "proto/rpc_client.h"
+#include "rpc/rpc_client.h"
 #include "stitchlab/v1/service.grpc.pb.h"
 
 namespace stitchlab::worker {

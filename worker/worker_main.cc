@@ -10,10 +10,10 @@
 #include <thread>
 
 #include "CLI/CLI.hpp"
-#include "client/sweep_file.h"
 #include "common/logging.h"
-#include "proto/rpc_client.h"
+#include "rpc/rpc_client.h"
 #include "spdlog/spdlog.h"
+#include "sweep/sweep_file.h"
 #include "worker/local_run.h"
 #include "worker/study/default_registry.h"
 #include "worker/worker.h"

@@ -4,7 +4,7 @@
 CleanDiffuser cannot be installed here (no PyPI), so its three planners are written out below in
 CleanDiffuser's own module structure (JannerUNet1d, DiT1d, the released EqNet1d), on Debian's
 python3-torch 1.13: the same LibTorch library and the same BLAS as the C++ bench. The parameter
-counts are checked against the reference values (SPEC §3) before anything is timed.
+counts are checked against the reference values (docs/spec.md §3) before anything is timed.
 
 The timed loops are the C++ bench's: state_dim 2, horizon 128; a train step is forward, ε-target
 loss of the continuous cosine VP process, backward and AdamW at batch 64; a forward call is one
@@ -219,7 +219,7 @@ class EqNet1d(nn.Module):
 # --- Timing ---------------------------------------------------------------------------------------
 
 MODELS = [
-    # name as the C++ bench prints it, constructor, reference parameter count (SPEC §3).
+    # name as the C++ bench prints it, constructor, reference parameter count (docs/spec.md §3).
     ("U-Net 64 x(1,2,4,8)", lambda: JannerUNet1d(STATE_DIM), 15.78e6),
     ("DiT 256x8, 4 heads, E 128", lambda: DiT1d(STATE_DIM), 9.72e6),
     ("Eq-Net 256/15/10", lambda: EqNet1d(STATE_DIM), 8.00e6),

@@ -2,7 +2,7 @@
 # (Block-Stack, Well-Plate and Lights panels). Eq-Net composes more novel outcomes (new stacking
 # orders, new plate configurations, new sets of lights) than U-Net and DiT in every task (paper
 # datasets: Block-Stack 100 of the 720 orders, Well-Plate 50 of 7056 outcomes, Lights 1000 of
-# 2^16; 500, 500 and 2500 evaluations; SPEC §1). State (x, y, z, gripper) of the end effector.
+# 2^16; 500, 500 and 2500 evaluations; docs/spec.md §1). State (x, y, z, gripper) of the end effector.
 # Simulated here in Bullet (sim/): episodes of 1200, 600 and 500 steps, the demonstrations
 # finishing by about 1110, 470 and 250.
 #
@@ -10,7 +10,7 @@
 #   demonstrations; collect seed 0; episode lengths the tasks' defaults); Eq-Net 64 ch, 6 hidden
 #   blocks, KER 4 (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); DiT
 #   d_model 64, depth 4, 4 heads; continuous time, clean prediction, batch 64 (the paper's
-#   manipulation settings, SPEC §4); 3000 steps, lr 1e-3, EMA 0.995; skip 8 (no more than the
+#   manipulation settings, docs/spec.md §4); 3000 steps, lr 1e-3, EMA 0.995; skip 8 (no more than the
 #   demonstrator's 8-step dwell at grasps, places and presses, task.dwell_steps, or plans cannot
 #   express them) with horizon 160 for Block-Stack (1273 states) and 64 for Well-Plate and
 #   Lights (505); 200 samples, 50 DDPM steps, temperature 0.5; receptive-field and
@@ -34,7 +34,7 @@
 #   horizon 512 for Eq-Net and U-Net (skip 3 on Block-Stack, 2 on Well-Plate, 1 on Lights), 128
 #   for DiT (skip 10 with task.dwell_steps 10 on Block-Stack, 8 on Well-Plate, 4 on Lights): move
 #   train.train.skip into the zips
-#   train: batch_size 64, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
+#   train: batch_size 64, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (docs/spec.md §4)
 #   sample: steps 100 (the paper's manipulation setting), temperature 0.5, count 500 (Block-Stack,
 #   Well-Plate) and 2500 (Lights)
 name: arch-compare-manipulation

@@ -1,7 +1,7 @@
 # Architecture comparison on Maze: paper §4.1, Figure fig:architecture (Maze panel; completion
 # per architecture in Appendix Figure fig:appendix_complete). U-Net and DiT reproduce training
 # paths (paper, 11×11: novel 0 % and ≈ 1–3 %), while Eq-Net composes new ones (novel ≈ 80 %), all
-# at ≈ 97–100 % completion (SPEC §6).
+# at ≈ 97–100 % completion (docs/spec.md §6).
 #
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0: 44 of the 252 paths);
 #   Eq-Net 64 ch, 6 hidden blocks, KER 4 (kernels 3,3,3,3,5,5,5,5: receptive field 49 of the
@@ -25,7 +25,7 @@
 #   train.train.steps: {value: 500000}):
 #   Eq-Net {channels: 256, depth: 15, kernel_expansion_rate: 10}; U-Net {model_dim: 64};
 #   DiT {d_model: 256, depth: 8, heads: 4}
-#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
+#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (docs/spec.md §4)
 #   sample: steps 500, temperature 0.5, count 10000 (the paper evaluated 10,000 rollouts)
 #   Maze 11×11 with 316 demonstrations (the override below).
 #

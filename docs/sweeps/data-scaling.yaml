@@ -4,7 +4,7 @@
 # fig:appendix_complete (completion). Every architecture composes once it has enough data, Eq-Net
 # with far less (paper: Eq-Net from ≈ 10^1.75 trajectories, DiT ≈ 10^2.75, U-Net ≈ 10^3.75), and
 # more data makes every model's receptive field more local; Eq-Net is the most local at every
-# size (SPEC §6). The analyze stage gives the receptive field and `locality_integral` at each size.
+# size (docs/spec.md §6). The analyze stage gives the receptive field and `locality_integral` at each size.
 #
 # CPU-scale default: Maze 11×11 (the paper's maze: C(22,11) = 705,432 paths, 1000-step episodes;
 #   the 5×5 maze has only 252 paths: from a few hundred demonstrations on, nearly every path is a
@@ -29,7 +29,7 @@
 #   train.train.steps: {value: 500000}):
 #   Eq-Net {channels: 256, depth: 15, kernel_expansion_rate: 10}; U-Net {model_dim: 64};
 #   DiT {d_model: 256, depth: 8, heads: 4}
-#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
+#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (docs/spec.md §4)
 #   sample: steps 500, temperature 0.5, count 1000 or more; analyze: samples 50 (the default)
 name: data-scaling
 stages:

@@ -2,7 +2,7 @@
 # fig:eyecatcher (right). Three training trajectories (pick-and-place inside area A, inside B, and
 # a move between them); the test picks in A and places in B, with start and goal inpainted
 # (sample.goal_conditioned), which needs composition. Paper: Eq-Net succeeds in 77 % of 100
-# evaluations, U-Net and DiT in 0 % (SPEC §6). State (x, y, z, gripper). Simulated here in Bullet
+# evaluations, U-Net and DiT in 0 % (docs/spec.md §6). State (x, y, z, gripper). Simulated here in Bullet
 # (sim/didactic.h): 300-step episodes; the demonstrations finish by step 140 and the composed
 # task takes about 170.
 #
@@ -24,7 +24,7 @@
 #   its navigation one is 256 ch / 15 layers / KER 10); U-Net {model_dim: 64}; DiT {d_model: 256,
 #   depth: 8, heads: 4}
 #   horizon 512 for Eq-Net and U-Net, 128 for DiT (move train.train.horizon and skip into the zip)
-#   train: batch_size 64, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
+#   train: batch_size 64, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (docs/spec.md §4)
 #   sample: steps 100 (the paper's manipulation setting), temperature 0.5, count 100
 name: didactic
 stages:

@@ -2,7 +2,7 @@
 # (1000 generations per model). A kernel grows by 2 every KER hidden blocks, so a small KER means
 # larger kernels (a wider receptive field): more consistent plans, less composition; a large KER
 # the reverse. Paper (novel %, completion %): KER 6 (50.6, 99.1), 8 (75.2, 99.7), 10 (80.2, 99.5),
-# 12 (86.9, 98.4), 16 (97.0, 96.5) (SPEC §6).
+# 12 (86.9, 98.4), 16 (97.0, 96.5) (docs/spec.md §6).
 #
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0); Eq-Net 64 ch at the paper's
 #   depth of 15 hidden blocks (at the 6 blocks of the other files KER 8, 10, 12 and 16 would all
@@ -24,7 +24,7 @@
 #   train.train.steps: {value: 500000}):
 #   train.model.eqnet.channels 256 (depth 15 as here); Maze 11×11 with 316 demonstrations
 #   (collect.task.maze.size: 11, collect.count: 316) at horizon 128 × skip 8
-#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
+#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (docs/spec.md §4)
 #   sample: steps 500, temperature 0.5, count 1000
 name: kernel-expansion
 stages:

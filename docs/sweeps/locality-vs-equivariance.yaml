@@ -1,9 +1,9 @@
 # Locality vs shift equivariance: paper §4.2, Figure fig:comp_strategies (diversity as more
 # samples are drawn, Maze 5×5). Eq-Net (local and shift-equivariant) > Eq-Net+PosEnc (local only:
-# the released positional encoding added after the first block, SPEC §3) > U-Net+Aug (shift
+# the released positional encoding added after the first block, docs/spec.md §3) > U-Net+Aug (shift
 # equivariance only, learnt from shift augmentation) > U-Net (neither): both properties help,
 # locality more. Released 5×5 runs (800 rollouts, equality rule): distinct / novel paths 104 / 62,
-# 80 / 38, 53 / 11, 42 / 0 (SPEC §6). The analyses show the receptive field (locality) and the
+# 80 / 38, 53 / 11, 42 / 0 (docs/spec.md §6). The analyses show the receptive field (locality) and the
 # shift-equivariance error of each variant.
 #
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0); Eq-Net 64 ch, 6 hidden blocks,
@@ -24,7 +24,7 @@
 #   train.train.steps: {value: 500000}):
 #   Eq-Net entries {channels: 256, depth: 15, kernel_expansion_rate: 10}; U-Net entries
 #   {model_dim: 64}
-#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
+#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (docs/spec.md §4)
 #   sample: steps 500, temperature 0.5, count 6400 (the memorization curve runs 10 → 6400 rollouts)
 name: locality-vs-equivariance
 stages:

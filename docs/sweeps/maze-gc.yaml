@@ -4,7 +4,7 @@
 # ≈ 25 of 512 released; sample: goal_conditioned), on edge start-goal pairs that no training walk
 # connects, so success needs stitching. Paper completion U-Net 0 %, U-Net+Aug 0.44 % (0.044 % in
 # the released arrays), Eq-Net+PosEnc 13.4 %, Eq-Net 83.8 % (±6.4); unique successful paths 0 /
-# 0.09 / 11.2 / 116.8 (SPEC §6).
+# 0.09 / 11.2 / 116.8 (docs/spec.md §6).
 #
 # CPU-scale default: Maze-GC 5×5, the released dataset (collect.count 50 corner-to-corner walks
 #   and their 3 mirror images, plus 80 border-to-corner walks: 280 trajectories; collect seed 0;
@@ -26,7 +26,7 @@
 #   train.train.steps: {value: 500000}):
 #   Eq-Net entries {channels: 256, depth: 15, kernel_expansion_rate: 10}; U-Net entries
 #   {model_dim: 64}
-#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
+#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (docs/spec.md §4)
 #   sample: temperature 0.5, count 5500 (as the paper's released arrays: 500 rollouts for each
 #   of their 11 evaluation pairs)
 name: maze-gc

@@ -2,7 +2,7 @@
 # Compositionality?" (text, no table). The target does not change composition (novelty); it may
 # change sample quality: with the paper's Maze hyperparameters, clean prediction never completed
 # the maze for U-Net or Eq-Net, so the paper's navigation runs predict noise and its manipulation
-# runs clean (SPEC §4, §6; the released 5×5 runs predicted clean).
+# runs clean (docs/spec.md §4, §6; the released 5×5 runs predicted clean).
 #
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0); Eq-Net 64 ch, 6 hidden blocks,
 #   KER 4 (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); continuous
@@ -20,7 +20,7 @@
 #   train.train.steps: {value: 500000}):
 #   Eq-Net {channels: 256, depth: 15, kernel_expansion_rate: 10}; U-Net {model_dim: 64}; Maze
 #   11×11 with 316 demonstrations at horizon 128 × skip 8 (see arch-compare-maze.yaml)
-#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
+#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (docs/spec.md §4)
 #   sample: steps 500, temperature 0.5, count 1000
 name: prediction-target
 stages:

@@ -1,7 +1,7 @@
 # Denoising steps at sampling time: paper Appendix "Does the Number of Diffusion Sampling Steps
 # Impact Compositionality?", Table table:sampling_steps (1000 samples per model). More steps raise
 # completion (Eq-Net 10.5 / 80.7 / 92.7 / 98.9 / 99.2 % at 10 / 50 / 100 / 500 / 1000 steps) while
-# novelty stays flat at ≈ 80 % from about 50 steps (SPEC §6). Continuous time, so any step count is
+# novelty stays flat at ≈ 80 % from about 50 steps (docs/spec.md §6). Continuous time, so any step count is
 # valid on a model trained once.
 #
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0); Eq-Net 64 ch, 6 hidden blocks,
@@ -24,7 +24,7 @@
 #   train.train.steps: {value: 500000}):
 #   train.model.eqnet {channels: 256, depth: 15, kernel_expansion_rate: 10}; Maze 11×11 with 316
 #   demonstrations at horizon 128 × skip 8 (see arch-compare-maze.yaml)
-#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
+#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (docs/spec.md §4)
 #   sample: temperature 0.5, count 1000; the table's step counts are 10, 50, 100, 500, 1000
 name: sampling-steps
 stages:

@@ -1,7 +1,7 @@
 # Sampling temperature (the scale of the initial noise): paper Appendix "Does High-Temperature
 # Sampling Impact Compositionality", Table table:high_temp_sampling (U-Net, DiT, Eq-Net). From 0.1
 # to 2 nothing changes (novel: U-Net 0 %, DiT ≈ 2–3 %, Eq-Net ≈ 80 %; completion ≈ 99–100 %);
-# at 4 completion collapses (Eq-Net 26 %, U-Net and DiT 0 %) with no gain in novelty (SPEC §6).
+# at 4 completion collapses (Eq-Net 26 %, U-Net and DiT 0 %) with no gain in novelty (docs/spec.md §6).
 #
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0); Eq-Net 64 ch, 6 hidden blocks,
 #   KER 4 (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); DiT d_model 64,
@@ -21,7 +21,7 @@
 #   Eq-Net {channels: 256, depth: 15, kernel_expansion_rate: 10}; U-Net {model_dim: 64};
 #   DiT {d_model: 256, depth: 8, heads: 4}; Maze 11×11 with 316 demonstrations at horizon 128 ×
 #   skip 8 (see arch-compare-maze.yaml)
-#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
+#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (docs/spec.md §4)
 #   sample: steps 500, count 1000; the table's temperatures are 0.1, 0.5, 1, 2, 4
 name: temperature
 stages:

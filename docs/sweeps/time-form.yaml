@@ -1,7 +1,7 @@
 # Continuous vs discrete diffusion time: paper Appendix "Does Using the Continuous or Discrete SDE
 # Formulation Impact Compositionality?", Table table:sde_appendix (Eq-Net and U-Net, C and D).
 # The form makes no difference to composition: novel Eq-Net 81.5 % (C) / 78.9 % (D), U-Net 0 / 0;
-# completion 98.9 / 93.3 % and 100 / 100 % (SPEC §6).
+# completion 98.9 / 93.3 % and 100 / 100 % (docs/spec.md §6).
 #
 # CPU-scale default: Maze 5×5, 50 demonstrations (collect seed 0); Eq-Net 64 ch, 6 hidden blocks,
 #   KER 4 (receptive field 49 of the 64-state plan); U-Net model_dim 16 (×1,2,4,8); ε-
@@ -20,7 +20,7 @@
 #   train.train.steps: {value: 500000}):
 #   Eq-Net {channels: 256, depth: 15, kernel_expansion_rate: 10}; U-Net {model_dim: 64}; Maze
 #   11×11 with 316 demonstrations at horizon 128 × skip 8 (see arch-compare-maze.yaml)
-#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (SPEC §4)
+#   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (docs/spec.md §4)
 #   sample: temperature 0.5, count 1000, steps 100 (the most a discrete model with T = 100 takes;
 #   the continuous runs may use 500, the paper's navigation setting)
 name: time-form

@@ -188,9 +188,9 @@ TEST(ChartsTest, BarChartErrorsNameTheField) {
   EXPECT_THAT(WriteBarChartPng(chart, "/dev/null").message(), HasSubstr("width"));
 }
 
-TEST(ChartsTest, WriteFailureIsInternalWithCairoStatus) {
+TEST(ChartsTest, WriteFailureIsUnavailableWithCairoStatus) {
   const absl::Status status = WriteBarChartPng(ThreeByFour(), "/nonexistent-dir/bars.png");
-  EXPECT_TRUE(absl::IsInternal(status));
+  EXPECT_TRUE(absl::IsUnavailable(status));
   EXPECT_THAT(status.message(), HasSubstr("/nonexistent-dir/bars.png"));
   EXPECT_THAT(status.message(), HasSubstr(cairo_status_to_string(CAIRO_STATUS_WRITE_ERROR)));
 }

@@ -11,9 +11,9 @@
 #include <thread>
 
 #include "absl/strings/str_split.h"
-#include "client/sweep_file.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "sweep/sweep_file.h"
 #include "testing/sweeps.h"
 
 namespace stitchlab {

@@ -3,7 +3,7 @@
 #include "common/sha256.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "proto/blob_stream.h"
+#include "rpc/blob_stream.h"
 #include "testing/coordinator_fixture.h"
 #include "testing/db_snapshot.h"
 #include "testing/sweeps.h"

@@ -27,7 +27,7 @@ TEST(MazeRenderTest, DrawsBlocksCorridorsAndRolloutsWhereTheyAre) {
   figure.groups = {0, 0};
   figure.legend = {"demonstrations"};
   const std::string path = dir.File("maze.png");
-  ASSERT_TRUE(RenderMazePng(maze, figure, path).ok());
+  ASSERT_TRUE(RenderMazePng(maze, figure, render::PngTarget::File(path)).ok());
 
   cairo_surface_t* image = cairo_image_surface_create_from_png(path.c_str());
   ASSERT_EQ(cairo_surface_status(image), CAIRO_STATUS_SUCCESS);
@@ -62,7 +62,7 @@ TEST(MazeRenderTest, DrawsBlocksCorridorsAndRolloutsWhereTheyAre) {
   EXPECT_LT(on_path.r, 0.6);
   cairo_surface_destroy(image);
 
-  EXPECT_FALSE(RenderMazePng(maze, figure, "/nonexistent/dir/x.png").ok());
+  EXPECT_FALSE(RenderMazePng(maze, figure, render::PngTarget::File("/nonexistent/dir/x.png")).ok());
 }
 
 }  // namespace

@@ -41,7 +41,7 @@ TEST(SceneRenderTest, DrawsTheStackInItsColourOrderFromAboveAndFromTheSide) {
   figure.legend = {"scripted"};
   ASSERT_EQ(figure.rollouts[0].primitives, BlockStack::StackPrimitives(order));
   const std::string path = dir.File("stack.png");
-  ASSERT_TRUE(RenderScenePng(task, figure, path).ok());
+  ASSERT_TRUE(RenderScenePng(task, figure, render::PngTarget::File(path)).ok());
   cairo_surface_t* image = cairo_image_surface_create_from_png(path.c_str());
   ASSERT_EQ(cairo_surface_status(image), CAIRO_STATUS_SUCCESS);
   const auto [sx, sy] = task.stack_spot();
@@ -55,7 +55,8 @@ TEST(SceneRenderTest, DrawsTheStackInItsColourOrderFromAboveAndFromTheSide) {
   const CubeSpec& unmoved = task.scene().cubes[2];
   ExpectColour(PixelAt(image, AboveX(unmoved.x), AboveY(unmoved.y)), CubeColour(2));
   cairo_surface_destroy(image);
-  EXPECT_FALSE(RenderScenePng(task, figure, "/nonexistent/dir/x.png").ok());
+  EXPECT_FALSE(
+      RenderScenePng(task, figure, render::PngTarget::File("/nonexistent/dir/x.png")).ok());
 }
 
 TEST(SceneRenderTest, PressedButtonsAreLit) {
@@ -64,7 +65,7 @@ TEST(SceneRenderTest, PressedButtonsAreLit) {
   SceneFigure figure;
   figure.rollouts = {task.FollowKeypoints(task.PressKeypoints({6}), task.scene().home)};
   const std::string path = dir.File("lights.png");
-  ASSERT_TRUE(RenderScenePng(task, figure, path).ok());
+  ASSERT_TRUE(RenderScenePng(task, figure, render::PngTarget::File(path)).ok());
   cairo_surface_t* image = cairo_image_surface_create_from_png(path.c_str());
   const ButtonSpec& lit = task.scene().buttons[6];
   const ButtonSpec& dark = task.scene().buttons[9];

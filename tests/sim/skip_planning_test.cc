@@ -1,4 +1,4 @@
-// Skip planning (SPEC §1): plans are generated every `skip` control steps and linearly
+// Skip planning (docs/spec.md §1): plans are generated every `skip` control steps and linearly
 // interpolated back before execution. With a skip no longer than the demonstrator's dwell, a
 // down-sampled demonstration still grasps, places and presses what it did: a model that learns
 // such plans can succeed, and the controller and interpolation lose nothing.

@@ -11,7 +11,7 @@
 #include "client/child_process.h"
 #include "gtest/gtest.h"
 #include "httplib.h"
-#include "proto/rpc_client.h"
+#include "rpc/rpc_client.h"
 #include "stitchlab/v1/service.grpc.pb.h"
 #include "testing/coordinator_fixture.h"
 #include "testing/temp_dir.h"

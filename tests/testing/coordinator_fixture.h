@@ -4,7 +4,7 @@
 #include <string>
 
 #include "gtest/gtest.h"
-#include "proto/rpc_client.h"
+#include "rpc/rpc_client.h"
 #include "server/coordinator.h"
 #include "stitchlab/v1/service.grpc.pb.h"
 #include "testing/temp_dir.h"

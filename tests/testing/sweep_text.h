@@ -7,8 +7,8 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
-#include "client/sweep_file.h"
 #include "gtest/gtest.h"
+#include "sweep/sweep_file.h"
 
 namespace stitchlab::sweep_text {
 

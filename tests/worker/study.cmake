@@ -1,5 +1,4 @@
 # Tests of worker/study (the LibTorch job runners), included from tests/CMakeLists.txt.
-find_package(Torch REQUIRED)
 stitchlab_test(study_test worker/study_test.cc)
 target_link_libraries(study_test PRIVATE stitchlab_study stitchlab_sweep)
 target_precompile_headers(study_test REUSE_FROM stitchlab_study)

@@ -7,11 +7,11 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
-#include "client/sweep_file.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "sim/maze.h"
 #include "stitchlab/v1/dataset.pb.h"
+#include "sweep/sweep_file.h"
 #include "testing/temp_dir.h"
 #include "worker/local_run.h"
 #include "worker/planner/train/windows.h"

@@ -5,10 +5,8 @@ add_library(stitchlab_study
   analyze_runner.cc
   default_registry.cc
   planner_config.cc
-  png_bytes.cc
   sample_runner.cc
   train_runner.cc
 )
 target_link_libraries(stitchlab_study PUBLIC stitchlab_worker stitchlab_planner stitchlab_metrics)
 target_precompile_headers(stitchlab_study PRIVATE ${PROJECT_SOURCE_DIR}/worker/planner/torch.h)
-set_source_files_properties(default_registry.cc png_bytes.cc PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

@@ -5,11 +5,11 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "common/status_macros.h"
+#include "render/png.h"
 #include "stitchlab/v1/dataset.pb.h"
 #include "worker/planner/analysis/heatmap_png.h"
 #include "worker/planner/analysis/receptive_field.h"
 #include "worker/study/planner_config.h"
-#include "worker/study/png_bytes.h"
 
 namespace stitchlab::worker {
 namespace {
@@ -86,20 +86,19 @@ absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
                                context.PutBlob(record.SerializeAsString()));
 
     planner::Heatmap heatmap;
-    heatmap.title =
-        absl::StrFormat("|d %s[%d] / d x_t[j]|, locality_integral %.2f (sum over steps of "
-                        "the 50 %% window / horizon)",
-                        options.of == planner::GradientOf::kStep ? "x_next" : "x0_hat", map.centre,
-                        map.locality_integral);
+    heatmap.title = absl::StrFormat(
+        "|d %s[%d] / d x_t[j]|, locality_integral %.2f (sum over steps of "
+        "the 50 %% window / horizon)",
+        options.of == planner::GradientOf::kStep ? "x_next" : "x0_hat", map.centre,
+        map.locality_integral);
     heatmap.x_label = "denoising step (from noise)";
     heatmap.y_label = "position in the plan";
     heatmap.columns = record.steps();
     heatmap.rows = record.horizon();
     heatmap.values.assign(record.gradient().begin(), record.gradient().end());  // [step][pos]
     heatmap.window.assign(map.window.begin(), map.window.end());
-    STITCHLAB_ASSIGN_OR_RETURN(const std::string png, PngBytes([&](const std::string& path) {
-                                 return planner::WriteHeatmapPng(heatmap, path);
-                               }));
+    std::string png;
+    STITCHLAB_RETURN_IF_ERROR(planner::WriteHeatmapPng(heatmap, render::PngTarget::Bytes(&png)));
     STITCHLAB_ASSIGN_OR_RETURN(outcome.outputs["receptive_field_png"], context.PutBlob(png));
 
     std::vector<v1::MetricPoint> windows;

@@ -6,11 +6,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "common/status_macros.h"
+#include "metrics/metrics.h"
 #include "proto/dataset_check.h"
-#include "sim/metrics.h"
 #include "worker/planner/train/windows.h"
 #include "worker/study/planner_config.h"
-#include "worker/study/png_bytes.h"
 #include "worker/task_runtime.h"
 
 namespace stitchlab::worker {
@@ -91,12 +90,12 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
   for (const v1::TrajectoryRecord& t : dataset.trajectories()) {
     training.emplace_back(t.primitives().begin(), t.primitives().end());
   }
-  const sim::NoveltyRule rule = config.novelty_rule() == v1::NOVELTY_RULE_EQUALITY
-                                    ? sim::NoveltyRule::kEquality
-                                    : sim::NoveltyRule::kSubset;
+  const metrics::NoveltyRule rule = config.novelty_rule() == v1::NOVELTY_RULE_EQUALITY
+                                        ? metrics::NoveltyRule::kEquality
+                                        : metrics::NoveltyRule::kSubset;
   STITCHLAB_ASSIGN_OR_RETURN(
-      sim::NoveltyScorer scorer,
-      sim::NoveltyScorer::Create(training, task->primitive_universe(), rule));
+      metrics::NoveltyScorer scorer,
+      metrics::NoveltyScorer::Create(training, task->primitive_universe(), rule));
 
   const int64_t count = config.count();
   const int64_t batch_size = config.batch_size() > 0 ? config.batch_size() : 50;
@@ -172,15 +171,16 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
     record->set_succeeded(rollout.succeeded);
     record->set_start(all_targets[i].start);
     record->set_goal(all_targets[i].goal);
-    STITCHLAB_ASSIGN_OR_RETURN(const sim::OutcomeScore score,
+    STITCHLAB_ASSIGN_OR_RETURN(const metrics::OutcomeScore score,
                                scorer.Score(rollout.primitives, rollout.succeeded));
     samples.add_novel(score.novel);
     samples.add_complete(score.complete);
   }
-  STITCHLAB_ASSIGN_OR_RETURN(sim::NoveltySummary summary,
-                             scorer.Summarize(outcomes, succeeded, sim::LogSpacedCounts(count)));
+  STITCHLAB_ASSIGN_OR_RETURN(
+      metrics::NoveltySummary summary,
+      scorer.Summarize(outcomes, succeeded, metrics::LogSpacedCounts(count)));
   std::vector<v1::MetricPoint> curve;
-  for (const sim::CurvePoint& point : summary.curve) {
+  for (const metrics::CurvePoint& point : summary.curve) {
     v1::MetricPoint& p = curve.emplace_back();
     p.set_key("memorization");
     p.set_step(point.samples);
@@ -200,9 +200,7 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
                                                                       : 1);
   }
   JobOutcome outcome;
-  STITCHLAB_ASSIGN_OR_RETURN(const std::string png, PngBytes([&](const std::string& path) {
-                               return task->RenderPng(figure, path);
-                             }));
+  STITCHLAB_ASSIGN_OR_RETURN(const std::string png, task->RenderPng(figure));
   STITCHLAB_ASSIGN_OR_RETURN(outcome.outputs["rollouts_png"], context.PutBlob(png));
   STITCHLAB_ASSIGN_OR_RETURN(outcome.outputs["samples"],
                              context.PutBlob(samples.SerializeAsString()));

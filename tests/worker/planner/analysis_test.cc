@@ -127,7 +127,7 @@ TEST(HeatmapPngTest, WritesAnImageOfTheExpectedSize) {
   for (int c = 0; c < 4; ++c) h.values[c * 8 + 4] = 1.f;
   h.window = {1, 3, 3, 5};
   const std::string path = dir.File("rf.png");
-  ASSERT_TRUE(WriteHeatmapPng(h, path).ok());
+  ASSERT_TRUE(WriteHeatmapPng(h, render::PngTarget::File(path)).ok());
   cairo_surface_t* image = cairo_image_surface_create_from_png(path.c_str());
   ASSERT_EQ(cairo_surface_status(image), CAIRO_STATUS_SUCCESS);
   EXPECT_EQ(cairo_image_surface_get_width(image), 70 + 640 + 90);
@@ -146,7 +146,7 @@ TEST(HeatmapPngTest, WritesAnImageOfTheExpectedSize) {
   EXPECT_GT(dark, 20);
   cairo_surface_destroy(image);
   h.values.pop_back();
-  EXPECT_FALSE(WriteHeatmapPng(h, path).ok());
+  EXPECT_FALSE(WriteHeatmapPng(h, render::PngTarget::File(path)).ok());
 }
 
 }  // namespace

@@ -1,7 +1,4 @@
 # Tests of worker/planner/diffusion (and neighbours), included from tests/CMakeLists.txt. Use stitchlab_planner_test(NAME SOURCE).
-# Torch's imported targets are directory-scoped; find them here too so this file does not depend
-# on models.cmake being included first.
-find_package(Torch REQUIRED)
 stitchlab_planner_test(diffusion_test worker/planner/diffusion_test.cc)
 stitchlab_planner_test(train_test worker/planner/train_test.cc)
 stitchlab_planner_test(windows_test worker/planner/windows_test.cc)

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "render/canvas.h"
 
 namespace stitchlab::planner {
 namespace {
@@ -30,15 +31,13 @@ void Text(cairo_t* cr, double x, double y, const std::string& text, double align
 
 }  // namespace
 
-absl::Status WriteHeatmapPng(const Heatmap& h, const std::string& path) {
+absl::Status WriteHeatmapPng(const Heatmap& h, const render::PngTarget& target) {
   if (h.columns < 1 || h.rows < 1 || h.values.size() != static_cast<size_t>(h.columns * h.rows)) {
     return absl::InvalidArgumentError("heatmap: values must hold columns × rows entries");
   }
   const int width = kLeft + kPlotWidth + kRight, height = kTop + kPlotHeight + kBottom;
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
-  cairo_t* cr = cairo_create(surface);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
+  render::Canvas canvas(width, height);
+  cairo_t* cr = canvas.cr();
   const double cw = static_cast<double>(kPlotWidth) / h.columns;
   const double rh = static_cast<double>(kPlotHeight) / h.rows;
   for (int c = 0; c < h.columns; ++c) {
@@ -106,14 +105,7 @@ absl::Status WriteHeatmapPng(const Heatmap& h, const std::string& path) {
   cairo_set_font_size(cr, 11);
   Text(cr, bar_x + 20, kTop + 8, "peak");
   Text(cr, bar_x + 20, kTop + kPlotHeight, "0");
-  cairo_destroy(cr);
-  const cairo_status_t written = cairo_surface_write_to_png(surface, path.c_str());
-  cairo_surface_destroy(surface);
-  if (written != CAIRO_STATUS_SUCCESS) {
-    return absl::UnavailableError(
-        absl::StrCat("cannot write ", path, ": ", cairo_status_to_string(written)));
-  }
-  return absl::OkStatus();
+  return canvas.Write(target);
 }
 
 }  // namespace stitchlab::planner

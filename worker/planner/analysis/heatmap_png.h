@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "render/png.h"
 
 namespace stitchlab::planner {
 
@@ -18,7 +19,8 @@ struct Heatmap {
 };
 
 // Writes the heat map as PNG (Cairo): per-column normalised magnitudes on a dark-to-bright
-// scale, axes with ticks and labels, a title, a colour bar, and the optional window outline.
-absl::Status WriteHeatmapPng(const Heatmap& heatmap, const std::string& path);
+// scale, axes with ticks and labels, a title, a colour bar, and the optional window outline; to a
+// file or to bytes.
+absl::Status WriteHeatmapPng(const Heatmap& heatmap, const render::PngTarget& target);
 
 }  // namespace stitchlab::planner

@@ -13,7 +13,7 @@ namespace stitchlab::planner {
 
 inline constexpr double kDefaultTimeScale = 1000;
 
-// What the network predicts (SPEC §4): the noise ε (the paper's maze setting) or the clean
+// What the network predicts (docs/spec.md §4): the noise ε (the paper's maze setting) or the clean
 // trajectory x_0 (manipulation; the released maze runs).
 enum class Prediction { kNoise, kClean };
 

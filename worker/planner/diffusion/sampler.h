@@ -17,7 +17,7 @@ enum class SamplerKind { kDdpm, kDdim };
 struct SamplerOptions {
   SamplerKind kind = SamplerKind::kDdpm;
   int64_t steps = 100;       // denoising steps (network evaluations).
-  double temperature = 0.5;  // scales the initial noise only (SPEC §4).
+  double temperature = 0.5;  // scales the initial noise only (docs/spec.md §4).
   uint64_t seed = 0;         // for Sample() without a caller's generator.
   // Clip the clean estimate x̂_0 to [-clip, clip] at every step and take ε̂ consistent with it
   // (Diffuser's and CleanDiffuser's clip_denoised; plans live in the normaliser's [-1, 1]).

@@ -7,7 +7,7 @@
 namespace stitchlab::planner {
 
 // Noise schedules of the variance-preserving (VP) process x_t = α_t x_0 + σ_t ε with
-// σ_t = sqrt(1 − α_t²) (SPEC §4; CleanDiffuser's `cosine_noise_schedule` and
+// σ_t = sqrt(1 − α_t²) (docs/spec.md §4; CleanDiffuser's `cosine_noise_schedule` and
 // `linear_noise_schedule`). Free functions of a time t in [0, 1]; no state, thread-safe.
 enum class Schedule {
   // α_t = cos(π/2 · (t' + s)/(1 + s)) / cos(π/2 · s/(1 + s)), s = 0.008, t' = min(t, 0.9946):
@@ -18,7 +18,7 @@ enum class Schedule {
   kLinear,
 };
 
-// How the network sees diffusion time (SPEC §4).
+// How the network sees diffusion time (docs/spec.md §4).
 enum class TimeForm {
   // t ~ U[kMinTime, MaxTime(schedule)]; the network sees the float t; any number of sampling
   // steps.

@@ -13,7 +13,7 @@ struct DiTOptions {
   int64_t depth = 8;
   int64_t heads = 4;                    // must divide d_model; changes no parameter count.
   int64_t time_embedding_dim = 128;     // E of the sinusoidal embedding, even.
-  bool integer_time_embedding = false;  // the reference's defect (SPEC §4).
+  bool integer_time_embedding = false;  // the reference's defect (docs/spec.md §4).
 };
 
 // One adaLN-Zero transformer block on a batch-first stream x [batch, horizon, d] with a

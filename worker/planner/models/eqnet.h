@@ -10,7 +10,7 @@
 
 namespace stitchlab::planner {
 
-// Which fixed tensor P [channels, horizon] Eq-Net adds after its first block (SPEC §3).
+// Which fixed tensor P [channels, horizon] Eq-Net adds after its first block (docs/spec.md §3).
 enum class PositionalEncoding {
   kNone,      // the paper's Eq-Net: shift-equivariant.
   kReleased,  // as released: P[0,·] = 0; P[c,h] = sin|cos(c / 1000^(2h/H)) (roles swapped).
@@ -35,7 +35,7 @@ struct EqNetOptions {
   // (StateFourierFeatures); 0 is the paper's network.
   int64_t fourier_features = 0;
   int64_t time_embedding_dim = 64;      // E, even.
-  bool integer_time_embedding = false;  // the reference's defect (SPEC §4).
+  bool integer_time_embedding = false;  // the reference's defect (docs/spec.md §4).
 };
 
 // Kernel sizes of Eq-Net's blocks in order: first, L hidden (base + 2·⌊i/KER⌋, i = 1..L), final

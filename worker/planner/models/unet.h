@@ -16,7 +16,7 @@ struct UNetOptions {
   int64_t kernel_size = 5;              // odd; of every residual block's convolutions.
   int64_t fourier_features = 0;         // K > 0: the input also carries StateFourierFeatures(x, K).
   int64_t time_embedding_dim = 64;      // E of the sinusoidal embedding, even.
-  bool integer_time_embedding = false;  // the reference's defect (SPEC §4).
+  bool integer_time_embedding = false;  // the reference's defect (docs/spec.md §4).
 };
 
 // GroupNorm group count of CleanDiffuser's GroupNorm1d(dim, 8, 4): min(8, dim / 4), at least 1.

@@ -8,7 +8,7 @@
 
 namespace stitchlab::planner {
 
-// Per-state-dimension min-max normalisation to [-1, 1] (SPEC §1: "observations are min-max
+// Per-state-dimension min-max normalisation to [-1, 1] (docs/spec.md §1: "observations are min-max
 // normalised to [-1, 1] for all models"), fitted on a dataset and stored with the model.
 // y = (x − centre) / half_range with centre = (max + min)/2, half_range = (max − min)/2; a
 // dimension with max == min gets half_range 1 (maps the constant to 0), so the map is always

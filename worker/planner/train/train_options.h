@@ -4,7 +4,7 @@
 
 namespace stitchlab::planner {
 
-// How a denoiser is trained (SPEC §4 "Training"; proto TrainConfig). Stored in checkpoints.
+// How a denoiser is trained (docs/spec.md §4 "Training"; proto TrainConfig). Stored in checkpoints.
 struct TrainOptions {
   int64_t steps = 1000;         // optimiser steps; the cosine learning-rate decay spans them.
   int64_t batch_size = 256;     // 256 navigation, 64 manipulation in the paper.
@@ -14,10 +14,11 @@ struct TrainOptions {
   double ema_rate = 0.999;      // ema ← rate · ema + (1 − rate) · weights, after every step.
   int64_t horizon = 64;         // plan length after down-sampling.
   int64_t skip = 8;             // down-sampling factor ("skip planning"); 1 = full rate.
-  bool shift_augmentation = false;  // "U-Net + Aug" (SPEC §3): shift each window by U{1..H}.
-  bool normalize = true;            // min-max to [-1, 1]; false = identity (the released runs).
-  // Inpainted in training (SPEC §4): the first / last states of every window are given clean to
-  // the network and excluded from the loss. 0 = none.
+  bool shift_augmentation =
+      false;              // "U-Net + Aug" (docs/spec.md §3): shift each window by U{1..H}.
+  bool normalize = true;  // min-max to [-1, 1]; false = identity (the released runs).
+  // Inpainted in training (docs/spec.md §4): the first / last states of every window are given
+  // clean to the network and excluded from the loss. 0 = none.
   int64_t fixed_first_states = 0;
   int64_t fixed_last_states = 0;
   uint64_t seed = 0;  // seeds the trainer's generator (data, times, noise).

@@ -35,7 +35,7 @@ using ProgressCallback = std::function<absl::Status(const TrainProgress&)>;
 using ModelFactory =
     std::function<absl::StatusOr<std::shared_ptr<DenoiserImpl>>(const Checkpoint& checkpoint)>;
 
-// Trains a denoiser on the windows of a dataset (SPEC §4): AdamW with cosine learning-rate
+// Trains a denoiser on the windows of a dataset (docs/spec.md §4): AdamW with cosine learning-rate
 // decay over TrainOptions::steps, optional gradient-norm clipping, an EMA of the parameters for
 // sampling. Owns its generator, seeded from TrainOptions::seed, for windows, shifts, times and
 // noise; the global generator is never touched (seed it before building the model if the

@@ -9,7 +9,7 @@
 namespace stitchlab::planner {
 
 // The training windows of a dataset of trajectories at a down-sampled horizon ("skip
-// planning", SPEC §1): a window starting at state s holds states s, s + skip, …,
+// planning", docs/spec.md §1): a window starting at state s holds states s, s + skip, …,
 // s + (horizon − 1)·skip, i.e. it spans (horizon − 1)·skip + 1 full-rate states. A trajectory
 // of length L ≥ span gives the L − span + 1 windows that lie inside it; a shorter one gives one
 // window from its start, padded with its last state (e.g. the released 500-step mazes at
@@ -52,7 +52,7 @@ torch::Tensor SkipWindow(const torch::Tensor& trajectory, int64_t start, int64_t
 // (H − 1)·skip + 1; a longer length repeats the last state, a shorter one truncates.
 torch::Tensor Upsample(const torch::Tensor& plans, int64_t skip, int64_t length = 0);
 
-// Shift augmentation (SPEC §3, paper §3.3) of windows [B, H, D] by per-window shifts [B]
+// Shift augmentation (docs/spec.md §3, paper §3.3) of windows [B, H, D] by per-window shifts [B]
 // (int64): out[b, j] = x[b, min(j + shift_b, H − 1)], dropping the first shift_b states and
 // padding the end with the last state.
 torch::Tensor Shift(const torch::Tensor& windows, const torch::Tensor& shifts);

@@ -1,0 +1,36 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "stitchlab/v1/service.pb.h"
+
+namespace stitchlab {
+
+// `results --filter` expressions: clauses `KEY OP VALUE` joined by `,` or ` and `, OP one of
+// == != < <= > >=. KEY names a trial parameter (e.g. train.model.architecture), a result value
+// (e.g. completion), or one of stage, state, trial, job. Values compare as numbers when both
+// sides are numbers, else as text. A row lacking KEY does not match.
+class ResultFilter {
+ public:
+  static absl::StatusOr<ResultFilter> Parse(const std::string& expression);
+  bool Matches(const v1::ResultRow& row) const;
+
+ private:
+  struct Clause {
+    std::string key;
+    std::string op;
+    std::string value;
+  };
+  std::vector<Clause> clauses_;
+};
+
+// The text of `key` in `row` (parameter, value or special column), or nullopt.
+std::optional<std::string> Lookup(const v1::ResultRow& row, const std::string& key);
+
+// Sorts rows by `key` ("-key" for descending); numbers numerically, rows lacking it last.
+void OrderRows(std::vector<v1::ResultRow>& rows, const std::string& key);
+
+}  // namespace stitchlab
