@@ -7,10 +7,7 @@ file(READ ${DEMO_SWEEP} DEMO_SWEEP_TEXT)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/demo_sweep.inc "R\"yaml(${DEMO_SWEEP_TEXT})yaml\"\n")
 
 add_library(stitchlab_client
-  bar_chart.cc
-  chart_checks.cc
-  chart_frame.cc
-  line_chart.cc
+  cli_study_reader.cc
   child_process.cc
   cli_context.cc
   dataset_commands.cc
@@ -20,13 +17,11 @@ add_library(stitchlab_client
   progress_log.cc
   progress_view.cc
   report.cc
-  report_data.cc
-  report_figures.cc
   sweep_commands.cc
 )
 target_include_directories(stitchlab_client PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 find_package(ZLIB REQUIRED)
-target_link_libraries(stitchlab_client PUBLIC stitchlab_sweep stitchlab_results stitchlab_rpc stitchlab_proto stitchlab_metrics
+target_link_libraries(stitchlab_client PUBLIC stitchlab_sweep stitchlab_report stitchlab_results stitchlab_rpc stitchlab_proto stitchlab_metrics
   stitchlab_common gRPC::grpc++ ZLIB::ZLIB
   stitchlab_render absl::time absl::str_format)
 

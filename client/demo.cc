@@ -94,7 +94,7 @@ int RunDemo(const DemoOptions& options) {
   ReportOptions report;
   report.sweep = parsed->name();
   report.out_dir = base + ".report";
-  absl::StatusOr<SweepRun> run = WriteReport(cli, report);
+  absl::StatusOr<report::SweepRun> run = WriteReport(cli, report);
   if (run.ok()) {
     std::printf("\nper configuration (mean over seeds):\n%s\nreport: %s/report.md\n",
                 SummaryTable(*run, "table").c_str(), report.out_dir.c_str());

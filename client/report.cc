@@ -9,41 +9,20 @@
 #include "absl/strings/str_join.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
-#include "client/report_figures.h"
+#include "client/cli_study_reader.h"
 #include "proto/names.h"
+#include "report/figures.h"
+#include "report/summary.h"
 #include "results/table.h"
 
 namespace stitchlab::client {
 namespace {
 
-struct Column {
-  v1::JobKind kind;
-  const char* key;
-  const char* header;
-  bool rate;  // shown as a percentage
-};
-constexpr Column kColumns[] = {
-    {v1::JOB_KIND_SAMPLE, "completion_rate", "completion", true},
-    {v1::JOB_KIND_SAMPLE, "novelty_rate", "novelty", true},
-    {v1::JOB_KIND_SAMPLE, "novel_and_complete_rate", "novel&complete", true},
-    {v1::JOB_KIND_SAMPLE, "unique_novel_and_complete", "unique n&c", false},
-    {v1::JOB_KIND_SAMPLE, "success_rate", "success", true},
-    {v1::JOB_KIND_ANALYZE, "equivariance_error", "equiv. error", false},
-    {v1::JOB_KIND_ANALYZE, "locality_integral", "locality_integral", false},
-    {v1::JOB_KIND_TRAIN, "final_loss", "final loss", false},
-    {v1::JOB_KIND_TRAIN, "parameters", "parameters", false},
-};
-
-std::string Cell(const metrics::MeanInterval& v, bool rate) {
-  if (v.n == 0) return "-";
-  const double scale = rate ? 100 : 1;
-  std::string text = rate ? absl::StrFormat("%.1f%%", v.mean * scale) : FormatNumber(v.mean);
-  if (v.n > 1) {
-    absl::StrAppend(&text, rate ? absl::StrFormat(" ± %.1f", v.half_width * scale)
-                                : absl::StrCat(" ± ", FormatNumber(v.half_width)));
-  }
-  return text;
-}
+using report::SummaryHeaders;
+using report::SummaryRows;
+using report::SweepRun;
+using report::TrialGroup;
+using report::TrialRun;
 
 std::string MarkdownTable(const std::vector<std::string>& headers,
                           const std::vector<std::vector<std::string>>& rows) {
@@ -52,22 +31,6 @@ std::string MarkdownTable(const std::vector<std::string>& headers,
   absl::StrAppend(&out, "\n");
   for (const auto& row : rows) absl::StrAppend(&out, "| ", absl::StrJoin(row, " | "), " |\n");
   return out;
-}
-
-std::vector<std::string> SummaryHeaders() {
-  std::vector<std::string> headers = {"model", "seeds"};
-  for (const Column& c : kColumns) headers.push_back(c.header);
-  return headers;
-}
-
-std::vector<std::vector<std::string>> SummaryRows(const SweepRun& run) {
-  std::vector<std::vector<std::string>> rows;
-  for (const TrialGroup& group : run.groups) {
-    std::vector<std::string> row = {group.label, absl::StrCat(group.trials.size())};
-    for (const Column& c : kColumns) row.push_back(Cell(group.Value(c.kind, c.key), c.rate));
-    rows.push_back(std::move(row));
-  }
-  return rows;
 }
 
 std::string TrialListing(const SweepRun& run) {
@@ -87,12 +50,25 @@ std::string TrialListing(const SweepRun& run) {
   return MarkdownTable({"trial", "group", "parameters", "jobs"}, rows);
 }
 
-void Figure(std::string& md, const absl::StatusOr<std::string>& name, const std::string& caption) {
-  if (!name.ok()) {
-    absl::StrAppend(&md, "*(figure not drawn: ", name.status().message(), ")*\n\n");
-  } else if (!name->empty()) {
-    absl::StrAppend(&md, "![", caption, "](", *name, ")\n\n");
+// Writes `figure` under `dir` and links it from `md`; says so when it could not be drawn.
+// Returns whether it was written.
+bool Embed(std::string& md, const std::string& dir,
+           const absl::StatusOr<std::optional<report::Figure>>& figure,
+           const std::string& caption) {
+  absl::Status status = figure.status();
+  if (status.ok() && figure->has_value()) {
+    const report::Figure& f = **figure;
+    std::ofstream out(dir + "/" + f.name, std::ios::binary);
+    out.write(f.png.data(), static_cast<std::streamsize>(f.png.size()));
+    if (!out) status = absl::UnavailableError("cannot write " + dir + "/" + f.name);
   }
+  if (!status.ok()) {
+    absl::StrAppend(&md, "*(figure not drawn: ", status.message(), ")*\n\n");
+    return false;
+  }
+  if (!figure->has_value()) return false;
+  absl::StrAppend(&md, "![", caption, "](", (*figure)->name, ")\n\n");
+  return true;
 }
 
 }  // namespace
@@ -104,7 +80,8 @@ std::string SummaryTable(const SweepRun& run, const std::string& format) {
 }
 
 absl::StatusOr<SweepRun> WriteReport(const CliContext& cli, const ReportOptions& options) {
-  absl::StatusOr<SweepRun> run = LoadSweepRun(cli, options.sweep);
+  CliStudyReader reader(cli);
+  absl::StatusOr<SweepRun> run = LoadSweepRun(reader, options.sweep);
   if (!run.ok()) return run.status();
   if (run->trials == 0) {
     return absl::NotFoundError(absl::StrCat("sweep '", options.sweep, "' has no results yet"));
@@ -132,19 +109,20 @@ absl::StatusOr<SweepRun> WriteReport(const CliContext& cli, const ReportOptions&
                   "analyze job's locality_fraction is its mean over steps); "
                   "equivariance error = the appendix's shifted-patch probe (0 = exact).\n\n",
                   MarkdownTable(SummaryHeaders(), SummaryRows(*run)), "\n");
-  Figure(md, WriteOutcomeBars(*run, dir), "outcomes per configuration");
+  Embed(md, dir, report::OutcomeBars(*run), "outcomes per configuration");
   absl::StrAppend(&md, "## Memorization curves\n\n");
-  Figure(md, WriteMemorizationCurves(cli, *run, dir), "memorization curves");
+  Embed(md, dir, report::MemorizationCurves(reader, *run), "memorization curves");
   absl::StrAppend(&md, "## Training\n\n");
-  Figure(md, WriteLossCurves(cli, *run, dir), "training loss");
-  absl::StatusOr<std::vector<std::string>> scaling = WriteDataScaling(*run, dir);
+  Embed(md, dir, report::LossCurves(reader, *run), "training loss");
+  absl::StatusOr<std::vector<report::Figure>> scaling = report::DataScaling(*run);
   if (!scaling.ok() || !scaling->empty()) {
     absl::StrAppend(&md,
                     "## Data scaling\n\nEach configuration against its number of "
                     "demonstrations (log axis), mean over seeds with the 95 % interval.\n\n");
-    if (!scaling.ok()) Figure(md, scaling.status(), "data scaling");
-    for (const std::string& name : scaling.value_or(std::vector<std::string>{})) {
-      Figure(md, name, name.substr(0, name.size() - 4));
+    if (!scaling.ok()) Embed(md, dir, scaling.status(), "data scaling");
+    for (report::Figure& figure : scaling.value_or(std::vector<report::Figure>{})) {
+      const std::string caption = figure.name.substr(0, figure.name.size() - 4);
+      Embed(md, dir, std::optional<report::Figure>(std::move(figure)), caption);
     }
   }
   absl::StrAppend(&md,
@@ -153,11 +131,9 @@ absl::StatusOr<SweepRun> WriteReport(const CliContext& cli, const ReportOptions&
                   "normalised per step; the outlined band is the 50 % window.\n\n");
   for (size_t i = 0; i < run->groups.size(); ++i) {
     absl::StrAppend(&md, "### ", run->groups[i].label, "\n\n");
-    const absl::StatusOr<std::string> figure =
-        WriteReceptiveField(cli, run->groups[i], static_cast<int>(i), dir);
-    Figure(md, figure, run->groups[i].label + " receptive field");
-    if (figure.ok() && !figure->empty()) {
-      absl::StrAppend(&md, ReceptiveFieldCaption(run->groups[i]), "\n\n");
+    if (Embed(md, dir, report::ReceptiveField(reader, run->groups[i], static_cast<int>(i)),
+              run->groups[i].label + " receptive field")) {
+      absl::StrAppend(&md, report::ReceptiveFieldCaption(run->groups[i]), "\n\n");
     }
   }
   absl::StrAppend(&md,
@@ -166,8 +142,8 @@ absl::StatusOr<SweepRun> WriteReport(const CliContext& cli, const ReportOptions&
                   "goal when the episode ended).\n\n");
   for (size_t i = 0; i < run->groups.size(); ++i) {
     absl::StrAppend(&md, "### ", run->groups[i].label, "\n\n");
-    Figure(md, WriteRollouts(cli, run->groups[i], static_cast<int>(i), dir),
-           run->groups[i].label + " rollouts");
+    Embed(md, dir, report::Rollouts(reader, run->groups[i], static_cast<int>(i)),
+          run->groups[i].label + " rollouts");
   }
   absl::StrAppend(&md, "## Trials\n\n", TrialListing(*run));
   std::ofstream out(dir + "/report.md");

@@ -4,7 +4,7 @@
 
 #include "absl/status/statusor.h"
 #include "client/cli_context.h"
-#include "client/report_data.h"
+#include "report/sweep_run.h"
 
 namespace stitchlab::client {
 
@@ -18,11 +18,11 @@ struct ReportOptions {
 // trial listing, and figures (outcome bars, memorization curves, loss curves, receptive-field
 // heat maps, locality vs data size, rollouts drawn on the task). Returns what it read, so that
 // the demo can print its own table from the same numbers.
-absl::StatusOr<SweepRun> WriteReport(const CliContext& cli, const ReportOptions& options);
+absl::StatusOr<report::SweepRun> WriteReport(const CliContext& cli, const ReportOptions& options);
 
 // The per-configuration summary table (model, seeds, completion, novelty, novel and complete,
 // unique, success, equivariance error, locality, final loss, parameters) as text.
-std::string SummaryTable(const SweepRun& run, const std::string& format);
+std::string SummaryTable(const report::SweepRun& run, const std::string& format);
 
 int Report(const CliContext& cli, const std::string& sweep, const std::string& out_dir);
 

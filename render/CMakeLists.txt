@@ -6,8 +6,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
 add_library(stitchlab_render
   axes.cc
+  bar_chart.cc
   canvas.cc
+  chart_checks.cc
+  chart_frame.cc
+  line_chart.cc
   png.cc
 )
-target_link_libraries(stitchlab_render PUBLIC stitchlab_include_root PkgConfig::CAIRO
+target_link_libraries(stitchlab_render PUBLIC stitchlab_common PkgConfig::CAIRO
   absl::status absl::strings absl::str_format)

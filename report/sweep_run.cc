@@ -1,4 +1,4 @@
-#include "client/report_data.h"
+#include "report/sweep_run.h"
 
 #include <algorithm>
 #include <regex>
@@ -8,10 +8,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
-#include "rpc/rpc_client.h"
 #include "yaml-cpp/yaml.h"
 
-namespace stitchlab::client {
+namespace stitchlab::report {
 
 const StageRun* TrialRun::Find(v1::JobKind kind) const {
   auto it = stages.find(kind);
@@ -120,31 +119,19 @@ void DistinguishGroupLabels(std::vector<TrialGroup>& groups) {
   }
 }
 
-absl::StatusOr<SweepRun> LoadSweepRun(const CliContext& cli, const std::string& sweep) {
-  auto stub = cli.Stub();
-  if (!stub.ok()) return stub.status();
-  v1::QueryResultsResponse results;
-  {
-    v1::QueryResultsRequest request;
-    request.mutable_sweep()->set_ref(sweep);
-    if (absl::Status s = cli.Call(**stub, &UserStub::QueryResults, request, &results); !s.ok()) {
-      return s;
-    }
-  }
+absl::StatusOr<SweepRun> LoadSweepRun(StudyReader& reader, const std::string& sweep) {
+  absl::StatusOr<v1::QueryResultsResponse> results = reader.Results(sweep);
+  if (!results.ok()) return results.status();
   SweepRun run;
   run.name = sweep;
   std::map<int, TrialRun> trials;
-  for (const v1::ResultRow& row : results.rows()) {
+  for (const v1::ResultRow& row : results->rows()) {
     TrialRun& trial = trials[row.trial_index()];
     trial.index = row.trial_index();
     trial.params.insert(row.params().begin(), row.params().end());
-    v1::DescribeJobRequest request;
-    request.set_job_id(row.job_id());
-    v1::DescribeJobResponse described;
-    if (absl::Status s = cli.Call(**stub, &UserStub::DescribeJob, request, &described); !s.ok()) {
-      return s;
-    }
-    const v1::Job& job = described.job();
+    absl::StatusOr<v1::DescribeJobResponse> described = reader.Describe(row.job_id());
+    if (!described.ok()) return described.status();
+    const v1::Job& job = described->job();
     if (job.state() != v1::JOB_STATE_SUCCEEDED) ++run.unfinished_jobs;
     if (trial.stages.count(job.kind()) > 0) continue;
     StageRun& stage = trial.stages[job.kind()];
@@ -172,20 +159,15 @@ absl::StatusOr<SweepRun> LoadSweepRun(const CliContext& cli, const std::string& 
   return run;
 }
 
-absl::StatusOr<std::vector<std::pair<int64_t, double>>> LoadSeries(const CliContext& cli,
+absl::StatusOr<std::vector<std::pair<int64_t, double>>> LoadSeries(StudyReader& reader,
                                                                    const std::string& job_id,
                                                                    const std::string& key) {
-  v1::GetMetricsRequest request;
-  request.set_job_id(job_id);
-  request.set_key(key);
-  v1::GetMetricsResponse response;
-  if (absl::Status s = cli.Call(&UserStub::GetMetrics, request, &response); !s.ok()) {
-    return s;
-  }
+  absl::StatusOr<v1::GetMetricsResponse> response = reader.Metrics(job_id, key);
+  if (!response.ok()) return response.status();
   std::vector<std::pair<int64_t, double>> series;
-  for (const v1::MetricPoint& p : response.points()) series.emplace_back(p.step(), p.value());
+  for (const v1::MetricPoint& p : response->points()) series.emplace_back(p.step(), p.value());
   std::sort(series.begin(), series.end());
   return series;
 }
 
-}  // namespace stitchlab::client
+}  // namespace stitchlab::report

@@ -1,4 +1,4 @@
-#include "client/charts.h"
+#include "render/charts.h"
 
 #include <cairo.h>
 
@@ -12,7 +12,7 @@
 #include "gtest/gtest.h"
 #include "testing/temp_dir.h"
 
-namespace stitchlab::client {
+namespace stitchlab::render {
 namespace {
 
 using ::testing::HasSubstr;
@@ -206,4 +206,4 @@ TEST(ChartsTest, PaletteCycles) {
 }
 
 }  // namespace
-}  // namespace stitchlab::client
+}  // namespace stitchlab::render

@@ -2,10 +2,10 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
-#include "client/chart_frame.h"
 #include "common/status_macros.h"
+#include "render/chart_frame.h"
 
-namespace stitchlab::client {
+namespace stitchlab::render {
 namespace chart_internal {
 namespace {
 
@@ -126,7 +126,7 @@ std::vector<Point> BarPoints(const BarChart& chart, const BarSlots& slots, const
   return points;
 }
 
-absl::Status DrawBarChart(const BarChart& chart, const render::PngTarget& target) {
+absl::Status DrawBarChart(const BarChart& chart, const PngTarget& target) {
   STITCHLAB_RETURN_IF_ERROR(CheckBarChart(chart));
   Canvas c(chart.width, chart.height);
   Axis x, y = BarYAxis(chart);
@@ -146,13 +146,13 @@ absl::Status DrawBarChart(const BarChart& chart, const render::PngTarget& target
 }  // namespace chart_internal
 
 absl::Status WriteBarChartPng(const BarChart& chart, const std::string& path) {
-  return chart_internal::DrawBarChart(chart, render::PngTarget::File(path));
+  return chart_internal::DrawBarChart(chart, PngTarget::File(path));
 }
 
 absl::StatusOr<std::string> BarChartPng(const BarChart& chart) {
   std::string png;
-  STITCHLAB_RETURN_IF_ERROR(chart_internal::DrawBarChart(chart, render::PngTarget::Bytes(&png)));
+  STITCHLAB_RETURN_IF_ERROR(chart_internal::DrawBarChart(chart, PngTarget::Bytes(&png)));
   return png;
 }
 
-}  // namespace stitchlab::client
+}  // namespace stitchlab::render

@@ -7,9 +7,7 @@
 #include "absl/status/statusor.h"
 #include "render/canvas.h"
 
-namespace stitchlab::client {
-
-using render::Colour;
+namespace stitchlab::render {
 
 // PNG charts drawn with Cairo for reports: a white background, title, axis labels, "nice" ticks,
 // light grey grid lines and a legend inside the plot area.
@@ -44,7 +42,7 @@ struct BarChart {
   int width = 900, height = 560;
 };
 
-// Charts as a PNG file or as PNG bytes (client/line_chart.cc, client/bar_chart.cc). Invalid input
+// Charts as a PNG file or as PNG bytes (render/line_chart.cc, render/bar_chart.cc). Invalid input
 // gives InvalidArgumentError naming the field ("series[1].y: length 3 != x length 4"); a file
 // that cannot be written gives UnavailableError with Cairo's status string.
 absl::Status WriteLineChartPng(const LineChart& chart, const std::string& path);
@@ -55,4 +53,4 @@ absl::StatusOr<std::string> BarChartPng(const BarChart& chart);
 // The colour of series `index`: a qualitative palette (Tableau 10) that cycles.
 Colour SeriesColour(int index);
 
-}  // namespace stitchlab::client
+}  // namespace stitchlab::render

@@ -1,13 +1,12 @@
-#include "client/report_figures.h"
+#include "report/figures.h"
 
 #include <cairo.h>
 
-#include <filesystem>
+#include <cstring>
 
 #include "gtest/gtest.h"
-#include "testing/temp_dir.h"
 
-namespace stitchlab::client {
+namespace stitchlab::report {
 namespace {
 
 constexpr char kEqNet[] = "{architecture: eqnet, eqnet: {channels: 64}}";
@@ -26,8 +25,8 @@ TrialGroup Group(const std::string& model, const std::string& count,
     trial.params["train.train.seed"] = std::to_string(seed);
     trial.stages[v1::JOB_KIND_SAMPLE] =
         StageRun{"sample", "s", v1::JOB_STATE_SUCCEEDED, {{"novelty_rate", novelty[seed]}}, {}};
-    trial.stages[v1::JOB_KIND_ANALYZE] =
-        StageRun{"analyze", "a", v1::JOB_STATE_SUCCEEDED, {{"locality_integral", locality[seed]}}, {}};
+    trial.stages[v1::JOB_KIND_ANALYZE] = StageRun{
+        "analyze", "a", v1::JOB_STATE_SUCCEEDED, {{"locality_integral", locality[seed]}}, {}};
     group.trials.push_back(std::move(trial));
   }
   return group;
@@ -43,7 +42,8 @@ TEST(ReportFiguresTest, DataScalingLinesRunInIncreasingDataSizePerArchitecture) 
       Group(kUNet, "1000", {0.2, 0.4}, {0.3, 0.3}),
       // One size only: no line to draw.
       Group("{architecture: dit, dit: {d_model: 64}}", "100", {0.1}, {0.5})};
-  const std::vector<Series> novelty = SeriesVsData(run, v1::JOB_KIND_SAMPLE, "novelty_rate");
+  const std::vector<render::Series> novelty =
+      SeriesVsData(run, v1::JOB_KIND_SAMPLE, "novelty_rate");
   ASSERT_EQ(novelty.size(), 2u);
   EXPECT_EQ(novelty[0].label, "eqnet");
   EXPECT_EQ(novelty[0].x, (std::vector<double>{10, 30, 300}));
@@ -58,7 +58,8 @@ TEST(ReportFiguresTest, DataScalingLinesRunInIncreasingDataSizePerArchitecture) 
   EXPECT_EQ(novelty[1].x, (std::vector<double>{300, 1000}));
   EXPECT_NEAR(novelty[1].y[1], 0.3, 1e-12);
 
-  const std::vector<Series> locality = SeriesVsData(run, v1::JOB_KIND_ANALYZE, "locality_integral");
+  const std::vector<render::Series> locality =
+      SeriesVsData(run, v1::JOB_KIND_ANALYZE, "locality_integral");
   ASSERT_EQ(locality.size(), 2u);
   EXPECT_NEAR(locality[0].y[0], 0.6, 1e-12);
   EXPECT_NEAR(locality[0].y[2], 0.2, 1e-12);
@@ -66,30 +67,43 @@ TEST(ReportFiguresTest, DataScalingLinesRunInIncreasingDataSizePerArchitecture) 
   EXPECT_TRUE(SeriesVsData(run, v1::JOB_KIND_SAMPLE, "success_rate").empty());
 }
 
+// Reads PNG bytes back through Cairo's stream reader.
+struct PngReader {
+  const std::string* bytes;
+  size_t offset = 0;
+  static cairo_status_t Read(void* closure, unsigned char* data, unsigned int length) {
+    auto* self = static_cast<PngReader*>(closure);
+    if (self->offset + length > self->bytes->size()) return CAIRO_STATUS_READ_ERROR;
+    std::memcpy(data, self->bytes->data() + self->offset, length);
+    self->offset += length;
+    return CAIRO_STATUS_SUCCESS;
+  }
+};
+
 TEST(ReportFiguresTest, DataScalingFiguresAreDrawnOnlyWhenDataSizeVaries) {
-  testing::TempDir dir;
   SweepRun scaling;
   scaling.groups = {Group(kEqNet, "10", {0.1, 0.3}, {0.5, 0.7}),
                     Group(kEqNet, "100", {0.5, 0.7}, {0.2, 0.2})};
-  absl::StatusOr<std::vector<std::string>> names = WriteDataScaling(scaling, dir.path());
-  ASSERT_TRUE(names.ok()) << names.status();
+  absl::StatusOr<std::vector<Figure>> figures = DataScaling(scaling);
+  ASSERT_TRUE(figures.ok()) << figures.status();
   // Sample jobs here report novelty only; the analyze jobs locality.
-  ASSERT_EQ(*names, (std::vector<std::string>{"novelty-vs-data.png", "locality-vs-data.png"}));
-  for (const std::string& name : *names) {
-    cairo_surface_t* png = cairo_image_surface_create_from_png(dir.File(name).c_str());
-    EXPECT_EQ(cairo_surface_status(png), CAIRO_STATUS_SUCCESS) << name;
-    EXPECT_GT(cairo_image_surface_get_width(png), 0) << name;
+  ASSERT_EQ(figures->size(), 2u);
+  EXPECT_EQ((*figures)[0].name, "novelty-vs-data.png");
+  EXPECT_EQ((*figures)[1].name, "locality-vs-data.png");
+  for (const Figure& figure : *figures) {
+    PngReader reader{&figure.png};
+    cairo_surface_t* png = cairo_image_surface_create_from_png_stream(PngReader::Read, &reader);
+    EXPECT_EQ(cairo_surface_status(png), CAIRO_STATUS_SUCCESS) << figure.name;
+    EXPECT_EQ(cairo_image_surface_get_width(png), 900) << figure.name;
     cairo_surface_destroy(png);
   }
 
-  testing::TempDir other;
   SweepRun fixed;
   fixed.groups = {Group(kEqNet, "50", {0.1, 0.3}, {0.5, 0.7}),
                   Group(kUNet, "50", {0.0, 0.0}, {0.4, 0.4})};
-  names = WriteDataScaling(fixed, other.path());
-  ASSERT_TRUE(names.ok()) << names.status();
-  EXPECT_TRUE(names->empty());
-  EXPECT_TRUE(std::filesystem::is_empty(other.path()));
+  figures = DataScaling(fixed);
+  ASSERT_TRUE(figures.ok()) << figures.status();
+  EXPECT_TRUE(figures->empty());
 }
 
 // Outcome bars: a whisker is the 95 % Student-t interval over a group's seeds; a group of one
@@ -98,11 +112,11 @@ TEST(ReportFiguresTest, OneSeedOutcomeBarsHaveNoWhiskerAndSaySo) {
   SweepRun one;
   one.name = "demo";
   one.groups = {Group(kEqNet, "50", {0.4}, {6.8}), Group(kUNet, "50", {0.1}, {12.1})};
-  BarChart chart = OutcomeBarChart(one);
+  render::BarChart chart = OutcomeBarChart(one);
   EXPECT_EQ(chart.title, "demo: outcomes of executed plans (1 seed)");
   EXPECT_EQ(chart.series, (std::vector<std::string>{"count=50, eqnet", "count=50, unet"}));
   ASSERT_EQ(chart.groups.size(), 4u);
-  for (const BarGroup& bars : chart.groups) {
+  for (const render::BarGroup& bars : chart.groups) {
     EXPECT_TRUE(bars.low.empty()) << bars.label;
     EXPECT_TRUE(bars.high.empty()) << bars.label;
   }
@@ -123,8 +137,7 @@ TEST(ReportFiguresTest, OneSeedOutcomeBarsHaveNoWhiskerAndSaySo) {
   mixed.name = "mixed";
   mixed.groups = {Group(kEqNet, "50", {0.4, 0.6}, {7, 7}), Group(kUNet, "50", {0.3}, {12})};
   chart = OutcomeBarChart(mixed);
-  EXPECT_EQ(chart.series,
-            (std::vector<std::string>{"count=50, eqnet", "count=50, unet (1 seed)"}));
+  EXPECT_EQ(chart.series, (std::vector<std::string>{"count=50, eqnet", "count=50, unet (1 seed)"}));
   EXPECT_LT(chart.groups[1].low[0], chart.groups[1].high[0]);
   EXPECT_EQ(chart.groups[1].low[1], 0.3);  // an empty interval: no whisker
   EXPECT_EQ(chart.groups[1].high[1], 0.3);
@@ -149,4 +162,4 @@ TEST(ReportFiguresTest, ReceptiveFieldCaptionNamesTheGradientTheAnalyzeJobTook) 
 }
 
 }  // namespace
-}  // namespace stitchlab::client
+}  // namespace stitchlab::report

@@ -1,8 +1,8 @@
-#include "client/report_data.h"
+#include "report/sweep_run.h"
 
 #include "gtest/gtest.h"
 
-namespace stitchlab::client {
+namespace stitchlab::report {
 namespace {
 
 TEST(ReportDataTest, SeedsAndSchedulingParametersNeitherGroupNorLabel) {
@@ -38,4 +38,4 @@ TEST(ReportDataTest, GroupsThatDifferOnlyInsideTheirModelMapGetDistinctLabels) {
 }
 
 }  // namespace
-}  // namespace stitchlab::client
+}  // namespace stitchlab::report

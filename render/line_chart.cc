@@ -3,10 +3,10 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
-#include "client/chart_frame.h"
 #include "common/status_macros.h"
+#include "render/chart_frame.h"
 
-namespace stitchlab::client {
+namespace stitchlab::render {
 namespace chart_internal {
 namespace {
 
@@ -95,7 +95,7 @@ void DrawLine(Canvas& c, const Series& s, const Axis& x, const Axis& y, Colour c
   if (line.size() > (x.to - x.from) / 8) return;  // markers closer than 8 pixels would merge
   for (Point p : line) {
     cairo_new_sub_path(cr);
-    cairo_arc(cr, p.x, p.y, 3.5, 0, 2 * render::kPi);
+    cairo_arc(cr, p.x, p.y, 3.5, 0, 2 * kPi);
   }
   cairo_fill(cr);
 }
@@ -116,7 +116,7 @@ std::vector<Point> DrawSeries(Canvas& c, const LineChart& chart, const Axis& x, 
   return occupied;
 }
 
-absl::Status DrawLineChart(const LineChart& chart, const render::PngTarget& target) {
+absl::Status DrawLineChart(const LineChart& chart, const PngTarget& target) {
   STITCHLAB_RETURN_IF_ERROR(CheckLineChart(chart));
   Canvas c(chart.width, chart.height);
   Axis x = LineXAxis(chart), y = LineYAxis(chart);
@@ -136,13 +136,13 @@ absl::Status DrawLineChart(const LineChart& chart, const render::PngTarget& targ
 }  // namespace chart_internal
 
 absl::Status WriteLineChartPng(const LineChart& chart, const std::string& path) {
-  return chart_internal::DrawLineChart(chart, render::PngTarget::File(path));
+  return chart_internal::DrawLineChart(chart, PngTarget::File(path));
 }
 
 absl::StatusOr<std::string> LineChartPng(const LineChart& chart) {
   std::string png;
-  STITCHLAB_RETURN_IF_ERROR(chart_internal::DrawLineChart(chart, render::PngTarget::Bytes(&png)));
+  STITCHLAB_RETURN_IF_ERROR(chart_internal::DrawLineChart(chart, PngTarget::Bytes(&png)));
   return png;
 }
 
-}  // namespace stitchlab::client
+}  // namespace stitchlab::render

@@ -2,10 +2,10 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "client/chart_frame.h"
 #include "common/status_macros.h"
+#include "render/chart_frame.h"
 
-namespace stitchlab::client::chart_internal {
+namespace stitchlab::render::chart_internal {
 
 absl::Status CheckSide(const char* name, int value) {
   if (value >= kMinSide && value <= kMaxSide) return absl::OkStatus();
@@ -41,4 +41,4 @@ absl::Status CheckFinite(const std::string& prefix, Fields fields) {
   return absl::OkStatus();
 }
 
-}  // namespace stitchlab::client::chart_internal
+}  // namespace stitchlab::render::chart_internal

@@ -1,6 +1,6 @@
 #pragma once
 
-// The parts the line and bar charts share (client/line_chart.cc, client/bar_chart.cc): style,
+// The parts the line and bar charts share (line_chart.cc, bar_chart.cc): style,
 // the checks of their fields, the plot area and the frame, axes and legend drawn around it.
 
 #include <initializer_list>
@@ -9,16 +9,11 @@
 #include <vector>
 
 #include "absl/status/status.h"
-#include "client/charts.h"
 #include "render/axes.h"
 #include "render/canvas.h"
+#include "render/charts.h"
 
-namespace stitchlab::client::chart_internal {
-
-using render::Axis;
-using render::Canvas;
-using render::Point;
-using render::Rect;
+namespace stitchlab::render::chart_internal {
 
 inline constexpr int kMinSide = 200, kMaxSide = 32767;  // Cairo's image surfaces stop at 32767
 inline constexpr double kTitleSize = 17, kLabelSize = 13, kTickSize = 11, kLegendSize = 12;
@@ -51,4 +46,4 @@ void DrawBorder(Canvas& c, const Rect& plot);
 void DrawLegend(Canvas& c, const Rect& plot, const std::vector<std::string>& labels, bool line,
                 const std::vector<Point>& occupied);
 
-}  // namespace stitchlab::client::chart_internal
+}  // namespace stitchlab::render::chart_internal

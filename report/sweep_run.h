@@ -5,11 +5,11 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "client/cli_context.h"
 #include "metrics/confidence.h"
+#include "report/study_reader.h"
 #include "stitchlab/v1/job.pb.h"
 
-namespace stitchlab::client {
+namespace stitchlab::report {
 
 // One job of a trial, as the report needs it.
 struct StageRun {
@@ -64,12 +64,12 @@ void DistinguishGroupLabels(std::vector<TrialGroup>& groups);
 std::string GroupLabel(const std::map<std::string, std::string>& params,
                        const std::vector<std::string>& skip = {});
 
-// Reads a sweep's results and jobs from the coordinator and groups its trials.
-absl::StatusOr<SweepRun> LoadSweepRun(const CliContext& cli, const std::string& sweep);
+// Reads a sweep's results and jobs and groups its trials.
+absl::StatusOr<SweepRun> LoadSweepRun(StudyReader& reader, const std::string& sweep);
 
 // A job's metric series `key` as (step, value) pairs in step order.
-absl::StatusOr<std::vector<std::pair<int64_t, double>>> LoadSeries(const CliContext& cli,
+absl::StatusOr<std::vector<std::pair<int64_t, double>>> LoadSeries(StudyReader& reader,
                                                                    const std::string& job_id,
                                                                    const std::string& key);
 
-}  // namespace stitchlab::client
+}  // namespace stitchlab::report

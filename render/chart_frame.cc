@@ -1,9 +1,9 @@
-#include "client/chart_frame.h"
+#include "render/chart_frame.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace stitchlab::client::chart_internal {
+namespace stitchlab::render::chart_internal {
 namespace {
 
 // The corner of `plot` whose `w` × `h` box covers the fewest `occupied` points; top-left on ties.
@@ -27,7 +27,7 @@ void DrawSwatch(Canvas& c, Colour colour, bool line, double x, double y) {
     return;
   }
   c.Line(colour, 2, {x, y}, {x + 20, y});
-  cairo_arc(c.cr(), x + 10, y, 3.5, 0, 2 * render::kPi);
+  cairo_arc(c.cr(), x + 10, y, 3.5, 0, 2 * kPi);
   cairo_fill(c.cr());
 }
 
@@ -56,7 +56,7 @@ void DrawFrame(Canvas& c, const Rect& plot, const std::string& title, const std:
   c.Text(title, plot.x + plot.w / 2, 14, 0.5, 0);
   c.Font(kLabelSize);
   c.Text(x_label, plot.x + plot.w / 2, c.height() - 6, 0.5, 1);
-  c.Text(y_label, 8, plot.y + plot.h / 2, 0.5, 0, -render::kPi / 2);
+  c.Text(y_label, 8, plot.y + plot.h / 2, 0.5, 0, -kPi / 2);
 }
 
 void DrawYAxis(Canvas& c, const Rect& plot, const Axis& y) {
@@ -123,9 +123,9 @@ void DrawLegend(Canvas& c, const Rect& plot, const std::vector<std::string>& lab
   }
 }
 
-}  // namespace stitchlab::client::chart_internal
+}  // namespace stitchlab::render::chart_internal
 
-namespace stitchlab::client {
+namespace stitchlab::render {
 
 Colour SeriesColour(int index) {
   static constexpr Colour kPalette[] = {{0x4e, 0x79, 0xa7}, {0xf2, 0x8e, 0x2b}, {0xe1, 0x57, 0x59},
@@ -137,4 +137,4 @@ Colour SeriesColour(int index) {
   return {c.r / 255, c.g / 255, c.b / 255};
 }
 
-}  // namespace stitchlab::client
+}  // namespace stitchlab::render

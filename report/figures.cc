@@ -1,17 +1,20 @@
-#include "client/report_figures.h"
+#include "report/figures.h"
 
 #include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <map>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
-#include "client/charts.h"
 
-namespace stitchlab::client {
+namespace stitchlab::report {
+
+using render::BarChart;
+using render::BarGroup;
+using render::LineChart;
+using render::Series;
 namespace {
 
 struct Metric {
@@ -34,10 +37,11 @@ const StageRun* FirstSucceeded(const TrialGroup& group, v1::JobKind kind) {
   return nullptr;
 }
 
-absl::Status WriteBytes(const std::string& path, const std::string& data) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(data.data(), static_cast<std::streamsize>(data.size()));
-  return out ? absl::OkStatus() : absl::UnavailableError("cannot write " + path);
+absl::StatusOr<std::optional<Figure>> LineFigure(const LineChart& chart, const std::string& name) {
+  if (chart.series.empty()) return std::nullopt;
+  absl::StatusOr<std::string> png = render::LineChartPng(chart);
+  if (!png.ok()) return png.status();
+  return Figure{name, *std::move(png)};
 }
 
 }  // namespace
@@ -84,16 +88,15 @@ BarChart OutcomeBarChart(const SweepRun& run) {
   return chart;
 }
 
-absl::StatusOr<std::string> WriteOutcomeBars(const SweepRun& run, const std::string& dir) {
+absl::StatusOr<std::optional<Figure>> OutcomeBars(const SweepRun& run) {
   const BarChart chart = OutcomeBarChart(run);
-  if (chart.groups.empty()) return std::string();
-  const std::string name = "outcomes.png";
-  if (absl::Status s = WriteBarChartPng(chart, dir + "/" + name); !s.ok()) return s;
-  return name;
+  if (chart.groups.empty()) return std::nullopt;
+  absl::StatusOr<std::string> png = render::BarChartPng(chart);
+  if (!png.ok()) return png.status();
+  return Figure{"outcomes.png", *std::move(png)};
 }
 
-absl::StatusOr<std::string> WriteMemorizationCurves(const CliContext& cli, const SweepRun& run,
-                                                    const std::string& dir) {
+absl::StatusOr<std::optional<Figure>> MemorizationCurves(StudyReader& reader, const SweepRun& run) {
   LineChart chart;
   chart.title = "memorization curve: distinct novel-and-complete outcomes";
   chart.x_label = "samples drawn";
@@ -104,7 +107,7 @@ absl::StatusOr<std::string> WriteMemorizationCurves(const CliContext& cli, const
     for (const TrialRun& trial : group.trials) {
       const StageRun* sample = trial.Find(v1::JOB_KIND_SAMPLE);
       if (sample == nullptr || sample->state != v1::JOB_STATE_SUCCEEDED) continue;
-      auto series = LoadSeries(cli, sample->job_id, "memorization");
+      auto series = LoadSeries(reader, sample->job_id, "memorization");
       if (!series.ok()) return series.status();
       for (const auto& [step, value] : *series) at[step].push_back(value);
     }
@@ -122,14 +125,10 @@ absl::StatusOr<std::string> WriteMemorizationCurves(const CliContext& cli, const
     }
     if (!line.x.empty()) chart.series.push_back(std::move(line));
   }
-  if (chart.series.empty()) return std::string();
-  const std::string name = "memorization.png";
-  if (absl::Status s = WriteLineChartPng(chart, dir + "/" + name); !s.ok()) return s;
-  return name;
+  return LineFigure(chart, "memorization.png");
 }
 
-absl::StatusOr<std::string> WriteLossCurves(const CliContext& cli, const SweepRun& run,
-                                            const std::string& dir) {
+absl::StatusOr<std::optional<Figure>> LossCurves(StudyReader& reader, const SweepRun& run) {
   LineChart chart;
   chart.title = "training loss (first seed of each group)";
   chart.x_label = "optimiser step";
@@ -137,7 +136,7 @@ absl::StatusOr<std::string> WriteLossCurves(const CliContext& cli, const SweepRu
   for (const TrialGroup& group : run.groups) {
     const StageRun* train = FirstSucceeded(group, v1::JOB_KIND_TRAIN);
     if (train == nullptr) continue;
-    auto series = LoadSeries(cli, train->job_id, "loss");
+    auto series = LoadSeries(reader, train->job_id, "loss");
     if (!series.ok()) return series.status();
     Series line;
     line.label = group.label;
@@ -148,10 +147,7 @@ absl::StatusOr<std::string> WriteLossCurves(const CliContext& cli, const SweepRu
     }
     if (!line.x.empty()) chart.series.push_back(std::move(line));
   }
-  if (chart.series.empty()) return std::string();
-  const std::string name = "loss.png";
-  if (absl::Status s = WriteLineChartPng(chart, dir + "/" + name); !s.ok()) return s;
-  return name;
+  return LineFigure(chart, "loss.png");
 }
 
 std::vector<Series> SeriesVsData(const SweepRun& run, v1::JobKind kind, const std::string& key) {
@@ -184,9 +180,8 @@ std::vector<Series> SeriesVsData(const SweepRun& run, v1::JobKind kind, const st
   return lines;
 }
 
-absl::StatusOr<std::vector<std::string>> WriteDataScaling(const SweepRun& run,
-                                                          const std::string& dir) {
-  struct Figure {
+absl::StatusOr<std::vector<Figure>> DataScaling(const SweepRun& run) {
+  struct Spec {
     v1::JobKind kind;
     const char* key;
     const char* title;
@@ -194,7 +189,7 @@ absl::StatusOr<std::vector<std::string>> WriteDataScaling(const SweepRun& run,
     const char* file;
     bool rate;
   };
-  const Figure kFigures[] = {
+  const Spec kFigures[] = {
       {v1::JOB_KIND_SAMPLE, "novelty_rate",
        "novelty vs data size (the paper's data-scaling figure)", "novel plans / executed plans",
        "novelty-vs-data.png", true},
@@ -206,8 +201,8 @@ absl::StatusOr<std::vector<std::string>> WriteDataScaling(const SweepRun& run,
        "locality_integral vs data size (lower = more local)",
        "sum over steps of the 50 % window / horizon", "locality-vs-data.png", false},
   };
-  std::vector<std::string> names;
-  for (const Figure& figure : kFigures) {
+  std::vector<Figure> figures;
+  for (const Spec& figure : kFigures) {
     LineChart chart;
     chart.title = figure.title;
     chart.x_label = "demonstrations (collect.count)";
@@ -221,30 +216,34 @@ absl::StatusOr<std::vector<std::string>> WriteDataScaling(const SweepRun& run,
         for (double& high : line.y_high) high = std::min(1.0, high);
       }
     }
-    if (absl::Status s = WriteLineChartPng(chart, dir + "/" + figure.file); !s.ok()) return s;
-    names.push_back(figure.file);
+    absl::StatusOr<std::optional<Figure>> drawn = LineFigure(chart, figure.file);
+    if (!drawn.ok()) return drawn.status();
+    figures.push_back(**std::move(drawn));
   }
-  return names;
+  return figures;
 }
 
-// Copies a figure a job stored as its output `output`.
-absl::StatusOr<std::string> CopyFigure(const CliContext& cli, const TrialGroup& group,
-                                       v1::JobKind kind, const std::string& output,
-                                       const std::string& name, const std::string& dir) {
+namespace {
+
+// A figure a job stored as its output `output`.
+absl::StatusOr<std::optional<Figure>> StoredFigure(StudyReader& reader, const TrialGroup& group,
+                                                   v1::JobKind kind, const std::string& output,
+                                                   const std::string& name) {
   const StageRun* run = FirstSucceeded(group, kind);
-  if (run == nullptr) return std::string();
+  if (run == nullptr) return std::nullopt;
   auto it = run->outputs.find(output);
-  if (it == run->outputs.end()) return std::string();
-  absl::StatusOr<std::string> png = cli.FetchBlob(it->second);
+  if (it == run->outputs.end()) return std::nullopt;
+  absl::StatusOr<std::string> png = reader.Blob(it->second);
   if (!png.ok()) return png.status();
-  if (absl::Status s = WriteBytes(dir + "/" + name, *png); !s.ok()) return s;
-  return name;
+  return Figure{name, *std::move(png)};
 }
 
-absl::StatusOr<std::string> WriteReceptiveField(const CliContext& cli, const TrialGroup& group,
-                                                int group_index, const std::string& dir) {
-  return CopyFigure(cli, group, v1::JOB_KIND_ANALYZE, "receptive_field_png",
-                    absl::StrCat("receptive-field-", group_index, ".png"), dir);
+}  // namespace
+
+absl::StatusOr<std::optional<Figure>> ReceptiveField(StudyReader& reader, const TrialGroup& group,
+                                                     int group_index) {
+  return StoredFigure(reader, group, v1::JOB_KIND_ANALYZE, "receptive_field_png",
+                      absl::StrCat("receptive-field-", group_index, ".png"));
 }
 
 std::string ReceptiveFieldCaption(const TrialGroup& group) {
@@ -259,10 +258,10 @@ std::string ReceptiveFieldCaption(const TrialGroup& group) {
                       "`, gradient_of: ", step ? "sampler_step" : "clean_estimate", ").");
 }
 
-absl::StatusOr<std::string> WriteRollouts(const CliContext& cli, const TrialGroup& group,
-                                          int group_index, const std::string& dir) {
-  return CopyFigure(cli, group, v1::JOB_KIND_SAMPLE, "rollouts_png",
-                    absl::StrCat("rollouts-", group_index, ".png"), dir);
+absl::StatusOr<std::optional<Figure>> Rollouts(StudyReader& reader, const TrialGroup& group,
+                                               int group_index) {
+  return StoredFigure(reader, group, v1::JOB_KIND_SAMPLE, "rollouts_png",
+                      absl::StrCat("rollouts-", group_index, ".png"));
 }
 
-}  // namespace stitchlab::client
+}  // namespace stitchlab::report
