@@ -1,5 +1,6 @@
 // stitchlab-bench: performance figures printed as medians. `stitchlab-bench queue`.
 #include "CLI/CLI.hpp"
+#include "bench/dashboard_bench.h"
 #include "bench/planner_bench.h"
 #include "bench/queue_bench.h"
 #include "bench/sim_bench.h"
@@ -34,6 +35,14 @@ int main(int argc, char** argv) {
   p->add_option("--reference", planner.reference,
                 "JSON lines of bench/python_reference/reference_bench.py run on this machine");
   p->callback([&] { code = stitchlab::bench::RunPlannerBench(planner); });
+  stitchlab::bench::DashboardBenchOptions dashboard;
+  auto* d = app.add_subcommand("dashboard", "web dashboard page answer times at many jobs");
+  d->add_option("--jobs", dashboard.jobs, "finished jobs in the large sweep")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  d->add_option("--repetitions", dashboard.repetitions, "requests per page")
+      ->check(CLI::PositiveNumber);
+  d->callback([&] { code = stitchlab::bench::RunDashboardBench(dashboard); });
   CLI11_PARSE(app, argc, argv);
   return code;
 }

@@ -11,7 +11,7 @@ struct PlannerBenchOptions {
   std::string only;        // only the models whose name or key starts with this.
   bool bf16 = false;       // also time each model under BF16 compute (planner/precision.h).
   std::string reference;   // JSON lines of bench/python_reference/reference_bench.py, if any.
-  bool profile = false;   // also print a per-op profile of one-thread train steps.
+  bool profile = false;    // also print a per-op profile of one-thread train steps.
   bool python = false;     // run that script first, in this process's run (/usr/bin/python3).
   std::string sweeps;      // the committed sweep files (docs/sweeps) the study-scale models use.
   std::string source_dir;  // the checkout, for the Python peer's script.

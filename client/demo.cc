@@ -1,5 +1,6 @@
 #include "client/demo.h"
 
+#include <signal.h>
 #include <sys/stat.h>
 
 #include <cstdio>
@@ -71,13 +72,25 @@ int RunDemo(const DemoOptions& options) {
         "fields. It is a CPU-minutes miniature of the paper's runs; docs/demo.md gives its scale\n"
         "and what it can and cannot show.\n\n");
   }
-  auto coordinator =
-      ChildProcess::Start({*stitchlabd, "--db", db, "--listen", "127.0.0.1:0", "--tokens", tokens},
-                          base + ".stitchlabd.log");
+  std::vector<std::string> argv = {*stitchlabd,   "--db",     db,    "--listen",
+                                   "127.0.0.1:0", "--tokens", tokens};
+  if (!options.ui_listen.empty()) {
+    argv.insert(argv.end(), {"--http-listen", options.ui_listen});
+  }
+  auto coordinator = ChildProcess::Start(argv, base + ".stitchlabd.log");
   if (!coordinator.ok()) return ReportError(coordinator.status());
   auto address = coordinator->AwaitLogLine("listening on ", 30'000);
   if (!address.ok()) return ReportError(address.status());
   const std::string coordinator_address(absl::StripAsciiWhitespace(*address));
+  std::string dashboard;
+  if (!options.ui_listen.empty()) {
+    auto url = coordinator->AwaitLogLine("dashboard on ", 30'000);
+    if (!url.ok()) return ReportError(url.status());
+    dashboard = std::string(absl::StripAsciiWhitespace(*url));
+    std::printf("dashboard: %s (sign in with the user token %s)\n\n", dashboard.c_str(),
+                user_token.c_str());
+    std::fflush(stdout);
+  }
 
   auto worker = ChildProcess::Start(
       {*worker_bin, "--coordinator", coordinator_address, "--token", worker_token, "--threads",
@@ -114,6 +127,18 @@ int RunDemo(const DemoOptions& options) {
     listed = ReportError(run.status());
   }
   worker->Stop(10'000);
+  if (!dashboard.empty()) {
+    std::printf("\ndashboard: %s (user token %s); Ctrl-C stops it\n", dashboard.c_str(),
+                user_token.c_str());
+    std::fflush(stdout);
+    sigset_t stop;
+    sigemptyset(&stop);
+    sigaddset(&stop, SIGINT);
+    sigaddset(&stop, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &stop, nullptr);
+    int signal_number = 0;
+    sigwait(&stop, &signal_number);
+  }
   coordinator->Stop(10'000);
   // A coordinator on a port the kernel picks (a fixed one may be taken), found again from its
   // "listening on HOST:PORT" line.

@@ -37,7 +37,7 @@ class ProgressLog {
   ProgressMode mode_;
   absl::Duration job_interval_;
   bool drawn_ = false;
-  std::string last_state_;                          // counts by state and running job ids
+  std::string last_state_;                           // counts by state and running job ids
   std::map<std::string, absl::Time> last_job_line_;  // running job id → its last line
 };
 

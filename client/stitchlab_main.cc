@@ -141,7 +141,14 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--threads", demo.threads, "worker threads")->check(CLI::Range(1, 256));
   demo_cmd->add_option("--sweep", demo.sweep_file, "run this sweep file instead of the demo study")
       ->check(CLI::ExistingFile);
+  demo_cmd->add_flag("--ui",
+                     "also serve the web dashboard (on --ui-listen) while the demo "
+                     "runs and after it, until Ctrl-C");
+  std::string ui_listen = "127.0.0.1:8080";
+  demo_cmd->add_option("--ui-listen", ui_listen, "HOST:PORT of the demo's dashboard")
+      ->capture_default_str();
   demo_cmd->callback([&] {
+    if (demo_cmd->count("--ui") > 0) demo.ui_listen = ui_listen;
     demo.progress = cli.progress;
     code = RunDemo(demo);
   });

@@ -12,7 +12,7 @@ packages=(
   libbullet-dev libcairo2-dev
   libtorch-dev libopenblas0-openmp libdnnl-dev
   python3-numpy python3-grpcio python3-protobuf python3-pandas python3-yaml
-  python3-matplotlib
+  python3-matplotlib python3-websocket chromium
   slurmctld slurmd slurm-client munge clang
 )
 

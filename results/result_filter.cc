@@ -73,16 +73,43 @@ bool ResultFilter::Matches(const v1::ResultRow& row) const {
   return true;
 }
 
-void OrderRows(std::vector<v1::ResultRow>& rows, const std::string& key) {
-  if (key.empty()) return;
+std::vector<int> RowOrder(const std::vector<v1::ResultRow>& rows, const std::string& key) {
+  std::vector<int> order(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) order[i] = static_cast<int>(i);
+  if (key.empty()) return order;
   const bool descending = key[0] == '-';
   const std::string name = descending ? key.substr(1) : key;
-  std::stable_sort(rows.begin(), rows.end(), [&](const v1::ResultRow& a, const v1::ResultRow& b) {
-    std::optional<std::string> x = Lookup(a, name), y = Lookup(b, name);
-    if (!x || !y) return x.has_value() && !y.has_value();
-    const int cmp = Compare(*x, *y);
+  // Each row's key looked up and parsed once: Compare's rule on precomputed values.
+  struct SortKey {
+    bool present = false, numeric = false;
+    double number = 0;
+    std::string text;
+  };
+  std::vector<SortKey> keys(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    std::optional<std::string> text = Lookup(rows[i], name);
+    if (!text) continue;
+    keys[i].present = true;
+    keys[i].numeric = absl::SimpleAtod(*text, &keys[i].number);
+    keys[i].text = *std::move(text);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const SortKey &x = keys[a], &y = keys[b];
+    if (!x.present || !y.present) return x.present && !y.present;
+    const int cmp = x.numeric && y.numeric
+                        ? (x.number < y.number ? -1 : (x.number > y.number ? 1 : 0))
+                        : (x.text < y.text ? -1 : (x.text == y.text ? 0 : 1));
     return descending ? cmp > 0 : cmp < 0;
   });
+  return order;
+}
+
+void OrderRows(std::vector<v1::ResultRow>& rows, const std::string& key) {
+  if (key.empty()) return;
+  std::vector<v1::ResultRow> sorted;
+  sorted.reserve(rows.size());
+  for (int i : RowOrder(rows, key)) sorted.push_back(std::move(rows[i]));
+  rows = std::move(sorted);
 }
 
 }  // namespace stitchlab

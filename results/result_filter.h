@@ -30,7 +30,9 @@ class ResultFilter {
 // The text of `key` in `row` (parameter, value or special column), or nullopt.
 std::optional<std::string> Lookup(const v1::ResultRow& row, const std::string& key);
 
-// Sorts rows by `key` ("-key" for descending); numbers numerically, rows lacking it last.
+// Sorts rows by `key` ("-key" for descending); numbers numerically, rows lacking it last;
+// stable. RowOrder gives the same order as indices, leaving `rows` as they are.
 void OrderRows(std::vector<v1::ResultRow>& rows, const std::string& key);
+std::vector<int> RowOrder(const std::vector<v1::ResultRow>& rows, const std::string& key);
 
 }  // namespace stitchlab

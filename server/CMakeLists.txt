@@ -7,6 +7,14 @@ add_library(stitchlab_server
   blob_transfer.cc
   catalog.cc
   coordinator.cc
+  dashboard.cc
+  dashboard_assets.cc
+  dashboard_cache.cc
+  dashboard_html.cc
+  dashboard_pages.cc
+  dashboard_reader.cc
+  dashboard_report.cc
+  dashboard_sessions.cc
   metrics_http.cc
   operator_metrics.cc
   scheduler.cc
@@ -15,7 +23,7 @@ add_library(stitchlab_server
   user_service.cc
   worker_service.cc
 )
-target_link_libraries(stitchlab_server PUBLIC stitchlab_storage stitchlab_rpc stitchlab_proto stitchlab_sweep stitchlab_results
+target_link_libraries(stitchlab_server PUBLIC stitchlab_storage stitchlab_rpc stitchlab_proto stitchlab_sweep stitchlab_report stitchlab_results
   stitchlab_common gRPC::grpc++
   spdlog::spdlog absl::synchronization absl::time PRIVATE PkgConfig::HTTPLIB)
 

@@ -70,6 +70,13 @@ absl::StatusOr<std::unique_ptr<Coordinator>> Coordinator::Start(CoordinatorOptio
         "--metrics-listen ", options.metrics_listen,
         " is not a loopback address; pass --allow-remote to expose metrics to other machines"));
   }
+  if (!options.http_listen.empty() && !options.allow_remote &&
+      !IsLoopbackAddress(options.http_listen)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--http-listen ", options.http_listen,
+        " is not a loopback address; pass --allow-remote to serve the dashboard to other "
+        "machines (and use TLS)"));
+  }
   absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = Credentials(options.tls);
   if (!credentials.ok()) return credentials.status();
 
@@ -118,6 +125,18 @@ absl::StatusOr<std::unique_ptr<Coordinator>> Coordinator::Start(CoordinatorOptio
     if (!http.ok()) return http.status();
     c->metrics_http_ = *std::move(http);
   }
+  if (!c->options_.http_listen.empty()) {
+    DashboardOptions dashboard;
+    dashboard.listen = c->options_.http_listen;
+    dashboard.cert_path = c->options_.tls.cert_path;
+    dashboard.key_path = c->options_.tls.key_path;
+    dashboard.lease_ms = c->options_.scheduler.lease_ms;
+    absl::StatusOr<std::unique_ptr<Dashboard>> started =
+        Dashboard::Start(dashboard, c->catalog_.get(), c->scheduler_.get(), c->db_.get(),
+                         &c->options_.tokens, clock);
+    if (!started.ok()) return started.status();
+    c->dashboard_ = *std::move(started);
+  }
   if (!c->options_.read_only) c->reaper_ = std::thread([raw = c.get()] { raw->ReapLoop(); });
   return c;
 }
@@ -160,6 +179,7 @@ void Coordinator::Shutdown(int64_t grace_ms) {
   }
   if (reaper_.joinable()) reaper_.join();
   metrics_http_.reset();
+  dashboard_.reset();
   if (db_) db_->Checkpoint(/*truncate=*/true).IgnoreError();
 }
 

@@ -10,6 +10,7 @@
 #include "grpcpp/server.h"
 #include "server/auth.h"
 #include "server/catalog.h"
+#include "server/dashboard.h"
 #include "server/metrics_http.h"
 #include "server/operator_metrics.h"
 #include "server/scheduler.h"
@@ -48,6 +49,9 @@ struct CoordinatorOptions {
   int64_t max_blob_bytes = int64_t{4} << 30;
   // HOST:PORT of the operators' HTTP endpoint (/metrics, /healthz); empty: none.
   std::string metrics_listen;
+  // HOST:PORT of the web dashboard (server/dashboard.h); empty: none. HTTPS with `tls`'s
+  // certificate and key when those are set.
+  std::string http_listen;
 };
 
 // The coordinator process's parts wired together: the database, the scheduler, both services on
@@ -65,6 +69,8 @@ class Coordinator {
   const std::string& address() const { return address_; }
   // "HOST:PORT" of the metrics endpoint; empty when none was asked for.
   std::string metrics_address() const { return metrics_http_ ? metrics_http_->address() : ""; }
+  // "HOST:PORT" of the dashboard; empty when none was asked for.
+  std::string http_address() const { return dashboard_ ? dashboard_->address() : ""; }
   Scheduler& scheduler() { return *scheduler_; }
   storage::Database& database() { return *db_; }
 
@@ -86,6 +92,7 @@ class Coordinator {
   std::unique_ptr<grpc::Server> server_;
   std::unique_ptr<OperatorMetrics> operator_metrics_;
   std::unique_ptr<MetricsHttpServer> metrics_http_;
+  std::unique_ptr<Dashboard> dashboard_;
   std::string address_;
   std::atomic<bool> stopping_{false};
   std::thread reaper_;

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
                  "PEM CA that client certificates must chain to (mutual TLS)");
   app.add_option("--metrics-listen", options.metrics_listen,
                  "HOST:PORT for Prometheus metrics (GET /metrics) and GET /healthz");
+  app.add_option("--http-listen", options.http_listen,
+                 "HOST:PORT for the web dashboard (HTTPS with --tls-cert and --tls-key)");
   std::string log_format_name = "text";
   app.add_option("--log-format", log_format_name, "text or json (one object per line)")
       ->capture_default_str();
@@ -72,6 +74,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   spdlog::info("listening on {}", (*coordinator)->address());
+  if (!(*coordinator)->http_address().empty()) {
+    spdlog::info("dashboard on {}://{}/", options.tls.cert_path.empty() ? "http" : "https",
+                 (*coordinator)->http_address());
+  }
   if (!(*coordinator)->metrics_address().empty()) {
     spdlog::info("metrics on http://{}/metrics", (*coordinator)->metrics_address());
   }

@@ -129,3 +129,10 @@ add_test(NAME layout_test
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.py ${PROJECT_SOURCE_DIR}
           ${CMAKE_COMMAND})
 set_tests_properties(layout_test PROPERTIES TIMEOUT 300)
+
+# The web dashboard in headless Chromium, against a real coordinator and worker (tests/dashboard/).
+add_test(NAME dashboard_browser_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard_test.py
+          $<TARGET_FILE:stitchlabd> $<TARGET_FILE:stitchlab-worker> $<TARGET_FILE:stitchlab>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(dashboard_browser_test PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -302,11 +302,11 @@ TEST(DemoTest, TinyStudyRunsEndToEndAndWritesTheReport) {
   ASSERT_NE(query, std::string::npos) << out;
   std::vector<std::string> commands = absl::StrSplit(out.substr(query), '\n');
   ASSERT_GE(commands.size(), 4u);
-  std::ofstream(dir.File("query.sh")) << "set -e\n"
-                                      << commands[1] << "\ncoordinator=$!\n"
-                                      << commands[2] << "\n"
-                                      << commands[3] << " > " << dir.File("query.out")
-                                      << "\nkill $coordinator\n";
+  std::ofstream(dir.File("query.sh"))
+      << "set -e\n"
+      << commands[1] << "\ncoordinator=$!\n"
+      << commands[2] << "\n"
+      << commands[3] << " > " << dir.File("query.out") << "\nkill $coordinator\n";
   EXPECT_THAT(out, Not(HasSubstr("7070")));
   ASSERT_EQ(std::system(("timeout 60 bash " + dir.File("query.sh")).c_str()), 0) << out;
   std::ifstream query_in(dir.File("query.out"));
@@ -320,9 +320,8 @@ TEST(DemoTest, TinyStudyRunsEndToEndAndWritesTheReport) {
 TEST(CliUsageTest, AGroupWithoutAVerbListsItsVerbs) {
   testing::TempDir dir;
   const std::string log = dir.File("usage.log");
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{STITCHLAB_CLI, "sweep"},
-        std::vector<std::string>{STITCHLAB_CLI}}) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{STITCHLAB_CLI, "sweep"},
+                                               std::vector<std::string>{STITCHLAB_CLI}}) {
     auto cli = client::ChildProcess::Start(args, log);
     ASSERT_TRUE(cli.ok());
     EXPECT_EQ(cli->Wait(10'000).value_or(-1), 1);
@@ -332,12 +331,14 @@ TEST(CliUsageTest, AGroupWithoutAVerbListsItsVerbs) {
     if (args.size() == 2) {
       for (const char* verb : {"submit", "validate", "list", "status", "watch", "cancel"}) {
         EXPECT_THAT(out, ::testing::ContainsRegex(std::string("\n  ") + verb + " +[a-z]"))
-            << verb << "\n" << out;
+            << verb << "\n"
+            << out;
       }
     } else {
       for (const char* verb : {"sweep", "jobs", "results", "report", "demo"}) {
         EXPECT_THAT(out, ::testing::ContainsRegex(std::string("\n  ") + verb + " +[a-z]"))
-            << verb << "\n" << out;
+            << verb << "\n"
+            << out;
       }
     }
   }

@@ -86,11 +86,9 @@ absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
                                context.PutBlob(record.SerializeAsString()));
 
     planner::Heatmap heatmap;
-    heatmap.title = absl::StrFormat(
-        "|d %s[%d] / d x_t[j]|, locality_integral %.2f (sum over steps of "
-        "the 50 %% window / horizon)",
-        options.of == planner::GradientOf::kStep ? "x_next" : "x0_hat", map.centre,
-        map.locality_integral);
+    heatmap.title = absl::StrFormat("|d %s[%d] / d x_t[j]|; locality_integral %.2f",
+                                    options.of == planner::GradientOf::kStep ? "x_next" : "x0_hat",
+                                    map.centre, map.locality_integral);
     heatmap.x_label = "denoising step (from noise)";
     heatmap.y_label = "position in the plan";
     heatmap.columns = record.steps();

@@ -26,9 +26,8 @@ class GroupNormMishFunction : public torch::autograd::Function<GroupNormMishFunc
     torch::Tensor mean = torch::empty({b * groups}), rstd = torch::empty({b * groups});
     fast::GroupNormMishForward(y.data_ptr<float>(), b, c, l, groups, gain.data_ptr<float>(),
                                beta.data_ptr<float>(), kGroupNormEps,
-                               e.numel() > 0 ? e.data_ptr<float>() : nullptr,
-                               out.data_ptr<float>(), mean.data_ptr<float>(),
-                               rstd.data_ptr<float>());
+                               e.numel() > 0 ? e.data_ptr<float>() : nullptr, out.data_ptr<float>(),
+                               mean.data_ptr<float>(), rstd.data_ptr<float>());
     ctx->save_for_backward({y, gain, beta});
     ctx->saved_data["mean"] = mean;
     ctx->saved_data["rstd"] = rstd;

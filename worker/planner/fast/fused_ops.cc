@@ -165,10 +165,9 @@ STITCHLAB_ROW_KERNEL void ChannelNormMishRow(const float* x, float mean, float r
 struct ChannelSums {
   float grad_gain = 0, grad_beta = 0, grad_out = 0, grad_xhat = 0, grad_xhat_xhat = 0;
 };
-STITCHLAB_ROW_KERNEL ChannelSums ChannelNormMishBackwardRow(const float* grad_out,
-                                                             const float* x, float mean,
-                                                             float rstd, float gain, float beta,
-                                                             float* grad_x, int64_t n) {
+STITCHLAB_ROW_KERNEL ChannelSums ChannelNormMishBackwardRow(const float* grad_out, const float* x,
+                                                            float mean, float rstd, float gain,
+                                                            float beta, float* grad_x, int64_t n) {
   float gg = 0, gb = 0, go = 0, gx = 0, gxx = 0;
 #pragma omp simd reduction(+ : gg, gb, go, gx, gxx)
   for (int64_t i = 0; i < n; ++i) {
@@ -449,8 +448,8 @@ void GroupNormMishForward(const float* x, int64_t batch, int64_t channels, int64
 
 void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch, int64_t channels,
                            int64_t length, int64_t groups, const float* mean, const float* rstd,
-                           const float* gain, const float* beta, float* grad_x,
-                           float* grad_gain, float* grad_beta, float* grad_addend) {
+                           const float* gain, const float* beta, float* grad_x, float* grad_gain,
+                           float* grad_beta, float* grad_addend) {
   const int64_t per_group = channels / groups, l = length;
   const int threads = at::get_num_threads();
   // Per-thread partial sums of the parameter gradients, added in thread order (deterministic
@@ -475,8 +474,7 @@ void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch,
       const float n = static_cast<float>(per_group * l);
       for (int64_t c = c0; c < c0 + per_group; ++c) {
         const int64_t row = (b * channels + c) * l;
-        ChannelNormFinishRow(x + row, mean[bg], rstd[bg], sum_gx / n, sum_gxx / n, grad_x + row,
-                             l);
+        ChannelNormFinishRow(x + row, mean[bg], rstd[bg], sum_gx / n, sum_gxx / n, grad_x + row, l);
       }
     }
   });

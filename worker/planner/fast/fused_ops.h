@@ -93,7 +93,7 @@ void GroupNormMishForward(const float* x, int64_t batch, int64_t channels, int64
 // null Σ_l grad_out [B, C]; all overwritten.
 void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch, int64_t channels,
                            int64_t length, int64_t groups, const float* mean, const float* rstd,
-                           const float* gain, const float* beta, float* grad_x,
-                           float* grad_gain, float* grad_beta, float* grad_addend);
+                           const float* gain, const float* beta, float* grad_x, float* grad_gain,
+                           float* grad_beta, float* grad_addend);
 
 }  // namespace stitchlab::planner::fast

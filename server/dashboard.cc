@@ -1,0 +1,425 @@
+#include "server/dashboard.h"
+
+#include <chrono>
+
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+#include "httplib.h"
+#include "server/blob_transfer.h"
+#include "server/dashboard_assets.h"
+#include "server/dashboard_html.h"
+#include "server/dashboard_pages.h"
+#include "spdlog/spdlog.h"
+
+namespace stitchlab::server {
+namespace {
+
+constexpr char kCookie[] = "stitchlab_session";
+
+std::string CookieValue(const httplib::Request& request, const std::string& name) {
+  for (absl::string_view part : absl::StrSplit(request.get_header_value("Cookie"), ';')) {
+    part = absl::StripAsciiWhitespace(part);
+    if (absl::ConsumePrefix(&part, name + "=")) return std::string(part);
+  }
+  return "";
+}
+
+int HttpStatus(absl::StatusCode code) {
+  switch (code) {
+    case absl::StatusCode::kInvalidArgument:
+    case absl::StatusCode::kFailedPrecondition:
+      return 400;
+    case absl::StatusCode::kUnauthenticated:
+      return 401;
+    case absl::StatusCode::kPermissionDenied:
+      return 403;
+    case absl::StatusCode::kNotFound:
+      return 404;
+    default:
+      return 500;
+  }
+}
+
+void Fail(httplib::Response& response, const absl::Status& status,
+          const DashboardSession* session) {
+  response.status = HttpStatus(status.code());
+  response.set_content(html::Page("Error", "",
+                                  absl::StrCat("<h1>", response.status,
+                                               "</h1><p class=\"error\" "
+                                               "id=\"error\">",
+                                               html::Escape(status.message()), "</p>"),
+                                  session),
+                       "text/html; charset=utf-8");
+}
+
+void Answer(httplib::Response& response, const absl::StatusOr<std::string>& page,
+            const DashboardSession* session) {
+  if (!page.ok()) return Fail(response, page.status(), session);
+  response.set_content(*page, "text/html; charset=utf-8");
+}
+
+void Png(httplib::Response& response, const std::string& png) {
+  response.set_header("Cache-Control", "no-cache");
+  response.set_content(png, "image/png");
+}
+
+// An event stream that sends `payload()` whenever it changes, waking on scheduler changes and
+// at least every second, until the browser goes or the dashboard stops.
+void Stream(httplib::Response& response, Scheduler* scheduler, const std::atomic<bool>* stopping,
+            std::function<absl::StatusOr<std::string>()> payload) {
+  response.set_header("Cache-Control", "no-cache");
+  auto last = std::make_shared<std::string>();
+  auto version = std::make_shared<uint64_t>(0);
+  response.set_chunked_content_provider(
+      "text/event-stream",
+      [scheduler, stopping, payload, last, version](size_t, httplib::DataSink& sink) {
+        if (stopping->load() || !sink.is_writable()) return false;
+        if (!last->empty())
+          *version = scheduler->WaitForChange(*version, absl::Seconds(1));
+        else
+          *version = scheduler->ChangeVersion();
+        absl::StatusOr<std::string> data = payload();
+        if (!data.ok()) return false;
+        if (*data == *last) {
+          static const std::string kKeepAlive = ": .\n\n";
+          return sink.write(kKeepAlive.data(), kKeepAlive.size());
+        }
+        *last = *data;
+        const std::string event = absl::StrCat("data: ", *data, "\n\n");
+        return sink.write(event.data(), event.size());
+      });
+}
+
+// Whether a POST carries its session's CSRF token; answers 403 when it does not.
+bool CsrfOk(const httplib::Request& request, httplib::Response& response,
+            const DashboardSession& session) {
+  if (request.get_param_value("csrf") == session.csrf) return true;
+  Fail(response, absl::PermissionDeniedError("csrf: missing or not this session's token"),
+       &session);
+  return false;
+}
+
+std::string Finished(const v1::SweepCounts& c) {
+  return absl::StrCat(c.succeeded(), "/", c.failed(), "/", c.cancelled());
+}
+
+}  // namespace
+
+Dashboard::Dashboard(const DashboardOptions& options, Catalog* catalog, Scheduler* scheduler,
+                     storage::Database* db, const TokenTable* tokens, const Clock* clock)
+    : options_(options),
+      catalog_(catalog),
+      scheduler_(scheduler),
+      db_(db),
+      tokens_(tokens),
+      clock_(clock),
+      sessions_(clock, options.session_ms),
+      reader_(catalog, db),
+      reports_(&reader_),
+      cache_(catalog, scheduler) {}
+
+absl::StatusOr<std::unique_ptr<Dashboard>> Dashboard::Start(const DashboardOptions& options,
+                                                            Catalog* catalog, Scheduler* scheduler,
+                                                            storage::Database* db,
+                                                            const TokenTable* tokens,
+                                                            const Clock* clock) {
+  const size_t colon = options.listen.rfind(':');
+  int port = -1;
+  if (colon == std::string::npos || !absl::SimpleAtoi(options.listen.substr(colon + 1), &port) ||
+      port < 0 || port > 65535) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--http-listen: expected HOST:PORT, got '", options.listen, "'"));
+  }
+  std::unique_ptr<Dashboard> d(new Dashboard(options, catalog, scheduler, db, tokens, clock));
+  if (options.cert_path.empty()) {
+    d->http_ = std::make_unique<httplib::Server>();
+  } else {
+    auto tls =
+        std::make_unique<httplib::SSLServer>(options.cert_path.c_str(), options.key_path.c_str());
+    if (!tls->is_valid()) {
+      return absl::InvalidArgumentError(absl::StrCat("--http-listen: cannot use certificate ",
+                                                     options.cert_path, " and key ",
+                                                     options.key_path));
+    }
+    d->http_ = std::move(tls);
+  }
+  // Event streams hold a thread each while a page is open.
+  d->http_->new_task_queue = [] { return new httplib::ThreadPool(64); };
+  d->Route();
+  const std::string host = options.listen.substr(0, colon);
+  int bound = port;
+  if (port == 0) {
+    bound = d->http_->bind_to_any_port(host);
+  } else if (!d->http_->bind_to_port(host, port)) {
+    bound = -1;
+  }
+  if (bound <= 0) {
+    return absl::UnavailableError(absl::StrCat("--http-listen: cannot listen on ", options.listen));
+  }
+  d->address_ = absl::StrCat(host, ":", bound);
+  d->thread_ = std::thread([raw = d->http_.get()] {
+    if (!raw->listen_after_bind()) spdlog::warn("dashboard stopped unexpectedly");
+  });
+  for (int waited = 0; !d->http_->is_running() && waited < 5000; ++waited) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return d;
+}
+
+Dashboard::~Dashboard() {
+  stopping_ = true;
+  if (http_) http_->stop();
+  if (thread_.joinable()) thread_.join();
+}
+
+void Dashboard::Route() {
+  httplib::Server& http = *http_;
+  const bool secure = !options_.cert_path.empty();
+
+  // Every request but the sign-in page and the static files needs a session. (The CSRF token of
+  // a POST is checked in its handler: the form body is read after this handler runs.)
+  http.set_pre_routing_handler(
+      [this](const httplib::Request& request, httplib::Response& response) {
+        if (request.path == "/login" || absl::StartsWith(request.path, "/static/")) {
+          return httplib::Server::HandlerResponse::Unhandled;
+        }
+        std::optional<DashboardSession> session = sessions_.Find(CookieValue(request, kCookie));
+        if (!session) {
+          if (request.method == "GET" && !absl::StartsWith(request.path, "/events/")) {
+            response.set_redirect("/login", 303);
+          } else {
+            response.status = 401;
+            response.set_content("sign in first\n", "text/plain");
+          }
+          return httplib::Server::HandlerResponse::Handled;
+        }
+        return httplib::Server::HandlerResponse::Unhandled;
+      });
+  auto session_of = [this](const httplib::Request& request) {
+    return sessions_.Find(CookieValue(request, kCookie));
+  };
+  auto context = [this](const DashboardSession& session) {
+    return PageContext{catalog_, &session, clock_->NowMs(), options_.lease_ms};
+  };
+
+  http.Get("/static/dashboard.css", [](const httplib::Request&, httplib::Response& response) {
+    response.set_content(kDashboardCss, "text/css; charset=utf-8");
+  });
+  http.Get("/static/dashboard.js", [](const httplib::Request&, httplib::Response& response) {
+    response.set_content(kDashboardJs, "text/javascript; charset=utf-8");
+  });
+  http.Get("/login", [](const httplib::Request&, httplib::Response& response) {
+    response.set_content(LoginPage(""), "text/html; charset=utf-8");
+  });
+  http.Post("/login", [this, secure](const httplib::Request& request, httplib::Response& response) {
+    const std::optional<Role> role = tokens_->RoleOf(request.get_param_value("token"));
+    if (!role || *role == Role::kWorker) {
+      response.status = role ? 403 : 401;
+      response.set_content(
+          LoginPage(role ? "worker tokens cannot sign in to the dashboard" : "unknown token"),
+          "text/html; charset=utf-8");
+      return;
+    }
+    const DashboardSession session = sessions_.Create(*role);
+    response.set_header(
+        "Set-Cookie",
+        absl::StrCat(kCookie, "=", session.id, "; Path=/; HttpOnly; SameSite=Strict",
+                     secure ? "; Secure" : "", "; Max-Age=", options_.session_ms / 1000));
+    response.set_redirect("/", 303);
+  });
+  http.Post("/logout", [=](const httplib::Request& request, httplib::Response& response) {
+    const auto session = session_of(request);
+    if (!session) return;  // expired since the pre-routing check
+    if (!CsrfOk(request, response, *session)) return;
+    sessions_.Remove(session->id);
+    response.set_header("Set-Cookie", absl::StrCat(kCookie,
+                                                   "=; Path=/; HttpOnly; "
+                                                   "SameSite=Strict; Max-Age=0"));
+    response.set_redirect("/login", 303);
+  });
+
+  http.Get("/", [=](const httplib::Request& request, httplib::Response& response) {
+    const auto session = session_of(request);
+    if (!session) return;  // expired since the pre-routing check
+    absl::StatusOr<std::shared_ptr<const DashboardCache::SweepList>> list = cache_.GetSweeps();
+    if (!list.ok()) return Fail(response, list.status(), &*session);
+    Answer(response, SweepsPage(context(*session), **list), &*session);
+  });
+  http.Get("/workers", [=](const httplib::Request& request, httplib::Response& response) {
+    const auto session = session_of(request);
+    if (!session) return;  // expired since the pre-routing check
+    Answer(response, WorkersPage(context(*session)), &*session);
+  });
+  http.Get(R"(/sweeps/([^/]+))", [=](const httplib::Request& request, httplib::Response& response) {
+    const auto session = session_of(request);
+    if (!session) return;  // expired since the pre-routing check
+    absl::StatusOr<std::shared_ptr<const DashboardCache::Sweep>> sweep =
+        cache_.GetSweep(request.matches[1]);
+    if (!sweep.ok()) return Fail(response, sweep.status(), &*session);
+    const v1::SweepStatus* status = &(*sweep)->status;
+    ResultQuery query;
+    query.filter = request.get_param_value("filter");
+    query.sort = request.get_param_value("sort");
+    query.descending = request.get_param_value("desc") == "1";
+    if (!absl::SimpleAtoi(request.get_param_value("page"), &query.page)) query.page = 1;
+    auto entry = reports_.Get(status->sweep().id(), status->sweep().name(),
+                              Finished(status->sweep().counts()));
+    const std::string groups =
+        entry.ok()
+            ? GroupsSection(**entry)
+            : absl::StrCat("<p class=\"error\">", html::Escape(entry.status().message()), "</p>");
+    const auto order = cache_.Order(*sweep, query.sort, query.descending);
+    Answer(response, SweepPage(context(*session), **sweep, *order, query, groups), &*session);
+  });
+  http.Get(R"(/sweeps/(\d+)/figures/([a-z0-9-]+\.png))",
+           [=](const httplib::Request& request, httplib::Response& response) {
+             const auto session = session_of(request);
+             if (!session) return;  // expired since the pre-routing check
+             auto sweep = cache_.GetSweep(request.matches[1]);
+             if (!sweep.ok()) return Fail(response, sweep.status(), &*session);
+             const v1::Sweep& s = (*sweep)->status.sweep();
+             auto entry = reports_.Get(s.id(), s.name(), Finished(s.counts()));
+             if (!entry.ok()) return Fail(response, entry.status(), &*session);
+             for (const report::Figure& f : (*entry)->figures) {
+               if (f.name == request.matches[2]) return Png(response, f.png);
+             }
+             Fail(response, absl::NotFoundError("no such figure"), &*session);
+           });
+  http.Get(R"(/sweeps/(\d+)/groups/(\d+/[a-z-]+\.png))",
+           [=](const httplib::Request& request, httplib::Response& response) {
+             const auto session = session_of(request);
+             if (!session) return;  // expired since the pre-routing check
+             auto sweep = cache_.GetSweep(request.matches[1]);
+             if (!sweep.ok()) return Fail(response, sweep.status(), &*session);
+             const v1::Sweep& s = (*sweep)->status.sweep();
+             auto entry = reports_.Get(s.id(), s.name(), Finished(s.counts()));
+             if (!entry.ok()) return Fail(response, entry.status(), &*session);
+             auto it = (*entry)->group_figures.find(request.matches[2]);
+             if (it == (*entry)->group_figures.end()) {
+               return Fail(response, absl::NotFoundError("no such figure"), &*session);
+             }
+             Png(response, it->second);
+           });
+  http.Get("/compare", [=](const httplib::Request& request, httplib::Response& response) {
+    const auto session = session_of(request);
+    if (!session) return;  // expired since the pre-routing check
+    auto sweep = cache_.GetSweep(request.get_param_value("sweep"));
+    if (!sweep.ok()) return Fail(response, sweep.status(), &*session);
+    const v1::Sweep& s = (*sweep)->status.sweep();
+    auto entry = reports_.Get(s.id(), s.name(), Finished(s.counts()));
+    if (!entry.ok()) return Fail(response, entry.status(), &*session);
+    std::vector<int> groups;
+    for (size_t i = 0; i < request.get_param_value_count("group"); ++i) {
+      int g = -1;
+      if (!absl::SimpleAtoi(request.get_param_value("group", i), &g)) g = -1;
+      groups.push_back(g);
+    }
+    Answer(response, ComparePage(**entry, groups, *session), &*session);
+  });
+  http.Get(R"(/jobs/([0-9a-f]+))",
+           [=](const httplib::Request& request, httplib::Response& response) {
+             const auto session = session_of(request);
+             if (!session) return;  // expired since the pre-routing check
+             Answer(response, JobPage(context(*session), request.matches[1]), &*session);
+           });
+  http.Get(R"(/jobs/([0-9a-f]+)/loss\.png)", [=](const httplib::Request& request,
+                                                 httplib::Response& response) {
+    const auto session = session_of(request);
+    if (!session) return;  // expired since the pre-routing check
+    absl::StatusOr<v1::GetMetricsResponse> points = catalog_->Metrics(request.matches[1], "loss");
+    if (!points.ok()) return Fail(response, points.status(), &*session);
+    render::LineChart chart;
+    chart.title = "training loss";
+    chart.x_label = "optimiser step";
+    chart.y_label = "loss (block mean)";
+    chart.width = 720;
+    chart.height = 420;
+    render::Series line;
+    line.label = "loss";
+    for (const v1::MetricPoint& p : points->points()) {
+      if (!std::isfinite(p.value())) continue;
+      line.x.push_back(static_cast<double>(p.step()));
+      line.y.push_back(p.value());
+    }
+    if (line.x.empty()) return Fail(response, absl::NotFoundError("no loss yet"), &*session);
+    chart.series.push_back(std::move(line));
+    absl::StatusOr<std::string> png = render::LineChartPng(chart);
+    if (!png.ok()) return Fail(response, png.status(), &*session);
+    Png(response, *png);
+  });
+  for (const char* verb : {"cancel", "retry"}) {
+    http.Post(absl::StrCat(R"(/jobs/([0-9a-f]+)/)", verb), [=](const httplib::Request& request,
+                                                               httplib::Response& response) {
+      const auto session = session_of(request);
+      if (!session) return;  // expired since the pre-routing check
+      if (!CsrfOk(request, response, *session)) return;
+      if (session->role != Role::kAdmin) {
+        return Fail(response,
+                    absl::PermissionDeniedError(
+                        absl::StrCat("only an admin may ", verb, " jobs from the dashboard")),
+                    &*session);
+      }
+      const std::string job = request.matches[1];
+      const absl::Status done = std::string(verb) == "cancel" ? scheduler_->CancelJob(job).status()
+                                                              : scheduler_->Retry(job).status();
+      if (!done.ok()) return Fail(response, done, &*session);
+      response.set_redirect(absl::StrCat("/jobs/", job), 303);
+    });
+  }
+  http.Get(R"(/blobs/([0-9a-f]{64}))", [=](const httplib::Request& request,
+                                           httplib::Response& response) {
+    const auto session = session_of(request);
+    if (!session) return;  // expired since the pre-routing check
+    v1::GetBlobRequest blob;
+    blob.set_digest(request.matches[1]);
+    const grpc::Status allowed = CheckBlobRead(session->role, blob, scheduler_, db_);
+    if (!allowed.ok()) {
+      return Fail(response,
+                  absl::Status(static_cast<absl::StatusCode>(allowed.error_code()),
+                               allowed.error_message()),
+                  &*session);
+    }
+    absl::StatusOr<std::string> data = reader_.Blob(blob.digest());
+    if (!data.ok()) return Fail(response, data.status(), &*session);
+    const bool png = absl::StartsWith(*data, "\x89PNG");
+    const std::string name = request.get_param_value("name");
+    if (!png) {
+      response.set_header("Content-Disposition",
+                          absl::StrCat("attachment; filename=\"",
+                                       name.empty() ? blob.digest().substr(0, 16) : name, "\""));
+    }
+    response.set_content(*data, png ? "image/png" : "application/octet-stream");
+  });
+
+  http.Get("/events/sweeps", [=](const httplib::Request&, httplib::Response& response) {
+    Stream(response, scheduler_, &stopping_, [this]() -> absl::StatusOr<std::string> {
+      absl::StatusOr<std::shared_ptr<const DashboardCache::SweepList>> list = cache_.GetSweeps();
+      if (!list.ok()) return list.status();
+      return SweepsEvent((*list)->sweeps, (*list)->etas);
+    });
+  });
+  http.Get(R"(/events/sweeps/([^/]+))", [=](const httplib::Request& request,
+                                            httplib::Response& response) {
+    const std::string sweep = request.matches[1];
+    Stream(response, scheduler_, &stopping_, [this, sweep]() -> absl::StatusOr<std::string> {
+      // Counts only: the rows a cached sweep also holds cost more than the stream needs.
+      absl::StatusOr<v1::SweepStatus> status = catalog_->Status(sweep);
+      if (!status.ok()) return status.status();
+      return SweepEvent(*status);
+    });
+  });
+  http.Get(R"(/events/jobs/([0-9a-f]+))",
+           [=](const httplib::Request& request, httplib::Response& response) {
+             const std::string job = request.matches[1];
+             Stream(response, scheduler_, &stopping_, [this, job]() -> absl::StatusOr<std::string> {
+               absl::StatusOr<v1::DescribeJobResponse> described = catalog_->Describe(job);
+               if (!described.ok()) return described.status();
+               return JobEvent(described->job());
+             });
+           });
+}
+
+}  // namespace stitchlab::server
