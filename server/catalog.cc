@@ -135,29 +135,12 @@ absl::StatusOr<v1::GetMetricsResponse> Catalog::Metrics(const std::string& job_i
 
 absl::StatusOr<v1::QueryResultsResponse> Catalog::Results(const std::string& sweep_ref) {
   return db_->Read([&]() -> absl::StatusOr<v1::QueryResultsResponse> {
-    storage::SweepStore sweeps(db_);
-    storage::JobStore jobs(db_);
-    storage::ResultStore results(db_);
-    STITCHLAB_ASSIGN_OR_RETURN(const int64_t sweep_id, sweeps.Resolve(sweep_ref));
-    STITCHLAB_ASSIGN_OR_RETURN(std::vector<v1::Trial> trials, sweeps.Trials(sweep_id));
+    STITCHLAB_ASSIGN_OR_RETURN(const int64_t sweep_id, storage::SweepStore(db_).Resolve(sweep_ref));
+    STITCHLAB_ASSIGN_OR_RETURN(std::vector<v1::ResultRow> rows,
+                               storage::ResultStore(db_).RowsOfSweep(sweep_id));
     v1::QueryResultsResponse response;
-    for (const v1::Trial& trial : trials) {
-      for (const v1::TrialStage& stage : trial.stages()) {
-        STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(stage.job_id()));
-        STITCHLAB_ASSIGN_OR_RETURN(auto result, results.Get(stage.job_id()));
-        if (!result && job.state() != v1::JOB_STATE_FAILED) continue;
-        if (result && result->values().empty()) continue;
-        v1::ResultRow* row = response.add_rows();
-        row->set_sweep_id(sweep_id);
-        row->set_trial_id(trial.id());
-        row->set_trial_index(trial.index());
-        row->mutable_params()->insert(trial.params().begin(), trial.params().end());
-        row->set_stage(stage.stage());
-        row->set_job_id(stage.job_id());
-        row->set_state(job.state());
-        if (result) row->mutable_values()->insert(result->values().begin(), result->values().end());
-      }
-    }
+    response.mutable_rows()->Reserve(static_cast<int>(rows.size()));
+    for (v1::ResultRow& row : rows) *response.add_rows() = std::move(row);
     return response;
   });
 }

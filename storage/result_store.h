@@ -2,9 +2,11 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "stitchlab/v1/job.pb.h"
+#include "stitchlab/v1/service.pb.h"
 #include "storage/database.h"
 
 namespace stitchlab::storage {
@@ -19,6 +21,9 @@ class ResultStore {
   absl::Status Put(const std::string& job_id, const v1::JobResult& result, int64_t now_ms);
   absl::StatusOr<std::optional<v1::JobResult>> Get(const std::string& job_id);
   absl::StatusOr<int64_t> Count();
+  // The result table of a sweep in one query: a row per trial stage whose job has a result with
+  // values, or has failed; trials in index order, stages in the order they were stored.
+  absl::StatusOr<std::vector<v1::ResultRow>> RowsOfSweep(int64_t sweep_id);
 
  private:
   Database* db_;

@@ -51,23 +51,24 @@ class DashboardTest(unittest.TestCase):
             [STITCHLABD, "--db", os.path.join(cls.directory, "db.sqlite"), "--tokens", tokens,
              "--listen", "127.0.0.1:0", "--http-listen", "127.0.0.1:0"],
             stdout=cls.log, stderr=subprocess.STDOUT)
+        cls.addClassCleanup(cls.stop, cls.server)  # also when setUpClass fails below
         cls.address = await_line(log, r"listening on (\S+)", cls.server)
         cls.base = "http://" + await_line(log, r"dashboard on http://(\S+)/", cls.server)
         cls.worker_log = open(os.path.join(cls.directory, "worker.log"), "w")
         cls.worker = subprocess.Popen(
             [WORKER, "--coordinator", cls.address, "--token", WORKER_TOKEN, "--threads", "1",
              "--name", "dash-worker"], stdout=cls.worker_log, stderr=subprocess.STDOUT)
+        cls.addClassCleanup(cls.stop, cls.worker)
         cls.cli("--progress", "none", "sweep", "submit",
                 os.path.join(REPO, "tests/testdata/tiny-study.yaml"), "--watch")
         cls.study = cls.cli_json("sweep", "list")[0]["id"]
         cls.browser = Browser()
+        cls.addClassCleanup(cls.browser.close)
 
-    @classmethod
-    def tearDownClass(cls):
-        cls.browser.close()
-        for process in (cls.worker, cls.server):
-            process.terminate()
-            process.wait(timeout=30)
+    @staticmethod
+    def stop(process):
+        process.terminate()
+        process.wait(timeout=30)
 
     @classmethod
     def cli(cls, *args):

@@ -82,6 +82,7 @@ class ClientTest(unittest.TestCase):
     def setUpClass(cls):
         cls.directory = tempfile.mkdtemp(prefix="stitchlab-python-")
         cls.coordinator = Coordinator(cls.directory)
+        cls.addClassCleanup(cls.coordinator.stop)  # also when setUpClass fails below
         cls.client = stitchlab.Client(cls.coordinator.address, USER)
         # The probe sweep is submitted as a file, the study as a dict read from its YAML.
         cls.probe = cls.client.submit(os.path.join(REPO, "docs/sweeps/probe-demo.yaml"))
@@ -95,7 +96,6 @@ class ClientTest(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         cls.client.close()
-        cls.coordinator.stop()
 
     def test_submit_reports_the_created_jobs(self):
         self.assertEqual(self.probe["name"], "demo-probe")

@@ -46,9 +46,12 @@ def main():
         submitted = client.submit(small_data_scaling(args.sweep_file))
         print(f"sweep {submitted['id']}: {submitted['jobs_created']} new jobs, "
               f"{submitted['jobs_reused']} reused")
+        done = -1
         for event in client.watch(submitted["id"], interval_ms=5000):
-            print(f"{event['succeeded']}/{event['total']} succeeded, "
-                  f"ETA {event['eta_seconds']:.0f} s", flush=True)
+            if event["succeeded"] != done:  # one line per finished job
+                done = event["succeeded"]
+                print(f"{done}/{event['total']} succeeded, ETA {event['eta_seconds']:.0f} s",
+                      flush=True)
         if event["failed"]:
             sys.exit(f"{event['failed']} jobs failed: {event['failed_jobs']}")
 
