@@ -8,6 +8,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "httplib.h"
+#include "results/result_filter.h"
 #include "server/blob_transfer.h"
 #include "server/dashboard_assets.h"
 #include "server/dashboard_html.h"
@@ -66,17 +67,42 @@ void Png(httplib::Response& response, const std::string& png) {
   response.set_content(png, "image/png");
 }
 
+// Event streams hold a thread of the pool each while their page is open: at most this many, so
+// that ordinary requests always find one.
+constexpr int kMaxStreams = 48;
+constexpr int kThreads = 64;
+
+}  // namespace
+
 // An event stream that sends `payload()` whenever it changes, waking on scheduler changes and
-// at least every second, until the browser goes or the dashboard stops.
-void Stream(httplib::Response& response, Scheduler* scheduler, const std::atomic<bool>* stopping,
-            std::function<absl::StatusOr<std::string>()> payload) {
+// at least every second, until the browser goes, its session ends or the dashboard stops.
+// `payload` is called once here first: a stream of something that does not exist is a 404
+// (an EventSource gives up on it), not an empty stream it would reopen every few seconds.
+void Dashboard::Stream(const httplib::Request& request, httplib::Response& response,
+                       std::function<absl::StatusOr<std::string>()> payload) {
+  if (absl::StatusOr<std::string> first = payload(); !first.ok()) {
+    response.status = HttpStatus(first.status().code());
+    response.set_content(std::string(first.status().message()), "text/plain");
+    return;
+  }
+  if (streams_.fetch_add(1) >= kMaxStreams) {
+    streams_.fetch_sub(1);
+    response.status = 503;
+    response.set_content("too many open live pages\n", "text/plain");
+    return;
+  }
   response.set_header("Cache-Control", "no-cache");
   auto last = std::make_shared<std::string>();
   auto version = std::make_shared<uint64_t>(0);
+  const std::string session_id = CookieValue(request, kCookie);
+  Scheduler* scheduler = scheduler_;
+  const std::atomic<bool>* stopping = &stopping_;
+  std::atomic<int>* streams = &streams_;
   response.set_chunked_content_provider(
       "text/event-stream",
-      [scheduler, stopping, payload, last, version](size_t, httplib::DataSink& sink) {
-        if (stopping->load() || !sink.is_writable()) return false;
+      [this, scheduler, stopping, payload, last, version, session_id](size_t,
+                                                                      httplib::DataSink& sink) {
+        if (stopping->load() || !sink.is_writable() || !sessions_.Find(session_id)) return false;
         if (!last->empty())
           *version = scheduler->WaitForChange(*version, absl::Seconds(1));
         else
@@ -90,7 +116,34 @@ void Stream(httplib::Response& response, Scheduler* scheduler, const std::atomic
         *last = *data;
         const std::string event = absl::StrCat("data: ", *data, "\n\n");
         return sink.write(event.data(), event.size());
-      });
+      },
+      [streams](bool) { streams->fetch_sub(1); });
+}
+
+namespace {
+
+void SignedOut(httplib::Response& response) {
+  response.status = 401;
+  response.set_content("sign in first\n", "text/plain");
+}
+
+// Whether some row has a column `key` (a parameter, a value, or trial, stage, job, state).
+bool HasColumn(const std::vector<v1::ResultRow>& rows, const std::string& key) {
+  for (const v1::ResultRow& row : rows) {
+    if (Lookup(row, key)) return true;
+  }
+  return false;
+}
+
+// A download's file name: letters, digits, '.', '_' and '-' only, else `fallback`.
+std::string SafeFileName(const std::string& name, const std::string& fallback) {
+  if (name.empty() || name.size() > 200) return fallback;
+  for (char c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-') {
+      return fallback;
+    }
+  }
+  return name;
 }
 
 // Whether a POST carries its session's CSRF token; answers 403 when it does not.
@@ -147,7 +200,7 @@ absl::StatusOr<std::unique_ptr<Dashboard>> Dashboard::Start(const DashboardOptio
     d->http_ = std::move(tls);
   }
   // Event streams hold a thread each while a page is open.
-  d->http_->new_task_queue = [] { return new httplib::ThreadPool(64); };
+  d->http_->new_task_queue = [] { return new httplib::ThreadPool(kThreads); };
   d->Route();
   const std::string host = options.listen.substr(0, colon);
   int bound = port;
@@ -232,7 +285,7 @@ void Dashboard::Route() {
   });
   http.Post("/logout", [=](const httplib::Request& request, httplib::Response& response) {
     const auto session = session_of(request);
-    if (!session) return;  // expired since the pre-routing check
+    if (!session) return SignedOut(response);  // expired since the pre-routing check
     if (!CsrfOk(request, response, *session)) return;
     sessions_.Remove(session->id);
     response.set_header("Set-Cookie", absl::StrCat(kCookie,
@@ -243,19 +296,19 @@ void Dashboard::Route() {
 
   http.Get("/", [=](const httplib::Request& request, httplib::Response& response) {
     const auto session = session_of(request);
-    if (!session) return;  // expired since the pre-routing check
+    if (!session) return SignedOut(response);  // expired since the pre-routing check
     absl::StatusOr<std::shared_ptr<const DashboardCache::SweepList>> list = cache_.GetSweeps();
     if (!list.ok()) return Fail(response, list.status(), &*session);
     Answer(response, SweepsPage(context(*session), **list), &*session);
   });
   http.Get("/workers", [=](const httplib::Request& request, httplib::Response& response) {
     const auto session = session_of(request);
-    if (!session) return;  // expired since the pre-routing check
+    if (!session) return SignedOut(response);  // expired since the pre-routing check
     Answer(response, WorkersPage(context(*session)), &*session);
   });
   http.Get(R"(/sweeps/([^/]+))", [=](const httplib::Request& request, httplib::Response& response) {
     const auto session = session_of(request);
-    if (!session) return;  // expired since the pre-routing check
+    if (!session) return SignedOut(response);  // expired since the pre-routing check
     absl::StatusOr<std::shared_ptr<const DashboardCache::Sweep>> sweep =
         cache_.GetSweep(request.matches[1]);
     if (!sweep.ok()) return Fail(response, sweep.status(), &*session);
@@ -271,13 +324,14 @@ void Dashboard::Route() {
         entry.ok()
             ? GroupsSection(**entry)
             : absl::StrCat("<p class=\"error\">", html::Escape(entry.status().message()), "</p>");
-    const auto order = cache_.Order(*sweep, query.sort, query.descending);
+    if (!query.sort.empty() && !HasColumn((*sweep)->rows, query.sort)) query.sort.clear();
+    const auto order = DashboardCache::Order(**sweep, query.sort, query.descending);
     Answer(response, SweepPage(context(*session), **sweep, *order, query, groups), &*session);
   });
   http.Get(R"(/sweeps/(\d+)/figures/([a-z0-9-]+\.png))",
            [=](const httplib::Request& request, httplib::Response& response) {
              const auto session = session_of(request);
-             if (!session) return;  // expired since the pre-routing check
+             if (!session) return SignedOut(response);  // expired since the pre-routing check
              auto sweep = cache_.GetSweep(request.matches[1]);
              if (!sweep.ok()) return Fail(response, sweep.status(), &*session);
              const v1::Sweep& s = (*sweep)->status.sweep();
@@ -291,7 +345,7 @@ void Dashboard::Route() {
   http.Get(R"(/sweeps/(\d+)/groups/(\d+/[a-z-]+\.png))",
            [=](const httplib::Request& request, httplib::Response& response) {
              const auto session = session_of(request);
-             if (!session) return;  // expired since the pre-routing check
+             if (!session) return SignedOut(response);  // expired since the pre-routing check
              auto sweep = cache_.GetSweep(request.matches[1]);
              if (!sweep.ok()) return Fail(response, sweep.status(), &*session);
              const v1::Sweep& s = (*sweep)->status.sweep();
@@ -305,7 +359,7 @@ void Dashboard::Route() {
            });
   http.Get("/compare", [=](const httplib::Request& request, httplib::Response& response) {
     const auto session = session_of(request);
-    if (!session) return;  // expired since the pre-routing check
+    if (!session) return SignedOut(response);  // expired since the pre-routing check
     auto sweep = cache_.GetSweep(request.get_param_value("sweep"));
     if (!sweep.ok()) return Fail(response, sweep.status(), &*session);
     const v1::Sweep& s = (*sweep)->status.sweep();
@@ -322,13 +376,13 @@ void Dashboard::Route() {
   http.Get(R"(/jobs/([0-9a-f]+))",
            [=](const httplib::Request& request, httplib::Response& response) {
              const auto session = session_of(request);
-             if (!session) return;  // expired since the pre-routing check
+             if (!session) return SignedOut(response);  // expired since the pre-routing check
              Answer(response, JobPage(context(*session), request.matches[1]), &*session);
            });
   http.Get(R"(/jobs/([0-9a-f]+)/loss\.png)", [=](const httplib::Request& request,
                                                  httplib::Response& response) {
     const auto session = session_of(request);
-    if (!session) return;  // expired since the pre-routing check
+    if (!session) return SignedOut(response);  // expired since the pre-routing check
     absl::StatusOr<v1::GetMetricsResponse> points = catalog_->Metrics(request.matches[1], "loss");
     if (!points.ok()) return Fail(response, points.status(), &*session);
     render::LineChart chart;
@@ -354,7 +408,7 @@ void Dashboard::Route() {
     http.Post(absl::StrCat(R"(/jobs/([0-9a-f]+)/)", verb), [=](const httplib::Request& request,
                                                                httplib::Response& response) {
       const auto session = session_of(request);
-      if (!session) return;  // expired since the pre-routing check
+      if (!session) return SignedOut(response);  // expired since the pre-routing check
       if (!CsrfOk(request, response, *session)) return;
       if (session->role != Role::kAdmin) {
         return Fail(response,
@@ -372,7 +426,7 @@ void Dashboard::Route() {
   http.Get(R"(/blobs/([0-9a-f]{64}))", [=](const httplib::Request& request,
                                            httplib::Response& response) {
     const auto session = session_of(request);
-    if (!session) return;  // expired since the pre-routing check
+    if (!session) return SignedOut(response);  // expired since the pre-routing check
     v1::GetBlobRequest blob;
     blob.set_digest(request.matches[1]);
     const grpc::Status allowed = CheckBlobRead(session->role, blob, scheduler_, db_);
@@ -389,32 +443,32 @@ void Dashboard::Route() {
     if (!png) {
       response.set_header("Content-Disposition",
                           absl::StrCat("attachment; filename=\"",
-                                       name.empty() ? blob.digest().substr(0, 16) : name, "\""));
+                                       SafeFileName(name, blob.digest().substr(0, 16)), "\""));
     }
     response.set_content(*data, png ? "image/png" : "application/octet-stream");
   });
 
-  http.Get("/events/sweeps", [=](const httplib::Request&, httplib::Response& response) {
-    Stream(response, scheduler_, &stopping_, [this]() -> absl::StatusOr<std::string> {
+  http.Get("/events/sweeps", [=](const httplib::Request& request, httplib::Response& response) {
+    Stream(request, response, [this]() -> absl::StatusOr<std::string> {
       absl::StatusOr<std::shared_ptr<const DashboardCache::SweepList>> list = cache_.GetSweeps();
       if (!list.ok()) return list.status();
       return SweepsEvent((*list)->sweeps, (*list)->etas);
     });
   });
-  http.Get(R"(/events/sweeps/([^/]+))", [=](const httplib::Request& request,
-                                            httplib::Response& response) {
-    const std::string sweep = request.matches[1];
-    Stream(response, scheduler_, &stopping_, [this, sweep]() -> absl::StatusOr<std::string> {
-      // Counts only: the rows a cached sweep also holds cost more than the stream needs.
-      absl::StatusOr<v1::SweepStatus> status = catalog_->Status(sweep);
-      if (!status.ok()) return status.status();
-      return SweepEvent(*status);
-    });
-  });
+  http.Get(R"(/events/sweeps/([^/]+))",
+           [=](const httplib::Request& request, httplib::Response& response) {
+             const std::string sweep = request.matches[1];
+             Stream(request, response, [this, sweep]() -> absl::StatusOr<std::string> {
+               // Counts only: the rows a cached sweep also holds cost more than the stream needs.
+               absl::StatusOr<v1::SweepStatus> status = catalog_->Status(sweep);
+               if (!status.ok()) return status.status();
+               return SweepEvent(*status);
+             });
+           });
   http.Get(R"(/events/jobs/([0-9a-f]+))",
            [=](const httplib::Request& request, httplib::Response& response) {
              const std::string job = request.matches[1];
-             Stream(response, scheduler_, &stopping_, [this, job]() -> absl::StatusOr<std::string> {
+             Stream(request, response, [this, job]() -> absl::StatusOr<std::string> {
                absl::StatusOr<v1::DescribeJobResponse> described = catalog_->Describe(job);
                if (!described.ok()) return described.status();
                return JobEvent(described->job());

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
@@ -18,7 +19,9 @@
 
 namespace httplib {
 class Server;
-}
+struct Request;
+struct Response;
+}  // namespace httplib
 
 namespace stitchlab::server {
 
@@ -54,6 +57,8 @@ class Dashboard {
   Dashboard(const DashboardOptions& options, Catalog* catalog, Scheduler* scheduler,
             storage::Database* db, const TokenTable* tokens, const Clock* clock);
   void Route();
+  void Stream(const httplib::Request& request, httplib::Response& response,
+              std::function<absl::StatusOr<std::string>()> payload);
 
   DashboardOptions options_;
   Catalog* catalog_;
@@ -66,6 +71,7 @@ class Dashboard {
   SweepReports reports_;
   DashboardCache cache_;
   std::atomic<bool> stopping_{false};
+  std::atomic<int> streams_{0};  // open event streams
   std::unique_ptr<httplib::Server> http_;
   std::thread thread_;
   std::string address_;

@@ -24,12 +24,8 @@ absl::StatusOr<std::shared_ptr<const DashboardCache::Sweep>> DashboardCache::Get
   sweep->rows.assign(std::make_move_iterator(results->mutable_rows()->begin()),
                      std::make_move_iterator(results->mutable_rows()->end()));
   absl::MutexLock lock(&mu_);
-  // Orders of replaced entries go with them.
-  if (auto it = sweeps_.find(sweep_ref); it != sweeps_.end()) {
-    const Sweep* old = it->second.second.get();
-    for (auto o = orders_.begin(); o != orders_.end();) {
-      o = std::get<0>(o->first) == old ? orders_.erase(o) : std::next(o);
-    }
+  for (auto it = sweeps_.begin(); it != sweeps_.end();) {
+    it = it->second.first != version ? sweeps_.erase(it) : std::next(it);
   }
   sweeps_[sweep_ref] = {version, sweep};
   return sweep;
@@ -60,18 +56,15 @@ absl::StatusOr<std::shared_ptr<const DashboardCache::SweepList>> DashboardCache:
   return list;
 }
 
-std::shared_ptr<const std::vector<int>> DashboardCache::Order(
-    const std::shared_ptr<const Sweep>& sweep, const std::string& key, bool descending) {
-  const auto cache_key = std::make_tuple(sweep.get(), key, descending);
-  {
-    absl::MutexLock lock(&mu_);
-    auto it = orders_.find(cache_key);
-    if (it != orders_.end()) return it->second;
+std::shared_ptr<const std::vector<int>> DashboardCache::Order(const Sweep& sweep,
+                                                              const std::string& key,
+                                                              bool descending) {
+  absl::MutexLock lock(&sweep.orders_mu);
+  auto& order = sweep.orders[{key, descending}];
+  if (order == nullptr) {
+    order = std::make_shared<const std::vector<int>>(
+        RowOrder(sweep.rows, (descending ? "-" : "") + key));
   }
-  auto order = std::make_shared<const std::vector<int>>(
-      RowOrder(sweep->rows, (descending ? "-" : "") + key));
-  absl::MutexLock lock(&mu_);
-  orders_[cache_key] = order;
   return order;
 }
 

@@ -82,7 +82,7 @@ std::string ProgressBar(const v1::SweepCounts& c) {
 }
 
 std::string Duration(double seconds) {
-  if (!(seconds > 0)) return "-";
+  if (!(seconds > 0) || !std::isfinite(seconds) || seconds > 1e9) return "-";
   const int64_t s = static_cast<int64_t>(std::lround(seconds));
   if (s < 60) return absl::StrCat(s, " s");
   if (s < 3600) return absl::StrCat(s / 60, " min ", s % 60, " s");

@@ -224,6 +224,14 @@ class DashboardTest(unittest.TestCase):
         self.assertEqual(table["rows"][0][1], "dash-worker")
         self.assertEqual(table["rows"][0][4], "live")
         self.shoot("workers")
+        # A live stream of something that does not exist is refused outright (an EventSource
+        # gives up on a 404 instead of reopening it every few seconds).
+        self.assertEqual(b.evaluate("fetch('/events/sweeps/99999').then(r => r.status)"), 404)
+        self.assertEqual(b.evaluate("fetch('/events/jobs/00ff').then(r => r.status)"), 404)
+        # A sort by a column the table does not have keeps trial order rather than failing.
+        b.goto(f"{self.base}/sweeps/{self.study}?sort=no_such_column")
+        trials = [row[0] for row in self.table("#results")["rows"]]
+        self.assertEqual(trials, sorted(trials, key=int))
 
     def test_7_only_admins_steer_and_every_post_needs_its_csrf_token(self):
         jobs = self.cli_json("jobs", "list", "--sweep", str(self.study))

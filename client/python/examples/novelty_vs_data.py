@@ -63,15 +63,18 @@ def main():
              .mean().reset_index())
     print(table.to_string(index=False))
 
-    fig, ax = plt.subplots(figsize=(5, 3.5))
-    for architecture, rows in table.groupby("architecture"):
-        ax.plot(rows["trajectories"], rows["novelty_rate"], marker="o", label=architecture)
-    ax.set_xscale("log")
-    ax.set_xlabel("training trajectories")
-    ax.set_ylabel("novelty (fraction of plans)")
-    ax.set_ylim(-0.02, 1.02)
-    ax.legend()
-    ax.set_title("Novelty against data size (maze 5×5, one seed)")
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.5), sharey=True)
+    for ax, value, name in zip(axes, ["novelty_rate", "completion_rate"],
+                               ["novelty", "completion"]):
+        for architecture, rows in table.groupby("architecture"):
+            ax.plot(rows["trajectories"], rows[value], marker="o", label=architecture)
+        ax.set_xscale("log")
+        ax.set_xlabel("training trajectories")
+        ax.set_ylabel(f"{name} (fraction of plans)")
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_title(f"{name} against data size")
+    axes[0].legend()
+    fig.suptitle("maze 5×5, demo-scale models, one seed")
     fig.tight_layout()
     fig.savefig(args.out, dpi=120)
     print(f"wrote {args.out}")

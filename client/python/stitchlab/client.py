@@ -13,6 +13,7 @@ import os
 import grpc
 import numpy as np
 import pandas as pd
+from google.protobuf import message
 
 from stitchlab.v1 import dataset_pb2, job_pb2, service_pb2, service_pb2_grpc
 
@@ -83,9 +84,10 @@ class Client:
         except grpc.RpcError as e:
             raise StitchlabError(e.code(), e.details()) from None
 
-    def _stream(self, method, request):
+    def _stream(self, method, request, timeout=None):
         try:
-            yield from getattr(self._stub, method)(request, metadata=self._metadata)
+            yield from getattr(self._stub, method)(request, metadata=self._metadata,
+                                                   timeout=timeout)
         except grpc.RpcError as e:
             raise StitchlabError(e.code(), e.details()) from None
 
@@ -111,8 +113,7 @@ class Client:
     def submit(self, path_or_dict):
         """Submits a sweep file (a path) or its content (a dict shaped like the YAML, see
         docs/sweep-files.md). The coordinator expands it as `stitchlab sweep submit` does and
-        deduplicates jobs already stored. Returns {'id', 'name', 'jobs_created', 'jobs_reused'}.
-        `name` overrides the sweep's name."""
+        deduplicates jobs already stored. Returns {'id', 'name', 'jobs_created', 'jobs_reused'}."""
         if isinstance(path_or_dict, dict):
             text, origin = json.dumps(path_or_dict), "<dict>"
         else:
@@ -229,7 +230,8 @@ class Client:
     def blob(self, digest):
         """A stored blob's bytes, verified against its SHA-256 digest."""
         chunks, size = [], None
-        for chunk in self._stream("GetBlob", service_pb2.GetBlobRequest(digest=digest)):
+        request = service_pb2.GetBlobRequest(digest=digest)
+        for chunk in self._stream("GetBlob", request, timeout=max(self._timeout, 600)):
             if size is None:
                 size = chunk.total_size
             chunks.append(chunk.data)
@@ -248,10 +250,11 @@ class Client:
         export` writes: states float32 [n, max_len, state_dim] (padded with each trajectory's
         last state), lengths int32 [n], succeeded bool [n], primitives bool [n, universe],
         start and goal int32 [n]."""
+        data = self.blob(digest)  # its own errors keep their codes
         dataset = dataset_pb2.Dataset()
         try:
-            dataset.ParseFromString(self.blob(digest))
-        except Exception as e:  # google.protobuf.message.DecodeError
+            dataset.ParseFromString(data)
+        except message.DecodeError as e:
             raise StitchlabError(grpc.StatusCode.DATA_LOSS,
                                  f"blob {digest}: not a dataset ({e})") from None
         return _dataset_arrays(dataset, digest)
