@@ -143,10 +143,14 @@ TEST_F(StudyTest, AStoppedTrainingResumesExactlyWhereItStopped) {
   const std::string stopped = dir_.File("stopped");
   std::atomic<bool> stop{false};
   std::atomic<bool> done{false};
+  // Files come and go while it looks (writes go through temporary files and renames): the
+  // error_code forms, since a throwing iterator would end the process from this thread.
   std::thread watcher([&] {
     while (!done) {
-      for (const auto& entry : std::filesystem::directory_iterator(stopped + "/jobs")) {
-        if (entry.path().extension() == ".checkpoint") stop = true;
+      std::error_code error;
+      for (std::filesystem::directory_iterator it(stopped + "/jobs", error), end;
+           !error && it != end; it.increment(error)) {
+        if (it->path().extension() == ".checkpoint") stop = true;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }

@@ -1,16 +1,15 @@
 # The diffusion-planning library: models, diffusion, training, sampling, analyses. Plain C++ on
 # LibTorch (CPU); no gRPC or SQLite. The only folder that includes torch headers.
 
-add_library(stitchlab_planner
-  models/time_embedding.cc
-)
-# Each part lists its own sources.
-include(models/sources.cmake)
-include(diffusion/sources.cmake)
-include(train/sources.cmake)
-include(analysis/sources.cmake)
-include(fast/sources.cmake)
-target_link_libraries(stitchlab_planner PUBLIC stitchlab_include_root ${TORCH_LIBRARIES} absl::status absl::statusor
-  absl::strings)
+# One library with one precompiled torch header; each part (a subfolder) adds its sources to it
+# in its own CMakeLists.txt.
+add_library(stitchlab_planner)
+add_subdirectory(models)
+add_subdirectory(diffusion)
+add_subdirectory(train)
+add_subdirectory(analysis)
+add_subdirectory(fast)
+target_link_libraries(stitchlab_planner PUBLIC stitchlab_include_root ${TORCH_LIBRARIES}
+  absl::status absl::statusor absl::strings)
 target_compile_options(stitchlab_planner PUBLIC -Wno-unused-parameter -Wno-sign-compare)
 target_precompile_headers(stitchlab_planner PRIVATE torch.h)
