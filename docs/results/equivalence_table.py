@@ -30,19 +30,24 @@ def network(model):
 
 
 def load(path):
-    """{(network, kernels): {value: [one per seed]}}, seeds in ascending order."""
+    """{(network, kernels): {value: {seed: value}}}, with the train jobs' steps_per_second and
+    wall_seconds beside the result values."""
     rows = {}
+    extra = [("train", "steps_per_second", "", False), ("train", "wall_seconds", "", False)]
     with open(path, newline="") as f:
         for row in csv.DictReader(f):
             if row["state"] != "succeeded":
                 continue
             key = (network(row["train.model"]), row["train.model.kernels"])
-            for stage, value, _, _ in VALUES:
+            for stage, value, _, _ in VALUES + extra:
                 if row["stage"] == stage and row.get(value, "") != "":
                     seed = int(row["train.train.seed"])
                     rows.setdefault(key, {}).setdefault(value, {})[seed] = float(row[value])
-    return {k: {v: [s[i] for i in sorted(s)] for v, s in values.items()}
-            for k, values in rows.items()}
+    return rows
+
+
+def by_seed(values):
+    return [values[s] for s in sorted(values)]
 
 
 def cell(values, rate):
@@ -65,8 +70,8 @@ def main(path):
         for _, value, title, rate in VALUES:
             if value not in fast or value not in ref:
                 continue
-            f_mean, _, f_text = cell(fast[value], rate)
-            r_mean, r_sd, r_text = cell(ref[value], rate)
+            f_mean, _, f_text = cell(by_seed(fast[value]), rate)
+            r_mean, r_sd, r_text = cell(by_seed(ref[value]), rate)
             diff = f_mean - r_mean
             ok = abs(diff) <= 2 * r_sd + 1e-9 and (not rate or abs(diff) <= 10)
             held += ok
@@ -74,7 +79,23 @@ def main(path):
             unit = " points" if rate else ""
             print(f"| {net} | {title} | {r_text} | {f_text} | {diff:+.{1 if rate else 2}f}{unit} "
                   f"| {'yes' if ok else '**no**'} (2 sd = {2 * r_sd:.{1 if rate else 2}f}) |")
-    print(f"\n{held} of {checked} comparisons within the reference path's spread.")
+    print(f"\n{held} of {checked} comparisons within the reference path's spread.\n")
+    # Per seed: do the two paths' runs from the same seed give the same table values (to the
+    # CSV's four decimals)? And what did a train job cost on each path (one-thread workers,
+    # side by side)?
+    print("| network | seeds with equal values on both paths | train steps/s, reference → fast "
+          "(median) | train job minutes, reference → fast (median) |")
+    print("|---|---|---|---|")
+    for net in networks:
+        fast, ref = data.get((net, "fast"), {}), data.get((net, "reference"), {})
+        seeds = sorted(set.intersection(*[set(fast.get(v, {})) & set(ref.get(v, {}))
+                                          for _, v, _, _ in VALUES]))
+        equal = sum(all(round(fast[v][s], 4) == round(ref[v][s], 4) for _, v, _, _ in VALUES)
+                    for s in seeds)
+        rate = [statistics.median(by_seed(p.get("steps_per_second", {0: 0}))) for p in (ref, fast)]
+        wall = [statistics.median(by_seed(p.get("wall_seconds", {0: 0}))) / 60 for p in (ref, fast)]
+        print(f"| {net} | {equal} of {len(seeds)} | {rate[0]:.1f} → {rate[1]:.1f} "
+              f"({rate[1] / rate[0]:.2f}×) | {wall[0]:.1f} → {wall[1]:.1f} |")
 
 
 if __name__ == "__main__":
