@@ -328,14 +328,19 @@ void Dashboard::Route() {
     const auto order = DashboardCache::Order(**sweep, query.sort, query.descending);
     Answer(response, SweepPage(context(*session), **sweep, *order, query, groups), &*session);
   });
+  // A sweep's report for the state of its finished jobs (computed once per state).
+  auto report_of = [this](const std::string& sweep_ref)
+      -> absl::StatusOr<std::shared_ptr<const SweepReports::Entry>> {
+    auto sweep = cache_.GetSweep(sweep_ref);
+    if (!sweep.ok()) return sweep.status();
+    const v1::Sweep& s = (*sweep)->status.sweep();
+    return reports_.Get(s.id(), s.name(), Finished(s.counts()));
+  };
   http.Get(R"(/sweeps/(\d+)/figures/([a-z0-9-]+\.png))",
            [=](const httplib::Request& request, httplib::Response& response) {
              const auto session = session_of(request);
              if (!session) return SignedOut(response);  // expired since the pre-routing check
-             auto sweep = cache_.GetSweep(request.matches[1]);
-             if (!sweep.ok()) return Fail(response, sweep.status(), &*session);
-             const v1::Sweep& s = (*sweep)->status.sweep();
-             auto entry = reports_.Get(s.id(), s.name(), Finished(s.counts()));
+             auto entry = report_of(request.matches[1]);
              if (!entry.ok()) return Fail(response, entry.status(), &*session);
              for (const report::Figure& f : (*entry)->figures) {
                if (f.name == request.matches[2]) return Png(response, f.png);
@@ -346,10 +351,7 @@ void Dashboard::Route() {
            [=](const httplib::Request& request, httplib::Response& response) {
              const auto session = session_of(request);
              if (!session) return SignedOut(response);  // expired since the pre-routing check
-             auto sweep = cache_.GetSweep(request.matches[1]);
-             if (!sweep.ok()) return Fail(response, sweep.status(), &*session);
-             const v1::Sweep& s = (*sweep)->status.sweep();
-             auto entry = reports_.Get(s.id(), s.name(), Finished(s.counts()));
+             auto entry = report_of(request.matches[1]);
              if (!entry.ok()) return Fail(response, entry.status(), &*session);
              auto it = (*entry)->group_figures.find(request.matches[2]);
              if (it == (*entry)->group_figures.end()) {
@@ -360,10 +362,7 @@ void Dashboard::Route() {
   http.Get("/compare", [=](const httplib::Request& request, httplib::Response& response) {
     const auto session = session_of(request);
     if (!session) return SignedOut(response);  // expired since the pre-routing check
-    auto sweep = cache_.GetSweep(request.get_param_value("sweep"));
-    if (!sweep.ok()) return Fail(response, sweep.status(), &*session);
-    const v1::Sweep& s = (*sweep)->status.sweep();
-    auto entry = reports_.Get(s.id(), s.name(), Finished(s.counts()));
+    auto entry = report_of(request.get_param_value("sweep"));
     if (!entry.ok()) return Fail(response, entry.status(), &*session);
     std::vector<int> groups;
     for (size_t i = 0; i < request.get_param_value_count("group"); ++i) {
