@@ -1,7 +1,6 @@
 #include <cstdio>
 #include <fstream>
 #include <optional>
-#include <set>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -169,24 +168,17 @@ int Results(const CliContext& cli, const std::string& sweep, const std::string& 
   if (absl::Status s = cli.Call(&UserStub::QueryResults, request, &response); !s.ok()) {
     return ReportError(s);
   }
-  std::vector<v1::ResultRow> rows;
-  std::set<std::string> params, values;
-  for (const v1::ResultRow& row : response.rows()) {
-    for (const auto& [k, v] : row.params()) params.insert(k);
-    for (const auto& [k, v] : row.values()) values.insert(k);
-    rows.push_back(row);
-  }
+  std::vector<v1::ResultRow> rows(response.rows().begin(), response.rows().end());
+  ResultColumns columns;
+  for (const v1::ResultRow& row : rows) columns.Add(row);
   if (!order_by.empty()) {
     const std::string key = order_by[0] == '-' ? order_by.substr(1) : order_by;
-    if (!params.count(key) && !values.count(key) && key != "trial" && key != "stage" &&
-        key != "state" && key != "job") {
+    if (!columns.Has(key)) {
       return ReportError(absl::InvalidArgumentError("--order-by: no column named '" + key + "'"));
     }
   }
   OrderRows(rows, order_by);
-  std::vector<std::string> headers = {"trial", "stage", "job", "state"};
-  headers.insert(headers.end(), params.begin(), params.end());
-  headers.insert(headers.end(), values.begin(), values.end());
+  const std::vector<std::string> headers = columns.Names();
   Table table(headers);
   for (const v1::ResultRow& row : rows) {
     std::vector<std::string> cells;

@@ -112,4 +112,21 @@ void OrderRows(std::vector<v1::ResultRow>& rows, const std::string& key) {
   rows = std::move(sorted);
 }
 
+void ResultColumns::Add(const v1::ResultRow& row) {
+  for (const auto& [k, v] : row.params()) params_.insert(k);
+  for (const auto& [k, v] : row.values()) values_.insert(k);
+}
+
+std::vector<std::string> ResultColumns::Names() const {
+  std::vector<std::string> names = {"trial", "stage", "job", "state"};
+  names.insert(names.end(), params_.begin(), params_.end());
+  names.insert(names.end(), values_.begin(), values_.end());
+  return names;
+}
+
+bool ResultColumns::Has(const std::string& key) const {
+  return params_.count(key) > 0 || values_.count(key) > 0 || key == "trial" || key == "stage" ||
+         key == "state" || key == "job";
+}
+
 }  // namespace stitchlab

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,20 @@ class ResultFilter {
     std::string value;
   };
   std::vector<Clause> clauses_;
+};
+
+// The columns of a result table, as `stitchlab results` and the dashboard show them: trial,
+// stage, job, state, then every parameter and every value some added row has, each in name
+// order.
+class ResultColumns {
+ public:
+  void Add(const v1::ResultRow& row);
+  std::vector<std::string> Names() const;
+  bool Has(const std::string& key) const;
+  bool IsValue(const std::string& key) const { return values_.count(key) > 0; }
+
+ private:
+  std::set<std::string> params_, values_;
 };
 
 // The text of `key` in `row` (parameter, value or special column), or nullopt.

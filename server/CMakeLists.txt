@@ -15,6 +15,7 @@ add_library(stitchlab_server
   dashboard_reader.cc
   dashboard_report.cc
   dashboard_sessions.cc
+  http_listen.cc
   metrics_http.cc
   operator_metrics.cc
   scheduler.cc

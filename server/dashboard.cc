@@ -13,6 +13,7 @@
 #include "server/dashboard_assets.h"
 #include "server/dashboard_html.h"
 #include "server/dashboard_pages.h"
+#include "server/http_listen.h"
 #include "spdlog/spdlog.h"
 
 namespace stitchlab::server {
@@ -127,12 +128,11 @@ void SignedOut(httplib::Response& response) {
   response.set_content("sign in first\n", "text/plain");
 }
 
-// Whether some row has a column `key` (a parameter, a value, or trial, stage, job, state).
+// Whether the rows have a column `key`.
 bool HasColumn(const std::vector<v1::ResultRow>& rows, const std::string& key) {
-  for (const v1::ResultRow& row : rows) {
-    if (Lookup(row, key)) return true;
-  }
-  return false;
+  ResultColumns columns;
+  for (const v1::ResultRow& row : rows) columns.Add(row);
+  return columns.Has(key);
 }
 
 // A download's file name: letters, digits, '.', '_' and '-' only, else `fallback`.
@@ -179,13 +179,6 @@ absl::StatusOr<std::unique_ptr<Dashboard>> Dashboard::Start(const DashboardOptio
                                                             storage::Database* db,
                                                             const TokenTable* tokens,
                                                             const Clock* clock) {
-  const size_t colon = options.listen.rfind(':');
-  int port = -1;
-  if (colon == std::string::npos || !absl::SimpleAtoi(options.listen.substr(colon + 1), &port) ||
-      port < 0 || port > 65535) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--http-listen: expected HOST:PORT, got '", options.listen, "'"));
-  }
   std::unique_ptr<Dashboard> d(new Dashboard(options, catalog, scheduler, db, tokens, clock));
   if (options.cert_path.empty()) {
     d->http_ = std::make_unique<httplib::Server>();
@@ -202,23 +195,10 @@ absl::StatusOr<std::unique_ptr<Dashboard>> Dashboard::Start(const DashboardOptio
   // Event streams hold a thread each while a page is open.
   d->http_->new_task_queue = [] { return new httplib::ThreadPool(kThreads); };
   d->Route();
-  const std::string host = options.listen.substr(0, colon);
-  int bound = port;
-  if (port == 0) {
-    bound = d->http_->bind_to_any_port(host);
-  } else if (!d->http_->bind_to_port(host, port)) {
-    bound = -1;
-  }
-  if (bound <= 0) {
-    return absl::UnavailableError(absl::StrCat("--http-listen: cannot listen on ", options.listen));
-  }
-  d->address_ = absl::StrCat(host, ":", bound);
-  d->thread_ = std::thread([raw = d->http_.get()] {
-    if (!raw->listen_after_bind()) spdlog::warn("dashboard stopped unexpectedly");
-  });
-  for (int waited = 0; !d->http_->is_running() && waited < 5000; ++waited) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
+  absl::StatusOr<std::string> address =
+      ListenInBackground(*d->http_, options.listen, "--http-listen", &d->thread_);
+  if (!address.ok()) return address.status();
+  d->address_ = *std::move(address);
   return d;
 }
 

@@ -1,11 +1,9 @@
 #include "server/dashboard_pages.h"
 
 #include <algorithm>
-#include <set>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "common/json_escape.h"
 #include "google/protobuf/util/json_util.h"
 #include "proto/names.h"
 #include "results/result_filter.h"
@@ -16,12 +14,6 @@ namespace stitchlab::server {
 namespace {
 
 using html::Escape;
-
-std::string Json(const std::string& text) {
-  std::string out = "\"";
-  AppendJsonEscaped(text, out);
-  return out + "\"";
-}
 
 std::string SweepState(const v1::Sweep& s) {
   return s.cancelled() ? "cancelled" : s.done() ? "done" : "running";
@@ -38,26 +30,22 @@ std::string JobLink(const std::string& id) {
 
 std::string SweepCountsJson(const v1::Sweep& s, double eta) {
   const v1::SweepCounts& c = s.counts();
-  return absl::StrCat("{\"id\":", s.id(), ",\"name\":", Json(s.name()), ",\"total\":", c.total(),
-                      ",\"succeeded\":", c.succeeded(), ",\"failed\":", c.failed(),
-                      ",\"cancelled\":", c.cancelled(), ",\"running\":", c.leased(),
-                      ",\"waiting\":", c.ready() + c.pending(),
-                      ",\"eta\":", Json(html::Duration(eta)), ",\"state\":", Json(SweepState(s)),
-                      ",\"created\":", Json(html::Time(s.created_unix_ms())), "}");
+  return absl::StrCat("{\"id\":", s.id(), ",\"name\":", JsonQuote(s.name()),
+                      ",\"total\":", c.total(), ",\"succeeded\":", c.succeeded(),
+                      ",\"failed\":", c.failed(), ",\"cancelled\":", c.cancelled(),
+                      ",\"running\":", c.leased(), ",\"waiting\":", c.ready() + c.pending(),
+                      ",\"eta\":", JsonQuote(html::Duration(eta)),
+                      ",\"state\":", JsonQuote(SweepState(s)),
+                      ",\"created\":", JsonQuote(html::Time(s.created_unix_ms())), "}");
 }
 
 // The result table's page: the CLI's columns (trial, stage, job, state, the parameters, the
 // values) and cells, sortable by header links that keep the filter.
 std::string ResultTable(const std::string& sweep, const std::vector<const v1::ResultRow*>& rows,
                         const ResultQuery& query) {
-  std::set<std::string> params, values;
-  for (const v1::ResultRow* row : rows) {
-    for (const auto& [k, v] : row->params()) params.insert(k);
-    for (const auto& [k, v] : row->values()) values.insert(k);
-  }
-  std::vector<std::string> columns = {"trial", "stage", "job", "state"};
-  columns.insert(columns.end(), params.begin(), params.end());
-  columns.insert(columns.end(), values.begin(), values.end());
+  ResultColumns known;
+  for (const v1::ResultRow* row : rows) known.Add(*row);
+  const std::vector<std::string> columns = known.Names();
   const int pages = std::max<int>(1, (rows.size() + query.page_size - 1) / query.page_size);
   const int page = std::clamp(query.page, 1, pages);
   auto url = [&](const std::string& sort, bool descending, int to_page) {
@@ -72,7 +60,7 @@ std::string ResultTable(const std::string& sweep, const std::vector<const v1::Re
     headers.push_back(absl::StrCat("<a href=\"", Escape(url(c, sorted && !query.descending, 1)),
                                    "\">", Escape(c), sorted ? (query.descending ? " ▼" : " ▲") : "",
                                    "</a>"));
-    numeric.push_back(values.count(c) > 0 || c == "trial");
+    numeric.push_back(known.IsValue(c) || c == "trial");
   }
   std::vector<std::vector<std::string>> cells;
   const size_t first = static_cast<size_t>(page - 1) * query.page_size;
@@ -305,10 +293,10 @@ std::string SweepEvent(const v1::SweepStatus& status) {
 
 std::string JobEvent(const v1::Job& job) {
   const v1::Progress& p = job.progress();
-  return absl::StrCat("{\"state\":", Json(StateName(job.state())), ",\"step\":", p.step(),
+  return absl::StrCat("{\"state\":", JsonQuote(StateName(job.state())), ",\"step\":", p.step(),
                       ",\"total_steps\":", p.total_steps(),
-                      ",\"loss\":", Json(FormatNumber(p.loss())),
-                      ",\"eta\":", Json(html::Duration(p.eta_seconds())), "}");
+                      ",\"loss\":", JsonQuote(FormatNumber(p.loss())),
+                      ",\"eta\":", JsonQuote(html::Duration(p.eta_seconds())), "}");
 }
 
 }  // namespace stitchlab::server
