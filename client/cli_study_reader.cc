@@ -1,5 +1,7 @@
 #include "client/cli_study_reader.h"
 
+#include <limits>
+
 namespace stitchlab::client {
 
 template <typename Request, typename Response>
@@ -25,6 +27,13 @@ absl::StatusOr<v1::DescribeJobResponse> CliStudyReader::Describe(const std::stri
   v1::DescribeJobRequest request;
   request.set_job_id(job_id);
   return Call(&UserStub::DescribeJob, request);
+}
+
+absl::StatusOr<v1::ListJobsResponse> CliStudyReader::Jobs(const std::string& sweep_ref) {
+  v1::ListJobsRequest request;
+  request.mutable_sweep()->set_ref(sweep_ref);
+  request.set_limit(std::numeric_limits<int32_t>::max());
+  return Call(&UserStub::ListJobs, request);
 }
 
 absl::StatusOr<v1::GetMetricsResponse> CliStudyReader::Metrics(const std::string& job_id,

@@ -16,6 +16,7 @@ class CliStudyReader : public report::StudyReader {
 
   absl::StatusOr<v1::QueryResultsResponse> Results(const std::string& sweep_ref) override;
   absl::StatusOr<v1::DescribeJobResponse> Describe(const std::string& job_id) override;
+  absl::StatusOr<v1::ListJobsResponse> Jobs(const std::string& sweep_ref) override;
   absl::StatusOr<v1::GetMetricsResponse> Metrics(const std::string& job_id,
                                                  const std::string& key) override;
   absl::StatusOr<std::string> Blob(const std::string& digest) override;

@@ -15,6 +15,9 @@ class StudyReader {
   virtual ~StudyReader() = default;
   virtual absl::StatusOr<v1::QueryResultsResponse> Results(const std::string& sweep_ref) = 0;
   virtual absl::StatusOr<v1::DescribeJobResponse> Describe(const std::string& job_id) = 0;
+  // Every job of the sweep (ListJobs with no limit): a report reads them at once, not one
+  // Describe per row.
+  virtual absl::StatusOr<v1::ListJobsResponse> Jobs(const std::string& sweep_ref) = 0;
   virtual absl::StatusOr<v1::GetMetricsResponse> Metrics(const std::string& job_id,
                                                          const std::string& key) = 0;
   // A stored blob's bytes, verified against `digest`.

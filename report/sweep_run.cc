@@ -122,16 +122,30 @@ void DistinguishGroupLabels(std::vector<TrialGroup>& groups) {
 absl::StatusOr<SweepRun> LoadSweepRun(StudyReader& reader, const std::string& sweep) {
   absl::StatusOr<v1::QueryResultsResponse> results = reader.Results(sweep);
   if (!results.ok()) return results.status();
+  absl::StatusOr<v1::ListJobsResponse> jobs = reader.Jobs(sweep);
+  if (!jobs.ok()) return jobs.status();
+  const std::vector<v1::ResultRow> rows(results->rows().begin(), results->rows().end());
+  return GroupSweepRun(sweep, rows, *jobs);
+}
+
+absl::StatusOr<SweepRun> GroupSweepRun(const std::string& sweep,
+                                       const std::vector<v1::ResultRow>& rows,
+                                       const v1::ListJobsResponse& listed) {
+  std::map<std::string, const v1::Job*> jobs;
+  for (const v1::Job& job : listed.jobs()) jobs.emplace(job.id(), &job);
   SweepRun run;
   run.name = sweep;
   std::map<int, TrialRun> trials;
-  for (const v1::ResultRow& row : results->rows()) {
+  for (const v1::ResultRow& row : rows) {
     TrialRun& trial = trials[row.trial_index()];
     trial.index = row.trial_index();
     trial.params.insert(row.params().begin(), row.params().end());
-    absl::StatusOr<v1::DescribeJobResponse> described = reader.Describe(row.job_id());
-    if (!described.ok()) return described.status();
-    const v1::Job& job = described->job();
+    auto found = jobs.find(row.job_id());
+    if (found == jobs.end()) {
+      return absl::NotFoundError(absl::StrCat("job ", row.job_id(), " of sweep ", sweep,
+                                              ": in its results but not among its jobs"));
+    }
+    const v1::Job& job = *found->second;
     if (job.state() != v1::JOB_STATE_SUCCEEDED) ++run.unfinished_jobs;
     if (trial.stages.count(job.kind()) > 0) continue;
     StageRun& stage = trial.stages[job.kind()];

@@ -66,6 +66,10 @@ std::string GroupLabel(const std::map<std::string, std::string>& params,
 
 // Reads a sweep's results and jobs and groups its trials.
 absl::StatusOr<SweepRun> LoadSweepRun(StudyReader& reader, const std::string& sweep);
+// Groups a sweep's trials from result rows already read (QueryResults' rows) and its jobs.
+absl::StatusOr<SweepRun> GroupSweepRun(const std::string& sweep,
+                                       const std::vector<v1::ResultRow>& rows,
+                                       const v1::ListJobsResponse& jobs);
 
 // A job's metric series `key` as (step, value) pairs in step order.
 absl::StatusOr<std::vector<std::pair<int64_t, double>>> LoadSeries(StudyReader& reader,

@@ -32,26 +32,30 @@ absl::StatusOr<v1::SweepStatus> Catalog::Status(const std::string& sweep_ref) {
     storage::JobStore jobs(db_);
     STITCHLAB_ASSIGN_OR_RETURN(const int64_t id, sweeps.Resolve(sweep_ref));
     v1::SweepStatus status;
-    STITCHLAB_ASSIGN_OR_RETURN(*status.mutable_sweep(), sweeps.Get(id));
-    STITCHLAB_ASSIGN_OR_RETURN(auto leased,
-                               sweeps.JobIdsInState(id, v1::JOB_STATE_LEASED, kMaxListed));
+    std::vector<storage::SweepStore::KindRunTimes> kinds;
+    STITCHLAB_ASSIGN_OR_RETURN(*status.mutable_sweep(), sweeps.Get(id, &kinds));
+    const v1::SweepCounts& counts = status.sweep().counts();
     double longest_eta = 0;
-    for (const std::string& job_id : leased) {
-      STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.GetRow(job_id));
-      longest_eta = std::max(longest_eta, job.progress().eta_seconds());
-      *status.add_active_jobs() = std::move(job);
+    if (counts.leased() > 0) {
+      STITCHLAB_ASSIGN_OR_RETURN(auto leased,
+                                 sweeps.JobIdsInState(id, v1::JOB_STATE_LEASED, kMaxListed));
+      for (const std::string& job_id : leased) {
+        STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.GetRow(job_id));
+        longest_eta = std::max(longest_eta, job.progress().eta_seconds());
+        *status.add_active_jobs() = std::move(job);
+      }
     }
-    STITCHLAB_ASSIGN_OR_RETURN(auto failed,
-                               sweeps.JobIdsInState(id, v1::JOB_STATE_FAILED, kMaxListed));
-    for (const std::string& job_id : failed) {
-      STITCHLAB_ASSIGN_OR_RETURN(*status.add_failed_jobs(), jobs.GetRow(job_id));
+    if (counts.failed() > 0) {
+      STITCHLAB_ASSIGN_OR_RETURN(auto failed,
+                                 sweeps.JobIdsInState(id, v1::JOB_STATE_FAILED, kMaxListed));
+      for (const std::string& job_id : failed) {
+        STITCHLAB_ASSIGN_OR_RETURN(*status.add_failed_jobs(), jobs.GetRow(job_id));
+      }
     }
     // ETA: the slowest running job's own estimate, plus the waiting jobs, each at the mean run
     // time of the finished jobs of its kind (a train job takes minutes where a sample job takes
     // seconds; of all finished jobs while none of its kind has finished), spread over the jobs
     // running now.
-    STITCHLAB_ASSIGN_OR_RETURN(std::vector<storage::SweepStore::KindRunTimes> kinds,
-                               sweeps.RunTimesByKind(id));
     double finished_ms = 0;
     int64_t finished = 0;
     for (const auto& kind : kinds) {
@@ -67,7 +71,7 @@ absl::StatusOr<v1::SweepStatus> Catalog::Status(const std::string& sweep_ref) {
       }
     }
     const double eta =
-        longest_eta + waiting_ms / 1000.0 / std::max(1, status.sweep().counts().leased());
+        longest_eta + waiting_ms / 1000.0 / std::max(1, counts.leased());
     status.set_eta_seconds(eta);
     return status;
   });
@@ -77,24 +81,26 @@ absl::StatusOr<v1::ListJobsResponse> Catalog::ListJobs(const v1::ListJobsRequest
   return db_->Read([&]() -> absl::StatusOr<v1::ListJobsResponse> {
     storage::JobStore jobs(db_);
     const int limit = request.limit() > 0 ? request.limit() : 1000;
-    std::vector<std::string> ids;
+    v1::ListJobsResponse response;
+    const auto keep = [&](v1::Job job) {
+      if (request.state() == v1::JOB_STATE_UNSPECIFIED || job.state() == request.state()) {
+        *response.add_jobs() = std::move(job);
+      }
+    };
     if (!request.sweep().ref().empty()) {
-      storage::SweepStore sweeps(db_);
-      STITCHLAB_ASSIGN_OR_RETURN(const int64_t sweep_id, sweeps.Resolve(request.sweep().ref()));
-      STITCHLAB_ASSIGN_OR_RETURN(ids, sweeps.JobIds(sweep_id));
+      STITCHLAB_ASSIGN_OR_RETURN(const int64_t sweep_id,
+                                 storage::SweepStore(db_).Resolve(request.sweep().ref()));
+      STITCHLAB_ASSIGN_OR_RETURN(std::vector<v1::Job> of_sweep, jobs.OfSweep(sweep_id));
+      for (v1::Job& job : of_sweep) keep(std::move(job));
     } else {
       for (int s = v1::JOB_STATE_PENDING; s <= v1::JOB_STATE_CANCELLED; ++s) {
         if (request.state() != v1::JOB_STATE_UNSPECIFIED && request.state() != s) continue;
-        STITCHLAB_ASSIGN_OR_RETURN(auto some, jobs.WithState(static_cast<v1::JobState>(s), limit));
-        ids.insert(ids.end(), some.begin(), some.end());
+        STITCHLAB_ASSIGN_OR_RETURN(auto ids, jobs.WithState(static_cast<v1::JobState>(s), limit));
+        for (const std::string& id : ids) {
+          STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(id));
+          keep(std::move(job));
+        }
       }
-    }
-    v1::ListJobsResponse response;
-    for (const std::string& id : ids) {
-      if (response.jobs_size() >= limit) break;
-      STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(id));
-      if (request.state() != v1::JOB_STATE_UNSPECIFIED && job.state() != request.state()) continue;
-      *response.add_jobs() = std::move(job);
     }
     std::sort(response.mutable_jobs()->begin(), response.mutable_jobs()->end(),
               [](const v1::Job& a, const v1::Job& b) {
@@ -102,6 +108,9 @@ absl::StatusOr<v1::ListJobsResponse> Catalog::ListJobs(const v1::ListJobsRequest
                            ? a.created_unix_ms() < b.created_unix_ms()
                            : a.id() < b.id();
               });
+    if (response.jobs_size() > limit) {
+      response.mutable_jobs()->DeleteSubrange(limit, response.jobs_size() - limit);
+    }
     return response;
   });
 }

@@ -155,10 +155,6 @@ bool CsrfOk(const httplib::Request& request, httplib::Response& response,
   return false;
 }
 
-std::string Finished(const v1::SweepCounts& c) {
-  return absl::StrCat(c.succeeded(), "/", c.failed(), "/", c.cancelled());
-}
-
 }  // namespace
 
 Dashboard::Dashboard(const DashboardOptions& options, Catalog* catalog, Scheduler* scheduler,
@@ -171,8 +167,7 @@ Dashboard::Dashboard(const DashboardOptions& options, Catalog* catalog, Schedule
       clock_(clock),
       sessions_(clock, options.session_ms),
       reader_(catalog, db),
-      reports_(&reader_),
-      cache_(catalog, scheduler) {}
+      cache_(catalog, scheduler, &reader_) {}
 
 absl::StatusOr<std::unique_ptr<Dashboard>> Dashboard::Start(const DashboardOptions& options,
                                                             Catalog* catalog, Scheduler* scheduler,
@@ -292,29 +287,31 @@ void Dashboard::Route() {
     absl::StatusOr<std::shared_ptr<const DashboardCache::Sweep>> sweep =
         cache_.GetSweep(request.matches[1]);
     if (!sweep.ok()) return Fail(response, sweep.status(), &*session);
-    const v1::SweepStatus* status = &(*sweep)->status;
     ResultQuery query;
     query.filter = request.get_param_value("filter");
     query.sort = request.get_param_value("sort");
     query.descending = request.get_param_value("desc") == "1";
     if (!absl::SimpleAtoi(request.get_param_value("page"), &query.page)) query.page = 1;
-    auto entry = reports_.Get(status->sweep().id(), status->sweep().name(),
-                              Finished(status->sweep().counts()));
-    const std::string groups =
-        entry.ok()
-            ? GroupsSection(**entry)
-            : absl::StrCat("<p class=\"error\">", html::Escape(entry.status().message()), "</p>");
-    if (!query.sort.empty() && !HasColumn((*sweep)->rows, query.sort)) query.sort.clear();
-    const auto order = DashboardCache::Order(**sweep, query.sort, query.descending);
+    const DashboardCache::Results* results = (*sweep)->results.get();
+    if (results == nullptr) {
+      Answer(response, SweepPage(context(*session), **sweep, {}, query, ""), &*session);
+      return;
+    }
+    const std::string groups = results->report.ok()
+                                   ? GroupsSection(**results->report)
+                                   : absl::StrCat("<p class=\"error\">",
+                                                  html::Escape(results->report.status().message()),
+                                                  "</p>");
+    if (!query.sort.empty() && !HasColumn(results->rows, query.sort)) query.sort.clear();
+    const auto order = DashboardCache::Order(*results, query.sort, query.descending);
     Answer(response, SweepPage(context(*session), **sweep, *order, query, groups), &*session);
   });
-  // A sweep's report for the state of its finished jobs (computed once per state).
+  // A sweep's report as its latest results have it.
   auto report_of = [this](const std::string& sweep_ref)
-      -> absl::StatusOr<std::shared_ptr<const SweepReports::Entry>> {
-    auto sweep = cache_.GetSweep(sweep_ref);
+      -> absl::StatusOr<std::shared_ptr<const SweepReport>> {
+    auto sweep = cache_.GetSweep(sweep_ref, /*wait=*/true);
     if (!sweep.ok()) return sweep.status();
-    const v1::Sweep& s = (*sweep)->status.sweep();
-    return reports_.Get(s.id(), s.name(), Finished(s.counts()));
+    return (*sweep)->results->report;
   };
   http.Get(R"(/sweeps/(\d+)/figures/([a-z0-9-]+\.png))",
            [=](const httplib::Request& request, httplib::Response& response) {
@@ -438,10 +435,10 @@ void Dashboard::Route() {
            [=](const httplib::Request& request, httplib::Response& response) {
              const std::string sweep = request.matches[1];
              Stream(request, response, [this, sweep]() -> absl::StatusOr<std::string> {
-               // Counts only: the rows a cached sweep also holds cost more than the stream needs.
-               absl::StatusOr<v1::SweepStatus> status = catalog_->Status(sweep);
-               if (!status.ok()) return status.status();
-               return SweepEvent(*status);
+               // The cached status: one aggregate per change however many streams are open.
+               auto cached = cache_.GetSweep(sweep);
+               if (!cached.ok()) return cached.status();
+               return SweepEvent((*cached)->status);
              });
            });
   http.Get(R"(/events/jobs/([0-9a-f]+))",

@@ -68,7 +68,6 @@ class Dashboard {
   const Clock* clock_;
   DashboardSessions sessions_;
   CatalogStudyReader reader_;
-  SweepReports reports_;
   DashboardCache cache_;
   std::atomic<bool> stopping_{false};
   std::atomic<int> streams_{0};  // open event streams

@@ -95,6 +95,8 @@ for (const root of document.querySelectorAll('[data-events]')) {
     }
   };
 }
+// A sweep page shown before its results were first read reloads itself until they are there.
+if (document.getElementById('computing')) setTimeout(() => location.reload(), 1000);
 )js";
 
 }  // namespace stitchlab::server

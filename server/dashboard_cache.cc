@@ -1,34 +1,123 @@
 #include "server/dashboard_cache.h"
 
+#include <limits>
+
 #include "absl/strings/str_cat.h"
 #include "results/result_filter.h"
 
 namespace stitchlab::server {
 
+std::string FinishedCounts(const v1::SweepCounts& c) {
+  return absl::StrCat(c.succeeded(), "/", c.failed(), "/", c.cancelled());
+}
+
+DashboardCache::DashboardCache(Catalog* catalog, Scheduler* scheduler, report::StudyReader* reader)
+    : catalog_(catalog), scheduler_(scheduler), reader_(reader) {
+  refresher_ = std::thread([this] { RefreshLoop(); });
+}
+
+DashboardCache::~DashboardCache() {
+  {
+    absl::MutexLock lock(&mu_);
+    stopping_ = true;
+  }
+  refresher_.join();
+}
+
 absl::StatusOr<std::shared_ptr<const DashboardCache::Sweep>> DashboardCache::GetSweep(
-    const std::string& sweep_ref) {
+    const std::string& sweep_ref, bool wait) {
   // Read the version first: a change after it is caught by the next request.
   const uint64_t version = scheduler_->ChangeVersion();
   {
     absl::MutexLock lock(&mu_);
     auto it = sweeps_.find(sweep_ref);
-    if (it != sweeps_.end() && it->second.first == version) return it->second.second;
+    if (it != sweeps_.end() && it->second.first == version &&
+        (it->second.second->results != nullptr || !wait)) {
+      return it->second.second;
+    }
   }
   auto sweep = std::make_shared<Sweep>();
   absl::StatusOr<v1::SweepStatus> status = catalog_->Status(sweep_ref);
   if (!status.ok()) return status.status();
   sweep->status = *std::move(status);
-  absl::StatusOr<v1::QueryResultsResponse> results =
-      catalog_->Results(absl::StrCat(sweep->status.sweep().id()));
-  if (!results.ok()) return results.status();
-  sweep->rows.assign(std::make_move_iterator(results->mutable_rows()->begin()),
-                     std::make_move_iterator(results->mutable_rows()->end()));
+  const v1::Sweep& s = sweep->status.sweep();
+  const std::string finished = FinishedCounts(s.counts());
+  {
+    absl::MutexLock lock(&mu_);
+    auto it = results_.find(s.id());
+    if (it != results_.end()) sweep->results = it->second;
+  }
+  if (sweep->results == nullptr && wait) {
+    absl::StatusOr<std::shared_ptr<const Results>> results =
+        ComputeResults(s.id(), s.name(), finished);
+    if (!results.ok()) return results.status();
+    sweep->results = *results;
+    absl::MutexLock lock(&mu_);
+    results_.emplace(s.id(), *results);  // a refresh may have published newer ones meanwhile
+  } else if (sweep->results == nullptr || sweep->results->finished != finished) {
+    sweep->stale = sweep->results != nullptr;
+    absl::MutexLock lock(&mu_);
+    QueueRefresh(s.id());
+  }
   absl::MutexLock lock(&mu_);
   for (auto it = sweeps_.begin(); it != sweeps_.end();) {
     it = it->second.first != version ? sweeps_.erase(it) : std::next(it);
   }
   sweeps_[sweep_ref] = {version, sweep};
   return sweep;
+}
+
+absl::StatusOr<std::shared_ptr<const DashboardCache::Results>> DashboardCache::ComputeResults(
+    int64_t sweep_id, const std::string& name, const std::string& finished) {
+  const std::string ref = absl::StrCat(sweep_id);
+  absl::StatusOr<v1::QueryResultsResponse> queried = catalog_->Results(ref);
+  if (!queried.ok()) return queried.status();
+  v1::ListJobsRequest request;
+  request.mutable_sweep()->set_ref(ref);
+  request.set_limit(std::numeric_limits<int32_t>::max());
+  absl::StatusOr<v1::ListJobsResponse> jobs = catalog_->ListJobs(request);
+  if (!jobs.ok()) return jobs.status();
+  auto results = std::make_shared<Results>();
+  results->finished = finished;
+  results->rows.assign(std::make_move_iterator(queried->mutable_rows()->begin()),
+                       std::make_move_iterator(queried->mutable_rows()->end()));
+  results->report = ComputeSweepReport(*reader_, sweep_id, name, results->rows, *jobs);
+  return std::shared_ptr<const Results>(std::move(results));
+}
+
+void DashboardCache::QueueRefresh(int64_t sweep_id) {
+  if (refreshing_.insert(sweep_id).second) refresh_queue_.push_back(sweep_id);
+}
+
+void DashboardCache::RefreshLoop() {
+  for (;;) {
+    int64_t sweep_id;
+    {
+      absl::MutexLock lock(&mu_);
+      mu_.Await(absl::Condition(
+          +[](DashboardCache* c) ABSL_EXCLUSIVE_LOCKS_REQUIRED(c->mu_) {
+            return c->stopping_ || !c->refresh_queue_.empty();
+          },
+          this));
+      if (stopping_) return;
+      sweep_id = refresh_queue_.front();
+      refresh_queue_.pop_front();
+    }
+    // The counts are read before the rows, so rows newer than them only cause one more refresh.
+    absl::StatusOr<std::shared_ptr<const Results>> results;
+    absl::StatusOr<v1::SweepStatus> status = catalog_->Status(absl::StrCat(sweep_id));
+    if (status.ok()) {
+      results = ComputeResults(sweep_id, status->sweep().name(),
+                               FinishedCounts(status->sweep().counts()));
+    }
+    absl::MutexLock lock(&mu_);
+    refreshing_.erase(sweep_id);
+    if (!status.ok() || !results.ok()) continue;  // the next stale view asks again
+    results_[sweep_id] = *results;
+    for (auto it = sweeps_.begin(); it != sweeps_.end();) {
+      it = it->second.second->status.sweep().id() == sweep_id ? sweeps_.erase(it) : std::next(it);
+    }
+  }
 }
 
 absl::StatusOr<std::shared_ptr<const DashboardCache::SweepList>> DashboardCache::GetSweeps() {
@@ -56,14 +145,14 @@ absl::StatusOr<std::shared_ptr<const DashboardCache::SweepList>> DashboardCache:
   return list;
 }
 
-std::shared_ptr<const std::vector<int>> DashboardCache::Order(const Sweep& sweep,
+std::shared_ptr<const std::vector<int>> DashboardCache::Order(const Results& results,
                                                               const std::string& key,
                                                               bool descending) {
-  absl::MutexLock lock(&sweep.orders_mu);
-  auto& order = sweep.orders[{key, descending}];
+  absl::MutexLock lock(&results.orders_mu);
+  auto& order = results.orders[{key, descending}];
   if (order == nullptr) {
     order = std::make_shared<const std::vector<int>>(
-        RowOrder(sweep.rows, (descending ? "-" : "") + key));
+        RowOrder(results.rows, (descending ? "-" : "") + key));
   }
   return order;
 }

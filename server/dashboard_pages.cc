@@ -160,7 +160,8 @@ absl::StatusOr<std::string> SweepPage(const PageContext& context,
   rows.reserve(order.size());
   const bool all = query.filter.empty();
   for (int i : order) {
-    if (all || filter->Matches(sweep.rows[i])) rows.push_back(&sweep.rows[i]);
+    const v1::ResultRow& row = sweep.results->rows[i];
+    if (all || filter->Matches(row)) rows.push_back(&row);
   }
   const v1::SweepStatus* status = &sweep.status;
   const v1::Sweep& s = status->sweep();
@@ -176,6 +177,19 @@ absl::StatusOr<std::string> SweepPage(const PageContext& context,
       "</span> running, <span data-field=\"waiting\">", s.counts().ready() + s.counts().pending(),
       "</span> waiting; ETA <span data-field=\"eta\">", html::Duration(status->eta_seconds()),
       "</span></div>");
+  if (sweep.results == nullptr) {
+    absl::StrAppend(&body,
+                    "<p class=\"muted\" id=\"computing\">Reading this sweep's results and "
+                    "drawing its figures; the page reloads when they are ready.</p>");
+    return html::Page(s.name(), "sweeps", body, context.session);
+  }
+  if (sweep.stale) {
+    absl::StrAppend(&body,
+                    "<p class=\"muted\" id=\"stale\">The results and figures below are of an "
+                    "earlier state (succeeded/failed/cancelled ",
+                    Escape(sweep.results->finished),
+                    "); newer ones are being computed: reload in a moment.</p>");
+  }
   absl::StrAppend(&body, groups_html, "<h2>Results</h2>", ResultTable(id, rows, query));
   return html::Page(s.name(), "sweeps", body, context.session);
 }

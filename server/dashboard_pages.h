@@ -33,8 +33,8 @@ struct ResultQuery {
 
 std::string LoginPage(const std::string& error);
 std::string SweepsPage(const PageContext& context, const DashboardCache::SweepList& list);
-// `order` lists `sweep.rows` in the query's sort order; `groups_html` is the per-configuration
-// summary and figures (server/dashboard_report.h).
+// `order` lists `sweep.results->rows` in the query's sort order (empty while they are null);
+// `groups_html` is the per-configuration summary and figures (server/dashboard_report.h).
 absl::StatusOr<std::string> SweepPage(const PageContext& context,
                                       const DashboardCache::Sweep& sweep,
                                       const std::vector<int>& order, const ResultQuery& query,

@@ -1,5 +1,7 @@
 #include "server/dashboard_reader.h"
 
+#include <limits>
+
 #include "storage/blob_store.h"
 
 namespace stitchlab::server {
@@ -10,6 +12,13 @@ absl::StatusOr<v1::QueryResultsResponse> CatalogStudyReader::Results(const std::
 
 absl::StatusOr<v1::DescribeJobResponse> CatalogStudyReader::Describe(const std::string& job_id) {
   return catalog_->Describe(job_id);
+}
+
+absl::StatusOr<v1::ListJobsResponse> CatalogStudyReader::Jobs(const std::string& sweep_ref) {
+  v1::ListJobsRequest request;
+  request.mutable_sweep()->set_ref(sweep_ref);
+  request.set_limit(std::numeric_limits<int32_t>::max());
+  return catalog_->ListJobs(request);
 }
 
 absl::StatusOr<v1::GetMetricsResponse> CatalogStudyReader::Metrics(const std::string& job_id,

@@ -11,54 +11,39 @@ namespace stitchlab::server {
 
 using html::Escape;
 
-absl::StatusOr<std::shared_ptr<const SweepReports::Entry>> SweepReports::Get(
-    int64_t sweep_id, const std::string& name, const std::string& finished) {
-  {
-    absl::MutexLock lock(&mu_);
-    auto it = cache_.find(sweep_id);
-    if (it != cache_.end() && it->second.first == finished) return it->second.second;
-  }
-  // Computed outside the lock: two requests may both compute; the later one is kept.
-  absl::StatusOr<std::shared_ptr<const Entry>> entry = Compute(sweep_id, name);
-  if (!entry.ok()) return entry.status();
-  absl::MutexLock lock(&mu_);
-  cache_[sweep_id] = {finished, *entry};
-  return *entry;
-}
-
-absl::StatusOr<std::shared_ptr<const SweepReports::Entry>> SweepReports::Compute(
-    int64_t sweep_id, const std::string& name) {
-  auto entry = std::make_shared<Entry>();
+absl::StatusOr<std::shared_ptr<const SweepReport>> ComputeSweepReport(
+    report::StudyReader& reader, int64_t sweep_id, const std::string& name,
+    const std::vector<v1::ResultRow>& rows, const v1::ListJobsResponse& jobs) {
+  auto entry = std::make_shared<SweepReport>();
   entry->sweep_id = sweep_id;
-  absl::StatusOr<report::SweepRun> run = report::LoadSweepRun(*reader_, absl::StrCat(sweep_id));
+  absl::StatusOr<report::SweepRun> run = report::GroupSweepRun(name, rows, jobs);
   if (!run.ok()) return run.status();
   entry->run = *std::move(run);
-  entry->run.name = name;
   auto keep = [&](absl::StatusOr<std::optional<report::Figure>> figure) {
     if (figure.ok() && figure->has_value()) entry->figures.push_back(**std::move(figure));
   };
   keep(report::OutcomeBars(entry->run));
-  keep(report::MemorizationCurves(*reader_, entry->run));
-  keep(report::LossCurves(*reader_, entry->run));
+  keep(report::MemorizationCurves(reader, entry->run));
+  keep(report::LossCurves(reader, entry->run));
   absl::StatusOr<std::vector<report::Figure>> scaling = report::DataScaling(entry->run);
   if (scaling.ok()) {
     for (report::Figure& f : *scaling) entry->figures.push_back(std::move(f));
   }
   for (size_t i = 0; i < entry->run.groups.size(); ++i) {
     const int index = static_cast<int>(i);
-    for (auto figure : {report::Rollouts(*reader_, entry->run.groups[i], index),
-                        report::ReceptiveField(*reader_, entry->run.groups[i], index)}) {
+    for (auto figure : {report::Rollouts(reader, entry->run.groups[i], index),
+                        report::ReceptiveField(reader, entry->run.groups[i], index)}) {
       if (!figure.ok() || !figure->has_value()) continue;
       // "rollouts-3.png" → "3/rollouts.png"
-      const std::string name = (*figure)->name;
-      const std::string kind = name.substr(0, name.rfind('-'));
+      const std::string& figure_name = (*figure)->name;
+      const std::string kind = figure_name.substr(0, figure_name.rfind('-'));
       entry->group_figures[absl::StrCat(i, "/", kind, ".png")] = std::move((*figure)->png);
     }
   }
-  return entry;
+  return std::shared_ptr<const SweepReport>(std::move(entry));
 }
 
-std::string GroupsSection(const SweepReports::Entry& entry) {
+std::string GroupsSection(const SweepReport& entry) {
   const std::string id = absl::StrCat(entry.sweep_id);
   std::vector<std::string> headers = {"compare"};
   for (const std::string& h : report::SummaryHeaders()) headers.push_back(Escape(h));
@@ -87,7 +72,7 @@ std::string GroupsSection(const SweepReports::Entry& entry) {
   return out;
 }
 
-absl::StatusOr<std::string> ComparePage(const SweepReports::Entry& entry,
+absl::StatusOr<std::string> ComparePage(const SweepReport& entry,
                                         const std::vector<int>& groups,
                                         const DashboardSession& session) {
   if (groups.size() < 2) {

@@ -1,5 +1,7 @@
 #include "storage/job_store.h"
 
+#include <functional>
+
 #include "absl/strings/str_cat.h"
 #include "common/status_macros.h"
 
@@ -57,38 +59,96 @@ absl::StatusOr<v1::Job> JobStore::GetRow(const std::string& id) {
   return *std::move(job);
 }
 
-absl::StatusOr<std::optional<v1::Job>> JobStore::FindRow(const std::string& id) {
-  v1::Job job;
-  {
-    Statement row = db_->Prepare(
-        "SELECT kind, spec, state, priority, attempt, max_attempts, not_before_ms, worker_id, "
-        "lease_token, lease_expires_ms, error, progress, created_ms, updated_ms, started_ms "
-        "FROM jobs WHERE id=?");
-    row.Bind(1, id);
-    STITCHLAB_ASSIGN_OR_RETURN(bool found, row.Step());
-    if (!found) return std::nullopt;
-    job.set_id(id);
-    job.set_kind(static_cast<v1::JobKind>(row.Int(0)));
-    if (!job.mutable_spec()->ParseFromString(row.Blob(1))) {
-      return absl::DataLossError(absl::StrCat("job ", id, ": stored spec does not parse"));
-    }
-    job.set_state(static_cast<v1::JobState>(row.Int(2)));
-    job.set_priority(static_cast<int32_t>(row.Int(3)));
-    job.set_attempt(static_cast<int32_t>(row.Int(4)));
-    job.set_max_attempts(static_cast<int32_t>(row.Int(5)));
-    job.set_not_before_unix_ms(row.Int(6));
-    if (job.state() == v1::JOB_STATE_LEASED || row.Int(8) != 0) {
-      job.mutable_lease()->set_worker_id(row.Text(7));
-      job.mutable_lease()->set_token(static_cast<uint64_t>(row.Int(8)));
-      job.mutable_lease()->set_expires_unix_ms(row.Int(9));
-    }
-    job.set_error(row.Text(10));
-    job.mutable_progress()->ParseFromString(row.Blob(11));
-    job.set_created_unix_ms(row.Int(12));
-    job.set_updated_unix_ms(row.Int(13));
-    job.set_started_unix_ms(row.Int(14));
+namespace {
+
+// The jobs table's columns that ParseRow reads, in its order.
+constexpr char kRowColumns[] =
+    "kind, spec, state, priority, attempt, max_attempts, not_before_ms, worker_id, lease_token, "
+    "lease_expires_ms, error, progress, created_ms, updated_ms, started_ms";
+
+// The ids of one sweep's jobs, as a subquery on its one parameter.
+constexpr char kJobsOfSweep[] =
+    "SELECT tj.job_id FROM trial_jobs tj JOIN trials t ON t.id = tj.trial_id WHERE t.sweep_id=?";
+
+}  // namespace
+
+absl::Status JobStore::ParseRow(Statement& row, int first, v1::Job& job) {
+  const auto column = [first](int i) { return first + i; };
+  job.set_kind(static_cast<v1::JobKind>(row.Int(column(0))));
+  if (!job.mutable_spec()->ParseFromString(row.Blob(column(1)))) {
+    return absl::DataLossError(absl::StrCat("job ", job.id(), ": stored spec does not parse"));
   }
+  job.set_state(static_cast<v1::JobState>(row.Int(column(2))));
+  job.set_priority(static_cast<int32_t>(row.Int(column(3))));
+  job.set_attempt(static_cast<int32_t>(row.Int(column(4))));
+  job.set_max_attempts(static_cast<int32_t>(row.Int(column(5))));
+  job.set_not_before_unix_ms(row.Int(column(6)));
+  if (job.state() == v1::JOB_STATE_LEASED || row.Int(column(8)) != 0) {
+    job.mutable_lease()->set_worker_id(row.Text(column(7)));
+    job.mutable_lease()->set_token(static_cast<uint64_t>(row.Int(column(8))));
+    job.mutable_lease()->set_expires_unix_ms(row.Int(column(9)));
+  }
+  job.set_error(row.Text(column(10)));
+  job.mutable_progress()->ParseFromString(row.Blob(column(11)));
+  job.set_created_unix_ms(row.Int(column(12)));
+  job.set_updated_unix_ms(row.Int(column(13)));
+  job.set_started_unix_ms(row.Int(column(14)));
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::optional<v1::Job>> JobStore::FindRow(const std::string& id) {
+  Statement row = db_->Prepare(absl::StrCat("SELECT ", kRowColumns, " FROM jobs WHERE id=?"));
+  row.Bind(1, id);
+  STITCHLAB_ASSIGN_OR_RETURN(bool found, row.Step());
+  if (!found) return std::nullopt;
+  v1::Job job;
+  job.set_id(id);
+  STITCHLAB_RETURN_IF_ERROR(ParseRow(row, 0, job));
   return job;
+}
+
+absl::StatusOr<std::vector<v1::Job>> JobStore::OfSweep(int64_t sweep_id) {
+  std::vector<v1::Job> jobs;
+  std::map<std::string, size_t> index;
+  {
+    Statement rows = db_->Prepare(absl::StrCat("SELECT id, ", kRowColumns, " FROM jobs WHERE id IN (",
+                                               kJobsOfSweep, ") ORDER BY id"));
+    rows.Bind(1, sweep_id);
+    for (;;) {
+      STITCHLAB_ASSIGN_OR_RETURN(bool more, rows.Step());
+      if (!more) break;
+      v1::Job& job = jobs.emplace_back();
+      job.set_id(rows.Text(0));
+      STITCHLAB_RETURN_IF_ERROR(ParseRow(rows, 1, job));
+      index.emplace(job.id(), jobs.size() - 1);
+    }
+  }
+  // Each of the three side tables in one pass over the sweep's rows, ordered as Find() orders.
+  const auto each = [&](const std::string& sql,
+                        const std::function<void(Statement&, v1::Job&)>& add) -> absl::Status {
+    Statement query = db_->Prepare(sql);
+    query.Bind(1, sweep_id);
+    for (;;) {
+      STITCHLAB_ASSIGN_OR_RETURN(bool more, query.Step());
+      if (!more) return absl::OkStatus();
+      auto it = index.find(query.Text(0));
+      if (it != index.end()) add(query, jobs[it->second]);
+    }
+  };
+  STITCHLAB_RETURN_IF_ERROR(each(
+      absl::StrCat("SELECT job_id, parent_id FROM job_deps WHERE job_id IN (", kJobsOfSweep,
+                   ") ORDER BY job_id, parent_id"),
+      [](Statement& q, v1::Job& job) { job.add_parent_ids(q.Text(1)); }));
+  STITCHLAB_RETURN_IF_ERROR(each(
+      absl::StrCat("SELECT job_id, name, digest FROM job_outputs WHERE job_id IN (", kJobsOfSweep,
+                   ")"),
+      [](Statement& q, v1::Job& job) { (*job.mutable_outputs())[q.Text(1)] = q.Text(2); }));
+  // Ascending steps: the last one seen is the newest.
+  STITCHLAB_RETURN_IF_ERROR(each(
+      absl::StrCat("SELECT job_id, digest FROM job_checkpoints WHERE job_id IN (", kJobsOfSweep,
+                   ") ORDER BY job_id, step"),
+      [](Statement& q, v1::Job& job) { job.set_latest_checkpoint(q.Text(1)); }));
+  return jobs;
 }
 
 absl::StatusOr<std::optional<v1::Job>> JobStore::Find(const std::string& id) {

@@ -25,6 +25,9 @@ class JobStore {
   // lease and change state (Update writes only row fields), at a quarter of the queries.
   absl::StatusOr<v1::Job> GetRow(const std::string& id);
   absl::StatusOr<v1::Job> Get(const std::string& id);
+  // Every job of a sweep, as Get() returns each, ordered by id: one query per table instead of
+  // four per job, which is what a sweep-wide page needs at 100,000 jobs.
+  absl::StatusOr<std::vector<v1::Job>> OfSweep(int64_t sweep_id);
   // The full id of the one job whose id starts with `prefix`.
   absl::StatusOr<std::string> Resolve(const std::string& prefix);
 
@@ -49,6 +52,8 @@ class JobStore {
 
  private:
   absl::StatusOr<std::optional<v1::Job>> FindRow(const std::string& id);
+  // Fills `job` from a row whose columns start at `first`, in kRowColumns' order.
+  static absl::Status ParseRow(Statement& row, int first, v1::Job& job);
 
   Database* db_;
 };

@@ -1,5 +1,7 @@
 #include "storage/sweep_store.h"
 
+#include <map>
+
 #include <cctype>
 
 #include "absl/strings/numbers.h"
@@ -57,7 +59,7 @@ absl::StatusOr<int64_t> SweepStore::Resolve(const std::string& ref) {
   return query.Int(0);
 }
 
-absl::StatusOr<v1::Sweep> SweepStore::Get(int64_t sweep_id) {
+absl::StatusOr<v1::Sweep> SweepStore::Get(int64_t sweep_id, std::vector<KindRunTimes>* run_times) {
   v1::Sweep sweep;
   {
     Statement query = db_->Prepare("SELECT name, created_ms, cancelled FROM sweeps WHERE id=?");
@@ -69,40 +71,57 @@ absl::StatusOr<v1::Sweep> SweepStore::Get(int64_t sweep_id) {
     sweep.set_created_unix_ms(query.Int(1));
     sweep.set_cancelled(query.Int(2) != 0);
   }
-  Statement counts = db_->Prepare(
-      "SELECT j.state, COUNT(*) FROM jobs j WHERE j.id IN (SELECT tj.job_id FROM trial_jobs tj "
-      "JOIN trials t ON t.id = tj.trial_id WHERE t.sweep_id=?) GROUP BY j.state");
-  counts.Bind(1, sweep_id);
+  // By state and kind: the counts and the run times in one pass (the IN set of a large sweep's
+  // job ids is most of what an aggregate over it costs).
+  Statement groups = db_->Prepare(
+      "SELECT state, kind, COUNT(*), SUM(started_ms > 0), "
+      "COALESCE(AVG(CASE WHEN started_ms > 0 THEN updated_ms - started_ms END), 0) FROM jobs "
+      "WHERE id IN (SELECT tj.job_id FROM trial_jobs tj JOIN trials t ON t.id = tj.trial_id "
+      "WHERE t.sweep_id=?) GROUP BY state, kind");
+  groups.Bind(1, sweep_id);
   v1::SweepCounts* c = sweep.mutable_counts();
+  std::map<int, KindRunTimes> kinds;
   for (;;) {
-    STITCHLAB_ASSIGN_OR_RETURN(bool more, counts.Step());
+    STITCHLAB_ASSIGN_OR_RETURN(bool more, groups.Step());
     if (!more) break;
-    const int n = static_cast<int>(counts.Int(1));
+    const auto state = static_cast<v1::JobState>(groups.Int(0));
+    const int kind = static_cast<int>(groups.Int(1));
+    const int n = static_cast<int>(groups.Int(2));
+    KindRunTimes& times = kinds[kind];
+    times.kind = kind;
     c->set_total(c->total() + n);
-    switch (static_cast<v1::JobState>(counts.Int(0))) {
+    switch (state) {
       case v1::JOB_STATE_PENDING:
-        c->set_pending(n);
+        c->set_pending(c->pending() + n);
+        times.waiting += n;
         break;
       case v1::JOB_STATE_READY:
-        c->set_ready(n);
+        c->set_ready(c->ready() + n);
+        times.waiting += n;
         break;
       case v1::JOB_STATE_LEASED:
-        c->set_leased(n);
+        c->set_leased(c->leased() + n);
         break;
       case v1::JOB_STATE_SUCCEEDED:
-        c->set_succeeded(n);
+        c->set_succeeded(c->succeeded() + n);
+        times.succeeded = groups.Int(3);
+        times.mean_ms = groups.Real(4);
         break;
       case v1::JOB_STATE_FAILED:
-        c->set_failed(n);
+        c->set_failed(c->failed() + n);
         break;
       case v1::JOB_STATE_CANCELLED:
-        c->set_cancelled(n);
+        c->set_cancelled(c->cancelled() + n);
         break;
       default:
         break;
     }
   }
   sweep.set_done(c->pending() + c->ready() + c->leased() == 0);
+  if (run_times != nullptr) {
+    run_times->clear();
+    for (const auto& [kind, times] : kinds) run_times->push_back(times);
+  }
   return sweep;
 }
 
@@ -161,32 +180,25 @@ absl::StatusOr<std::vector<std::string>> SweepStore::JobIds(int64_t sweep_id) {
 
 absl::StatusOr<std::vector<std::string>> SweepStore::JobIdsInState(int64_t sweep_id,
                                                                    v1::JobState state, int limit) {
-  Statement query = db_->Prepare(
-      "SELECT id FROM jobs WHERE state=? AND id IN (SELECT tj.job_id FROM trial_jobs tj JOIN "
-      "trials t ON t.id = tj.trial_id WHERE t.sweep_id=?) ORDER BY created_ms, id LIMIT ?");
-  query.Bind(1, int64_t{state}).Bind(2, sweep_id).Bind(3, int64_t{limit});
-  return query.TextColumn();
-}
-
-absl::StatusOr<std::vector<SweepStore::KindRunTimes>> SweepStore::RunTimesByKind(int64_t sweep_id) {
-  Statement query = db_->Prepare(
-      "SELECT kind, SUM(state IN (?, ?)), SUM(state = ? AND started_ms > 0), "
-      "COALESCE(AVG(CASE WHEN state = ? AND started_ms > 0 THEN updated_ms - started_ms END), 0) "
-      "FROM jobs WHERE id IN (SELECT tj.job_id FROM trial_jobs tj JOIN trials t ON "
-      "t.id = tj.trial_id WHERE t.sweep_id=?) GROUP BY kind ORDER BY kind");
-  query.Bind(1, int64_t{v1::JOB_STATE_PENDING})
-      .Bind(2, int64_t{v1::JOB_STATE_READY})
-      .Bind(3, int64_t{v1::JOB_STATE_SUCCEEDED})
-      .Bind(4, int64_t{v1::JOB_STATE_SUCCEEDED})
-      .Bind(5, sweep_id);
-  std::vector<KindRunTimes> kinds;
-  while (true) {
-    STITCHLAB_ASSIGN_OR_RETURN(bool row, query.Step());
-    if (!row) break;
-    kinds.push_back(
-        KindRunTimes{static_cast<int>(query.Int(0)), query.Int(1), query.Int(2), query.Real(3)});
+  constexpr char kOfSweep[] =
+      "EXISTS (SELECT 1 FROM trial_jobs tj JOIN trials t ON t.id = tj.trial_id WHERE "
+      "tj.job_id = j.id AND t.sweep_id=?)";
+  // The literal state lets SQLite use the partial index jobs_leased (schema.cc).
+  Statement query =
+      state == v1::JOB_STATE_LEASED
+          ? db_->Prepare(absl::StrCat("SELECT j.id FROM jobs j WHERE j.state = ",
+                                      int{v1::JOB_STATE_LEASED}, " AND ", kOfSweep,
+                                      " ORDER BY j.created_ms, j.id LIMIT ?"))
+          : db_->Prepare(
+                "SELECT id FROM jobs WHERE state=? AND id IN (SELECT tj.job_id FROM trial_jobs tj "
+                "JOIN trials t ON t.id = tj.trial_id WHERE t.sweep_id=?) ORDER BY created_ms, id "
+                "LIMIT ?");
+  if (state == v1::JOB_STATE_LEASED) {
+    query.Bind(1, sweep_id).Bind(2, int64_t{limit});
+  } else {
+    query.Bind(1, int64_t{state}).Bind(2, sweep_id).Bind(3, int64_t{limit});
   }
-  return kinds;
+  return query.TextColumn();
 }
 
 absl::StatusOr<bool> SweepStore::UsedElsewhere(const std::string& job_id, int64_t sweep_id) {

@@ -23,15 +23,7 @@ class SweepStore {
 
   // `ref` is a numeric id or a name (the newest sweep of that name).
   absl::StatusOr<int64_t> Resolve(const std::string& ref);
-  // The sweep with its job counts by state.
-  absl::StatusOr<v1::Sweep> Get(int64_t sweep_id);
-  absl::StatusOr<std::vector<int64_t>> Newest(int limit);
-  absl::StatusOr<std::vector<v1::Trial>> Trials(int64_t sweep_id);
-  absl::StatusOr<std::vector<std::string>> JobIds(int64_t sweep_id);
-  // Ids of the sweep's jobs in `state`, oldest first, at most `limit`.
-  absl::StatusOr<std::vector<std::string>> JobIdsInState(int64_t sweep_id, v1::JobState state,
-                                                         int limit);
-  // For each job kind among the sweep's jobs (ascending): how many wait (pending or ready), how
+  // For each job kind among a sweep's jobs (ascending): how many wait (pending or ready), how
   // many succeeded, and the mean run time (lease to success) of those.
   struct KindRunTimes {
     int kind = 0;
@@ -39,7 +31,16 @@ class SweepStore {
     int64_t succeeded = 0;
     double mean_ms = 0;
   };
-  absl::StatusOr<std::vector<KindRunTimes>> RunTimesByKind(int64_t sweep_id);
+  // The sweep with its job counts by state and, if `run_times` is given, its run times by kind,
+  // both from one pass over its jobs.
+  absl::StatusOr<v1::Sweep> Get(int64_t sweep_id, std::vector<KindRunTimes>* run_times = nullptr);
+  absl::StatusOr<std::vector<int64_t>> Newest(int limit);
+  absl::StatusOr<std::vector<v1::Trial>> Trials(int64_t sweep_id);
+  absl::StatusOr<std::vector<std::string>> JobIds(int64_t sweep_id);
+  // Ids of the sweep's jobs in `state`, oldest first, at most `limit`. Leased jobs are found
+  // through the queue's index of leases, so listing them costs nothing at any sweep size.
+  absl::StatusOr<std::vector<std::string>> JobIdsInState(int64_t sweep_id, v1::JobState state,
+                                                         int limit);
   // True if a sweep other than `sweep_id`, and not cancelled, uses the job.
   absl::StatusOr<bool> UsedElsewhere(const std::string& job_id, int64_t sweep_id);
 

@@ -117,10 +117,21 @@ class DashboardTest(unittest.TestCase):
         self.assertEqual(refused.exception.code, 401)
         self.shoot("sign-in")
 
+    def goto_sweep(self, query=""):
+        """Opens the study's sweep page and waits for its results: a sweep's first view shows
+        its counts while its results are read, and reloads itself until they are there."""
+        self.browser.goto(f"{self.base}/sweeps/{self.study}{query}")
+        self.browser.wait_for("document.getElementById('results') !== null"
+                              " || document.getElementById('error') !== null")
+
     def test_2_the_result_table_equals_the_cli(self):
         self.sign_in(USER)
         b = self.browser
         b.goto(f"{self.base}/sweeps/{self.study}")
+        # The first view of the sweep: its progress at once, its results after a reload.
+        self.assertTrue(b.evaluate("document.getElementById('progress') !== null"))
+        self.goto_sweep()
+        self.assertFalse(b.evaluate("document.getElementById('computing') !== null"))
         table = self.table("#results")
         cli = self.cli_json("results", str(self.study))
         self.assertEqual(table["headers"], list(cli[0].keys()))
@@ -143,7 +154,7 @@ class DashboardTest(unittest.TestCase):
     def test_3_a_filter_narrows_the_table(self):
         self.sign_in(USER)
         b = self.browser
-        b.goto(f"{self.base}/sweeps/{self.study}")
+        self.goto_sweep()
         before = len(self.table("#results")["rows"])
         b.evaluate("document.getElementById('filter').value = 'stage == sample';"
                    "document.querySelector('form.filter').submit(); true")
@@ -157,13 +168,13 @@ class DashboardTest(unittest.TestCase):
         cli = self.cli_json("results", str(self.study), "--filter", "stage == sample")
         self.assertEqual(len(cli), 2)
         # A bad expression is an error naming what is wrong, not an empty table.
-        b.goto(f"{self.base}/sweeps/{self.study}?filter=stage%20~~%20x")
+        self.goto_sweep("?filter=stage%20~~%20x")
         self.assertIn("filter", b.evaluate("document.getElementById('error').textContent"))
 
     def test_4_figures_load(self):
         self.sign_in(USER)
         b = self.browser
-        b.goto(f"{self.base}/sweeps/{self.study}")
+        self.goto_sweep()
         b.wait_for("[...document.querySelectorAll('#figures img')].every(i => i.complete)")
         widths = b.evaluate("[...document.querySelectorAll('#figures img')]"
                             ".map(i => [i.alt, i.naturalWidth])")
@@ -229,7 +240,7 @@ class DashboardTest(unittest.TestCase):
         self.assertEqual(b.evaluate("fetch('/events/sweeps/99999').then(r => r.status)"), 404)
         self.assertEqual(b.evaluate("fetch('/events/jobs/00ff').then(r => r.status)"), 404)
         # A sort by a column the table does not have keeps trial order rather than failing.
-        b.goto(f"{self.base}/sweeps/{self.study}?sort=no_such_column")
+        self.goto_sweep("?sort=no_such_column")
         trials = [row[0] for row in self.table("#results")["rows"]]
         self.assertEqual(trials, sorted(trials, key=int))
 

@@ -1,7 +1,10 @@
 #include "server/catalog.h"
 
+#include <algorithm>
+
 #include "gtest/gtest.h"
 #include "server/scheduler.h"
+#include "storage/blob_store.h"
 #include "testing/sweeps.h"
 #include "testing/temp_dir.h"
 
@@ -119,6 +122,60 @@ TEST_F(CatalogTest, EtaCountsEachWaitingJobAtTheRunTimeOfItsKind) {
   // 0.5 s left, one collect waiting at 1 s, two probes waiting (one blocked on the running
   // collect) at 10 s; a mean over all finished jobs (5.5 s) would say 17 s.
   EXPECT_DOUBLE_EQ(status->eta_seconds(), 0.5 + 1.0 + 2 * 10.0);
+}
+
+
+TEST_F(CatalogTest, ListingASweepsJobsReadsEachAsDescribeDoes) {
+  // Two trials of a → b: parents, an output, a checkpoint; succeeded, leased, ready, pending.
+  v1::SweepSpec spec = testing::Sweep(
+      "bulk", {testing::ProbeStage("a", 1), testing::ProbeStage("b", 2, {"a"})}, 2);
+  spec.mutable_trials(1)->mutable_stages(0)->mutable_spec()->mutable_probe()->mutable_probe()
+      ->set_seed(3);
+  spec.mutable_trials(1)->mutable_stages(1)->mutable_spec()->mutable_probe()->mutable_probe()
+      ->set_seed(4);
+  ASSERT_TRUE(scheduler_->Submit(spec).ok());
+  const std::string digest =
+      db_->Transaction([&] { return storage::BlobStore(db_.get()).Put("out", "", 0); })->digest;
+  auto first = *scheduler_->Lease(worker_, {});
+  ASSERT_TRUE(first.has_value());
+  ASSERT_TRUE(scheduler_->SaveCheckpoint(first->job().id(), first->job().lease().token(), 5,
+                                         digest)
+                  .ok());
+  ASSERT_TRUE(scheduler_->Complete(first->job().id(), first->job().lease().token(),
+                                   {{"model", digest}}, {})
+                  .ok());
+  auto second = *scheduler_->Lease(worker_, {});  // stays leased
+  ASSERT_TRUE(second.has_value());
+  ASSERT_TRUE(scheduler_->Submit(testing::Sweep("other", {testing::ProbeStage("x", 9)})).ok());
+
+  v1::ListJobsRequest request;
+  request.mutable_sweep()->set_ref("bulk");
+  request.set_limit(100);
+  auto listed = catalog_->ListJobs(request);
+  ASSERT_TRUE(listed.ok()) << listed.status();
+  ASSERT_EQ(listed->jobs_size(), 4);  // not the other sweep's job
+  int with_parents = 0;
+  for (const v1::Job& job : listed->jobs()) {
+    auto described = catalog_->Describe(job.id());
+    ASSERT_TRUE(described.ok()) << described.status();
+    EXPECT_EQ(job.SerializeAsString(), described->job().SerializeAsString()) << job.id();
+    with_parents += job.parent_ids_size();
+  }
+  EXPECT_EQ(with_parents, 2);
+  auto done = std::find_if(listed->jobs().begin(), listed->jobs().end(),
+                           [&](const v1::Job& job) { return job.id() == first->job().id(); });
+  ASSERT_NE(done, listed->jobs().end());
+  EXPECT_EQ(done->outputs().at("model"), digest);
+  EXPECT_EQ(done->latest_checkpoint(), digest);
+  // A state filter and a limit apply to the sweep's jobs, oldest first.
+  request.set_state(v1::JOB_STATE_LEASED);
+  auto leased = catalog_->ListJobs(request);
+  ASSERT_TRUE(leased.ok());
+  ASSERT_EQ(leased->jobs_size(), 1);
+  EXPECT_EQ(leased->jobs(0).id(), second->job().id());
+  request.set_state(v1::JOB_STATE_UNSPECIFIED);
+  request.set_limit(3);
+  EXPECT_EQ(catalog_->ListJobs(request)->jobs_size(), 3);
 }
 
 }  // namespace
