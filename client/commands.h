@@ -9,10 +9,17 @@ namespace stitchlab::client {
 
 // Each verb returns the process exit code: 0 on success, 1 on error (printed to stderr),
 // and for watch, 3 when the sweep ended with failed or cancelled jobs.
-int SweepSubmit(const CliContext& cli, const std::string& file, bool watch);
-int SweepValidate(const CliContext& cli, const std::vector<std::string>& files);
+// `overrides`: `--set PATH=VALUE` arguments (sweep/sweep_overrides.h), applied to each file.
+// `origin`, if given, names the file in the stored spec (the demo's copy of an embedded file).
+int SweepSubmit(const CliContext& cli, const std::string& file, bool watch,
+                const std::vector<std::string>& overrides = {}, const std::string& origin = "");
+int SweepValidate(const CliContext& cli, const std::vector<std::string>& files,
+                  const std::vector<std::string>& overrides = {});
 int SweepList(const CliContext& cli, int limit);
 int SweepStatus(const CliContext& cli, const std::string& sweep);
+// The stored sweep file's text headed by comments that name its origin, its overrides and the
+// command that submits it again (--format json: the SweepSpec without trials).
+int SweepSpecOf(const CliContext& cli, const std::string& sweep);
 int SweepWatch(const CliContext& cli, const std::string& sweep);
 int SweepCancel(const CliContext& cli, const std::string& sweep);
 

@@ -8,12 +8,15 @@
 #include <random>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/strip.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "client/child_process.h"
 #include "client/commands.h"
 #include "client/report.h"
+#include "report/verdict.h"
 #include "sweep/sweep_file.h"
 
 namespace stitchlab::client {
@@ -40,6 +43,21 @@ bool WriteFile(const std::string& path, const std::string& text, mode_t mode) {
   return static_cast<bool>(out);
 }
 
+// "training ran at 15.4 steps/s (eqnet), 10.9 (unet), one thread each": the rates the train
+// jobs measured, which say how this machine's day compares with docs/demo.md's.
+std::string TrainingRates(const report::SweepRun& run, int threads) {
+  std::vector<std::string> rates;
+  for (const report::TrialGroup& group : run.groups) {
+    const metrics::MeanInterval rate = group.Value(v1::JOB_KIND_TRAIN, "steps_per_second");
+    if (rate.n == 0) continue;
+    rates.push_back(absl::StrFormat(rates.empty() ? "%.1f steps/s (%s)" : "%.1f (%s)", rate.mean,
+                                    group.label));
+  }
+  if (rates.empty()) return "no train job reported its rate";
+  return absl::StrCat("training ran at ", absl::StrJoin(rates, ", "), ", ",
+                      threads == 1 ? "one thread" : absl::StrCat(threads, " threads"), " each");
+}
+
 }  // namespace
 
 int RunDemo(const DemoOptions& options) {
@@ -61,16 +79,22 @@ int RunDemo(const DemoOptions& options) {
   if (!stitchlabd.ok()) return ReportError(stitchlabd.status());
   if (!worker_bin.ok()) return ReportError(worker_bin.status());
 
-  absl::StatusOr<v1::SweepSpec> parsed = ParseSweepFile(sweep);
+  absl::StatusOr<std::vector<SweepOverride>> overrides = ParseOverrides(options.overrides);
+  if (!overrides.ok()) return ReportError(overrides.status());
+  absl::StatusOr<v1::SweepSpec> parsed = ParseSweepFile(sweep, *overrides);
   if (!parsed.ok()) return ReportError(parsed.status());
-  std::printf("stitchlab demo: coordinator + 1 worker (%d threads) on a fresh database %s\n",
-              options.threads, db.c_str());
+  const absl::Time start = absl::Now();
+  std::printf(
+      "stitchlab demo: coordinator + 1 worker (%d job%s at once, %d thread%s each) on a fresh "
+      "database %s\n",
+      options.slots, options.slots == 1 ? "" : "s", options.threads,
+      options.threads == 1 ? "" : "s", db.c_str());
   if (options.sweep_file.empty()) {
     std::printf(
         "The demo study: Maze 5x5, Eq-Net vs U-Net: collect 50 demonstrations, train each\n"
         "planner, sample and execute plans, measure novelty and completion, analyse receptive\n"
-        "fields. It is a CPU-minutes miniature of the paper's runs; docs/demo.md gives its scale\n"
-        "and what it can and cannot show.\n\n");
+        "fields. It is a CPU-minutes miniature of the paper's runs; docs/demo.md gives its scale,\n"
+        "how its settings were chosen, and three runs of it.\n\n");
   }
   std::vector<std::string> argv = {*stitchlabd,   "--db",     db,    "--listen",
                                    "127.0.0.1:0", "--tokens", tokens};
@@ -94,7 +118,8 @@ int RunDemo(const DemoOptions& options) {
 
   auto worker = ChildProcess::Start(
       {*worker_bin, "--coordinator", coordinator_address, "--token", worker_token, "--threads",
-       absl::StrCat(options.threads), "--name", "demo-worker"},
+       absl::StrCat(options.threads), "--slots", absl::StrCat(options.slots), "--name",
+       "demo-worker"},
       base + ".worker.log");
   if (!worker.ok()) return ReportError(worker.status());
 
@@ -102,7 +127,8 @@ int RunDemo(const DemoOptions& options) {
   cli.channel.address = coordinator_address;
   cli.channel.token = user_token;
   cli.progress = options.progress;
-  const int watched = SweepSubmit(cli, sweep, /*watch=*/true);
+  const int watched = SweepSubmit(cli, sweep, /*watch=*/true, options.overrides,
+                                  options.sweep_file.empty() ? "docs/sweeps/demo.yaml" : "");
   int listed = 0;
   ReportOptions report;
   report.sweep = parsed->name();
@@ -111,18 +137,11 @@ int RunDemo(const DemoOptions& options) {
   if (run.ok()) {
     std::printf("\nper configuration (mean over seeds):\n%s\nreport: %s/report.md\n",
                 SummaryTable(*run, "table").c_str(), report.out_dir.c_str());
-    if (options.sweep_file.empty()) {
-      std::fputs(
-          "\nAt this budget the U-Net is grounded and memorizes its training paths, and\n"
-          "the Eq-Net is not yet grounded (its plans cross blocks): the paper's effect\n"
-          "needs longer training. docs/reproduction.md names the sweeps for it, with\n"
-          "their compute: docs/sweeps/arch-compare-maze.yaml (10,000 steps) and\n"
-          "docs/sweeps/fourier-features.yaml, whose Eq-Net with Fourier state features\n"
-          "composes at that budget (three seeds: 44 % of plans novel and complete), and\n"
-          "docs/sweeps/training-steps.yaml, which trains it 20,000 steps (71 minutes of\n"
-          "one core per seed): 94 % of its plans complete, 62 % novel and complete.\n",
-          stdout);
-    }
+    std::printf("\nwhat this run measured:\n%s", report::VerdictText(report::Verdicts(*run)).c_str());
+    std::printf("\nwall time %s; %s\n", absl::FormatDuration(absl::Trunc(absl::Now() - start,
+                                                                          absl::Seconds(1)))
+                                            .c_str(),
+                TrainingRates(*run, options.threads).c_str());
   } else {
     listed = ReportError(run.status());
   }

@@ -60,13 +60,19 @@ int main(int argc, char** argv) {
   auto* submit = sweep_cmd->add_subcommand("submit", "expand a sweep file and submit it");
   submit->add_option("FILE", file)->required()->check(CLI::ExistingFile);
   submit->add_flag("--watch", watch, "follow progress until the sweep ends");
-  submit->callback([&] { code = SweepSubmit(cli, file, watch); });
+  std::vector<std::string> overrides;
+  constexpr char kSetHelp[] =
+      "override a value of the file: STAGE.FIELD=VALUE (train.train.steps=20000), "
+      "parameters.KEY=VALUE or name=VALUE; repeatable, recorded in the stored sweep";
+  submit->add_option("--set", overrides, kSetHelp)->allow_extra_args(false);
+  submit->callback([&] { code = SweepSubmit(cli, file, watch, overrides); });
   auto* validate = sweep_cmd->add_subcommand(
       "validate", "print the expanded trials and their jobs; submit nothing");
   validate->add_option("FILE", files, "one or more sweep files")
       ->required()
       ->check(CLI::ExistingFile);
-  validate->callback([&] { code = SweepValidate(cli, files); });
+  validate->add_option("--set", overrides, kSetHelp)->allow_extra_args(false);
+  validate->callback([&] { code = SweepValidate(cli, files, overrides); });
   auto* list = sweep_cmd->add_subcommand("list", "the newest sweeps");
   list->add_option("--limit", limit, "how many")->check(CLI::NonNegativeNumber);
   list->callback([&] { code = SweepList(cli, limit); });
@@ -79,6 +85,11 @@ int main(int argc, char** argv) {
                            : (v == "watch" ? SweepWatch(cli, sweep) : SweepCancel(cli, sweep));
     });
   }
+
+  auto* spec = sweep_cmd->add_subcommand(
+      "spec", "the sweep as submitted: its file's text and --set overrides (id or name)");
+  spec->add_option("SWEEP", sweep)->required();
+  spec->callback([&] { code = SweepSpecOf(cli, sweep); });
 
   CLI::App* jobs_cmd = app.add_subcommand("jobs", "inspect and steer jobs");
   ListVerbsWhenNoneGiven(jobs_cmd, code);
@@ -138,9 +149,18 @@ int main(int argc, char** argv) {
   DemoOptions demo;
   auto* demo_cmd = app.add_subcommand("demo", "run the demo sweep on a local coordinator + worker");
   demo_cmd->add_option("--dir", demo.dir, "where the database and logs go")->capture_default_str();
-  demo_cmd->add_option("--threads", demo.threads, "worker threads")->check(CLI::Range(1, 256));
+  demo_cmd->add_option("--threads", demo.threads, "threads per job")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  demo_cmd->add_option("--slots", demo.slots, "jobs the worker runs at once")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   demo_cmd->add_option("--sweep", demo.sweep_file, "run this sweep file instead of the demo study")
       ->check(CLI::ExistingFile);
+  demo_cmd->add_option("--set", demo.overrides,
+                       "override a value of the demo study or --sweep file, as `sweep submit "
+                       "--set` does (collect.seed=1)")
+      ->allow_extra_args(false);
   demo_cmd->add_flag("--ui",
                      "also serve the web dashboard (on --ui-listen) while the demo "
                      "runs and after it, until Ctrl-C");

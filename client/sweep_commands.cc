@@ -35,10 +35,13 @@ std::string Counts(const v1::SweepCounts& c) {
 
 }  // namespace
 
-int SweepValidate(const CliContext& cli, const std::vector<std::string>& files) {
+int SweepValidate(const CliContext& cli, const std::vector<std::string>& files,
+                  const std::vector<std::string>& overrides) {
+  absl::StatusOr<std::vector<SweepOverride>> parsed = ParseOverrides(overrides);
+  if (!parsed.ok()) return ReportError(parsed.status());
   std::vector<v1::SweepSpec> specs;
   for (const std::string& file : files) {
-    absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(file);
+    absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(file, *parsed);
     if (!spec.ok()) return ReportError(spec.status());
     specs.push_back(*std::move(spec));
   }
@@ -79,8 +82,12 @@ int SweepValidate(const CliContext& cli, const std::vector<std::string>& files) 
   return 0;
 }
 
-int SweepSubmit(const CliContext& cli, const std::string& file, bool watch) {
-  absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(file);
+int SweepSubmit(const CliContext& cli, const std::string& file, bool watch,
+                const std::vector<std::string>& overrides, const std::string& origin) {
+  absl::StatusOr<std::vector<SweepOverride>> parsed = ParseOverrides(overrides);
+  if (!parsed.ok()) return ReportError(parsed.status());
+  absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(file, *parsed);
+  if (spec.ok() && !origin.empty()) spec->set_source_path(origin);
   if (!spec.ok()) return ReportError(spec.status());
   v1::SubmitSweepRequest request;
   *request.mutable_spec() = *std::move(spec);
@@ -136,6 +143,34 @@ int SweepStatus(const CliContext& cli, const std::string& sweep) {
     std::printf("failed %s (%s): %s\n", job.id().c_str(), KindName(job.kind()).c_str(),
                 job.error().c_str());
   }
+  return 0;
+}
+
+int SweepSpecOf(const CliContext& cli, const std::string& sweep) {
+  v1::GetSweepSpecRequest request;
+  request.mutable_sweep()->set_ref(sweep);
+  v1::SweepSpec spec;
+  if (absl::Status s = cli.Call(&UserStub::GetSweepSpec, request, &spec); !s.ok()) {
+    return ReportError(s);
+  }
+  if (cli.format == "json") {
+    std::printf("%s\n", ToJson(spec).c_str());
+    return 0;
+  }
+  std::string command = absl::StrCat("stitchlab sweep submit ", spec.source_path());
+  for (const std::string& override : spec.overrides()) {
+    absl::StrAppend(&command, " --set '", override, "'");
+  }
+  std::printf("# sweep %s as submitted, from %s%s\n# regenerate: %s\n", spec.name().c_str(),
+              spec.source_path().c_str(),
+              spec.overrides().empty()
+                  ? ""
+                  : absl::StrCat(" with ", spec.overrides_size(), " override",
+                                 spec.overrides_size() == 1 ? "" : "s")
+                        .c_str(),
+              command.c_str());
+  std::fputs(spec.source().c_str(), stdout);
+  if (!spec.source().empty() && spec.source().back() != '\n') std::fputs("\n", stdout);
   return 0;
 }
 

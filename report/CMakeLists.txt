@@ -5,6 +5,7 @@ add_library(stitchlab_report
   figures.cc
   summary.cc
   sweep_run.cc
+  verdict.cc
 )
 target_link_libraries(stitchlab_report PUBLIC stitchlab_proto stitchlab_metrics stitchlab_render
   stitchlab_results stitchlab_common yaml-cpp absl::status absl::statusor absl::strings)

@@ -77,6 +77,16 @@ absl::StatusOr<v1::SweepStatus> Catalog::Status(const std::string& sweep_ref) {
   });
 }
 
+absl::StatusOr<v1::SweepSpec> Catalog::Spec(const std::string& sweep_ref, bool trials) {
+  return db_->Read([&]() -> absl::StatusOr<v1::SweepSpec> {
+    storage::SweepStore sweeps(db_);
+    STITCHLAB_ASSIGN_OR_RETURN(const int64_t id, sweeps.Resolve(sweep_ref));
+    STITCHLAB_ASSIGN_OR_RETURN(v1::SweepSpec spec, sweeps.Spec(id));
+    if (!trials) spec.clear_trials();
+    return spec;
+  });
+}
+
 absl::StatusOr<v1::ListJobsResponse> Catalog::ListJobs(const v1::ListJobsRequest& request) {
   return db_->Read([&]() -> absl::StatusOr<v1::ListJobsResponse> {
     storage::JobStore jobs(db_);

@@ -17,6 +17,8 @@ class Catalog {
 
   absl::StatusOr<v1::ListSweepsResponse> ListSweeps(int limit);
   absl::StatusOr<v1::SweepStatus> Status(const std::string& sweep_ref);
+  // The sweep as submitted; its trials only if `trials`.
+  absl::StatusOr<v1::SweepSpec> Spec(const std::string& sweep_ref, bool trials);
   absl::StatusOr<v1::ListJobsResponse> ListJobs(const v1::ListJobsRequest& request);
   absl::StatusOr<v1::DescribeJobResponse> Describe(const std::string& job_id);
   absl::StatusOr<v1::GetMetricsResponse> Metrics(const std::string& job_id, const std::string& key);

@@ -66,6 +66,14 @@ grpc::Status UserService::GetSweepStatus(grpc::ServerContext* context,
   return Answer(response, [&] { return catalog_->Status(request->sweep().ref()); });
 }
 
+grpc::Status UserService::GetSweepSpec(grpc::ServerContext* context,
+                                       const v1::GetSweepSpecRequest* request,
+                                       v1::SweepSpec* response) {
+  STITCHLAB_ALLOW(context);
+  return Answer(response,
+                [&] { return catalog_->Spec(request->sweep().ref(), request->trials()); });
+}
+
 grpc::Status UserService::WatchSweep(grpc::ServerContext* context,
                                      const v1::WatchSweepRequest* request,
                                      grpc::ServerWriter<v1::SweepStatus>* writer) {

@@ -25,6 +25,8 @@ class UserService final : public v1::UserService::Service {
   grpc::Status GetSweepStatus(grpc::ServerContext* context,
                               const v1::GetSweepStatusRequest* request,
                               v1::SweepStatus* response) override;
+  grpc::Status GetSweepSpec(grpc::ServerContext* context, const v1::GetSweepSpecRequest* request,
+                            v1::SweepSpec* response) override;
   grpc::Status WatchSweep(grpc::ServerContext* context, const v1::WatchSweepRequest* request,
                           grpc::ServerWriter<v1::SweepStatus>* writer) override;
   grpc::Status CancelSweep(grpc::ServerContext* context, const v1::CancelSweepRequest* request,

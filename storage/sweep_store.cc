@@ -125,6 +125,18 @@ absl::StatusOr<v1::Sweep> SweepStore::Get(int64_t sweep_id, std::vector<KindRunT
   return sweep;
 }
 
+absl::StatusOr<v1::SweepSpec> SweepStore::Spec(int64_t sweep_id) {
+  Statement query = db_->Prepare("SELECT spec FROM sweeps WHERE id=?");
+  query.Bind(1, sweep_id);
+  STITCHLAB_ASSIGN_OR_RETURN(bool found, query.Step());
+  if (!found) return absl::NotFoundError(absl::StrCat("sweep ", sweep_id, " not found"));
+  v1::SweepSpec spec;
+  if (!spec.ParseFromString(query.Blob(0))) {
+    return absl::DataLossError(absl::StrCat("sweep ", sweep_id, ": stored spec does not parse"));
+  }
+  return spec;
+}
+
 absl::StatusOr<std::vector<int64_t>> SweepStore::Newest(int limit) {
   Statement query = db_->Prepare("SELECT id FROM sweeps ORDER BY id DESC LIMIT ?");
   query.Bind(1, int64_t{limit});

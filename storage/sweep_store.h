@@ -34,6 +34,8 @@ class SweepStore {
   // The sweep with its job counts by state and, if `run_times` is given, its run times by kind,
   // both from one pass over its jobs.
   absl::StatusOr<v1::Sweep> Get(int64_t sweep_id, std::vector<KindRunTimes>* run_times = nullptr);
+  // The SweepSpec stored at submission.
+  absl::StatusOr<v1::SweepSpec> Spec(int64_t sweep_id);
   absl::StatusOr<std::vector<int64_t>> Newest(int limit);
   absl::StatusOr<std::vector<v1::Trial>> Trials(int64_t sweep_id);
   absl::StatusOr<std::vector<std::string>> JobIds(int64_t sweep_id);

@@ -6,6 +6,7 @@ add_library(stitchlab_sweep
   sweep_draws.cc
   sweep_expand.cc
   sweep_file.cc
+  sweep_overrides.cc
   sweep_params.cc
   sweep_stages.cc
   yaml_to_proto.cc

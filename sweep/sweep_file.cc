@@ -39,7 +39,9 @@ bool IsSection(const std::string& key) {
 
 class Parser {
  public:
-  Parser(const std::string& text, const std::string& origin) : text_(text), origin_(origin) {}
+  Parser(const std::string& text, const std::string& origin,
+         const std::vector<SweepOverride>& overrides)
+      : text_(text), origin_(origin), overrides_(overrides) {}
 
   absl::StatusOr<v1::SweepSpec> Run() {
     YAML::Node root;
@@ -49,6 +51,7 @@ class Parser {
       return Error(e.mark, "", "malformed YAML: " + e.msg);
     }
     try {
+      STITCHLAB_RETURN_IF_ERROR(ApplyOverrides(overrides_, root));
       return Parse(root);
     } catch (const YAML::Exception& e) {
       return Error(e.mark, "", "YAML error: " + e.msg);
@@ -65,6 +68,7 @@ class Parser {
 
   const std::string& text_;
   const std::string& origin_;
+  const std::vector<SweepOverride>& overrides_;
 };
 
 absl::StatusOr<v1::SweepSpec> Parser::Parse(const YAML::Node& root) {
@@ -107,6 +111,7 @@ absl::StatusOr<v1::SweepSpec> Parser::Parse(const YAML::Node& root) {
   spec.set_name(name_value.Scalar());
   spec.set_source(text_);
   spec.set_source_path(origin_);
+  for (const SweepOverride& override : overrides_) spec.add_overrides(override.text);
   STITCHLAB_RETURN_IF_ERROR(sweep_internal::ExpandTrials(origin_, plan, &spec));
   STITCHLAB_RETURN_IF_ERROR(sweep_internal::CheckPipeline(origin_, plan, spec));
   return spec;
@@ -153,7 +158,8 @@ size_t FirstInvalidUtf8(const std::string& text) {
 
 }  // namespace
 
-absl::StatusOr<v1::SweepSpec> ParseSweepText(const std::string& text, const std::string& origin) {
+absl::StatusOr<v1::SweepSpec> ParseSweepText(const std::string& text, const std::string& origin,
+                                             const std::vector<SweepOverride>& overrides) {
   // The text travels in SweepSpec.source, a proto string: it must be UTF-8.
   if (const size_t bad = FirstInvalidUtf8(text); bad != std::string::npos) {
     const size_t line_start = text.rfind('\n', bad == 0 ? 0 : bad - 1);
@@ -163,15 +169,16 @@ absl::StatusOr<v1::SweepSpec> ParseSweepText(const std::string& text, const std:
                                                       origin, line, column,
                                                       static_cast<unsigned char>(text[bad])));
   }
-  return Parser(text, origin).Run();
+  return Parser(text, origin, overrides).Run();
 }
 
-absl::StatusOr<v1::SweepSpec> ParseSweepFile(const std::string& path) {
+absl::StatusOr<v1::SweepSpec> ParseSweepFile(const std::string& path,
+                                             const std::vector<SweepOverride>& overrides) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream text;
   if (in) text << in.rdbuf();
   if (!in || in.bad()) return absl::NotFoundError(absl::StrCat(path, ": cannot read the file"));
-  return ParseSweepText(text.str(), path);
+  return ParseSweepText(text.str(), path, overrides);
 }
 
 std::string DescribeTrials(const v1::SweepSpec& spec) {

@@ -8,6 +8,7 @@
 
 #include "absl/status/statusor.h"
 #include "stitchlab/v1/sweep.pb.h"
+#include "sweep/sweep_overrides.h"
 
 namespace stitchlab {
 
@@ -15,10 +16,14 @@ namespace stitchlab {
 // absl::InvalidArgumentError reading "FILE:LINE:COL: FIELD: what is wrong" (LINE and COL 1-based),
 // e.g. "demo.yaml:12:14: train.model.eqnet.depth: must be in [0, 1000], got -3"; an unreadable
 // file is absl::NotFoundError.
-absl::StatusOr<v1::SweepSpec> ParseSweepFile(const std::string& path);
+// `overrides` are applied to the file before it is read (sweep/sweep_overrides.h) and recorded in
+// the spec; the spec's source stays the file's text.
+absl::StatusOr<v1::SweepSpec> ParseSweepFile(const std::string& path,
+                                             const std::vector<SweepOverride>& overrides = {});
 
 // As ParseSweepFile, for text read elsewhere; `origin` names it in errors and in source_path.
-absl::StatusOr<v1::SweepSpec> ParseSweepText(const std::string& text, const std::string& origin);
+absl::StatusOr<v1::SweepSpec> ParseSweepText(const std::string& text, const std::string& origin,
+                                             const std::vector<SweepOverride>& overrides = {});
 
 // A human-readable listing of the expanded trials, one block per trial: its index and params,
 // then its stages with their kinds, dependencies and job ids, and last the distinct jobs (for

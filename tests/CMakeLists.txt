@@ -13,6 +13,8 @@ stitchlab_test(sweep_file_test sweep/sweep_file_test.cc)
 target_link_libraries(sweep_file_test PRIVATE stitchlab_sweep)
 stitchlab_test(sweep_file_errors_test sweep/sweep_file_errors_test.cc)
 target_link_libraries(sweep_file_errors_test PRIVATE stitchlab_sweep)
+stitchlab_test(sweep_overrides_test sweep/sweep_overrides_test.cc)
+target_link_libraries(sweep_overrides_test PRIVATE stitchlab_sweep)
 stitchlab_test(shipped_sweeps_test sweep/shipped_sweeps_test.cc)
 target_link_libraries(shipped_sweeps_test PRIVATE stitchlab_sweep)
 
@@ -57,6 +59,8 @@ stitchlab_test(progress_log_test client/progress_log_test.cc)
 target_link_libraries(progress_log_test PRIVATE stitchlab_client)
 stitchlab_test(figures_test report/figures_test.cc)
 target_link_libraries(figures_test PRIVATE stitchlab_report)
+stitchlab_test(verdict_test report/verdict_test.cc)
+target_link_libraries(verdict_test PRIVATE stitchlab_report)
 stitchlab_test(auth_test server/auth_test.cc)
 target_link_libraries(auth_test PRIVATE stitchlab_server)
 stitchlab_test(sweep_store_test storage/sweep_store_test.cc)
@@ -131,6 +135,13 @@ add_test(NAME layout_test
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.py ${PROJECT_SOURCE_DIR}
           ${CMAKE_COMMAND})
 set_tests_properties(layout_test PROPERTIES TIMEOUT 300)
+
+# The docs' result tables equal what docs/results/regenerate.py computes from the committed CSVs,
+# every sweep file the docs cite validates, and each CSV's command gives exactly its jobs.
+add_test(NAME docs_results_test
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/docs/results/regenerate.py --check
+          --cli $<TARGET_FILE:stitchlab>)
+set_tests_properties(docs_results_test PROPERTIES TIMEOUT 300)
 
 # The web dashboard in headless Chromium, against a real coordinator and worker (tests/dashboard/).
 add_test(NAME dashboard_browser_test

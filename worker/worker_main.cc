@@ -7,9 +7,12 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <thread>
+#include <vector>
 
 #include "CLI/CLI.hpp"
+#include "absl/strings/str_cat.h"
 #include "common/logging.h"
 #include "rpc/rpc_client.h"
 #include "spdlog/spdlog.h"
@@ -24,8 +27,15 @@ void OnSignal(int) { sem_post(&g_stop); }  // async-signal-safe.
 std::atomic<bool> g_local_stop{false};
 void OnLocalSignal(int) { g_local_stop = true; }  // lock-free atomic store: signal-safe.
 
-int RunLocally(const std::string& sweep_path, stitchlab::worker::LocalRunOptions options) {
-  auto sweep = stitchlab::ParseSweepFile(sweep_path);
+int RunLocally(const std::string& sweep_path, const std::vector<std::string>& set,
+               stitchlab::worker::LocalRunOptions options) {
+  auto overrides = stitchlab::ParseOverrides(set);
+  if (!overrides.ok()) {
+    std::fprintf(stderr, "stitchlab-worker run: %s\n",
+                 std::string(overrides.status().message()).c_str());
+    return 2;
+  }
+  auto sweep = stitchlab::ParseSweepFile(sweep_path, *overrides);
   if (!sweep.ok()) {
     std::fprintf(stderr, "stitchlab-worker run: %s\n",
                  std::string(sweep.status().message()).c_str());
@@ -61,7 +71,14 @@ int main(int argc, char** argv) {
   app.add_option("--threads", options.threads, "threads a job may use")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
-  app.add_option("--max-jobs", options.max_jobs, "exit after this many jobs (0: no limit)")
+  int slots = 1;
+  app.add_option("--slots", slots,
+                 "jobs run at once, each a worker of its own with --threads threads (two "
+                 "one-thread jobs use two cores better than one two-thread job)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  app.add_option("--max-jobs", options.max_jobs,
+                 "exit after this many jobs per slot (0: no limit)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--idle-exit", options.idle_exit_s, "exit after this many idle seconds (0: never)")
       ->check(CLI::NonNegativeNumber);
@@ -83,6 +100,10 @@ int main(int argc, char** argv) {
   run->add_option("--trial", local.trial, "trial index of the expanded sweep")
       ->capture_default_str();
   run->add_option("--stage", local.only_stage, "run only this stage and the stages it needs");
+  std::vector<std::string> overrides;
+  run->add_option("--set", overrides,
+                  "override a value of the file, as `stitchlab sweep submit --set` does")
+      ->allow_extra_args(false);
   CLI11_PARSE(app, argc, argv);
   absl::StatusOr<stitchlab::LogFormat> log_format = stitchlab::ParseLogFormat(log_format_name);
   if (!log_format.ok()) {
@@ -93,7 +114,7 @@ int main(int argc, char** argv) {
   stitchlab::ConfigureLogging(*log_format, "stitchlab-worker");
   if (*run) {
     local.threads = options.threads;
-    return RunLocally(sweep_path, local);
+    return RunLocally(sweep_path, overrides, local);
   }
   if (channel.token.empty()) {
     std::fprintf(stderr, "stitchlab-worker: --token (or STITCHLAB_TOKEN) is required\n");
@@ -111,7 +132,15 @@ int main(int argc, char** argv) {
   }
   stitchlab::worker::WorkerClient client(*made, channel.token);
   auto registry = stitchlab::worker::DefaultRegistry();
-  stitchlab::worker::Worker worker(&client, registry.get(), options);
+  // One Worker per slot, sharing the channel and the runners; each registers on its own, so the
+  // coordinator leases to and tracks each slot as a worker ("NAME/2").
+  std::vector<std::unique_ptr<stitchlab::worker::Worker>> workers;
+  for (int slot = 1; slot <= slots; ++slot) {
+    stitchlab::worker::WorkerOptions slot_options = options;
+    if (slots > 1) slot_options.name = absl::StrCat(options.name, "/", slot);
+    workers.push_back(
+        std::make_unique<stitchlab::worker::Worker>(&client, registry.get(), slot_options));
+  }
 
   sem_init(&g_stop, 0, 0);
   std::signal(SIGTERM, OnSignal);
@@ -119,16 +148,25 @@ int main(int argc, char** argv) {
   std::thread watcher([&] {
     while (sem_wait(&g_stop) != 0) {
     }
-    spdlog::info("signal: draining (no new leases; the running job checkpoints and is released)");
-    worker.Drain();
+    spdlog::info("signal: draining (no new leases; running jobs checkpoint and are released)");
+    for (auto& worker : workers) worker->Drain();
   });
   watcher.detach();
 
-  absl::Status status = worker.Run();
-  if (!status.ok()) {
-    std::fprintf(stderr, "stitchlab-worker: %s\n", status.ToString().c_str());
-    return 1;
+  std::vector<absl::Status> statuses(workers.size());
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < workers.size(); ++i) {
+    threads.emplace_back([&, i] { statuses[i] = workers[i]->Run(); });
   }
-  spdlog::info("exiting after {} jobs", worker.jobs_done());
+  for (std::thread& thread : threads) thread.join();
+  int jobs_done = 0;
+  for (size_t i = 0; i < workers.size(); ++i) {
+    jobs_done += workers[i]->jobs_done();
+    if (!statuses[i].ok()) {
+      std::fprintf(stderr, "stitchlab-worker: %s\n", statuses[i].ToString().c_str());
+      return 1;
+    }
+  }
+  spdlog::info("exiting after {} jobs", jobs_done);
   return 0;
 }

@@ -112,6 +112,39 @@ parameters:
   EXPECT_THAT(out, HasSubstr("  job " + id + "\n"));
 }
 
+// `--set` runs a committed file with values changed; the stored sweep keeps the file's text and
+// its overrides, and `sweep spec` prints the command that submits it again.
+TEST_F(CliTest, OverridesAreAppliedRecordedAndPrintedBack) {
+  std::string out;
+  const std::string file = Write("cli.yaml", kSweep);
+  ASSERT_EQ(cluster_.RunCli({"sweep", "submit", file, "--set", "probe.blob_bytes=300", "--set",
+                             "parameters.probe.seed={values: [7, 8]}", "--set", "name=cli-set",
+                             "--watch"},
+                            &out),
+            0)
+      << out;
+  EXPECT_THAT(out, HasSubstr("sweep 1 (cli-set): 2 trials, 2 new jobs"));
+  ASSERT_EQ(cluster_.RunCli({"sweep", "spec", "cli-set"}, &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("# regenerate: stitchlab sweep submit " + file +
+                             " --set 'probe.blob_bytes=300' --set 'parameters.probe.seed={values: "
+                             "[7, 8]}' --set 'name=cli-set'\n"));
+  EXPECT_THAT(out, HasSubstr(kSweep));  // the file's own text, unedited
+  // The overrides took effect: the probes' seeds and blob sizes.
+  ASSERT_EQ(cluster_.RunCli({"--format", "csv", "results", "cli-set"}, &out), 0);
+  EXPECT_THAT(out, HasSubstr(",succeeded,7,"));
+  EXPECT_THAT(out, HasSubstr(",succeeded,8,"));
+  const std::string job = out.substr(out.find(",probe,") + 7, 16);
+  ASSERT_EQ(cluster_.RunCli({"--format", "json", "jobs", "describe", job}, &out), 0);
+  EXPECT_THAT(out, HasSubstr("\"blob_bytes\": 300"));
+  // A bad override is refused before anything is submitted, naming the argument.
+  EXPECT_NE(cluster_.RunCli({"sweep", "submit", file, "--set", "probe.blob_bytes"}, &out), 0);
+  EXPECT_THAT(out, HasSubstr("--set probe.blob_bytes: expected PATH=VALUE"));
+  EXPECT_NE(cluster_.RunCli({"sweep", "submit", file, "--set", "probe.seed=3"}, &out), 0);
+  EXPECT_THAT(out, HasSubstr("parameters sweeps probe.seed"));
+  ASSERT_EQ(cluster_.RunCli({"sweep", "list"}, &out), 0);
+  EXPECT_THAT(out, Not(HasSubstr(" cli ")));
+}
+
 TEST_F(CliTest, BadInputGetsClearErrorsAndExitCodes) {
   std::string out;
   const std::string bad = Write("bad.yaml", "name: bad\nstages:\n  p: {kind: probe, steps: -3}\n");

@@ -94,11 +94,10 @@ absl::StatusOr<JobOutcome> TrainRunner::Run(JobContext& context) {
   } else {
     const planner::TrainOptions options =
         TrainOptionsFrom(spec.train(), IsGoalConditioned(dataset.task().kind()));
-    torch::manual_seed(options.seed);
     STITCHLAB_ASSIGN_OR_RETURN(
         std::shared_ptr<planner::DenoiserImpl> model,
-        planner::MakeDenoiser(ModelOptionsFrom(spec.model(), spec.diffusion()), dataset.state_dim(),
-                              options.horizon));
+        planner::MakeSeededDenoiser(ModelOptionsFrom(spec.model(), spec.diffusion()),
+                                    dataset.state_dim(), options.horizon, options.seed));
     STITCHLAB_ASSIGN_OR_RETURN(
         trainer, planner::Trainer::Create(model, spec.SerializeAsString(), trajectories,
                                           DiffusionOptionsFrom(spec.diffusion()), options));

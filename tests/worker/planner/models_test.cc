@@ -1,7 +1,10 @@
+#include <atomic>
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -258,6 +261,28 @@ TEST_F(ModelsTest, EqNetGradientVanishesExactlyOutsideTheReceptiveField) {
             << "\n";
   EXPECT_GT(g[centre - radius].item<double>(), 0.0);
   EXPECT_GT(g[centre + radius].item<double>(), 0.0);
+}
+
+// Jobs side by side in one worker (--slots) build models at once: a seeded model's weights must
+// be its seed's, whatever another thread builds meanwhile.
+TEST_F(ModelsTest, SeededWeightsDoNotDependOnModelsBuiltAlongside) {
+  const auto weights = [](const std::shared_ptr<DenoiserImpl>& model) {
+    std::vector<torch::Tensor> flat;
+    for (const torch::Tensor& p : model->parameters()) flat.push_back(p.detach().flatten());
+    return torch::cat(flat);
+  };
+  const ModelOptions eqnet = SmallEqNet(Padding::kReplicate);
+  const torch::Tensor expected = weights(*MakeSeededDenoiser(eqnet, 2, 64, 3));
+  std::atomic<int> differing{0};
+  std::thread other([&] {
+    for (int i = 0; i < 20; ++i) (void)MakeSeededDenoiser(SmallUNet(), 2, 64, 100 + i);
+  });
+  for (int i = 0; i < 20; ++i) {
+    if (!torch::equal(weights(*MakeSeededDenoiser(eqnet, 2, 64, 3)), expected)) ++differing;
+  }
+  other.join();
+  EXPECT_EQ(differing.load(), 0);
+  EXPECT_FALSE(torch::equal(weights(*MakeSeededDenoiser(eqnet, 2, 64, 4)), expected));
 }
 
 TEST_F(ModelsTest, OutputShapes) {

@@ -1,5 +1,7 @@
 #include "worker/planner/models/model_factory.h"
 
+#include <mutex>
+
 #include <algorithm>
 #include <string>
 
@@ -88,8 +90,39 @@ Options WithTimeEmbedding(Options options, const ModelOptions& model) {
 
 }  // namespace
 
+namespace {
+
+// LibTorch's global generator initialises every module's weights. Jobs that run side by side in
+// one worker (`stitchlab-worker --slots`) build their models from it under this lock, so a
+// model's initial weights depend on its seed alone, never on what another job draws meanwhile.
+std::mutex& GlobalGeneratorMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+absl::StatusOr<std::shared_ptr<DenoiserImpl>> BuildDenoiser(const ModelOptions& options,
+                                                            int64_t state_dim, int64_t horizon);
+
+}  // namespace
+
 absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeDenoiser(const ModelOptions& options,
                                                            int64_t state_dim, int64_t horizon) {
+  std::lock_guard<std::mutex> lock(GlobalGeneratorMutex());
+  return BuildDenoiser(options, state_dim, horizon);
+}
+
+absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeSeededDenoiser(const ModelOptions& options,
+                                                                 int64_t state_dim,
+                                                                 int64_t horizon, uint64_t seed) {
+  std::lock_guard<std::mutex> lock(GlobalGeneratorMutex());
+  torch::manual_seed(seed);
+  return BuildDenoiser(options, state_dim, horizon);
+}
+
+namespace {
+
+absl::StatusOr<std::shared_ptr<DenoiserImpl>> BuildDenoiser(const ModelOptions& options,
+                                                            int64_t state_dim, int64_t horizon) {
   if (state_dim <= 0) return Invalid(absl::StrCat("model: state_dim ", state_dim, " must be > 0"));
   if (horizon <= 0) return Invalid(absl::StrCat("model: horizon ", horizon, " must be > 0"));
   if (options.time_embedding_dim < 0) {
@@ -129,6 +162,8 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeDenoiser(const ModelOptions& o
   }
   return Invalid("model: unknown architecture");
 }
+
+}  // namespace
 
 bool HasFastPath(const ModelOptions& options, int64_t state_dim) {
   if (options.architecture == Architecture::kUNet) return true;

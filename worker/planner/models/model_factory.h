@@ -35,12 +35,17 @@ struct ModelOptions {
   Kernels kernels = Kernels::kFast;
 };
 
-// Builds the denoiser for trajectories [batch, horizon, state_dim], freshly initialised from
-// LibTorch's global generator (seed it with torch::manual_seed for reproducible weights).
-// InvalidArgument, naming the architecture and field, when the options cannot build a network
-// for this horizon (e.g. "unet: horizon 100 must be divisible by 8").
+// Builds the denoiser for trajectories [batch, horizon, state_dim], initialised from LibTorch's
+// global generator as it stands (for a model whose weights are loaded next). InvalidArgument,
+// naming the architecture and field, when the options cannot build a network for this horizon
+// (e.g. "unet: horizon 100 must be divisible by 8").
 absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeDenoiser(const ModelOptions& options,
                                                            int64_t state_dim, int64_t horizon);
+// The same, with the global generator seeded with `seed` first: weights that depend on the seed
+// alone, even while other threads build models (both hold one process-wide lock).
+absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeSeededDenoiser(const ModelOptions& options,
+                                                                 int64_t state_dim,
+                                                                 int64_t horizon, uint64_t seed);
 
 // Whether options.kernels == kFast builds a fast-path network for these options (else it builds
 // the reference).

@@ -1,0 +1,313 @@
+#!/usr/bin/env python3
+"""Regenerates the tables in docs/ from the result CSVs committed beside this script, and checks
+that every sweep file the docs cite exists and validates.
+
+Each generated block in a Markdown file sits between
+
+    <!-- generated: NAME -->
+    ...
+    <!-- end generated -->
+
+and is the output of the generator NAME below, computed from its CSV files (each one
+`stitchlab --format csv results SWEEP` of a documented run, stored beside `stitchlab sweep spec
+SWEEP`, the file and `--set` overrides that regenerate it). Texts that interpret results are
+generated too, from the same numbers.
+
+    python3 docs/results/regenerate.py                 # rewrite the blocks in place
+    python3 docs/results/regenerate.py --check \\
+        --cli build/client/stitchlab                   # fail if a block or a citation is stale
+
+The check is the ctest `docs_results_test`.
+"""
+import argparse
+import csv
+import io
+import math
+import os
+import re
+import statistics
+import subprocess
+import sys
+from contextlib import redirect_stdout
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+import equivalence_table  # noqa: E402
+
+# Student's t 0.975 quantiles for 1..10 degrees of freedom (metrics/confidence.h has the same).
+T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228]
+
+# The demo's thresholds (report/verdict.h).
+COMPOSED_NOVEL_AND_COMPLETE = 0.25
+MEMORIZED_COMPLETION = 0.80
+MEMORIZED_NOVELTY = 0.05
+GROUNDED_COMPLETION = 0.50
+
+
+def rows_of(name):
+    with open(os.path.join(HERE, name), newline="") as f:
+        return [r for r in csv.DictReader(f) if r["state"] == "succeeded"]
+
+
+def network(model, steps=None):
+    """'{architecture: eqnet, eqnet: {..., fourier_features: 8}}' -> 'Eq-Net + Fourier'."""
+    arch = re.search(r"architecture: (\w+)", model).group(1)
+    name = {"eqnet": "Eq-Net", "unet": "U-Net", "dit": "DiT"}.get(arch, arch)
+    if re.search(r"fourier_features: \d+", model):
+        name += " + Fourier"
+    return f"{name}, {int(steps):,} steps" if steps else name
+
+
+def mean_interval(values):
+    """'59.0 % ± 4.1' style parts: (mean, half width of the 95 % Student-t interval)."""
+    m = statistics.mean(values)
+    if len(values) < 2:
+        return m, None
+    half = T975[len(values) - 2] * statistics.stdev(values) / math.sqrt(len(values))
+    return m, half
+
+
+def fmt(value, rate, digits=1):
+    return f"{100 * value:.{digits}f} %" if rate else f"{value:.{max(digits, 2)}f}"
+
+
+def verdict(completion, novelty, both):
+    if both >= COMPOSED_NOVEL_AND_COMPLETE:
+        return "composed"
+    if completion >= MEMORIZED_COMPLETION and novelty <= MEMORIZED_NOVELTY:
+        return "memorized"
+    if completion < GROUNDED_COMPLETION:
+        return "not grounded"
+    return "neither"
+
+
+def by_trial(rows):
+    """{trial: {stage: row}}"""
+    out = {}
+    for r in rows:
+        out.setdefault(int(r["trial"]), {})[r["stage"]] = r
+    return out
+
+
+# ---- generators -------------------------------------------------------------------------------
+
+
+def demo_calibration():
+    rows = by_trial(rows_of("demo-calibration.csv"))
+    lines = ["| trial | network, training steps | train steps/s (one thread) | sampler steps | "
+             "completion | novelty | novel and complete | verdict |",
+             "|---|---|---|---|---|---|---|---|"]
+    for t, stages in sorted(rows.items()):
+        train = stages["train"]
+        net = network(train["train.model"], train["train.train.steps"])
+        for stage, steps in (("sample100", 100), ("sample", 500)):
+            s = stages[stage]
+            c, n, b = (float(s[k]) for k in ("completion_rate", "novelty_rate",
+                                              "novel_and_complete_rate"))
+            lines.append(f"| {t} | {net} | {float(train['steps_per_second']):.1f} | {steps} | "
+                         f"{fmt(c, True)} | {fmt(n, True)} | {fmt(b, True)} | "
+                         f"{verdict(c, n, b)} |")
+    return "\n".join(lines)
+
+
+DEMO_RUNS = [("demo-seed0.csv", "demo-seed0.log", 0), ("demo-seed1.csv", "demo-seed1.log", 1),
+             ("demo-seed2.csv", "demo-seed2.log", 2)]
+DEMO_VALUES = [("sample", "completion_rate", "completion", True),
+               ("sample", "novelty_rate", "novelty", True),
+               ("sample", "novel_and_complete_rate", "novel and complete", True),
+               ("sample", "unique_novel_and_complete", "distinct novel complete paths", False),
+               ("analyze", "equivariance_error", "shift-equivariance error", False),
+               ("analyze", "locality_integral", "`locality_integral`", False),
+               ("train", "steps_per_second", "train steps/s (one thread)", False),
+               ("train", "wall_seconds", "train job minutes", False)]
+
+
+def demo_runs():
+    present = [(c, l, s) for c, l, s in DEMO_RUNS if os.path.exists(os.path.join(HERE, c))]
+    per_net = {}  # network -> value -> [per seed]
+    walls = []
+    for csv_name, log_name, seed in present:
+        for _, stages in sorted(by_trial(rows_of(csv_name)).items()):
+            net = network(stages["train"]["train.model"], stages["train"]["train.train.steps"])
+            for stage, key, _, _ in DEMO_VALUES:
+                value = float(stages[stage][key])
+                per_net.setdefault(net, {}).setdefault(key, []).append(
+                    value / 60 if key == "wall_seconds" else value)
+        with open(os.path.join(HERE, log_name)) as f:
+            m = re.search(r"wall time (?:(\d+)m)?(\d+)s", f.read())
+        walls.append(int(m.group(1) or 0) * 60 + int(m.group(2)))
+    seeds = ", ".join(str(s) for _, _, s in present)
+    nets = list(per_net)
+    lines = ["| | " + " | ".join(f"{n}: mean ± 95 % (seeds {seeds})" for n in nets) + " |",
+             "|---" * (len(nets) + 1) + "|"]
+    for _, key, title, rate in DEMO_VALUES:
+        cells = []
+        for n in nets:
+            values = per_net[n][key]
+            m, half = mean_interval(values)
+            each = ", ".join(fmt(v, rate) if rate else f"{v:.2f}" for v in values)
+            text = fmt(m, rate) if rate else f"{m:.2f}"
+            if half is not None:
+                text += f" ± {fmt(half, rate) if rate else f'{half:.2f}'}"
+            cells.append(f"{text} ({each})")
+        lines.append(f"| {title} | " + " | ".join(cells) + " |")
+    wall_text = ", ".join(f"{w // 60} min {w % 60:02d} s" for w in walls)
+    lines.append(f"| demo wall time, 2 cores | {wall_text} (seeds {seeds}) |" +
+                 " |" * (len(nets) - 1))
+    # The reading, from the same numbers: each network's verdict per seed.
+    verdicts = {}
+    for n in nets:
+        v = per_net[n]
+        verdicts[n] = [verdict(c, nov, b) for c, nov, b in zip(
+            v["completion_rate"], v["novelty_rate"], v["novel_and_complete_rate"])]
+    lines.append("")
+    for n in nets:
+        lines.append(f"- {n}: {', '.join(verdicts[n])} (seeds {seeds}).")
+    contrast = [all(verdicts[a][i] == "composed" and verdicts[b][i] == "memorized"
+                    for a, b in [(nets[0], nets[1])]) for i in range(len(present))]
+    held = sum(contrast)
+    lines.append(f"- The contrast (the first composing while the second memorizes) appeared in "
+                 f"{held} of {len(present)} runs; the slowest run took "
+                 f"{max(walls) // 60} min {max(walls) % 60:02d} s"
+                 f"{' (over the 10-minute budget)' if max(walls) > 600 else ''}.")
+    return "\n".join(lines)
+
+
+def fast_path_equivalence():
+    out = io.StringIO()
+    with redirect_stdout(out):
+        equivalence_table.main(os.path.join(HERE, "fast-path-equivalence.csv"))
+    return out.getvalue().strip()
+
+
+GENERATORS = {
+    "demo-calibration": demo_calibration,
+    "demo-runs": demo_runs,
+    "fast-path-equivalence": fast_path_equivalence,
+}
+
+BLOCK = re.compile(r"(<!-- generated: ([\w-]+) -->\n)(.*?)(<!-- end generated -->)", re.S)
+
+
+def doc_files():
+    docs = [os.path.join(ROOT, "README.md")]
+    for folder, _, files in os.walk(os.path.join(ROOT, "docs")):
+        docs += [os.path.join(folder, f) for f in files if f.endswith(".md")]
+    return sorted(docs)
+
+
+def regenerate(check):
+    stale = []
+    for path in doc_files():
+        with open(path) as f:
+            text = f.read()
+
+        def replace(match):
+            name = match.group(2)
+            if name not in GENERATORS:
+                stale.append(f"{os.path.relpath(path, ROOT)}: unknown generated block '{name}'")
+                return match.group(0)
+            body = GENERATORS[name]() + "\n"
+            if body != match.group(3):
+                stale.append(f"{os.path.relpath(path, ROOT)}: block '{name}' differs from "
+                             f"its CSVs")
+            return match.group(1) + body + match.group(4)
+
+        new = BLOCK.sub(replace, text)
+        if not check and new != text:
+            with open(path, "w") as f:
+                f.write(new)
+    return stale
+
+
+def check_citations(cli):
+    """Every docs/sweeps/*.yaml the docs name exists and validates; every CSV has its spec."""
+    problems = []
+    cited = set()
+    for path in doc_files():
+        with open(path) as f:
+            for name in re.findall(r"(?:docs/sweeps/)?([\w.-]+\.yaml)", f.read()):
+                if os.path.exists(os.path.join(ROOT, "docs", "sweeps", name)):
+                    cited.add(name)
+                elif re.search(r"docs/sweeps/" + re.escape(name), open(path).read()):
+                    problems.append(f"{os.path.relpath(path, ROOT)}: cites docs/sweeps/{name}, "
+                                    f"which does not exist")
+    for name in sorted(cited):
+        if cli:
+            done = subprocess.run([cli, "sweep", "validate", os.path.join(ROOT, "docs", "sweeps",
+                                                                           name)],
+                                  capture_output=True, text=True)
+            if done.returncode != 0:
+                problems.append(f"docs/sweeps/{name} does not validate: "
+                                f"{done.stderr.strip() or done.stdout.strip()}")
+    for name in sorted(os.listdir(HERE)):
+        if not name.endswith(".csv"):
+            continue
+        spec = os.path.join(HERE, name[:-4] + ".sweep.yaml")
+        if not os.path.exists(spec):
+            problems.append(f"docs/results/{name}: no {os.path.basename(spec)} (its stored spec)")
+            continue
+        with open(spec) as f:
+            regen = re.search(r"^# regenerate: (.*)$", f.read(), re.M)
+        if regen is None:
+            problems.append(f"docs/results/{os.path.basename(spec)}: no '# regenerate:' line")
+            continue
+        command = regen.group(1)
+        submit = re.match(r"stitchlab sweep submit (\S+)(.*)$", command)
+        if submit is None:
+            # Another command (a script): the files it names must exist.
+            for token in command.split():
+                if "/" in token and not token.startswith("--") and "=" not in token and \
+                        not os.path.exists(os.path.join(ROOT, token)) and \
+                        not token.startswith(("build/", "/usr/")):
+                    problems.append(f"docs/results/{os.path.basename(spec)}: regenerates with "
+                                    f"{token}, which does not exist")
+            continue
+        if not os.path.exists(os.path.join(ROOT, submit.group(1))):
+            problems.append(f"docs/results/{os.path.basename(spec)}: regenerates from "
+                            f"{submit.group(1)}, which does not exist")
+        elif cli:
+            # The command must give the CSV's jobs, every job of each stage the CSV holds (a CSV
+            # may be filtered to some stages): job ids are hashes of their specs.
+            overrides = re.findall(r"--set '([^']*)'", submit.group(2))
+            args = [cli, "sweep", "validate", os.path.join(ROOT, submit.group(1))]
+            for o in overrides:
+                args += ["--set", o]
+            done = subprocess.run(args, capture_output=True, text=True)
+            if done.returncode != 0:
+                problems.append(f"docs/results/{os.path.basename(spec)}: its command does not "
+                                f"validate: {done.stderr.strip()}")
+                continue
+            expected = {}  # stage -> job ids
+            for stage, job in re.findall(r"^  (\S+) \(.*  job ([0-9a-f]{16})$", done.stdout,
+                                         re.M):
+                expected.setdefault(stage, set()).add(job)
+            with open(os.path.join(HERE, name), newline="") as f:
+                stored = {}
+                for r in csv.DictReader(f):
+                    stored.setdefault(r["stage"], set()).add(r["job"])
+            for stage, jobs in sorted(stored.items()):
+                if jobs != expected.get(stage, set()):
+                    problems.append(
+                        f"docs/results/{name}: stage {stage}: its command gives "
+                        f"{len(expected.get(stage, ()))} jobs, {len(jobs & expected.get(stage, set()))} "
+                        f"of them among the CSV's {len(jobs)}")
+    return problems
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--check", action="store_true", help="change nothing; fail if stale")
+    parser.add_argument("--cli", help="the stitchlab binary, to validate the cited sweep files")
+    args = parser.parse_args()
+    problems = regenerate(args.check) + check_citations(args.cli)
+    for p in problems:
+        print(p, file=sys.stderr)
+    if problems and args.check:
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
