@@ -56,8 +56,8 @@ absl::Status Drain(server::Scheduler& scheduler, const std::string& worker, uint
       held = job;
       next = scheduler.Lease(worker, {v1::JOB_KIND_PROBE});
     } else {
-      next = scheduler.CompleteAndLease(job.id(), job.lease().token(), {}, ProbeResult(i++),
-                                        worker, {v1::JOB_KIND_PROBE});
+      next = scheduler.CompleteAndLease(job.id(), job.lease().token(), {}, ProbeResult(i++), worker,
+                                        {v1::JOB_KIND_PROBE});
     }
     if (!next.ok()) return next.status();
   }
@@ -111,9 +111,10 @@ int RunDashboardBench(const DashboardBenchOptions& options) {
     std::fprintf(stderr, "dashboard bench: checkpoint: %s\n", s.ToString().c_str());
     return 1;
   }
-  std::printf("dashboard bench: %d + 40 probe jobs, all but one finished, in %.1f s; dashboard "
-              "on %s\n",
-              options.jobs, Millis(fill_start) / 1000, (*coordinator)->http_address().c_str());
+  std::printf(
+      "dashboard bench: %d + 40 probe jobs, all but one finished, in %.1f s; dashboard "
+      "on %s\n",
+      options.jobs, Millis(fill_start) / 1000, (*coordinator)->http_address().c_str());
 
   httplib::Client http("http://" + (*coordinator)->http_address());
   http.set_read_timeout(600, 0);

@@ -50,8 +50,8 @@ std::string TrainingRates(const report::SweepRun& run, int threads) {
   for (const report::TrialGroup& group : run.groups) {
     const metrics::MeanInterval rate = group.Value(v1::JOB_KIND_TRAIN, "steps_per_second");
     if (rate.n == 0) continue;
-    rates.push_back(absl::StrFormat(rates.empty() ? "%.1f steps/s (%s)" : "%.1f (%s)", rate.mean,
-                                    group.label));
+    rates.push_back(
+        absl::StrFormat(rates.empty() ? "%.1f steps/s (%s)" : "%.1f (%s)", rate.mean, group.label));
   }
   if (rates.empty()) return "no train job reported its rate";
   return absl::StrCat("training ran at ", absl::StrJoin(rates, ", "), ", ",
@@ -116,11 +116,11 @@ int RunDemo(const DemoOptions& options) {
     std::fflush(stdout);
   }
 
-  auto worker = ChildProcess::Start(
-      {*worker_bin, "--coordinator", coordinator_address, "--token", worker_token, "--threads",
-       absl::StrCat(options.threads), "--slots", absl::StrCat(options.slots), "--name",
-       "demo-worker"},
-      base + ".worker.log");
+  auto worker =
+      ChildProcess::Start({*worker_bin, "--coordinator", coordinator_address, "--token",
+                           worker_token, "--threads", absl::StrCat(options.threads), "--slots",
+                           absl::StrCat(options.slots), "--name", "demo-worker"},
+                          base + ".worker.log");
   if (!worker.ok()) return ReportError(worker.status());
 
   CliContext cli;
@@ -137,10 +137,10 @@ int RunDemo(const DemoOptions& options) {
   if (run.ok()) {
     std::printf("\nper configuration (mean over seeds):\n%s\nreport: %s/report.md\n",
                 SummaryTable(*run, "table").c_str(), report.out_dir.c_str());
-    std::printf("\nwhat this run measured:\n%s", report::VerdictText(report::Verdicts(*run)).c_str());
-    std::printf("\nwall time %s; %s\n", absl::FormatDuration(absl::Trunc(absl::Now() - start,
-                                                                          absl::Seconds(1)))
-                                            .c_str(),
+    std::printf("\nwhat this run measured:\n%s",
+                report::VerdictText(report::Verdicts(*run)).c_str());
+    std::printf("\nwall time %s; %s\n",
+                absl::FormatDuration(absl::Trunc(absl::Now() - start, absl::Seconds(1))).c_str(),
                 TrainingRates(*run, options.threads).c_str());
   } else {
     listed = ReportError(run.status());

@@ -157,9 +157,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   demo_cmd->add_option("--sweep", demo.sweep_file, "run this sweep file instead of the demo study")
       ->check(CLI::ExistingFile);
-  demo_cmd->add_option("--set", demo.overrides,
-                       "override a value of the demo study or --sweep file, as `sweep submit "
-                       "--set` does (collect.seed=1)")
+  demo_cmd
+      ->add_option("--set", demo.overrides,
+                   "override a value of the demo study or --sweep file, as `sweep submit "
+                   "--set` does (collect.seed=1)")
       ->allow_extra_args(false);
   demo_cmd->add_flag("--ui",
                      "also serve the web dashboard (on --ui-listen) while the demo "

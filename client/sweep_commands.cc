@@ -163,11 +163,10 @@ int SweepSpecOf(const CliContext& cli, const std::string& sweep) {
   }
   std::printf("# sweep %s as submitted, from %s%s\n# regenerate: %s\n", spec.name().c_str(),
               spec.source_path().c_str(),
-              spec.overrides().empty()
-                  ? ""
-                  : absl::StrCat(" with ", spec.overrides_size(), " override",
-                                 spec.overrides_size() == 1 ? "" : "s")
-                        .c_str(),
+              spec.overrides().empty() ? ""
+                                       : absl::StrCat(" with ", spec.overrides_size(), " override",
+                                                      spec.overrides_size() == 1 ? "" : "s")
+                                             .c_str(),
               command.c_str());
   std::fputs(spec.source().c_str(), stdout);
   if (!spec.source().empty() && spec.source().back() != '\n') std::fputs("\n", stdout);

@@ -12,10 +12,9 @@ std::string Percent(double fraction) { return absl::StrFormat("%.1f %%", 100 * f
 std::string Seeds(int n) { return n == 1 ? "1 seed" : absl::StrCat(n, " seeds"); }
 
 std::string Line(const GroupVerdict& v) {
-  const std::string numbers =
-      absl::StrCat(Percent(v.completion), " of its plans complete, ", Percent(v.novelty),
-                   " novel, ", Percent(v.novel_and_complete), " novel and complete (",
-                   Seeds(v.seeds), ")");
+  const std::string numbers = absl::StrCat(
+      Percent(v.completion), " of its plans complete, ", Percent(v.novelty), " novel, ",
+      Percent(v.novel_and_complete), " novel and complete (", Seeds(v.seeds), ")");
   switch (v.behaviour) {
     case Behaviour::kComposed:
       return absl::StrCat(v.label, " composed: ", numbers,
@@ -24,8 +23,7 @@ std::string Line(const GroupVerdict& v) {
       return absl::StrCat(v.label, " memorized: ", numbers,
                           ": its complete plans follow its training paths.");
     case Behaviour::kNotGrounded:
-      return absl::StrCat(v.label, " is not grounded yet: ", numbers,
-                          ": most plans cross blocks.");
+      return absl::StrCat(v.label, " is not grounded yet: ", numbers, ": most plans cross blocks.");
     case Behaviour::kBetween:
       return absl::StrCat(v.label, " neither composed nor memorized clearly: ", numbers, ".");
     case Behaviour::kNoPlans:
@@ -43,8 +41,7 @@ std::vector<GroupVerdict> Verdicts(const SweepRun& run) {
     v.label = group.label;
     const metrics::MeanInterval completion = group.Value(v1::JOB_KIND_SAMPLE, "completion_rate");
     const metrics::MeanInterval novelty = group.Value(v1::JOB_KIND_SAMPLE, "novelty_rate");
-    const metrics::MeanInterval both =
-        group.Value(v1::JOB_KIND_SAMPLE, "novel_and_complete_rate");
+    const metrics::MeanInterval both = group.Value(v1::JOB_KIND_SAMPLE, "novel_and_complete_rate");
     v.seeds = static_cast<int>(completion.n);
     if (v.seeds == 0) {
       verdicts.push_back(v);
@@ -76,7 +73,8 @@ std::string VerdictText(const std::vector<GroupVerdict>& verdicts) {
     if (v.behaviour == Behaviour::kMemorized) memorized.push_back(v.label);
   }
   if (!composed.empty() && !memorized.empty()) {
-    absl::StrAppend(&text, "So this run shows the paper's contrast: ", absl::StrJoin(composed, ", "),
+    absl::StrAppend(&text,
+                    "So this run shows the paper's contrast: ", absl::StrJoin(composed, ", "),
                     " composed new paths from pieces of the demonstrations while ",
                     absl::StrJoin(memorized, ", "), " reproduced them.\n");
     return text;
@@ -91,8 +89,8 @@ std::string VerdictText(const std::vector<GroupVerdict>& verdicts) {
     absl::StrAppend(&text, "no configuration composed (novel and complete ≥ ",
                     Percent(kComposedNovelAndComplete), ").\n");
   } else {
-    absl::StrAppend(&text, "no configuration memorized (complete ≥ ",
-                    Percent(kMemorizedCompletion), " with novel ≤ ", Percent(kMemorizedNovelty),
+    absl::StrAppend(&text, "no configuration memorized (complete ≥ ", Percent(kMemorizedCompletion),
+                    " with novel ≤ ", Percent(kMemorizedNovelty),
                     ") to set the composing one against.\n");
   }
   return text;

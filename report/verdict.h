@@ -29,8 +29,9 @@ enum class Behaviour {
 struct GroupVerdict {
   std::string label;
   Behaviour behaviour = Behaviour::kNoPlans;
-  int seeds = 0;  // sample jobs behind the means
-  double completion = 0, novelty = 0, novel_and_complete = 0;  // means over seeds
+  // The number of sample jobs behind the means, and the means over them.
+  int seeds = 0;
+  double completion = 0, novelty = 0, novel_and_complete = 0;
 };
 
 // One verdict per group, in group order, from the sample jobs' completion_rate, novelty_rate

@@ -70,8 +70,7 @@ absl::StatusOr<v1::SweepStatus> Catalog::Status(const std::string& sweep_ref) {
         waiting_ms += mean_ms * static_cast<double>(kind.waiting);
       }
     }
-    const double eta =
-        longest_eta + waiting_ms / 1000.0 / std::max(1, counts.leased());
+    const double eta = longest_eta + waiting_ms / 1000.0 / std::max(1, counts.leased());
     status.set_eta_seconds(eta);
     return status;
   });

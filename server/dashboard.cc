@@ -297,18 +297,18 @@ void Dashboard::Route() {
       Answer(response, SweepPage(context(*session), **sweep, {}, query, ""), &*session);
       return;
     }
-    const std::string groups = results->report.ok()
-                                   ? GroupsSection(**results->report)
-                                   : absl::StrCat("<p class=\"error\">",
-                                                  html::Escape(results->report.status().message()),
-                                                  "</p>");
+    const std::string groups =
+        results->report.ok()
+            ? GroupsSection(**results->report)
+            : absl::StrCat("<p class=\"error\">", html::Escape(results->report.status().message()),
+                           "</p>");
     if (!query.sort.empty() && !HasColumn(results->rows, query.sort)) query.sort.clear();
     const auto order = DashboardCache::Order(*results, query.sort, query.descending);
     Answer(response, SweepPage(context(*session), **sweep, *order, query, groups), &*session);
   });
   // A sweep's report as its latest results have it.
-  auto report_of = [this](const std::string& sweep_ref)
-      -> absl::StatusOr<std::shared_ptr<const SweepReport>> {
+  auto report_of =
+      [this](const std::string& sweep_ref) -> absl::StatusOr<std::shared_ptr<const SweepReport>> {
     auto sweep = cache_.GetSweep(sweep_ref, /*wait=*/true);
     if (!sweep.ok()) return sweep.status();
     return (*sweep)->results->report;

@@ -63,7 +63,12 @@ absl::StatusOr<std::shared_ptr<const DashboardCache::Sweep>> DashboardCache::Get
   for (auto it = sweeps_.begin(); it != sweeps_.end();) {
     it = it->second.first != version ? sweeps_.erase(it) : std::next(it);
   }
-  sweeps_[sweep_ref] = {version, sweep};
+  // A refresh that published newer results since they were read above has already dropped this
+  // sweep's entries; keeping this one would serve the older results until the next change.
+  auto current = results_.find(s.id());
+  if (current == results_.end() || current->second == sweep->results) {
+    sweeps_[sweep_ref] = {version, sweep};
+  }
   return sweep;
 }
 

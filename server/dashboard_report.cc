@@ -72,8 +72,7 @@ std::string GroupsSection(const SweepReport& entry) {
   return out;
 }
 
-absl::StatusOr<std::string> ComparePage(const SweepReport& entry,
-                                        const std::vector<int>& groups,
+absl::StatusOr<std::string> ComparePage(const SweepReport& entry, const std::vector<int>& groups,
                                         const DashboardSession& session) {
   if (groups.size() < 2) {
     return absl::InvalidArgumentError("group: check at least two configurations to compare");

@@ -36,8 +36,7 @@ std::string GroupsSection(const SweepReport& entry);
 
 // Two or more configurations side by side: their parameters (those that differ marked), their
 // summary, rollouts and receptive fields. `groups` are indices into entry.run.groups.
-absl::StatusOr<std::string> ComparePage(const SweepReport& entry,
-                                        const std::vector<int>& groups,
+absl::StatusOr<std::string> ComparePage(const SweepReport& entry, const std::vector<int>& groups,
                                         const DashboardSession& session);
 
 }  // namespace stitchlab::server

@@ -111,8 +111,8 @@ absl::StatusOr<std::vector<v1::Job>> JobStore::OfSweep(int64_t sweep_id) {
   std::vector<v1::Job> jobs;
   std::map<std::string, size_t> index;
   {
-    Statement rows = db_->Prepare(absl::StrCat("SELECT id, ", kRowColumns, " FROM jobs WHERE id IN (",
-                                               kJobsOfSweep, ") ORDER BY id"));
+    Statement rows = db_->Prepare(absl::StrCat(
+        "SELECT id, ", kRowColumns, " FROM jobs WHERE id IN (", kJobsOfSweep, ") ORDER BY id"));
     rows.Bind(1, sweep_id);
     for (;;) {
       STITCHLAB_ASSIGN_OR_RETURN(bool more, rows.Step());
@@ -135,19 +135,19 @@ absl::StatusOr<std::vector<v1::Job>> JobStore::OfSweep(int64_t sweep_id) {
       if (it != index.end()) add(query, jobs[it->second]);
     }
   };
-  STITCHLAB_RETURN_IF_ERROR(each(
-      absl::StrCat("SELECT job_id, parent_id FROM job_deps WHERE job_id IN (", kJobsOfSweep,
-                   ") ORDER BY job_id, parent_id"),
-      [](Statement& q, v1::Job& job) { job.add_parent_ids(q.Text(1)); }));
-  STITCHLAB_RETURN_IF_ERROR(each(
-      absl::StrCat("SELECT job_id, name, digest FROM job_outputs WHERE job_id IN (", kJobsOfSweep,
-                   ")"),
-      [](Statement& q, v1::Job& job) { (*job.mutable_outputs())[q.Text(1)] = q.Text(2); }));
+  STITCHLAB_RETURN_IF_ERROR(
+      each(absl::StrCat("SELECT job_id, parent_id FROM job_deps WHERE job_id IN (", kJobsOfSweep,
+                        ") ORDER BY job_id, parent_id"),
+           [](Statement& q, v1::Job& job) { job.add_parent_ids(q.Text(1)); }));
+  STITCHLAB_RETURN_IF_ERROR(
+      each(absl::StrCat("SELECT job_id, name, digest FROM job_outputs WHERE job_id IN (",
+                        kJobsOfSweep, ")"),
+           [](Statement& q, v1::Job& job) { (*job.mutable_outputs())[q.Text(1)] = q.Text(2); }));
   // Ascending steps: the last one seen is the newest.
-  STITCHLAB_RETURN_IF_ERROR(each(
-      absl::StrCat("SELECT job_id, digest FROM job_checkpoints WHERE job_id IN (", kJobsOfSweep,
-                   ") ORDER BY job_id, step"),
-      [](Statement& q, v1::Job& job) { job.set_latest_checkpoint(q.Text(1)); }));
+  STITCHLAB_RETURN_IF_ERROR(
+      each(absl::StrCat("SELECT job_id, digest FROM job_checkpoints WHERE job_id IN (",
+                        kJobsOfSweep, ") ORDER BY job_id, step"),
+           [](Statement& q, v1::Job& job) { job.set_latest_checkpoint(q.Text(1)); }));
   return jobs;
 }
 

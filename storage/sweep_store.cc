@@ -1,8 +1,7 @@
 #include "storage/sweep_store.h"
 
-#include <map>
-
 #include <cctype>
+#include <map>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -198,9 +197,9 @@ absl::StatusOr<std::vector<std::string>> SweepStore::JobIdsInState(int64_t sweep
   // The literal state lets SQLite use the partial index jobs_leased (schema.cc).
   Statement query =
       state == v1::JOB_STATE_LEASED
-          ? db_->Prepare(absl::StrCat("SELECT j.id FROM jobs j WHERE j.state = ",
-                                      int{v1::JOB_STATE_LEASED}, " AND ", kOfSweep,
-                                      " ORDER BY j.created_ms, j.id LIMIT ?"))
+          ? db_->Prepare(
+                absl::StrCat("SELECT j.id FROM jobs j WHERE j.state = ", int{v1::JOB_STATE_LEASED},
+                             " AND ", kOfSweep, " ORDER BY j.created_ms, j.id LIMIT ?"))
           : db_->Prepare(
                 "SELECT id FROM jobs WHERE state=? AND id IN (SELECT tj.job_id FROM trial_jobs tj "
                 "JOIN trials t ON t.id = tj.trial_id WHERE t.sweep_id=?) ORDER BY created_ms, id "

@@ -30,13 +30,19 @@ YAML::Node Unmarked(const YAML::Node& node) {
   return YAML::Node(YAML::NodeType::Null);
 }
 
-// Whether `section` (parameters, or one zip group, or random's parameters) sweeps `path`.
-bool Sweeps(const YAML::Node& section, const std::string& path) {
-  if (!section.IsDefined() || !section.IsMap()) return false;
+// The key of `section` (parameters, whose entries are axes and random draws, or one zip group)
+// that sweeps `path` or a part of it or a field within it ("train.model" for
+// train.model.eqnet.depth), or "".
+std::string SweptBy(const YAML::Node& section, const std::string& path) {
+  if (!section.IsDefined() || !section.IsMap()) return "";
   for (const auto& entry : section) {
-    if (entry.first.IsScalar() && entry.first.Scalar() == path) return true;
+    if (!entry.first.IsScalar()) continue;
+    const std::string& key = entry.first.Scalar();
+    if (key == path || absl::StartsWith(path, key + ".") || absl::StartsWith(key, path + ".")) {
+      return key;
+    }
   }
-  return false;
+  return "";
 }
 
 // Sets parts[i..] under `node`, creating maps for fields the file leaves at their defaults.
@@ -85,8 +91,7 @@ absl::StatusOr<SweepOverride> ParseOverride(const std::string& text) {
   try {
     (void)YAML::Load(override.value);
   } catch (const YAML::Exception& e) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--set ", text, ": VALUE is not YAML: ", e.msg));
+    return absl::InvalidArgumentError(absl::StrCat("--set ", text, ": VALUE is not YAML: ", e.msg));
   }
   return override;
 }
@@ -106,6 +111,7 @@ absl::Status ApplyOverrides(const std::vector<SweepOverride>& overrides, YAML::N
   if (!root.IsMap()) {
     return absl::InvalidArgumentError("--set: the sweep file is not a map of sections");
   }
+  const YAML::Node& const_root = root;  // reads that must not insert keys
   for (const SweepOverride& override : overrides) {
     const std::string where = absl::StrCat("--set ", override.text, ": ");
     const YAML::Node value = Unmarked(YAML::Load(override.value));
@@ -116,7 +122,8 @@ absl::Status ApplyOverrides(const std::vector<SweepOverride>& overrides, YAML::N
     }
     if (parts[0] == "parameters") {
       if (parts.size() < 2) {
-        return absl::InvalidArgumentError(absl::StrCat(where, "name the parameter: parameters.KEY"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(where, "name the parameter: parameters.KEY"));
       }
       const std::string key = override.path.substr(std::string("parameters.").size());
       if (!root["parameters"].IsDefined() || root["parameters"].IsNull()) {
@@ -131,25 +138,18 @@ absl::Status ApplyOverrides(const std::vector<SweepOverride>& overrides, YAML::N
           where, "PATH is name, STAGE.FIELD... or parameters.KEY (e.g. train.train.steps)"));
     }
     // Refused when an axis sweeps the path: the axis would silently win.
-    if (Sweeps(static_cast<const YAML::Node&>(root)["parameters"], override.path)) {
+    if (const std::string key = SweptBy(const_root["parameters"], override.path); !key.empty()) {
       return absl::InvalidArgumentError(absl::StrCat(
-          where, "parameters sweeps ", override.path, "; set parameters.", override.path,
-          "=VALUE to change its axis"));
+          where, "parameters sweeps ", key, "; set parameters.", key, "=VALUE to change its axis"));
     }
-    const YAML::Node zip = static_cast<const YAML::Node&>(root)["zip"];
+    const YAML::Node zip = const_root["zip"];
     if (zip.IsDefined() && zip.IsSequence()) {
       for (const auto& group : zip) {
-        if (Sweeps(group, override.path)) {
-          return absl::InvalidArgumentError(
-              absl::StrCat(where, "a zip group sweeps ", override.path));
+        if (const std::string key = SweptBy(group, override.path); !key.empty()) {
+          return absl::InvalidArgumentError(absl::StrCat(
+              where, "a zip group sweeps ", key, "; a zip cannot be overridden, only the file"));
         }
       }
-    }
-    const YAML::Node& const_root = root;  // reads that must not insert keys
-    const YAML::Node random = const_root["random"];
-    if (random.IsDefined() && random.IsMap() && Sweeps(random["parameters"], override.path)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(where, "random draws ", override.path));
     }
     YAML::Node stages = root["stages"];
     if (!stages.IsDefined() || !stages.IsMap() || !stages[parts[0]].IsDefined()) {
@@ -157,9 +157,8 @@ absl::Status ApplyOverrides(const std::vector<SweepOverride>& overrides, YAML::N
       if (stages.IsDefined() && stages.IsMap()) {
         for (const auto& entry : stages) names.push_back(entry.first.Scalar());
       }
-      return absl::InvalidArgumentError(absl::StrCat(where, "no stage '", parts[0],
-                                                     "' (stages: ", absl::StrJoin(names, ", "),
-                                                     ")"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          where, "no stage '", parts[0], "' (stages: ", absl::StrJoin(names, ", "), ")"));
     }
     STITCHLAB_RETURN_IF_ERROR(SetField(stages[parts[0]], parts, 1, value, where));
   }

@@ -1,9 +1,10 @@
 #pragma once
 
-// `--set PATH=VALUE` overrides of a sweep file (`stitchlab sweep submit|validate`, `stitchlab-worker
-// run`): a run of a committed file with some values changed, without an edited copy of it. The
-// expanded SweepSpec keeps the file's text unchanged and records each override (`overrides`), so
-// the stored sweep says exactly how to regenerate it. docs/sweep-files.md, "Overrides".
+// `--set PATH=VALUE` overrides of a sweep file (`stitchlab sweep submit|validate`,
+// `stitchlab-worker run`): a run of a committed file with some values changed, without an edited
+// copy of it. The expanded SweepSpec keeps the file's text unchanged and records each override
+// (`overrides`), so the stored sweep says exactly how to regenerate it. docs/sweep-files.md,
+// "Overrides".
 
 #include <string>
 #include <vector>
@@ -31,7 +32,7 @@ absl::StatusOr<std::vector<SweepOverride>> ParseOverrides(const std::vector<std:
 
 // Applies `overrides` in order to the parsed sweep file `root`. The values get null marks, so
 // errors in them read "ORIGIN: FIELD: what" without a line of the file. A stage path that a
-// `parameters`, `zip` or `random` entry sweeps is refused: the axis would win over it.
+// `parameters` entry (an axis or a draw) or a `zip` group sweeps is refused: it would win.
 absl::Status ApplyOverrides(const std::vector<SweepOverride>& overrides, YAML::Node& root);
 
 }  // namespace stitchlab

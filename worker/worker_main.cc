@@ -77,8 +77,7 @@ int main(int argc, char** argv) {
                  "one-thread jobs use two cores better than one two-thread job)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
-  app.add_option("--max-jobs", options.max_jobs,
-                 "exit after this many jobs per slot (0: no limit)")
+  app.add_option("--max-jobs", options.max_jobs, "exit after this many jobs per slot (0: no limit)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--idle-exit", options.idle_exit_s, "exit after this many idle seconds (0: never)")
       ->check(CLI::NonNegativeNumber);

@@ -22,6 +22,7 @@ The check is the ctest `docs_results_test`.
 import argparse
 import csv
 import io
+import json
 import math
 import os
 import re
@@ -29,6 +30,8 @@ import statistics
 import subprocess
 import sys
 from contextlib import redirect_stdout
+
+import yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -69,6 +72,9 @@ def mean_interval(values):
 
 
 def fmt(value, rate, digits=1):
+    """rate: True (a fraction, shown in percent), "count" (one decimal), or False (two)."""
+    if rate == "count":
+        return f"{value:.1f}".replace(".0", "") if float(value).is_integer() else f"{value:.1f}"
     return f"{100 * value:.{digits}f} %" if rate else f"{value:.{max(digits, 2)}f}"
 
 
@@ -111,20 +117,29 @@ def demo_calibration():
     return "\n".join(lines)
 
 
-DEMO_RUNS = [("demo-seed0.csv", "demo-seed0.log", 0), ("demo-seed1.csv", "demo-seed1.log", 1),
-             ("demo-seed2.csv", "demo-seed2.log", 2)]
+def demo_run_files(prefix):
+    """(csv, log, seed) of the runs `PREFIX-seedN` present, N = 0, 1, 2."""
+    return [(f"{prefix}-seed{n}.csv", f"{prefix}-seed{n}.log", n) for n in range(3)
+            if os.path.exists(os.path.join(HERE, f"{prefix}-seed{n}.csv"))]
+
+
 DEMO_VALUES = [("sample", "completion_rate", "completion", True),
                ("sample", "novelty_rate", "novelty", True),
                ("sample", "novel_and_complete_rate", "novel and complete", True),
-               ("sample", "unique_novel_and_complete", "distinct novel complete paths", False),
+               ("sample", "unique_novel_and_complete", "distinct novel complete paths", "count"),
                ("analyze", "equivariance_error", "shift-equivariance error", False),
                ("analyze", "locality_integral", "`locality_integral`", False),
-               ("train", "steps_per_second", "train steps/s (one thread)", False),
-               ("train", "wall_seconds", "train job minutes", False)]
+               ("train", "steps_per_second", "train steps/s (one thread)", "count"),
+               ("train", "wall_seconds", "train job minutes", "count")]
+TIMING_KEYS = ("steps_per_second", "wall_seconds")
 
 
-def demo_runs():
-    present = [(c, l, s) for c, l, s in DEMO_RUNS if os.path.exists(os.path.join(HERE, c))]
+def demo_runs(prefix="demo", show_wall=True):
+    """The demo's runs PREFIX-seedN: per network, mean ± 95 % over the runs and each run's value;
+    its verdict per run; and, with `show_wall`, the wall times the runs printed."""
+    present = demo_run_files(prefix)
+    if not present:
+        return f"No runs `docs/results/{prefix}-seedN.csv` are committed yet."
     per_net = {}  # network -> value -> [per seed]
     walls = []
     for csv_name, log_name, seed in present:
@@ -135,26 +150,32 @@ def demo_runs():
                 per_net.setdefault(net, {}).setdefault(key, []).append(
                     value / 60 if key == "wall_seconds" else value)
         with open(os.path.join(HERE, log_name)) as f:
-            m = re.search(r"wall time (?:(\d+)m)?(\d+)s", f.read())
-        walls.append(int(m.group(1) or 0) * 60 + int(m.group(2)))
+            log = f.read()
+        # absl's duration format: "8m31s", "11m", "1h2m3s".
+        m = re.search(r"wall time (?:(\d+)h)?(?:(\d+)m)?(?:(\d+)s)?;", log)
+        seconds = int(m.group(1) or 0) * 3600 + int(m.group(2) or 0) * 60 + int(m.group(3) or 0)
+        # A run that did not have the machine to itself says so in its log's first line.
+        walls.append((seconds, log.startswith("# shared")))
     seeds = ", ".join(str(s) for _, _, s in present)
     nets = list(per_net)
     lines = ["| | " + " | ".join(f"{n}: mean ± 95 % (seeds {seeds})" for n in nets) + " |",
              "|---" * (len(nets) + 1) + "|"]
     for _, key, title, rate in DEMO_VALUES:
+        if key in TIMING_KEYS and not show_wall:
+            continue
         cells = []
         for n in nets:
             values = per_net[n][key]
             m, half = mean_interval(values)
-            each = ", ".join(fmt(v, rate) if rate else f"{v:.2f}" for v in values)
-            text = fmt(m, rate) if rate else f"{m:.2f}"
-            if half is not None:
-                text += f" ± {fmt(half, rate) if rate else f'{half:.2f}'}"
-            cells.append(f"{text} ({each})")
+            text = fmt(m, rate) + (f" ± {fmt(half, rate)}" if half is not None else "")
+            cells.append(f"{text} ({', '.join(fmt(v, rate) for v in values)})")
         lines.append(f"| {title} | " + " | ".join(cells) + " |")
-    wall_text = ", ".join(f"{w // 60} min {w % 60:02d} s" for w in walls)
-    lines.append(f"| demo wall time, 2 cores | {wall_text} (seeds {seeds}) |" +
-                 " |" * (len(nets) - 1))
+    wall_text = ", ".join(f"{w // 60} min {w % 60:02d} s" + (" (shared the cores)" if shared else "")
+                          for w, shared in walls)
+    alone = [w for w, shared in walls if not shared]
+    if show_wall:
+        lines.append(f"| demo wall time, 2 cores | {wall_text} (seeds {seeds}) |" +
+                     " |" * (len(nets) - 1))
     # The reading, from the same numbers: each network's verdict per seed.
     verdicts = {}
     for n in nets:
@@ -167,10 +188,107 @@ def demo_runs():
     contrast = [all(verdicts[a][i] == "composed" and verdicts[b][i] == "memorized"
                     for a, b in [(nets[0], nets[1])]) for i in range(len(present))]
     held = sum(contrast)
+    timing = (f"; the slowest run that had the machine to itself took {max(alone) // 60} min "
+              f"{max(alone) % 60:02d} s{' (over the 10-minute budget)' if max(alone) > 600 else ''}"
+              if show_wall and alone else "")
     lines.append(f"- The contrast (the first composing while the second memorizes) appeared in "
-                 f"{held} of {len(present)} runs; the slowest run took "
-                 f"{max(walls) // 60} min {max(walls) % 60:02d} s"
-                 f"{' (over the 10-minute budget)' if max(walls) > 600 else ''}.")
+                 f"{held} of {len(present)} runs{timing}.")
+    return "\n".join(lines)
+
+
+HELDOUT_VALUES = [("sample", "success_rate", "success", True),
+                  ("sample", "completion_rate", "completion", True),
+                  ("sample", "novelty_rate", "novelty", True),
+                  ("sample", "novel_and_complete_rate", "novel and complete", True),
+                  ("sample", "unique_novel_and_complete", "distinct novel complete paths", "count"),
+                  ("analyze", "equivariance_error", "shift-equivariance error", False),
+                  ("analyze", "locality_integral", "`locality_integral`", False),
+                  ("train", "wall_seconds", "train job minutes (one thread)", "count")]
+
+
+def demo_calibration_seeds():
+    """Collect seed 0, training seeds 0-2: the U-Net of demo-calibration-seeds.csv and the fast
+    path's Fourier Eq-Net of fast-path-equivalence.csv, 500 DDPM steps."""
+    rows = []
+    for _, stages in sorted(by_trial(rows_of("fast-path-equivalence.csv")).items()):
+        train = stages.get("train", {})
+        if "fourier_features" in train.get("train.model", "") and \
+                stages["sample"]["train.model.kernels"] == "fast":
+            rows.append((network(train["train.model"], train["train.train.steps"]),
+                         int(stages["sample"]["train.train.seed"]), train, stages["sample"]))
+    # Its model and steps are the file's, not swept: read them from its stored spec.
+    with open(os.path.join(HERE, "demo-calibration-seeds.sweep.yaml")) as f:
+        stage = yaml.safe_load(f)["stages"]["train"]
+    fixed = {"train.model": json.dumps(stage["model"]).replace('"', ""),
+             "train.train.steps": stage["train"]["steps"]}
+    for _, stages in sorted(by_trial(rows_of("demo-calibration-seeds.csv")).items()):
+        if "sample" not in stages:
+            continue
+        train = {**fixed, **stages["train"]}
+        rows.append((network(train["train.model"], train["train.train.steps"]),
+                     int(stages["sample"]["train.train.seed"]), train, stages["sample"]))
+    lines = ["| network, training steps | training seed | completion | novelty | "
+             "novel and complete | verdict | source |", "|---|---|---|---|---|---|---|"]
+    for net, seed, train, sample in rows:
+        c, n, b = (float(sample[k]) for k in ("completion_rate", "novelty_rate",
+                                               "novel_and_complete_rate"))
+        source = ("`fast-path-equivalence.csv`" if "train.model.kernels" in sample
+                  else "`demo-calibration-seeds.csv`")
+        lines.append(f"| {net} | {seed} | {fmt(c, True)} | {fmt(n, True)} | {fmt(b, True)} | "
+                     f"{verdict(c, n, b)} | {source} |")
+    return "\n".join(lines)
+
+
+def fourier_heldout():
+    """Per network and held-out dataset (collect seed): mean ± 95 % over training seeds, and
+    over all of that network's runs; then each network's verdict per run."""
+    data = {}  # network -> collect seed -> value -> {train seed: value}
+    for _, stages in sorted(by_trial(rows_of("fourier-features-heldout.csv")).items()):
+        if not all(stage in stages for stage in ("train", "sample", "analyze")):
+            continue
+        train = stages["train"]
+        net = network(train["train.model"])
+        collect_seed = int(stages["sample"]["collect.seed"])
+        train_seed = int(stages["sample"]["train.train.seed"])
+        for stage, key, _, _ in HELDOUT_VALUES:
+            value = float(stages[stage][key])
+            data.setdefault(net, {}).setdefault(collect_seed, {}).setdefault(key, {})[
+                train_seed] = value / 60 if key == "wall_seconds" else value
+    columns = [(net, seed) for net in data for seed in sorted(data[net])] + \
+              [(net, None) for net in data]
+    header = []
+    for net, seed in columns:
+        if seed is None:
+            header.append(f"{net}: all runs")
+        else:
+            seeds = ", ".join(str(s) for s in sorted(data[net][seed]["completion_rate"]))
+            header.append(f"{net}: collect seed {seed} (training seeds {seeds})")
+    lines = ["| | " + " | ".join(header) + " |", "|---" * (len(columns) + 1) + "|"]
+    for _, key, title, rate in HELDOUT_VALUES:
+        cells = []
+        for net, seed in columns:
+            runs = [data[net][seed]] if seed is not None else \
+                [data[net][s] for s in sorted(data[net])]
+            values = [v for run in runs for _, v in sorted(run[key].items())]
+            m, half = mean_interval(values)
+            text = fmt(m, rate) + (f" ± {fmt(half, rate)}" if half is not None else "")
+            if seed is not None:
+                text += " (" + ", ".join(fmt(v, rate) for v in values) + ")"
+            else:
+                text += f" (n = {len(values)})"
+            cells.append(text)
+        lines.append(f"| {title} | " + " | ".join(cells) + " |")
+    lines.append("")
+    for net in data:
+        verdicts = []
+        for seed in sorted(data[net]):
+            v = data[net][seed]
+            for t in sorted(v["completion_rate"]):
+                verdicts.append(verdict(v["completion_rate"][t], v["novelty_rate"][t],
+                                        v["novel_and_complete_rate"][t]))
+        counts = {name: verdicts.count(name) for name in dict.fromkeys(verdicts)}
+        text = ", ".join(f"{name} in {n} of {len(verdicts)}" for name, n in counts.items())
+        lines.append(f"- {net}: {text} runs (the demo's thresholds, `report/verdict.h`).")
     return "\n".join(lines)
 
 
@@ -183,8 +301,11 @@ def fast_path_equivalence():
 
 GENERATORS = {
     "demo-calibration": demo_calibration,
+    "demo-calibration-seeds": demo_calibration_seeds,
     "demo-runs": demo_runs,
+    "demo-v1-runs": lambda: demo_runs("demo-v1", show_wall=False),
     "fast-path-equivalence": fast_path_equivalence,
+    "fourier-heldout": fourier_heldout,
 }
 
 BLOCK = re.compile(r"(<!-- generated: ([\w-]+) -->\n)(.*?)(<!-- end generated -->)", re.S)
@@ -208,10 +329,18 @@ def regenerate(check):
             if name not in GENERATORS:
                 stale.append(f"{os.path.relpath(path, ROOT)}: unknown generated block '{name}'")
                 return match.group(0)
-            body = GENERATORS[name]() + "\n"
+            try:
+                body = GENERATORS[name]() + "\n"
+            except (OSError, KeyError, ValueError) as error:
+                stale.append(f"{os.path.relpath(path, ROOT)}: block '{name}' cannot be "
+                             f"computed: {error!r}")
+                return match.group(0)
             if body != match.group(3):
-                stale.append(f"{os.path.relpath(path, ROOT)}: block '{name}' differs from "
-                             f"its CSVs")
+                if check:
+                    stale.append(f"{os.path.relpath(path, ROOT)}: block '{name}' differs from "
+                                 f"its CSVs (run docs/results/regenerate.py)")
+                else:
+                    print(f"{os.path.relpath(path, ROOT)}: block '{name}' updated")
             return match.group(1) + body + match.group(4)
 
         new = BLOCK.sub(replace, text)

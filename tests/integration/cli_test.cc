@@ -117,10 +117,10 @@ parameters:
 TEST_F(CliTest, OverridesAreAppliedRecordedAndPrintedBack) {
   std::string out;
   const std::string file = Write("cli.yaml", kSweep);
-  ASSERT_EQ(cluster_.RunCli({"sweep", "submit", file, "--set", "probe.blob_bytes=300", "--set",
-                             "parameters.probe.seed={values: [7, 8]}", "--set", "name=cli-set",
-                             "--watch"},
-                            &out),
+  ASSERT_EQ(cluster_.RunCli(
+                {"sweep", "submit", file, "--set", "probe.blob_bytes=300", "--set",
+                 "parameters.probe.seed={values: [7, 8]}", "--set", "name=cli-set", "--watch"},
+                &out),
             0)
       << out;
   EXPECT_THAT(out, HasSubstr("sweep 1 (cli-set): 2 trials, 2 new jobs"));
@@ -285,7 +285,7 @@ TEST(DemoTest, TinyStudyRunsEndToEndAndWritesTheReport) {
 
   // Not a terminal: no redrawn bar, a line per state change (each of the 7 jobs changes state at
   // most 3 times: pending → ready → leased → succeeded; plus the first line), and per running job
-  // (one worker: one at a time) at most one line per 30 s.
+  // (the demo's worker runs two at a time) at most one line per 30 s.
   EXPECT_EQ(out.find('\r'), std::string::npos);
   int state_lines = 0, job_lines = 0;
   std::string previous;
@@ -301,7 +301,12 @@ TEST(DemoTest, TinyStudyRunsEndToEndAndWritesTheReport) {
   }
   EXPECT_GE(state_lines, 3) << out;
   EXPECT_LE(state_lines, 1 + 3 * 7) << out;
-  EXPECT_LE(job_lines, static_cast<int>(seconds / 30) + 7) << out;
+  EXPECT_LE(job_lines, 2 * static_cast<int>(seconds / 30) + 7) << out;
+  EXPECT_THAT(out, HasSubstr("1 worker (2 jobs at once, 1 thread each)"));
+  EXPECT_THAT(out, HasSubstr("what this run measured:\n"));
+  EXPECT_THAT(out, HasSubstr("So this run "));
+  EXPECT_THAT(out, HasSubstr("wall time "));
+  EXPECT_THAT(out, HasSubstr("training ran at "));
   EXPECT_THAT(out, HasSubstr("database: " + dir.File("demo") + "/demo-"));
   const size_t table = out.find("per configuration");
   ASSERT_NE(table, std::string::npos) << out;

@@ -133,6 +133,15 @@ class ClientTest(unittest.TestCase):
             for column in ("name", "jobs", "succeeded", "failed", "running", "waiting", "done"):
                 self.assertEqual(mine[column], row[column], column)
 
+    def test_spec_equals_the_cli(self):
+        for row in cli(self.coordinator, "sweep", "list"):
+            ours = self.client.spec(row["id"])
+            theirs = cli(self.coordinator, "sweep", "spec", str(row["id"]))
+            for key in ("name", "source", "source_path"):
+                self.assertEqual(ours[key], theirs.get(key, ""), key)
+            self.assertEqual(ours["overrides"], theirs.get("overrides", []))
+            self.assertIn(ours["name"], ours["source"])  # the file as YAML, or a dict as JSON
+
     def assert_results_equal_the_cli(self, sweep, filter=None):
         ours = self.client.results(sweep, filter=filter)
         args = ["results", str(sweep)] + (["--filter", filter] if filter else [])

@@ -37,16 +37,7 @@ class CatalogTest : public ::testing::Test {
 };
 
 TEST_F(CatalogTest, StatusCountsJobsListsRunningOnesAndEstimatesTimeLeft) {
-  v1::SweepSpec spec = testing::Sweep("eta", {testing::ProbeStage("p", 0)}, 4);
-  for (int t = 0; t < 4; ++t) {
-    spec.mutable_trials(t)
-        ->mutable_stages(0)
-        ->mutable_spec()
-        ->mutable_probe()
-        ->mutable_probe()
-        ->set_seed(t + 1);
-    (*spec.mutable_trials(t)->mutable_params())["p.seed"] = std::to_string(t + 1);
-  }
+  v1::SweepSpec spec = testing::SeededProbeSweep("eta", 4);
   ASSERT_TRUE(scheduler_->Submit(spec).ok());
   auto first = *scheduler_->Lease(worker_, {});
   clock_.AdvanceMs(10'000);  // the first job takes 10 s.
@@ -124,26 +115,32 @@ TEST_F(CatalogTest, EtaCountsEachWaitingJobAtTheRunTimeOfItsKind) {
   EXPECT_DOUBLE_EQ(status->eta_seconds(), 0.5 + 1.0 + 2 * 10.0);
 }
 
-
 TEST_F(CatalogTest, ListingASweepsJobsReadsEachAsDescribeDoes) {
   // Two trials of a → b: parents, an output, a checkpoint; succeeded, leased, ready, pending.
-  v1::SweepSpec spec = testing::Sweep(
-      "bulk", {testing::ProbeStage("a", 1), testing::ProbeStage("b", 2, {"a"})}, 2);
-  spec.mutable_trials(1)->mutable_stages(0)->mutable_spec()->mutable_probe()->mutable_probe()
+  v1::SweepSpec spec =
+      testing::Sweep("bulk", {testing::ProbeStage("a", 1), testing::ProbeStage("b", 2, {"a"})}, 2);
+  spec.mutable_trials(1)
+      ->mutable_stages(0)
+      ->mutable_spec()
+      ->mutable_probe()
+      ->mutable_probe()
       ->set_seed(3);
-  spec.mutable_trials(1)->mutable_stages(1)->mutable_spec()->mutable_probe()->mutable_probe()
+  spec.mutable_trials(1)
+      ->mutable_stages(1)
+      ->mutable_spec()
+      ->mutable_probe()
+      ->mutable_probe()
       ->set_seed(4);
   ASSERT_TRUE(scheduler_->Submit(spec).ok());
   const std::string digest =
       db_->Transaction([&] { return storage::BlobStore(db_.get()).Put("out", "", 0); })->digest;
   auto first = *scheduler_->Lease(worker_, {});
   ASSERT_TRUE(first.has_value());
-  ASSERT_TRUE(scheduler_->SaveCheckpoint(first->job().id(), first->job().lease().token(), 5,
-                                         digest)
-                  .ok());
-  ASSERT_TRUE(scheduler_->Complete(first->job().id(), first->job().lease().token(),
-                                   {{"model", digest}}, {})
-                  .ok());
+  ASSERT_TRUE(
+      scheduler_->SaveCheckpoint(first->job().id(), first->job().lease().token(), 5, digest).ok());
+  ASSERT_TRUE(
+      scheduler_->Complete(first->job().id(), first->job().lease().token(), {{"model", digest}}, {})
+          .ok());
   auto second = *scheduler_->Lease(worker_, {});  // stays leased
   ASSERT_TRUE(second.has_value());
   ASSERT_TRUE(scheduler_->Submit(testing::Sweep("other", {testing::ProbeStage("x", 9)})).ok());

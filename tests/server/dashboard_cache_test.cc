@@ -21,12 +21,7 @@ class DashboardCacheTest : public ::testing::Test {
     catalog_ = std::make_unique<Catalog>(db_.get());
     reader_ = std::make_unique<CatalogStudyReader>(catalog_.get(), db_.get());
     cache_ = std::make_unique<DashboardCache>(catalog_.get(), scheduler_.get(), reader_.get());
-    v1::SweepSpec spec = testing::Sweep("cached", {testing::ProbeStage("p", 0)}, 4);
-    for (int t = 0; t < 4; ++t) {
-      spec.mutable_trials(t)->mutable_stages(0)->mutable_spec()->mutable_probe()->mutable_probe()
-          ->set_seed(t + 1);
-      (*spec.mutable_trials(t)->mutable_params())["p.seed"] = std::to_string(t + 1);
-    }
+    v1::SweepSpec spec = testing::SeededProbeSweep("cached", 4);
     ASSERT_TRUE(scheduler_->Submit(spec).ok());
     worker_ = *scheduler_->RegisterWorker(v1::RegisterRequest());
   }

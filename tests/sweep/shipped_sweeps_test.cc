@@ -62,7 +62,7 @@ TEST(SweepFileTest, ReferenceExampleParses) {
 
 // Every shipped sweep file (the demo, its calibration and the paper's experiments) expands, and
 // every trial of a study file runs the pipeline collect → train → sample/analyze (the demo's
-// calibration only trains and samples).
+// calibration files only train and sample).
 TEST(SweepFileTest, EveryShippedSweepFileParses) {
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(RepoPath("docs/sweeps"))) {
@@ -71,10 +71,8 @@ TEST(SweepFileTest, EveryShippedSweepFileParses) {
     const absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(entry.path().string());
     ASSERT_TRUE(spec.ok()) << spec.status();
     ASSERT_GT(spec->trials_size(), 0) << entry.path();
-    if (entry.path().filename() == "probe-demo.yaml" ||
-        entry.path().filename() == "demo-calibration.yaml") {
-      continue;
-    }
+    const std::string file = entry.path().filename().string();
+    if (file == "probe-demo.yaml" || file.rfind("demo-calibration", 0) == 0) continue;
     for (const v1::TrialSpec& trial : spec->trials()) {
       std::set<std::string> kinds;
       for (const v1::StageSpec& stage : trial.stages()) {

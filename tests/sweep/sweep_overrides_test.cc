@@ -45,15 +45,15 @@ TEST(SweepOverridesTest, AnOverrideEqualsTheEditedFileAndIsRecorded) {
   EXPECT_EQ(overridden->name(), "longer");
   // The stored text is the file's own; the overrides say how to get the trials from it.
   EXPECT_EQ(overridden->source(), kPipeline);
-  EXPECT_THAT(overridden->overrides(), ElementsAre("train.train.steps=20000",
-                                                   "train.model.eqnet.channels=128",
-                                                   "name=longer"));
+  EXPECT_THAT(
+      overridden->overrides(),
+      ElementsAre("train.train.steps=20000", "train.model.eqnet.channels=128", "name=longer"));
 }
 
 TEST(SweepOverridesTest, FieldsTheFileLeavesAtTheirDefaultsCanBeSet) {
-  absl::StatusOr<v1::SweepSpec> spec =
-      ParseWith(kPipeline, {"train.train.grad_clip=1.0", "train.diffusion.prediction=clean",
-                            "sample.steps=500"});
+  absl::StatusOr<v1::SweepSpec> spec = ParseWith(
+      kPipeline,
+      {"train.train.grad_clip=1.0", "train.diffusion.prediction=clean", "sample.steps=500"});
   ASSERT_TRUE(spec.ok()) << spec.status();
   const v1::TrialSpec& trial = spec->trials(0);
   EXPECT_DOUBLE_EQ(trial.stages(1).spec().train().train().grad_clip(), 1.0);
@@ -64,11 +64,18 @@ TEST(SweepOverridesTest, FieldsTheFileLeavesAtTheirDefaultsCanBeSet) {
 TEST(SweepOverridesTest, AParameterAxisIsReplacedWhole) {
   const std::string text =
       std::string(kPipeline) + "parameters:\n  train.train.seed: {values: [0, 1, 2]}\n";
-  absl::StatusOr<v1::SweepSpec> spec = ParseWith(text, {"parameters.train.train.seed={values: [5]}"});
+  absl::StatusOr<v1::SweepSpec> spec =
+      ParseWith(text, {"parameters.train.train.seed={values: [5]}"});
   ASSERT_TRUE(spec.ok()) << spec.status();
   ASSERT_EQ(spec->trials_size(), 1);
   EXPECT_EQ(spec->trials(0).params().at("train.train.seed"), "5");
   // Setting the swept field itself would be shadowed by the axis: refused, with the way out.
+  EXPECT_THAT(ErrorWith(text, {"train.train=4"}), HasSubstr("parameters sweeps train.train.seed"));
+  const std::string zipped =
+      std::string(kPipeline) +
+      "zip:\n  - train.model: [{architecture: eqnet}, {architecture: unet}]\n";
+  EXPECT_THAT(ErrorWith(zipped, {"train.model.eqnet.depth=3"}),
+              HasSubstr("a zip group sweeps train.model"));
   EXPECT_THAT(ErrorWith(text, {"train.train.seed=4"}),
               HasSubstr("--set train.train.seed=4: parameters sweeps train.train.seed; set "
                         "parameters.train.train.seed=VALUE"));

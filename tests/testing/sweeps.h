@@ -31,4 +31,20 @@ inline v1::SweepSpec Sweep(const std::string& name, const std::vector<v1::StageS
   return spec;
 }
 
+// A sweep of `trials` trials of one probe stage "p", trial t with probe seed t + 1 (so each is
+// its own job) and the parameter p.seed saying so.
+inline v1::SweepSpec SeededProbeSweep(const std::string& name, int trials) {
+  v1::SweepSpec spec = Sweep(name, {ProbeStage("p", 0)}, trials);
+  for (int t = 0; t < trials; ++t) {
+    spec.mutable_trials(t)
+        ->mutable_stages(0)
+        ->mutable_spec()
+        ->mutable_probe()
+        ->mutable_probe()
+        ->set_seed(t + 1);
+    (*spec.mutable_trials(t)->mutable_params())["p.seed"] = std::to_string(t + 1);
+  }
+  return spec;
+}
+
 }  // namespace stitchlab::testing

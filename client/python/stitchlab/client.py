@@ -130,6 +130,14 @@ class Client:
         request = service_pb2.GetSweepStatusRequest(sweep=service_pb2.SweepRef(ref=str(sweep)))
         return _status_event(self._call("GetSweepStatus", request))
 
+    def spec(self, sweep):
+        """The sweep as submitted: {"name", "source" (the file's text), "source_path",
+        "overrides" (its --set PATH=VALUE list)}, as `stitchlab sweep spec` prints it."""
+        request = service_pb2.GetSweepSpecRequest(sweep=service_pb2.SweepRef(ref=str(sweep)))
+        spec = self._call("GetSweepSpec", request)
+        return {"name": spec.name, "source": spec.source, "source_path": spec.source_path,
+                "overrides": list(spec.overrides)}
+
     def watch(self, sweep, interval_ms=1000):
         """Yields progress events until every job of the sweep reached a final state:
         {'id', 'name', 'total', 'succeeded', 'failed', 'cancelled', 'running', 'waiting',

@@ -5,6 +5,7 @@
 // U-Net.
 #include <memory>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -165,6 +166,43 @@ TEST(FastPathTest, TwoThreadsComputeWhatOneThreadComputes) {
   EXPECT_LT(RelativeError(two.output, one.output), 2e-5);
   for (size_t i = 0; i < one.grads.size(); ++i) {
     EXPECT_LT(RelativeError(two.grads[i], one.grads[i]), 5e-5);
+  }
+}
+
+// Two same-shaped fast Eq-Nets trained side by side in one process (`stitchlab-worker --slots`)
+// share oneDNN primitives only within a thread: each computes exactly what it computes alone.
+TEST(FastPathTest, SameShapedModelsSideBySideComputeWhatEachComputesAlone) {
+  ModelOptions options = EqNetOptionsFor(Padding::kReplicate, PositionalEncoding::kNone, 0,
+                                         Kernels::kFast);
+  options.eqnet.channels = 64;
+  constexpr int64_t kHorizon64 = 64, kBatch16 = 16, kSteps = 60;
+  // kSteps forward/backward passes on inputs from the model's own generator, gradients summed
+  // over all of them: a pass that another thread disturbed shows in the sums.
+  const auto train = [&](uint64_t seed) {
+    torch::set_num_threads(1);
+    std::shared_ptr<DenoiserImpl> model =
+        *MakeSeededDenoiser(options, kStateDim, kHorizon64, seed);
+    torch::Generator generator = MakeGenerator(seed);
+    std::vector<torch::Tensor> grads;
+    model->zero_grad();
+    for (int step = 0; step < kSteps; ++step) {
+      const torch::Tensor x = torch::randn({kBatch16, kHorizon64, kStateDim}, generator,
+                                           torch::kFloat32);
+      const torch::Tensor t = torch::rand({kBatch16}, generator, torch::kFloat32) * 999;
+      model->forward(x, t).square().sum().backward();
+    }
+    for (const torch::Tensor& p : model->parameters()) grads.push_back(p.grad().clone());
+    return grads;
+  };
+  const std::vector<torch::Tensor> alone_a = train(1), alone_b = train(2);
+  std::vector<torch::Tensor> side_a, side_b;
+  std::thread other([&] { side_b = train(2); });
+  side_a = train(1);
+  other.join();
+  ASSERT_EQ(side_a.size(), alone_a.size());
+  for (size_t i = 0; i < alone_a.size(); ++i) {
+    EXPECT_TRUE(torch::equal(side_a[i], alone_a[i])) << "parameter " << i;
+    EXPECT_TRUE(torch::equal(side_b[i], alone_b[i])) << "parameter " << i;
   }
 }
 

@@ -1,7 +1,6 @@
 #include "worker/planner/fast/onednn_conv.h"
 
 #include <map>
-#include <mutex>
 #include <oneapi/dnnl/dnnl.hpp>
 #include <tuple>
 
@@ -120,11 +119,12 @@ const Conv1dPrimitives& Conv1dPrimitives::Get(const ConvShape& shape) {
   // oneDNN fixes a primitive's split of the work over threads when it creates it, so the thread
   // count is part of the key: a primitive made for one thread runs on one thread only.
   using Key = std::tuple<int64_t, int64_t, int64_t, int64_t, int64_t, bool, int>;
-  static std::mutex mutex;
-  static std::map<Key, std::unique_ptr<Conv1dPrimitives>> cache;  // never shrinks: few shapes.
+  // One cache per thread: a primitive executes with its own scratchpad, which two threads
+  // running it at once would share (two same-shaped models trained side by side in one worker,
+  // `--slots`, corrupted each other's steps). Never shrinks: few shapes per thread.
+  thread_local std::map<Key, std::unique_ptr<Conv1dPrimitives>> cache;
   const Key key{shape.batch,          shape.in, shape.out, shape.kernel, shape.length, shape.bf16,
                 at::get_num_threads()};
-  std::lock_guard<std::mutex> lock(mutex);
   std::unique_ptr<Conv1dPrimitives>& entry = cache[key];
   if (!entry) {
     try {

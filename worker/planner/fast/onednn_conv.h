@@ -34,8 +34,8 @@ class PackedWeights {
 };
 
 // The oneDNN forward, backward-data and backward-weights primitives of one ConvShape, created
-// once and shared by every layer of that shape (Get caches them per process and torch thread
-// count, thread-safely).
+// once and shared by every layer of that shape that runs on the same thread (Get caches them per
+// thread and torch thread count: a primitive is never executed by two threads at once).
 // Buffers are raw pointers into contiguous tensors of the stated layouts; an `input` is
 // bfloat16 when shape.bf16, as is `grad_output` given to the backward calls. Execution uses the
 // calling thread's OpenMP thread count (torch::set_num_threads).

@@ -1,8 +1,7 @@
 #include "worker/planner/models/model_factory.h"
 
-#include <mutex>
-
 #include <algorithm>
+#include <mutex>
 #include <string>
 
 #include "absl/status/status.h"
@@ -112,8 +111,8 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeDenoiser(const ModelOptions& o
 }
 
 absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeSeededDenoiser(const ModelOptions& options,
-                                                                 int64_t state_dim,
-                                                                 int64_t horizon, uint64_t seed) {
+                                                                 int64_t state_dim, int64_t horizon,
+                                                                 uint64_t seed) {
   std::lock_guard<std::mutex> lock(GlobalGeneratorMutex());
   torch::manual_seed(seed);
   return BuildDenoiser(options, state_dim, horizon);

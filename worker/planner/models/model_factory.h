@@ -44,8 +44,8 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeDenoiser(const ModelOptions& o
 // The same, with the global generator seeded with `seed` first: weights that depend on the seed
 // alone, even while other threads build models (both hold one process-wide lock).
 absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeSeededDenoiser(const ModelOptions& options,
-                                                                 int64_t state_dim,
-                                                                 int64_t horizon, uint64_t seed);
+                                                                 int64_t state_dim, int64_t horizon,
+                                                                 uint64_t seed);
 
 // Whether options.kernels == kFast builds a fast-path network for these options (else it builds
 // the reference).

@@ -1,0 +1,34 @@
+# The demo's first configuration (docs/demo.md, "Its first configuration"), kept so that its
+# three runs stay regenerable: the Fourier Eq-Net at 7,000 steps beside the U-Net at 4,000,
+# chosen on collect seed 0 with one training seed (demo-calibration.yaml). On held-out seed 1
+# its Eq-Net did not compose, which is why docs/sweeps/demo.yaml now trains longer.
+name: demo-v1
+stages:
+  collect:
+    kind: collect
+    count: 50
+    seed: 0
+    task: {kind: maze, maze: {size: 5}}
+  train:
+    kind: train
+    after: collect
+    model: {architecture: eqnet}
+    diffusion: {form: continuous, prediction: noise}
+    train: {steps: 7000, batch_size: 64, horizon: 64, skip: 8, learning_rate: 1.0e-3,
+            ema_rate: 0.995, checkpoint_every: 1000, seed: 0}
+  # The paper's 500 DDPM steps at its maze temperature.
+  sample: {kind: sample, after: train, count: 200, steps: 500, temperature: 0.5, seed: 0}
+  analyze: {kind: analyze, after: train, receptive_field: true, shift_equivariance: true,
+            samples: 16, steps: 50}
+zip:
+  # Eq-Net: 64 channels, 6 hidden blocks, kernels 3,3,3,3,5,5,5,5 (input, hidden and output
+  # blocks): receptive field 49 of the 64-state plan, the paper's 97/128 ratio; with sin/cos
+  # features of its coordinates (k = 1..8), which ground it in thousands of steps instead of the
+  # paper's hundreds of thousands and keep it exactly shift-equivariant and local
+  # (docs/reproduction.md, "Fourier state features"). 7,000 steps.
+  # U-Net: model_dim 16, ×(1, 2, 4, 8): 1.0 M parameters, the paper's architecture; 4,000 steps
+  # ground it, and at its slower rate per step both train jobs end at about the same time.
+  - train.model: [{architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4,
+                                                fourier_features: 8}},
+                  {architecture: unet, unet: {model_dim: 16}}]
+    train.train.steps: [7000, 4000]
