@@ -33,15 +33,21 @@ std::string Counts(const v1::SweepCounts& c) {
                       c.ready() + c.pending(), " waiting");
 }
 
+// The sweep file with its `--set` arguments applied.
+absl::StatusOr<v1::SweepSpec> ParseWithOverrides(const std::string& file,
+                                                 const std::vector<std::string>& overrides) {
+  absl::StatusOr<std::vector<SweepOverride>> parsed = ParseOverrides(overrides);
+  if (!parsed.ok()) return parsed.status();
+  return ParseSweepFile(file, *parsed);
+}
+
 }  // namespace
 
 int SweepValidate(const CliContext& cli, const std::vector<std::string>& files,
                   const std::vector<std::string>& overrides) {
-  absl::StatusOr<std::vector<SweepOverride>> parsed = ParseOverrides(overrides);
-  if (!parsed.ok()) return ReportError(parsed.status());
   std::vector<v1::SweepSpec> specs;
   for (const std::string& file : files) {
-    absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(file, *parsed);
+    absl::StatusOr<v1::SweepSpec> spec = ParseWithOverrides(file, overrides);
     if (!spec.ok()) return ReportError(spec.status());
     specs.push_back(*std::move(spec));
   }
@@ -84,9 +90,7 @@ int SweepValidate(const CliContext& cli, const std::vector<std::string>& files,
 
 int SweepSubmit(const CliContext& cli, const std::string& file, bool watch,
                 const std::vector<std::string>& overrides, const std::string& origin) {
-  absl::StatusOr<std::vector<SweepOverride>> parsed = ParseOverrides(overrides);
-  if (!parsed.ok()) return ReportError(parsed.status());
-  absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(file, *parsed);
+  absl::StatusOr<v1::SweepSpec> spec = ParseWithOverrides(file, overrides);
   if (spec.ok() && !origin.empty()) spec->set_source_path(origin);
   if (!spec.ok()) return ReportError(spec.status());
   v1::SubmitSweepRequest request;

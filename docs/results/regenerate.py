@@ -356,12 +356,13 @@ def check_citations(cli):
     cited = set()
     for path in doc_files():
         with open(path) as f:
-            for name in re.findall(r"(?:docs/sweeps/)?([\w.-]+\.yaml)", f.read()):
-                if os.path.exists(os.path.join(ROOT, "docs", "sweeps", name)):
-                    cited.add(name)
-                elif re.search(r"docs/sweeps/" + re.escape(name), open(path).read()):
-                    problems.append(f"{os.path.relpath(path, ROOT)}: cites docs/sweeps/{name}, "
-                                    f"which does not exist")
+            text = f.read()
+        for name in re.findall(r"(?:docs/sweeps/)?([\w.-]+\.yaml)", text):
+            if os.path.exists(os.path.join(ROOT, "docs", "sweeps", name)):
+                cited.add(name)
+            elif "docs/sweeps/" + name in text:
+                problems.append(f"{os.path.relpath(path, ROOT)}: cites docs/sweeps/{name}, "
+                                f"which does not exist")
     for name in sorted(cited):
         if cli:
             done = subprocess.run([cli, "sweep", "validate", os.path.join(ROOT, "docs", "sweeps",
