@@ -172,22 +172,21 @@ TEST(FastPathTest, TwoThreadsComputeWhatOneThreadComputes) {
 // Two same-shaped fast Eq-Nets trained side by side in one process (`stitchlab-worker --slots`)
 // share oneDNN primitives only within a thread: each computes exactly what it computes alone.
 TEST(FastPathTest, SameShapedModelsSideBySideComputeWhatEachComputesAlone) {
-  ModelOptions options = EqNetOptionsFor(Padding::kReplicate, PositionalEncoding::kNone, 0,
-                                         Kernels::kFast);
+  ModelOptions options =
+      EqNetOptionsFor(Padding::kReplicate, PositionalEncoding::kNone, 0, Kernels::kFast);
   options.eqnet.channels = 64;
   constexpr int64_t kHorizon64 = 64, kBatch16 = 16, kSteps = 60;
   // kSteps forward/backward passes on inputs from the model's own generator, gradients summed
   // over all of them: a pass that another thread disturbed shows in the sums.
   const auto train = [&](uint64_t seed) {
     torch::set_num_threads(1);
-    std::shared_ptr<DenoiserImpl> model =
-        *MakeSeededDenoiser(options, kStateDim, kHorizon64, seed);
+    std::shared_ptr<DenoiserImpl> model = *MakeSeededDenoiser(options, kStateDim, kHorizon64, seed);
     torch::Generator generator = MakeGenerator(seed);
     std::vector<torch::Tensor> grads;
     model->zero_grad();
     for (int step = 0; step < kSteps; ++step) {
-      const torch::Tensor x = torch::randn({kBatch16, kHorizon64, kStateDim}, generator,
-                                           torch::kFloat32);
+      const torch::Tensor x =
+          torch::randn({kBatch16, kHorizon64, kStateDim}, generator, torch::kFloat32);
       const torch::Tensor t = torch::rand({kBatch16}, generator, torch::kFloat32) * 999;
       model->forward(x, t).square().sum().backward();
     }
