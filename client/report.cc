@@ -125,6 +125,18 @@ absl::StatusOr<SweepRun> WriteReport(const CliContext& cli, const ReportOptions&
       Embed(md, dir, std::optional<report::Figure>(std::move(figure)), caption);
     }
   }
+  absl::StatusOr<std::vector<report::Figure>> curves = report::TrainingCurves(*run);
+  if (!curves.ok() || !curves->empty()) {
+    absl::StrAppend(&md,
+                    "## Training steps\n\nEach configuration sampled from the snapshots of its "
+                    "train job (sample.checkpoint_step), mean over seeds with the 95 % "
+                    "interval: the paper's early-stopping figure.\n\n");
+    if (!curves.ok()) Embed(md, dir, curves.status(), "training steps");
+    for (report::Figure& figure : curves.value_or(std::vector<report::Figure>{})) {
+      const std::string caption = figure.name.substr(0, figure.name.size() - 4);
+      Embed(md, dir, std::optional<report::Figure>(std::move(figure)), caption);
+    }
+  }
   absl::StrAppend(&md,
                   "## Receptive fields\n\nx: denoising step from noise to clean; y: "
                   "position j in the plan; brightness: the gradient named under each figure, "

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -172,6 +173,26 @@ std::vector<int64_t> LogSpacedCounts(int64_t n) {
   }
   if (n > 0 && counts.back() != n) counts.push_back(n);
   return counts;
+}
+
+absl::StatusOr<double> MeanDistinctSuccessfulPerGroup(
+    const std::vector<std::vector<int32_t>>& outcomes, const std::vector<bool>& succeeded,
+    const std::vector<int64_t>& groups, int64_t group_count) {
+  if (outcomes.size() != succeeded.size() || outcomes.size() != groups.size()) {
+    return absl::InvalidArgumentError("outcomes, succeeded and groups must have one entry each");
+  }
+  if (group_count < 1) return absl::InvalidArgumentError("group_count must be > 0");
+  std::vector<std::set<std::vector<int32_t>>> distinct(group_count);
+  for (size_t i = 0; i < outcomes.size(); ++i) {
+    if (groups[i] < 0 || groups[i] >= group_count) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("groups[", i, "] = ", groups[i], " is outside [0, ", group_count, ")"));
+    }
+    if (succeeded[i]) distinct[groups[i]].insert(outcomes[i]);
+  }
+  double total = 0;
+  for (const auto& paths : distinct) total += static_cast<double>(paths.size());
+  return total / static_cast<double>(group_count);
 }
 
 absl::StatusOr<SeedAggregate> AggregateAcrossSeeds(const std::vector<NoveltySummary>& per_seed) {

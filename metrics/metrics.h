@@ -110,6 +110,14 @@ class NoveltyScorer {
 // the last, so a curve at these counts ends at the full sequence. Empty for n <= 0.
 std::vector<int64_t> LogSpacedCounts(int64_t n);
 
+// The paper's Maze-GC count (Table gc_results): outcome i belongs to group groups[i] (an evaluation
+// pair); per group, the number of distinct primitive sequences among its successful outcomes;
+// their mean over the `group_count` groups (groups with no outcome count as 0). InvalidArgument
+// for mismatched lengths or a group outside [0, group_count).
+absl::StatusOr<double> MeanDistinctSuccessfulPerGroup(
+    const std::vector<std::vector<int32_t>>& outcomes, const std::vector<bool>& succeeded,
+    const std::vector<int64_t>& groups, int64_t group_count);
+
 // Each of a NoveltySummary's numbers as a mean and 95% interval across seeds.
 struct SeedAggregate {
   MeanInterval success_rate;

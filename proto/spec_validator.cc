@@ -97,6 +97,8 @@ void CheckTrain(const v1::TrainSpec& s, Checker& k) {
   k.Int(t.skip(), 0, 10'000, "train.skip");
   k.Int(t.checkpoint_every(), 0, 100'000'000, "train.checkpoint_every");
   k.Int(t.keep_checkpoints(), 0, 1000, "train.keep_checkpoints");
+  k.Int(t.warmup_steps(), 0, t.steps() - 1, "train.warmup_steps");
+  k.Int(t.snapshot_every(), 0, t.steps(), "train.snapshot_every");
   k.Int(t.threads(), 0, 256, "train.threads");
   k.Int(t.goal_states(), 0, 100'000, "train.goal_states");
   if (s.model().architecture() == v1::ARCHITECTURE_UNET) {
@@ -108,8 +110,12 @@ void CheckTrain(const v1::TrainSpec& s, Checker& k) {
 void CheckSample(const v1::SampleConfig& s, Checker& k) {
   k.Int(s.steps(), 0, 100'000, "steps");
   k.Real(s.temperature(), 0, 100, "temperature");
-  k.Int(s.count(), 1, 1'000'000, "count");
+  k.Int(s.rollouts_per_pair(), 0, 100'000, "rollouts_per_pair");
+  k.Int(s.count(), s.rollouts_per_pair() > 0 ? 0 : 1, 1'000'000, "count");
+  k.Require(s.rollouts_per_pair() == 0 || s.goal_conditioned(), "rollouts_per_pair",
+            "needs goal_conditioned: true (plans per evaluation pair)");
   k.Int(s.batch_size(), 0, 65'536, "batch_size");
+  k.Int(s.checkpoint_step(), 0, 100'000'000, "checkpoint_step");
 }
 
 void CheckAnalyze(const v1::AnalysisConfig& a, Checker& k) {
@@ -120,6 +126,7 @@ void CheckAnalyze(const v1::AnalysisConfig& a, Checker& k) {
   k.Real(a.patch_variance(), 0, 1e6, "patch_variance");
   k.Int(a.patch_width(), 0, 100'000, "patch_width");
   k.Int(a.shift(), 0, 100'000, "shift");
+  k.Int(a.checkpoint_step(), 0, 100'000'000, "checkpoint_step");
 }
 
 void CheckProbe(const v1::ProbeConfig& p, Checker& k) {
@@ -131,7 +138,21 @@ void CheckProbe(const v1::ProbeConfig& p, Checker& k) {
 
 std::string ErrorText(const FieldError& e) { return absl::StrCat(e.field, ": ", e.message); }
 
+// The checkpoint_step a sample or analyze stage reads (0 = the final weights).
+int64_t CheckpointStepOf(const v1::JobSpec& spec) {
+  if (spec.has_sample()) return spec.sample().sample().checkpoint_step();
+  if (spec.has_analyze()) return spec.analyze().analysis().checkpoint_step();
+  return 0;
+}
+
 }  // namespace
+
+bool IsSnapshotStep(const v1::TrainConfig& train, int64_t step) {
+  if (train.snapshot_every() <= 0 || step <= 0) return false;
+  return step == train.steps() || (step < train.steps() && step % train.snapshot_every() == 0);
+}
+
+std::string SnapshotOutput(int64_t step) { return absl::StrCat("checkpoint@", step); }
 
 v1::JobKind KindOf(const v1::JobSpec& spec) {
   switch (spec.spec_case()) {
@@ -188,7 +209,7 @@ absl::Status ValidateSweepSpec(const v1::SweepSpec& sweep) {
       return absl::InvalidArgumentError(absl::StrCat(
           where, ": stages: must number 1 to ", kMaxStagesPerTrial, ", got ", trial.stages_size()));
     }
-    std::map<std::string, JobKind> earlier;
+    std::map<std::string, const v1::StageSpec*> earlier;
     for (const v1::StageSpec& stage : trial.stages()) {
       const std::string at = absl::StrCat(where, ", stage ", stage.name());
       if (stage.name().empty()) return absl::InvalidArgumentError(where + ": stage name required");
@@ -205,13 +226,24 @@ absl::Status ValidateSweepSpec(const v1::SweepSpec& sweep) {
         return absl::InvalidArgumentError(at + ": priority: must be in [-1000, 1000]");
       }
       std::set<JobKind> parent_kinds;
+      const int64_t checkpoint_step = CheckpointStepOf(stage.spec());
       for (const std::string& parent : stage.depends_on()) {
         auto it = earlier.find(parent);
         if (it == earlier.end()) {
           return absl::InvalidArgumentError(
               absl::StrCat(at, ": after: '", parent, "' is not an earlier stage of the trial"));
         }
-        parent_kinds.insert(it->second);
+        const v1::JobSpec& parent_spec = it->second->spec();
+        parent_kinds.insert(KindOf(parent_spec));
+        if (checkpoint_step > 0 && parent_spec.has_train() &&
+            !IsSnapshotStep(parent_spec.train().train(), checkpoint_step)) {
+          const v1::TrainConfig& train = parent_spec.train().train();
+          return absl::InvalidArgumentError(absl::StrCat(
+              at, ": checkpoint_step: ", checkpoint_step, " is not a snapshot of stage '", parent,
+              "' (train.snapshot_every ", train.snapshot_every(), ", train.steps ", train.steps(),
+              train.snapshot_every() > 0 ? "" : "; set train.snapshot_every to keep snapshots",
+              ")"));
+        }
       }
       const JobKind kind = KindOf(stage.spec());
       if (kind == v1::JOB_KIND_TRAIN && !parent_kinds.count(v1::JOB_KIND_COLLECT)) {
@@ -221,7 +253,7 @@ absl::Status ValidateSweepSpec(const v1::SweepSpec& sweep) {
           !parent_kinds.count(v1::JOB_KIND_TRAIN)) {
         return absl::InvalidArgumentError(at + ": after: this stage needs a train stage");
       }
-      earlier[stage.name()] = kind;
+      earlier[stage.name()] = &stage;
     }
   }
   return absl::OkStatus();

@@ -150,27 +150,27 @@ absl::StatusOr<std::optional<Figure>> LossCurves(StudyReader& reader, const Swee
   return LineFigure(chart, "loss.png");
 }
 
-std::vector<Series> SeriesVsData(const SweepRun& run, v1::JobKind kind, const std::string& key) {
-  const std::string kCount = "collect.count";
+std::vector<Series> SeriesVsParameter(const SweepRun& run, const std::string& parameter,
+                                      v1::JobKind kind, const std::string& key) {
   std::map<std::string, std::vector<std::pair<double, metrics::MeanInterval>>> points;
   for (const TrialGroup& group : run.groups) {
-    auto count_it = group.params.find(kCount);
-    double count = 0;
-    if (count_it == group.params.end() || !absl::SimpleAtod(count_it->second, &count)) continue;
-    if (count <= 0) continue;  // the log axis has no place for it
+    auto x_it = group.params.find(parameter);
+    double x = 0;
+    if (x_it == group.params.end() || !absl::SimpleAtod(x_it->second, &x)) continue;
+    if (x <= 0) continue;  // 0 is a default ("final", "none"), and a log axis has no place for it
     const metrics::MeanInterval v = group.Value(kind, key);
     if (v.n == 0) continue;
-    points[GroupLabel(group.params, {kCount})].emplace_back(count, v);
+    points[GroupLabel(group.params, {parameter})].emplace_back(x, v);
   }
   std::vector<Series> lines;
   for (auto& [label, at] : points) {
     if (at.size() < 2) continue;
-    // Groups come in trial order, which need not be the order of their sizes.
+    // Groups come in trial order, which need not be the order of their values.
     std::sort(at.begin(), at.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     Series line;
     line.label = label;
-    for (const auto& [count, v] : at) {
-      line.x.push_back(count);
+    for (const auto& [x, v] : at) {
+      line.x.push_back(x);
       line.y.push_back(v.mean);
       line.y_low.push_back(v.mean - v.half_width);
       line.y_high.push_back(v.mean + v.half_width);
@@ -180,35 +180,31 @@ std::vector<Series> SeriesVsData(const SweepRun& run, v1::JobKind kind, const st
   return lines;
 }
 
-absl::StatusOr<std::vector<Figure>> DataScaling(const SweepRun& run) {
-  struct Spec {
-    v1::JobKind kind;
-    const char* key;
-    const char* title;
-    const char* y_label;
-    const char* file;
-    bool rate;
-  };
-  const Spec kFigures[] = {
-      {v1::JOB_KIND_SAMPLE, "novelty_rate",
-       "novelty vs data size (the paper's data-scaling figure)", "novel plans / executed plans",
-       "novelty-vs-data.png", true},
-      {v1::JOB_KIND_SAMPLE, "novel_and_complete_rate", "novel and complete vs data size",
-       "novel and complete plans / executed plans", "novel-and-complete-vs-data.png", true},
-      {v1::JOB_KIND_SAMPLE, "completion_rate", "completion vs data size",
-       "complete plans / executed plans", "completion-vs-data.png", true},
-      {v1::JOB_KIND_ANALYZE, "locality_integral",
-       "locality_integral vs data size (lower = more local)",
-       "sum over steps of the 50 % window / horizon", "locality-vs-data.png", false},
-  };
-  std::vector<Figure> figures;
-  for (const Spec& figure : kFigures) {
+namespace {
+
+struct ParameterFigure {
+  v1::JobKind kind;
+  const char* key;
+  const char* title;
+  const char* y_label;
+  const char* file;
+  bool rate;  // a fraction: intervals are clipped to [0, 1]
+};
+
+// One line chart per entry of `figures` with a line per group against `parameter`; none for an
+// entry no group has two values of.
+absl::StatusOr<std::vector<Figure>> ParameterFigures(const SweepRun& run,
+                                                     const std::string& parameter,
+                                                     const std::string& x_label, bool log_x,
+                                                     const std::vector<ParameterFigure>& figures) {
+  std::vector<Figure> drawn_figures;
+  for (const ParameterFigure& figure : figures) {
     LineChart chart;
     chart.title = figure.title;
-    chart.x_label = "demonstrations (collect.count)";
+    chart.x_label = x_label;
     chart.y_label = figure.y_label;
-    chart.log_x = true;
-    chart.series = SeriesVsData(run, figure.kind, figure.key);
+    chart.log_x = log_x;
+    chart.series = SeriesVsParameter(run, parameter, figure.kind, figure.key);
     if (chart.series.empty()) continue;
     if (figure.rate) {
       for (Series& line : chart.series) {
@@ -218,9 +214,47 @@ absl::StatusOr<std::vector<Figure>> DataScaling(const SweepRun& run) {
     }
     absl::StatusOr<std::optional<Figure>> drawn = LineFigure(chart, figure.file);
     if (!drawn.ok()) return drawn.status();
-    figures.push_back(**std::move(drawn));
+    drawn_figures.push_back(**std::move(drawn));
   }
-  return figures;
+  return drawn_figures;
+}
+
+}  // namespace
+
+std::vector<Series> SeriesVsData(const SweepRun& run, v1::JobKind kind, const std::string& key) {
+  return SeriesVsParameter(run, "collect.count", kind, key);
+}
+
+absl::StatusOr<std::vector<Figure>> DataScaling(const SweepRun& run) {
+  return ParameterFigures(
+      run, "collect.count", "demonstrations (collect.count)", /*log_x=*/true,
+      {
+          {v1::JOB_KIND_SAMPLE, "novelty_rate",
+           "novelty vs data size (the paper's data-scaling figure)", "novel plans / executed plans",
+           "novelty-vs-data.png", true},
+          {v1::JOB_KIND_SAMPLE, "novel_and_complete_rate", "novel and complete vs data size",
+           "novel and complete plans / executed plans", "novel-and-complete-vs-data.png", true},
+          {v1::JOB_KIND_SAMPLE, "completion_rate", "completion vs data size",
+           "complete plans / executed plans", "completion-vs-data.png", true},
+          {v1::JOB_KIND_ANALYZE, "locality_integral",
+           "locality_integral vs data size (lower = more local)",
+           "sum over steps of the 50 % window / horizon", "locality-vs-data.png", false},
+      });
+}
+
+absl::StatusOr<std::vector<Figure>> TrainingCurves(const SweepRun& run) {
+  const std::string x_label = "optimiser steps of the sampled snapshot (sample.checkpoint_step)";
+  return ParameterFigures(
+      run, "sample.checkpoint_step", x_label, /*log_x=*/false,
+      {
+          {v1::JOB_KIND_SAMPLE, "novelty_rate",
+           "novelty vs training steps (the paper's overfitting figure)",
+           "novel plans / executed plans", "novelty-vs-steps.png", true},
+          {v1::JOB_KIND_SAMPLE, "novel_and_complete_rate", "novel and complete vs training steps",
+           "novel and complete plans / executed plans", "novel-and-complete-vs-steps.png", true},
+          {v1::JOB_KIND_SAMPLE, "completion_rate", "completion vs training steps",
+           "complete plans / executed plans", "completion-vs-steps.png", true},
+      });
 }
 
 namespace {

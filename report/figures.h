@@ -28,15 +28,21 @@ absl::StatusOr<std::optional<Figure>> OutcomeBars(const SweepRun& run);
 absl::StatusOr<std::optional<Figure>> MemorizationCurves(StudyReader& reader, const SweepRun& run);
 // Training loss per group (the first seed's train job).
 absl::StatusOr<std::optional<Figure>> LossCurves(StudyReader& reader, const SweepRun& run);
-// One line per group of the parameters other than collect.count: a job kind's result value
-// `key` (mean and 95 % interval over seeds) against collect.count, in increasing order of
-// count. Lines with fewer than two sizes are left out; empty when the sweep does not vary
-// collect.count.
+// One line per group of the parameters other than `parameter` (a swept numeric one, e.g.
+// "collect.count"): a job kind's result value `key` (mean and 95 % interval over seeds) against
+// the parameter's positive values, in increasing order. Lines with fewer than two values are left
+// out; empty when the sweep does not vary the parameter.
+std::vector<render::Series> SeriesVsParameter(const SweepRun& run, const std::string& parameter,
+                                              v1::JobKind kind, const std::string& key);
+// SeriesVsParameter of "collect.count".
 std::vector<render::Series> SeriesVsData(const SweepRun& run, v1::JobKind kind,
                                          const std::string& key);
 // The data-scaling figures: novelty, novel-and-complete, completion and locality against
 // collect.count (none when collect.count does not vary).
 absl::StatusOr<std::vector<Figure>> DataScaling(const SweepRun& run);
+// The early-stopping figures: novelty, novel-and-complete and completion against the training
+// steps of the sampled snapshot, sample.checkpoint_step (none when it does not vary).
+absl::StatusOr<std::vector<Figure>> TrainingCurves(const SweepRun& run);
 // The receptive-field heat map of a group's first analyzed trial (the analyze job's PNG).
 // ReceptiveFieldCaption names what that job differentiated (its spec's gradient_of): the
 // clean estimate x̂0 or the sampler step x_next, at the plan's centre, by the noisy plan x_t.

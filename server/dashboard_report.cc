@@ -25,9 +25,9 @@ absl::StatusOr<std::shared_ptr<const SweepReport>> ComputeSweepReport(
   keep(report::OutcomeBars(entry->run));
   keep(report::MemorizationCurves(reader, entry->run));
   keep(report::LossCurves(reader, entry->run));
-  absl::StatusOr<std::vector<report::Figure>> scaling = report::DataScaling(entry->run);
-  if (scaling.ok()) {
-    for (report::Figure& f : *scaling) entry->figures.push_back(std::move(f));
+  for (auto figures : {report::DataScaling(entry->run), report::TrainingCurves(entry->run)}) {
+    if (!figures.ok()) continue;
+    for (report::Figure& f : *figures) entry->figures.push_back(std::move(f));
   }
   for (size_t i = 0; i < entry->run.groups.size(); ++i) {
     const int index = static_cast<int>(i);

@@ -27,6 +27,10 @@ int KeepCheckpoints(const v1::Job& job, int fallback) {
   return fallback;
 }
 
+int64_t SnapshotEvery(const v1::Job& job) {
+  return job.spec().has_train() ? job.spec().train().train().snapshot_every() : 0;
+}
+
 }  // namespace
 
 bool IsFinalState(v1::JobState state) {
@@ -182,7 +186,8 @@ absl::StatusOr<int> Scheduler::SaveCheckpoint(const std::string& job_id, uint64_
     if (!info)
       return absl::InvalidArgumentError(absl::StrCat("digest: blob ", digest, " not stored"));
     const int keep = KeepCheckpoints(job, options_.default_keep_checkpoints);
-    STITCHLAB_RETURN_IF_ERROR(storage::JobStore(db_).AddCheckpoint(job_id, step, digest, keep));
+    STITCHLAB_RETURN_IF_ERROR(
+        storage::JobStore(db_).AddCheckpoint(job_id, step, digest, keep, SnapshotEvery(job)));
     return keep;
   });
 }
@@ -211,7 +216,17 @@ absl::Status Scheduler::CompleteInTransaction(const std::string& job_id, uint64_
   }
   STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, HeldJob(job_id, token));
   storage::BlobStore blobs(db_);
-  for (const auto& [name, digest] : outputs) {
+  std::map<std::string, std::string> published = outputs;
+  if (SnapshotEvery(job) > 0) {
+    // Snapshots saved along the run, by this attempt or one it resumed from.
+    STITCHLAB_ASSIGN_OR_RETURN(auto checkpoints, storage::JobStore(db_).Checkpoints(job_id));
+    for (const auto& [step, digest] : checkpoints) {
+      if (IsSnapshotStep(job.spec().train().train(), step)) {
+        published.emplace(SnapshotOutput(step), digest);
+      }
+    }
+  }
+  for (const auto& [name, digest] : published) {
     if (name.empty()) return absl::InvalidArgumentError("outputs: empty output name");
     STITCHLAB_ASSIGN_OR_RETURN(auto info, blobs.Info(digest));
     if (!info) {
@@ -219,7 +234,7 @@ absl::Status Scheduler::CompleteInTransaction(const std::string& job_id, uint64_
           absl::StrCat("outputs.", name, ": blob ", digest, " was never uploaded"));
     }
   }
-  STITCHLAB_RETURN_IF_ERROR(storage::JobStore(db_).SetOutputs(job_id, outputs));
+  STITCHLAB_RETURN_IF_ERROR(storage::JobStore(db_).SetOutputs(job_id, published));
   STITCHLAB_RETURN_IF_ERROR(storage::ResultStore(db_).Put(job_id, result, clock_->NowMs()));
   job.mutable_lease()->set_expires_unix_ms(0);
   // A succeeded job did all its steps; its last heartbeat may predate the final ones.

@@ -265,7 +265,7 @@ absl::Status JobStore::SetOutputs(const std::string& id,
 }
 
 absl::Status JobStore::AddCheckpoint(const std::string& id, int64_t step, const std::string& digest,
-                                     int keep) {
+                                     int keep, int64_t snapshot_every) {
   STITCHLAB_RETURN_IF_ERROR(
       db_->Prepare("INSERT OR REPLACE INTO job_checkpoints (job_id, step, digest) VALUES (?,?,?)")
           .Bind(1, id)
@@ -274,13 +274,27 @@ absl::Status JobStore::AddCheckpoint(const std::string& id, int64_t step, const 
           .Run());
   return db_
       ->Prepare(
-          "DELETE FROM job_checkpoints WHERE job_id=? AND step NOT IN "
-          "(SELECT step FROM job_checkpoints WHERE job_id=? ORDER BY step DESC "
-          "LIMIT ?)")
+          "DELETE FROM job_checkpoints WHERE job_id=?1 AND NOT (?3 > 0 AND step % ?3 = 0) AND "
+          "step NOT IN (SELECT step FROM job_checkpoints WHERE job_id=?1 ORDER BY step DESC "
+          "LIMIT ?2)")
       .Bind(1, id)
-      .Bind(2, id)
-      .Bind(3, int64_t{keep < 1 ? 1 : keep})
+      .Bind(2, int64_t{keep < 1 ? 1 : keep})
+      .Bind(3, snapshot_every)
       .Run();
+}
+
+absl::StatusOr<std::vector<std::pair<int64_t, std::string>>> JobStore::Checkpoints(
+    const std::string& id) {
+  Statement query =
+      db_->Prepare("SELECT step, digest FROM job_checkpoints WHERE job_id=? ORDER BY step");
+  query.Bind(1, id);
+  std::vector<std::pair<int64_t, std::string>> checkpoints;
+  for (;;) {
+    STITCHLAB_ASSIGN_OR_RETURN(bool more, query.Step());
+    if (!more) break;
+    checkpoints.emplace_back(query.Int(0), query.Text(1));
+  }
+  return checkpoints;
 }
 
 absl::StatusOr<uint64_t> JobStore::MaxLeaseToken() {

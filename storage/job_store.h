@@ -3,6 +3,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -42,9 +43,12 @@ class JobStore {
   absl::StatusOr<std::vector<std::string>> WithState(v1::JobState state, int limit);
 
   absl::Status SetOutputs(const std::string& id, const std::map<std::string, std::string>& outputs);
-  // Records a periodic checkpoint and drops all but the newest `keep` of the job.
+  // Records a periodic checkpoint and drops all but the newest `keep` of the job, except those at
+  // multiples of `snapshot_every` (when > 0), which are kept for good.
   absl::Status AddCheckpoint(const std::string& id, int64_t step, const std::string& digest,
-                             int keep);
+                             int keep, int64_t snapshot_every = 0);
+  // The job's checkpoints as (step, digest), in increasing step.
+  absl::StatusOr<std::vector<std::pair<int64_t, std::string>>> Checkpoints(const std::string& id);
 
   // The largest lease token any job holds (0 if none): fencing tokens handed out after a
   // restart start above it.

@@ -98,6 +98,13 @@ class LocalContext final : public JobContext {
   }
   absl::Status SaveCheckpoint(int64_t step, const std::string& data) override {
     STITCHLAB_ASSIGN_OR_RETURN(const std::string digest, PutBlob(data));
+    const v1::JobSpec& spec = leased_.job().spec();
+    if (spec.has_train() && IsSnapshotStep(spec.train().train(), step)) {
+      // Published with the outputs, as the coordinator does; kept across a resume.
+      std::ofstream out(dir_ / "jobs" / (leased_.job().id() + ".snapshots"), std::ios::app);
+      out << SnapshotOutput(step) << ' ' << digest << '\n';
+      if (!out) return absl::InternalError("cannot append to the snapshots file");
+    }
     return WriteFile(dir_ / "jobs" / (leased_.job().id() + ".checkpoint"), digest);
   }
   bool ShouldStop() const override { return options_.stop != nullptr && options_.stop->load(); }
@@ -208,6 +215,11 @@ absl::Status RunTrialLocally(const v1::SweepSpec& sweep, const RunnerRegistry& r
     json_options.add_whitespace = true;
     (void)google::protobuf::util::MessageToJsonString(outcome->result, &json, json_options);
     STITCHLAB_RETURN_IF_ERROR(WriteFile(dir / stage / "result.json", json));
+    const fs::path snapshots_file = dir / "jobs" / (job.id + ".snapshots");
+    if (fs::exists(snapshots_file)) {
+      STITCHLAB_ASSIGN_OR_RETURN(const std::string text, ReadFile(snapshots_file));
+      for (const auto& [name, digest] : ParseOutputs(text)) outcome->outputs.emplace(name, digest);
+    }
     std::string listing;
     for (const auto& [name, digest] : outcome->outputs) {
       absl::StrAppend(&listing, name, " ", digest, "\n");

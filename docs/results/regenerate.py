@@ -242,6 +242,8 @@ def demo_calibration_seeds():
 def fourier_heldout():
     """Per network and held-out dataset (collect seed): mean ± 95 % over training seeds, and
     over all of that network's runs; then each network's verdict per run."""
+    if not os.path.exists(os.path.join(HERE, "fourier-features-heldout.csv")):
+        return "No run `docs/results/fourier-features-heldout.csv` is committed yet."
     data = {}  # network -> collect seed -> value -> {train seed: value}
     for _, stages in sorted(by_trial(rows_of("fourier-features-heldout.csv")).items()):
         if not all(stage in stages for stage in ("train", "sample", "analyze")):
@@ -292,6 +294,67 @@ def fourier_heldout():
     return "\n".join(lines)
 
 
+EARLY_STOPPING_VALUES = [("completion_rate", "completion"), ("novelty_rate", "novelty"),
+                         ("novel_and_complete_rate", "novel and complete")]
+
+
+def early_stopping():
+    """Per network and snapshot step: mean ± 95 % over training seeds of the sampled rates; then,
+    per network, where its novel-and-complete peaks and what is left of it at the last step."""
+    if not os.path.exists(os.path.join(HERE, "early-stopping.csv")):
+        return "No run `docs/results/early-stopping.csv` is committed yet."
+    data = {}  # network -> step -> key -> {train seed: value}
+    for _, stages in sorted(by_trial(rows_of("early-stopping.csv")).items()):
+        if "sample" not in stages or "train" not in stages:
+            continue
+        sample = stages["sample"]
+        net = network(stages["train"]["train.model"])
+        step = int(sample["sample.checkpoint_step"])
+        assert int(float(sample["trained_steps"])) == step, "a sample of the wrong snapshot"
+        for key, _ in EARLY_STOPPING_VALUES:
+            data.setdefault(net, {}).setdefault(step, {}).setdefault(key, {})[
+                int(sample["train.train.seed"])] = float(sample[key])
+    if not data:
+        return "No run `docs/results/early-stopping.csv` is committed yet."
+    nets = list(data)
+    header = ["training steps"] + [f"{net}: {title}" for net in nets
+                                   for _, title in EARLY_STOPPING_VALUES]
+    lines = ["| " + " | ".join(header) + " |", "|---" * len(header) + "|"]
+    steps = sorted({step for net in nets for step in data[net]})
+    for step in steps:
+        cells = [f"{step:,}"]
+        for net in nets:
+            for key, _ in EARLY_STOPPING_VALUES:
+                values = list(data[net].get(step, {}).get(key, {}).values())
+                if not values:
+                    cells.append("")
+                    continue
+                m, half = mean_interval(values)
+                cells.append(fmt(m, True) + (f" ± {fmt(half, True)}" if half is not None else "") +
+                             (f" (n = {len(values)})" if len(values) < 3 else ""))
+        lines.append("| " + " | ".join(cells) + " |")
+    lines.append("")
+    for net in nets:
+        def mean_at(step, key):
+            return statistics.mean(data[net][step][key].values())
+        done = sorted(data[net])
+        peak = max(done, key=lambda step: mean_at(step, "novel_and_complete_rate"))
+        last = done[-1]
+        first = done[0]
+        peak_value = mean_at(peak, "novel_and_complete_rate")
+        last_value = mean_at(last, "novel_and_complete_rate")
+        kept = f"{100 * last_value / peak_value:.0f} % of it" if peak_value > 0 else "nothing"
+        lines.append(
+            f"- {net}: novel and complete peaks at {peak:,} steps ({fmt(peak_value, True)}); at "
+            f"{last:,} steps it is {fmt(last_value, True)}, {kept}. Novelty goes from "
+            f"{fmt(mean_at(first, 'novelty_rate'), True)} at {first:,} steps to "
+            f"{fmt(mean_at(last, 'novelty_rate'), True)}, completion from "
+            f"{fmt(mean_at(first, 'completion_rate'), True)} to "
+            f"{fmt(mean_at(last, 'completion_rate'), True)}; verdict at {last:,} steps: "
+            f"{verdict(mean_at(last, 'completion_rate'), mean_at(last, 'novelty_rate'), last_value)}.")
+    return "\n".join(lines)
+
+
 def fast_path_equivalence():
     out = io.StringIO()
     with redirect_stdout(out):
@@ -304,6 +367,7 @@ GENERATORS = {
     "demo-calibration-seeds": demo_calibration_seeds,
     "demo-runs": demo_runs,
     "demo-v1-runs": lambda: demo_runs("demo-v1", show_wall=False),
+    "early-stopping": early_stopping,
     "fast-path-equivalence": fast_path_equivalence,
     "fourier-heldout": fourier_heldout,
 }

@@ -310,5 +310,18 @@ TEST(NoveltyScorerTest, LargeRandomRunAgreesWithNaiveReference) {
   }
 }
 
+// The paper's Maze-GC "unique paths": per pair, distinct successful paths among its own
+// rollouts; the same path found from two pairs counts in each, failures and repeats in none.
+TEST(PerPairCountTest, DistinctSuccessfulPathsAreCountedPerPairAndAveraged) {
+  const std::vector<std::vector<int32_t>> outcomes = {{1, 2}, {1, 2}, {3}, {1, 2}, {4}, {5}};
+  const std::vector<bool> succeeded = {true, true, true, true, false, true};
+  const std::vector<int64_t> pairs = {0, 0, 0, 1, 1, 1};
+  // Pair 0: {1,2} and {3}; pair 1: {1,2} and {5} ({4} failed); pair 2: no rollouts.
+  EXPECT_DOUBLE_EQ(*MeanDistinctSuccessfulPerGroup(outcomes, succeeded, pairs, 3), 4.0 / 3);
+  EXPECT_DOUBLE_EQ(*MeanDistinctSuccessfulPerGroup(outcomes, succeeded, pairs, 2), 2.0);
+  EXPECT_FALSE(MeanDistinctSuccessfulPerGroup(outcomes, succeeded, pairs, 1).ok());
+  EXPECT_FALSE(MeanDistinctSuccessfulPerGroup(outcomes, {true}, pairs, 2).ok());
+}
+
 }  // namespace
 }  // namespace stitchlab::metrics

@@ -106,6 +106,35 @@ TEST(ReportFiguresTest, DataScalingFiguresAreDrawnOnlyWhenDataSizeVaries) {
   EXPECT_TRUE(figures->empty());
 }
 
+// The early-stopping figures: one line per architecture against the sampled snapshot's step;
+// the final-weights trials (checkpoint_step 0) are not points of it.
+TEST(ReportFiguresTest, TrainingCurvesRunAlongTheSnapshotStepsOfEachArchitecture) {
+  auto at_step = [](const std::string& model, const std::string& step, double novelty) {
+    TrialGroup group = Group(model, "50", {novelty, novelty}, {0.5, 0.5});
+    group.params["sample.checkpoint_step"] = step;
+    group.label = GroupLabel(group.params);
+    return group;
+  };
+  SweepRun run;
+  run.groups = {at_step(kEqNet, "4000", 0.5), at_step(kEqNet, "1000", 0.7),
+                at_step(kUNet, "1000", 0.3), at_step(kUNet, "4000", 0.0),
+                at_step(kEqNet, "0", 0.1)};
+  const std::vector<render::Series> novelty =
+      SeriesVsParameter(run, "sample.checkpoint_step", v1::JOB_KIND_SAMPLE, "novelty_rate");
+  ASSERT_EQ(novelty.size(), 2u);
+  EXPECT_EQ(novelty[0].label, "count=50, eqnet");
+  EXPECT_EQ(novelty[0].x, (std::vector<double>{1000, 4000}));
+  EXPECT_NEAR(novelty[0].y[0], 0.7, 1e-12);
+  EXPECT_NEAR(novelty[1].y[1], 0.0, 1e-12);
+
+  absl::StatusOr<std::vector<Figure>> figures = TrainingCurves(run);
+  ASSERT_TRUE(figures.ok()) << figures.status();
+  ASSERT_EQ(figures->size(), 1u);  // the groups report novelty only
+  EXPECT_EQ((*figures)[0].name, "novelty-vs-steps.png");
+  EXPECT_EQ((*figures)[0].png.substr(1, 3), "PNG");
+  EXPECT_TRUE(TrainingCurves(SweepRun{})->empty());
+}
+
 // Outcome bars: a whisker is the 95 % Student-t interval over a group's seeds; a group of one
 // seed has no interval to draw, and the figure says "1 seed" rather than "CI over seeds".
 TEST(ReportFiguresTest, OneSeedOutcomeBarsHaveNoWhiskerAndSaySo) {

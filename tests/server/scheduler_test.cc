@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "absl/strings/str_cat.h"
 #include "common/sha256.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -299,6 +300,105 @@ TEST_F(SchedulerTest, CheckpointsKeepTheNewestFewAndSeedTheRetry) {
   ASSERT_TRUE(scheduler_->Fail(l.job().id(), l.job().lease().token(), "crash", false).ok());
   clock_.AdvanceMs(options_.backoff_max_ms);
   EXPECT_EQ(MustLease().resume_checkpoint(), Sha256Hex("step 5"));
+}
+
+// A train job with snapshot_every keeps those checkpoints through pruning and through a retry
+// that resumed after them, and publishes each as "checkpoint@STEP" when it succeeds; a child
+// sample stage gets them as inputs.
+TEST_F(SchedulerTest, SnapshotsOutliveCheckpointPruningAndRetriesAndArePublishedOnSuccess) {
+  v1::StageSpec collect;
+  collect.set_name("collect");
+  collect.mutable_spec()->mutable_collect()->mutable_collect()->mutable_task()->set_kind(
+      v1::TASK_KIND_MAZE);
+  collect.mutable_spec()->mutable_collect()->mutable_collect()->set_count(1);
+  v1::StageSpec train;
+  train.set_name("train");
+  train.add_depends_on("collect");
+  v1::TrainSpec* spec = train.mutable_spec()->mutable_train();
+  spec->mutable_model()->set_architecture(v1::ARCHITECTURE_EQNET);
+  spec->mutable_train()->set_steps(10);
+  spec->mutable_train()->set_snapshot_every(4);
+  spec->mutable_train()->set_keep_checkpoints(1);
+  v1::StageSpec sample;
+  sample.set_name("sample");
+  sample.add_depends_on("train");
+  sample.mutable_spec()->mutable_sample()->mutable_sample()->set_count(1);
+  sample.mutable_spec()->mutable_sample()->mutable_sample()->set_checkpoint_step(4);
+  auto submitted = scheduler_->Submit(Sweep("snapshots", {collect, train, sample}));
+  ASSERT_TRUE(submitted.ok()) << submitted.status();
+  ASSERT_TRUE(Complete(MustLease(), {{"dataset", Blob("dataset")}}).ok());
+
+  v1::LeasedJob first = MustLease();
+  ASSERT_EQ(first.job().kind(), v1::JOB_KIND_TRAIN);
+  const std::string id = first.job().id();
+  for (int step = 1; step <= 5; ++step) {
+    ASSERT_TRUE(scheduler_
+                    ->SaveCheckpoint(id, first.job().lease().token(), step,
+                                     Blob("step " + std::to_string(step)))
+                    .ok());
+  }
+  ASSERT_TRUE(scheduler_->Fail(id, first.job().lease().token(), "crash", false).ok());
+  clock_.AdvanceMs(options_.backoff_max_ms);
+  v1::LeasedJob retry = MustLease();
+  ASSERT_EQ(retry.job().id(), id);
+  EXPECT_EQ(retry.resume_checkpoint(), Sha256Hex("step 5"));
+  for (int step = 6; step <= 9; ++step) {
+    ASSERT_TRUE(scheduler_
+                    ->SaveCheckpoint(id, retry.job().lease().token(), step,
+                                     Blob("step " + std::to_string(step)))
+                    .ok());
+  }
+  auto steps = db_->Read([&] { return storage::JobStore(db_.get()).Checkpoints(id); });
+  ASSERT_TRUE(steps.ok());
+  std::vector<int64_t> kept;
+  for (const auto& [step, digest] : *steps) kept.push_back(step);
+  EXPECT_THAT(kept, ::testing::ElementsAre(4, 8, 9));  // the snapshots and the newest one
+
+  const std::string final_digest = Blob("final");
+  ASSERT_TRUE(
+      Complete(retry, {{"checkpoint", final_digest}, {"checkpoint@10", final_digest}}).ok());
+  const v1::Job done = Job(id);
+  EXPECT_EQ(done.outputs().at("checkpoint@4"), Sha256Hex("step 4"));
+  EXPECT_EQ(done.outputs().at("checkpoint@8"), Sha256Hex("step 8"));
+  EXPECT_EQ(done.outputs().at("checkpoint@10"), final_digest);
+  EXPECT_EQ(done.outputs().count("checkpoint@9"), 0u);
+  EXPECT_EQ(MustLease().inputs().at("checkpoint@4"), Sha256Hex("step 4"));
+}
+
+TEST_F(SchedulerTest, ASampleOfAStepTheTrainStageDoesNotSnapshotIsRefusedNamingTheField) {
+  v1::StageSpec collect;
+  collect.set_name("collect");
+  collect.mutable_spec()->mutable_collect()->mutable_collect()->mutable_task()->set_kind(
+      v1::TASK_KIND_MAZE);
+  collect.mutable_spec()->mutable_collect()->mutable_collect()->set_count(1);
+  v1::StageSpec train;
+  train.set_name("train");
+  train.add_depends_on("collect");
+  train.mutable_spec()->mutable_train()->mutable_model()->set_architecture(v1::ARCHITECTURE_EQNET);
+  train.mutable_spec()->mutable_train()->mutable_train()->set_steps(10);
+  v1::StageSpec sample;
+  sample.set_name("sample");
+  sample.add_depends_on("train");
+  sample.mutable_spec()->mutable_sample()->mutable_sample()->set_count(1);
+  sample.mutable_spec()->mutable_sample()->mutable_sample()->set_checkpoint_step(4);
+
+  auto refused = scheduler_->Submit(Sweep("no-snapshots", {collect, train, sample}));
+  ASSERT_FALSE(refused.ok());
+  EXPECT_THAT(std::string(refused.status().message()),
+              HasSubstr("stage sample: checkpoint_step: 4 is not a snapshot of stage 'train'"));
+  EXPECT_THAT(std::string(refused.status().message()), HasSubstr("set train.snapshot_every"));
+
+  train.mutable_spec()->mutable_train()->mutable_train()->set_snapshot_every(3);
+  refused = scheduler_->Submit(Sweep("off-grid", {collect, train, sample}));
+  ASSERT_FALSE(refused.ok());
+  EXPECT_THAT(std::string(refused.status().message()), HasSubstr("train.snapshot_every 3"));
+
+  // Multiples of snapshot_every below steps, and steps itself.
+  for (int step : {3, 6, 9, 10}) {
+    sample.mutable_spec()->mutable_sample()->mutable_sample()->set_checkpoint_step(step);
+    EXPECT_TRUE(scheduler_->Submit(Sweep(absl::StrCat("ok-", step), {collect, train, sample})).ok())
+        << step;
+  }
 }
 
 }  // namespace

@@ -3,12 +3,15 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "proto/spec_validator.h"
 #include "sim/maze.h"
 #include "stitchlab/v1/dataset.pb.h"
 #include "sweep/sweep_file.h"
@@ -182,6 +185,34 @@ TEST_F(StudyTest, AStoppedTrainingResumesExactlyWhereItStopped) {
   EXPECT_EQ(joined, losses(Read(straight + "/train/metrics.csv")));
 }
 
+// train.snapshot_every publishes the checkpoints along the run; sample.checkpoint_step samples
+// one of them, and the sampled weights are that step's.
+TEST_F(StudyTest, ASampleOfASnapshotRunsTheWeightsOfThatStep) {
+  for (v1::StageSpec& stage : *spec_.mutable_trials(0)->mutable_stages()) {
+    if (stage.name() == "train") {
+      stage.mutable_spec()->mutable_train()->mutable_train()->set_snapshot_every(20);
+    }
+    if (stage.name() == "sample") {
+      stage.mutable_spec()->mutable_sample()->mutable_sample()->set_checkpoint_step(20);
+    }
+  }
+  const std::string out = dir_.File("snapshots");
+  ASSERT_TRUE(Run(0, out, "sample").ok());
+  for (int step : {20, 40, 60}) {
+    EXPECT_TRUE(std::filesystem::exists(absl::StrCat(out, "/train/checkpoint@", step, ".pb")))
+        << step;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out + "/train/checkpoint@10.pb"));
+  EXPECT_EQ(Read(out + "/train/checkpoint@60.pb"), Read(out + "/train/checkpoint.pb"));
+  EXPECT_EQ(ResultValue(Read(out + "/sample/result.json"), "trained_steps"), 20);
+
+  const std::string final_weights = dir_.File("final");
+  spec_ = TinyStudy();
+  ASSERT_TRUE(Run(0, final_weights, "sample").ok());
+  EXPECT_EQ(ResultValue(Read(final_weights + "/sample/result.json"), "trained_steps"), 60);
+  EXPECT_NE(Read(out + "/sample/samples.pb"), Read(final_weights + "/sample/samples.pb"));
+}
+
 TEST_F(StudyTest, AGoalConditionedSampleOfAPlainMazeIsRefusedNamingTheField) {
   v1::SweepSpec spec = spec_;
   for (v1::StageSpec& stage : *spec.mutable_trials(0)->mutable_stages()) {
@@ -265,6 +296,62 @@ TEST(ManipulationStudyTest, CollectTrainAndSampleBlockStackAndDidactic) {
     EXPECT_NEAR(plan.states(4 * (plan.length() - 1)), 0.2f, 1e-5);  // ... to above B
   }
   EXPECT_EQ(ResultValue(Read(didactic + "/sample/result.json"), "evaluation_pairs"), 1);
+}
+
+// sample.rollouts_per_pair on Maze-GC: that many plans for every evaluation pair, and the
+// paper's per-pair count of distinct successful paths computed from them.
+TEST(GoalConditionedStudyTest, RolloutsPerPairSamplesEachEvaluationPairThatOften) {
+  testing::TempDir dir;
+  const std::string sweep = dir.File("gc.yaml");
+  std::ofstream(sweep) << R"(name: gc
+stages:
+  collect: {kind: collect, count: 3, seed: 0, task: {kind: maze_gc}}
+  train:
+    kind: train
+    after: collect
+    model: {architecture: eqnet, eqnet: {channels: 8, depth: 1, kernel_expansion_rate: 1}}
+    train: {steps: 4, batch_size: 8, horizon: 64, skip: 8}
+  sample: {kind: sample, after: train, goal_conditioned: true, rollouts_per_pair: 2, steps: 3}
+)";
+  absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(sweep);
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  std::unique_ptr<RunnerRegistry> registry = DefaultRegistry();
+  LocalRunOptions options;
+  options.out_dir = dir.File("out");
+  options.threads = 1;
+  ASSERT_TRUE(RunTrialLocally(*spec, *registry, options).ok());
+  const std::string result = Read(options.out_dir + "/sample/result.json");
+  const double pairs = ResultValue(result, "evaluation_pairs");
+  ASSERT_GE(pairs, 2);
+  EXPECT_EQ(ResultValue(result, "samples"), 2 * pairs);
+  EXPECT_EQ(ResultValue(result, "rollouts_per_pair"), 2);
+  v1::SampleSet samples;
+  ASSERT_TRUE(samples.ParseFromString(Read(options.out_dir + "/sample/samples.pb")));
+  std::map<std::pair<int, int>, int> per_pair;
+  std::map<std::pair<int, int>, std::set<std::vector<int32_t>>> successful;
+  for (const v1::TrajectoryRecord& rollout : samples.rollouts()) {
+    const std::pair<int, int> pair{rollout.start(), rollout.goal()};
+    ++per_pair[pair];
+    if (rollout.succeeded()) {
+      successful[pair].insert({rollout.primitives().begin(), rollout.primitives().end()});
+    }
+  }
+  EXPECT_EQ(per_pair.size(), static_cast<size_t>(pairs));
+  for (const auto& [pair, n] : per_pair) EXPECT_EQ(n, 2) << pair.first << "->" << pair.second;
+  double distinct = 0;
+  for (const auto& [pair, paths] : successful) distinct += static_cast<double>(paths.size());
+  EXPECT_DOUBLE_EQ(ResultValue(result, "unique_successful_paths_per_pair"), distinct / pairs);
+
+  // Without a goal-conditioned sample there are no pairs to count per.
+  v1::SweepSpec plain = *spec;
+  plain.mutable_trials(0)
+      ->mutable_stages(2)
+      ->mutable_spec()
+      ->mutable_sample()
+      ->mutable_sample()
+      ->set_goal_conditioned(false);
+  EXPECT_THAT(std::string(ValidateSweepSpec(plain).message()),
+              HasSubstr("rollouts_per_pair: needs"));
 }
 
 // Same seed, same dataset bytes, for every task and whatever the number of threads recording

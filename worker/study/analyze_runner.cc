@@ -9,6 +9,7 @@
 #include "stitchlab/v1/dataset.pb.h"
 #include "worker/planner/analysis/heatmap_png.h"
 #include "worker/planner/analysis/receptive_field.h"
+#include "worker/study/parent_checkpoint.h"
 #include "worker/study/planner_config.h"
 
 namespace stitchlab::worker {
@@ -37,13 +38,15 @@ planner::ShiftProbeOptions ProbeOptions(const v1::AnalysisConfig& config, int64_
 
 absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
   const v1::AnalysisConfig& config = context.leased().job().spec().analyze().analysis();
-  STITCHLAB_ASSIGN_OR_RETURN(const std::string checkpoint_bytes, context.FetchInput("checkpoint"));
   torch::set_num_threads(context.threads());
-  STITCHLAB_ASSIGN_OR_RETURN(TrainedModel trained, LoadTrainedModel(checkpoint_bytes));
+  STITCHLAB_ASSIGN_OR_RETURN(TrainedModel trained,
+                             FetchParentModel(context, config.checkpoint_step()));
   const int64_t horizon = trained.checkpoint.train.horizon;
   const int64_t state_dim = trained.checkpoint.normalizer.dim();
   JobOutcome outcome;
   auto& values = *outcome.result.mutable_values();
+  values["trained_steps"] =
+      static_cast<double>(trained.checkpoint.step);  // of the weights analyzed
 
   STITCHLAB_ASSIGN_OR_RETURN(planner::Diffusion diffusion,
                              planner::Diffusion::Create(trained.checkpoint.diffusion));

@@ -93,6 +93,7 @@ planner::TrainOptions TrainOptionsFrom(const v1::TrainConfig& train, bool goal_c
   options.steps = train.steps();
   options.batch_size = Or<int64_t>(train.batch_size(), options.batch_size);
   options.learning_rate = Or(train.learning_rate(), options.learning_rate);
+  options.warmup_steps = train.warmup_steps();
   options.weight_decay = Or(train.weight_decay(), options.weight_decay);
   options.grad_clip = train.grad_clip();
   options.ema_rate = Or(train.ema_rate(), options.ema_rate);

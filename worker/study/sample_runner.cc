@@ -9,6 +9,7 @@
 #include "metrics/metrics.h"
 #include "proto/dataset_check.h"
 #include "worker/planner/train/windows.h"
+#include "worker/study/parent_checkpoint.h"
 #include "worker/study/planner_config.h"
 #include "worker/task_runtime.h"
 
@@ -65,12 +66,12 @@ void AddRecord(const sim::Trajectory& t, v1::TrajectoryRecord* record) {
 absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
   const auto started = std::chrono::steady_clock::now();
   const v1::SampleConfig& config = context.leased().job().spec().sample().sample();
-  STITCHLAB_ASSIGN_OR_RETURN(const std::string checkpoint_bytes, context.FetchInput("checkpoint"));
   STITCHLAB_ASSIGN_OR_RETURN(const std::string dataset_bytes, context.FetchInput("dataset"));
   STITCHLAB_ASSIGN_OR_RETURN(const v1::Dataset dataset,
                              ParseDataset(dataset_bytes, "sample: input 'dataset'"));
   torch::set_num_threads(context.threads());
-  STITCHLAB_ASSIGN_OR_RETURN(TrainedModel trained, LoadTrainedModel(checkpoint_bytes));
+  STITCHLAB_ASSIGN_OR_RETURN(TrainedModel trained,
+                             FetchParentModel(context, config.checkpoint_step()));
   STITCHLAB_ASSIGN_OR_RETURN(std::unique_ptr<TaskRuntime> task, TaskRuntime::Create(dataset));
   if (config.goal_conditioned() != task->goal_conditioned()) {
     return absl::InvalidArgumentError(
@@ -97,7 +98,10 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
       metrics::NoveltyScorer scorer,
       metrics::NoveltyScorer::Create(training, task->primitive_universe(), rule));
 
-  const int64_t count = config.count();
+  const int64_t count =
+      config.rollouts_per_pair() > 0
+          ? config.rollouts_per_pair() * static_cast<int64_t>(task->evaluation_pairs().size())
+          : config.count();
   const int64_t batch_size = config.batch_size() > 0 ? config.batch_size() : 50;
   const int64_t horizon = trained.checkpoint.train.horizon;
   const int64_t skip = trained.checkpoint.train.skip;
@@ -206,6 +210,7 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
                              context.PutBlob(samples.SerializeAsString()));
   auto& values = *outcome.result.mutable_values();
   values["samples"] = static_cast<double>(count);
+  values["trained_steps"] = static_cast<double>(trained.checkpoint.step);  // of the weights sampled
   values["success_rate"] = summary.success_rate;
   values["completion_rate"] = summary.completion_rate;
   values["novelty_rate"] = summary.novelty_rate;
@@ -216,7 +221,16 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
   values["unique_successful_novel_by_equality"] =
       static_cast<double>(summary.unique_successful_novel_by_equality);
   if (task->goal_conditioned()) {
-    values["evaluation_pairs"] = static_cast<double>(task->evaluation_pairs().size());
+    const size_t pairs = task->evaluation_pairs().size();
+    values["evaluation_pairs"] = static_cast<double>(pairs);
+    // The paper's count (Table gc_results); plans cycle through the pairs, so each gets
+    // count / pairs rollouts or one more.
+    std::vector<int64_t> pair_of(count);
+    for (int64_t i = 0; i < count; ++i) pair_of[i] = i % static_cast<int64_t>(pairs);
+    STITCHLAB_ASSIGN_OR_RETURN(values["unique_successful_paths_per_pair"],
+                               metrics::MeanDistinctSuccessfulPerGroup(
+                                   outcomes, succeeded, pair_of, static_cast<int64_t>(pairs)));
+    values["rollouts_per_pair"] = static_cast<double>(count / static_cast<int64_t>(pairs));
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -8,6 +8,7 @@
 #include "absl/strings/str_format.h"
 #include "common/status_macros.h"
 #include "proto/dataset_check.h"
+#include "proto/spec_validator.h"
 #include "worker/planner/train/trainer.h"
 #include "worker/study/planner_config.h"
 #include "worker/task_runtime.h"
@@ -119,7 +120,9 @@ absl::StatusOr<JobOutcome> TrainRunner::Run(JobContext& context) {
     context.SetProgress(progress);
     STITCHLAB_RETURN_IF_ERROR(series.Add(p));
     const bool stop = context.ShouldStop();
-    if ((p.step % every == 0 && p.step < p.total_steps) || stop) {
+    // Snapshots are checkpoints the coordinator keeps and publishes as outputs on success.
+    const bool periodic = p.step % every == 0 || IsSnapshotStep(spec.train(), p.step);
+    if ((periodic && p.step < p.total_steps) || stop) {
       STITCHLAB_RETURN_IF_ERROR(series.Flush());
       STITCHLAB_ASSIGN_OR_RETURN(const std::string bytes, trainer->SaveCheckpoint());
       STITCHLAB_RETURN_IF_ERROR(context.SaveCheckpoint(p.step, bytes));
@@ -133,6 +136,9 @@ absl::StatusOr<JobOutcome> TrainRunner::Run(JobContext& context) {
   JobOutcome outcome;
   STITCHLAB_ASSIGN_OR_RETURN(const std::string final_bytes, trainer->SaveCheckpoint());
   STITCHLAB_ASSIGN_OR_RETURN(outcome.outputs["checkpoint"], context.PutBlob(final_bytes));
+  if (spec.train().snapshot_every() > 0) {
+    outcome.outputs[SnapshotOutput(trainer->step())] = outcome.outputs["checkpoint"];
+  }
   outcome.outputs["dataset"] = context.leased().inputs().at("dataset");
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -1,4 +1,5 @@
 // Tests of worker/planner/train: trainer, checkpoints and exact resume.
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -208,6 +209,41 @@ TEST_F(TrainTest, CheckpointRoundTripAndExactResume) {
   TinyMlp sampler_model;
   ASSERT_TRUE(resumed->CopyEmaTo(sampler_model).ok());
   EXPECT_TRUE(torch::equal(sampler_model.parameters()[0], resumed->ema()[0]));
+}
+
+TEST_F(TrainTest, WarmUpRisesLinearlyThenTheCosineSpansTheRemainingSteps) {
+  TrainOptions options = SmallOptions(20);
+  options.warmup_steps = 5;
+  auto trainer = *Trainer::Create(std::make_shared<TinyMlp>(), "tiny", Walks(4), {}, options);
+  constexpr double kPi = 3.14159265358979323846;
+  EXPECT_DOUBLE_EQ(trainer->LearningRate(0), 1e-3 * 1 / 5);
+  EXPECT_DOUBLE_EQ(trainer->LearningRate(3), 1e-3 * 4 / 5);
+  EXPECT_DOUBLE_EQ(trainer->LearningRate(4), 1e-3);
+  EXPECT_DOUBLE_EQ(trainer->LearningRate(5), 1e-3);  // the cosine's start
+  EXPECT_DOUBLE_EQ(trainer->LearningRate(15), 1e-3 * 0.5 * (1 + std::cos(kPi * 10 / 15)));
+  // The optimiser steps at the rates reported.
+  std::vector<double> rates;
+  ASSERT_TRUE(trainer
+                  ->Train([&](const TrainProgress& p) {
+                    rates.push_back(p.learning_rate);
+                    const auto& group = trainer->optimizer().param_groups().front();
+                    EXPECT_DOUBLE_EQ(
+                        static_cast<const torch::optim::AdamWOptions&>(group.options()).lr(),
+                        p.learning_rate);
+                    return absl::OkStatus();
+                  })
+                  .ok());
+  ASSERT_EQ(rates.size(), 20u);
+  EXPECT_DOUBLE_EQ(rates[0], 2e-4);
+  EXPECT_LT(rates[19], 1e-4);
+  // Stored in the checkpoint.
+  EXPECT_EQ(DecodeCheckpoint(*trainer->SaveCheckpoint())->train.warmup_steps, 5);
+
+  options.warmup_steps = 20;
+  absl::StatusOr<std::unique_ptr<Trainer>> refused =
+      Trainer::Create(std::make_shared<TinyMlp>(), "tiny", Walks(4), {}, options);
+  ASSERT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(refused.status().message(), HasSubstr("train.warmup_steps"));
 }
 
 TEST_F(TrainTest, EncodeDecodeKeepsBinaryConfig) {

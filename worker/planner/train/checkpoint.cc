@@ -101,6 +101,7 @@ void WriteOptions(const Checkpoint& c, OutputArchive& archive) {
   put("train_steps", t.steps);
   put("train_batch_size", t.batch_size);
   put("train_learning_rate", t.learning_rate);
+  put("train_warmup_steps", t.warmup_steps);
   put("train_weight_decay", t.weight_decay);
   put("train_grad_clip", t.grad_clip);
   put("train_ema_rate", t.ema_rate);
@@ -126,6 +127,9 @@ void ReadOptions(InputArchive& archive, Checkpoint& c) {
   t.steps = ReadInt(archive, "train_steps");
   t.batch_size = ReadInt(archive, "train_batch_size");
   t.learning_rate = ReadDouble(archive, "train_learning_rate");
+  // Absent from checkpoints written before the option: no warm-up.
+  c10::IValue warmup;
+  t.warmup_steps = archive.try_read("train_warmup_steps", warmup) ? warmup.toInt() : 0;
   t.weight_decay = ReadDouble(archive, "train_weight_decay");
   t.grad_clip = ReadDouble(archive, "train_grad_clip");
   t.ema_rate = ReadDouble(archive, "train_ema_rate");

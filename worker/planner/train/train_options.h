@@ -9,11 +9,14 @@ struct TrainOptions {
   int64_t steps = 1000;         // optimiser steps; the cosine learning-rate decay spans them.
   int64_t batch_size = 256;     // 256 navigation, 64 manipulation in the paper.
   double learning_rate = 2e-4;  // AdamW, decayed as lr · (1 + cos(π step / steps)) / 2.
-  double weight_decay = 1e-5;   // AdamW's decoupled weight decay.
-  double grad_clip = 0;         // maximum global gradient norm; 0 = no clipping.
-  double ema_rate = 0.999;      // ema ← rate · ema + (1 − rate) · weights, after every step.
-  int64_t horizon = 64;         // plan length after down-sampling.
-  int64_t skip = 8;             // down-sampling factor ("skip planning"); 1 = full rate.
+  // Linear warm-up: step s < warmup_steps uses lr · (s + 1) / warmup_steps, and the cosine decay
+  // spans the steps after it. 0 = none.
+  int64_t warmup_steps = 0;
+  double weight_decay = 1e-5;  // AdamW's decoupled weight decay.
+  double grad_clip = 0;        // maximum global gradient norm; 0 = no clipping.
+  double ema_rate = 0.999;     // ema ← rate · ema + (1 − rate) · weights, after every step.
+  int64_t horizon = 64;        // plan length after down-sampling.
+  int64_t skip = 8;            // down-sampling factor ("skip planning"); 1 = full rate.
   bool shift_augmentation =
       false;              // "U-Net + Aug" (docs/spec.md §3): shift each window by U{1..H}.
   bool normalize = true;  // min-max to [-1, 1]; false = identity (the released runs).

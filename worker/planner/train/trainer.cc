@@ -18,6 +18,9 @@ absl::Status ValidateOptions(const TrainOptions& options) {
   if (options.steps < 1) return bad("steps", options.steps, "> 0");
   if (options.batch_size < 1) return bad("batch_size", options.batch_size, "> 0");
   if (!(options.learning_rate > 0)) return bad("learning_rate", options.learning_rate, "> 0");
+  if (options.warmup_steps < 0 || options.warmup_steps >= options.steps) {
+    return bad("warmup_steps", options.warmup_steps, "in [0, steps)");
+  }
   if (!(options.weight_decay >= 0)) return bad("weight_decay", options.weight_decay, ">= 0");
   if (!(options.grad_clip >= 0)) return bad("grad_clip", options.grad_clip, ">= 0");
   if (!(options.ema_rate >= 0 && options.ema_rate <= 1)) {
@@ -147,8 +150,13 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Resume(
 
 double Trainer::LearningRate(int64_t step) const {
   constexpr double kPi = 3.14159265358979323846;
+  const int64_t warmup = options_.warmup_steps;
+  if (step < warmup) {
+    return options_.learning_rate * static_cast<double>(step + 1) / static_cast<double>(warmup);
+  }
   return options_.learning_rate * 0.5 *
-         (1.0 + std::cos(kPi * static_cast<double>(step) / static_cast<double>(options_.steps)));
+         (1.0 + std::cos(kPi * static_cast<double>(step - warmup) /
+                         static_cast<double>(options_.steps - warmup)));
 }
 
 absl::StatusOr<double> Trainer::Step() {

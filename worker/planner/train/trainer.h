@@ -35,11 +35,11 @@ using ProgressCallback = std::function<absl::Status(const TrainProgress&)>;
 using ModelFactory =
     std::function<absl::StatusOr<std::shared_ptr<DenoiserImpl>>(const Checkpoint& checkpoint)>;
 
-// Trains a denoiser on the windows of a dataset (docs/spec.md §4): AdamW with cosine learning-rate
-// decay over TrainOptions::steps, optional gradient-norm clipping, an EMA of the parameters for
-// sampling. Owns its generator, seeded from TrainOptions::seed, for windows, shifts, times and
-// noise; the global generator is never touched (seed it before building the model if the
-// initial weights must repeat). Runs are bit-identical for a given seed and
+// Trains a denoiser on the windows of a dataset (docs/spec.md §4): AdamW with an optional linear
+// warm-up and cosine learning-rate decay over TrainOptions::steps, optional gradient-norm clipping,
+// an EMA of the parameters for sampling. Owns its generator, seeded from TrainOptions::seed, for
+// windows, shifts, times and noise; the global generator is never touched (seed it before building
+// the model if the initial weights must repeat). Runs are bit-identical for a given seed and
 // torch::get_num_threads(), and a run resumed from a checkpoint continues exactly as if
 // uninterrupted. Shares the model with the caller; one thread at a time.
 class Trainer {
@@ -80,7 +80,8 @@ class Trainer {
   const std::vector<torch::Tensor>& ema() const { return ema_; }
   // The training mask [1, H, D] (bool; true = given clean), undefined when none.
   const torch::Tensor& mask() const { return mask_; }
-  // lr · (1 + cos(π step / steps)) / 2.
+  // lr · (step + 1) / W during a warm-up of W steps, then lr · (1 + cos(π (step − W) / (steps −
+  // W))) / 2.
   double LearningRate(int64_t step) const;
 
   // Copies the EMA weights (and the model's buffers) into `target`, a network of the same
