@@ -71,6 +71,22 @@ bool Embed(std::string& md, const std::string& dir,
   return true;
 }
 
+// A section of figures under `heading`, introduced by `intro`, captioned by their file names;
+// nothing when there are none.
+void EmbedSection(std::string& md, const std::string& dir, const std::string& heading,
+                  const std::string& intro, absl::StatusOr<std::vector<report::Figure>> figures) {
+  if (figures.ok() && figures->empty()) return;
+  absl::StrAppend(&md, "## ", heading, "\n\n", intro, "\n\n");
+  if (!figures.ok()) {
+    Embed(md, dir, figures.status(), heading);
+    return;
+  }
+  for (report::Figure& figure : *figures) {
+    const std::string caption = figure.name.substr(0, figure.name.size() - 4);
+    Embed(md, dir, std::optional<report::Figure>(std::move(figure)), caption);
+  }
+}
+
 }  // namespace
 
 std::string SummaryTable(const SweepRun& run, const std::string& format) {
@@ -114,29 +130,15 @@ absl::StatusOr<SweepRun> WriteReport(const CliContext& cli, const ReportOptions&
   Embed(md, dir, report::MemorizationCurves(reader, *run), "memorization curves");
   absl::StrAppend(&md, "## Training\n\n");
   Embed(md, dir, report::LossCurves(reader, *run), "training loss");
-  absl::StatusOr<std::vector<report::Figure>> scaling = report::DataScaling(*run);
-  if (!scaling.ok() || !scaling->empty()) {
-    absl::StrAppend(&md,
-                    "## Data scaling\n\nEach configuration against its number of "
-                    "demonstrations (log axis), mean over seeds with the 95 % interval.\n\n");
-    if (!scaling.ok()) Embed(md, dir, scaling.status(), "data scaling");
-    for (report::Figure& figure : scaling.value_or(std::vector<report::Figure>{})) {
-      const std::string caption = figure.name.substr(0, figure.name.size() - 4);
-      Embed(md, dir, std::optional<report::Figure>(std::move(figure)), caption);
-    }
-  }
-  absl::StatusOr<std::vector<report::Figure>> curves = report::TrainingCurves(*run);
-  if (!curves.ok() || !curves->empty()) {
-    absl::StrAppend(&md,
-                    "## Training steps\n\nEach configuration sampled from the snapshots of its "
-                    "train job (sample.checkpoint_step), mean over seeds with the 95 % "
-                    "interval: the paper's early-stopping figure.\n\n");
-    if (!curves.ok()) Embed(md, dir, curves.status(), "training steps");
-    for (report::Figure& figure : curves.value_or(std::vector<report::Figure>{})) {
-      const std::string caption = figure.name.substr(0, figure.name.size() - 4);
-      Embed(md, dir, std::optional<report::Figure>(std::move(figure)), caption);
-    }
-  }
+  EmbedSection(md, dir, "Data scaling",
+               "Each configuration against its number of demonstrations (log axis), mean over "
+               "seeds with the 95 % interval.",
+               report::DataScaling(*run));
+  EmbedSection(md, dir, "Training steps",
+               "Each configuration sampled from the snapshots of its train job "
+               "(sample.checkpoint_step), mean over seeds with the 95 % interval: the paper's "
+               "early-stopping figure.",
+               report::TrainingCurves(*run));
   absl::StrAppend(&md,
                   "## Receptive fields\n\nx: denoising step from noise to clean; y: "
                   "position j in the plan; brightness: the gradient named under each figure, "

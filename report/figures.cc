@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <set>
 
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 
@@ -133,13 +135,20 @@ absl::StatusOr<std::optional<Figure>> LossCurves(StudyReader& reader, const Swee
   chart.title = "training loss (first seed of each group)";
   chart.x_label = "optimiser step";
   chart.y_label = "loss (block mean)";
+  std::set<std::string> drawn;  // groups that differ only after training share a train job
   for (const TrialGroup& group : run.groups) {
     const StageRun* train = FirstSucceeded(group, v1::JOB_KIND_TRAIN);
-    if (train == nullptr) continue;
+    if (train == nullptr || !drawn.insert(train->job_id).second) continue;
     auto series = LoadSeries(reader, train->job_id, "loss");
     if (!series.ok()) return series.status();
+    std::vector<std::string> after_training;
+    for (const auto& [key, value] : group.params) {
+      if (absl::StartsWith(key, "sample.") || absl::StartsWith(key, "analyze.")) {
+        after_training.push_back(key);
+      }
+    }
     Series line;
-    line.label = group.label;
+    line.label = GroupLabel(group.params, after_training);
     for (const auto& [step, value] : *series) {
       if (!std::isfinite(value)) continue;
       line.x.push_back(static_cast<double>(step));

@@ -26,7 +26,8 @@ render::BarChart OutcomeBarChart(const SweepRun& run);
 absl::StatusOr<std::optional<Figure>> OutcomeBars(const SweepRun& run);
 // Unique novel-and-complete outcomes vs samples drawn (series "memorization"), mean per group.
 absl::StatusOr<std::optional<Figure>> MemorizationCurves(StudyReader& reader, const SweepRun& run);
-// Training loss per group (the first seed's train job).
+// Training loss per group (the first seed's train job); groups that differ only in sample or
+// analyze parameters share their train job and draw one line, labelled by the training params.
 absl::StatusOr<std::optional<Figure>> LossCurves(StudyReader& reader, const SweepRun& run);
 // One line per group of the parameters other than `parameter` (a swept numeric one, e.g.
 // "collect.count"): a job kind's result value `key` (mean and 95 % interval over seeds) against

@@ -203,7 +203,9 @@ HELDOUT_VALUES = [("sample", "success_rate", "success", True),
                   ("sample", "unique_novel_and_complete", "distinct novel complete paths", "count"),
                   ("analyze", "equivariance_error", "shift-equivariance error", False),
                   ("analyze", "locality_integral", "`locality_integral`", False),
-                  ("train", "wall_seconds", "train job minutes (one thread)", "count")]
+                  # Rates, not wall times: a job resumed from a checkpoint ran only part of its steps.
+                  ("train", "steps_per_second", "train steps/s (one thread, beside another job)",
+                   "count")]
 
 
 def demo_calibration_seeds():
@@ -355,6 +357,41 @@ def early_stopping():
     return "\n".join(lines)
 
 
+GC_VALUES = [("success_rate", "success (reached the goal alive)", True),
+             ("unique_successful_paths_per_pair",
+              "distinct successful paths per pair (the paper's count)", "count"),
+             ("unique_successful_outcomes", "distinct successful paths over all pairs", "count"),
+             ("novelty_rate", "novel", True),
+             ("evaluation_pairs", "evaluation pairs", "count"),
+             ("rollouts_per_pair", "rollouts per pair", "count"),
+             ("samples", "plans", "count")]
+
+
+def maze_gc_per_pair():
+    """Maze-GC with 500 rollouts per evaluation pair: mean ± 95 % over training seeds, each
+    seed's value in brackets, beside the paper's Eq-Net."""
+    if not os.path.exists(os.path.join(HERE, "maze-gc-per-pair.csv")):
+        return "No run `docs/results/maze-gc-per-pair.csv` is committed yet."
+    per_seed = {}
+    for _, stages in sorted(by_trial(rows_of("maze-gc-per-pair.csv")).items()):
+        if "sample" in stages:
+            per_seed[int(stages["sample"]["train.train.seed"])] = stages["sample"]
+    if not per_seed:
+        return "No sample job of `docs/results/maze-gc-per-pair.csv` has finished yet."
+    seeds = sorted(per_seed)
+    paper = {"success_rate": "83.8 % ± 6.4", "unique_successful_paths_per_pair": "116.8 ± 4.8"}
+    lines = [f"| | Eq-Net + Fourier, collect seed 1 (training seeds "
+             f"{', '.join(map(str, seeds))}) | paper's Eq-Net (its Table *gc_results*) |",
+             "|---|---|---|"]
+    for key, title, rate in GC_VALUES:
+        values = [float(per_seed[t][key]) for t in seeds]
+        m, half = mean_interval(values)
+        text = fmt(m, rate) + (f" ± {fmt(half, rate)}" if half is not None else "")
+        lines.append(f"| {title} | {text} ({', '.join(fmt(v, rate) for v in values)}) | "
+                     f"{paper.get(key, '')} |")
+    return "\n".join(lines)
+
+
 def fast_path_equivalence():
     out = io.StringIO()
     with redirect_stdout(out):
@@ -370,6 +407,7 @@ GENERATORS = {
     "early-stopping": early_stopping,
     "fast-path-equivalence": fast_path_equivalence,
     "fourier-heldout": fourier_heldout,
+    "maze-gc-per-pair": maze_gc_per_pair,
 }
 
 BLOCK = re.compile(r"(<!-- generated: ([\w-]+) -->\n)(.*?)(<!-- end generated -->)", re.S)

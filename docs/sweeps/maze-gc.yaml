@@ -27,8 +27,11 @@
 #   Eq-Net entries {channels: 256, depth: 15, kernel_expansion_rate: 10}; U-Net entries
 #   {model_dim: 64}
 #   train: batch_size 256, learning_rate 2.0e-4, ema_rate 0.9999, steps 500000 or more (docs/spec.md §4)
-#   sample: temperature 0.5, count 5500 (as the paper's released arrays: 500 rollouts for each
-#   of their 11 evaluation pairs)
+#   sample: temperature 0.5, rollouts_per_pair 500 (as the paper's released arrays: 500
+#   rollouts for each of their 11 evaluation pairs; 6,000 plans for collect seed 0's 12 pairs),
+#   whose result value unique_successful_paths_per_pair is the paper's "unique paths" (distinct
+#   successful paths per pair, averaged over the pairs), beside unique_successful_outcomes over
+#   all pairs
 name: maze-gc
 stages:
   collect:

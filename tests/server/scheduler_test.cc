@@ -302,29 +302,35 @@ TEST_F(SchedulerTest, CheckpointsKeepTheNewestFewAndSeedTheRetry) {
   EXPECT_EQ(MustLease().resume_checkpoint(), Sha256Hex("step 5"));
 }
 
+// collect → train (10 steps, snapshot_every `every`) → sample of `checkpoint_step`.
+v1::SweepSpec SnapshotPipeline(const std::string& name, int every, int checkpoint_step) {
+  v1::StageSpec collect;
+  collect.set_name("collect");
+  v1::CollectConfig* c = collect.mutable_spec()->mutable_collect()->mutable_collect();
+  c->mutable_task()->set_kind(v1::TASK_KIND_MAZE);
+  c->set_count(1);
+  v1::StageSpec train;
+  train.set_name("train");
+  train.add_depends_on("collect");
+  v1::TrainSpec* t = train.mutable_spec()->mutable_train();
+  t->mutable_model()->set_architecture(v1::ARCHITECTURE_EQNET);
+  t->mutable_train()->set_steps(10);
+  t->mutable_train()->set_snapshot_every(every);
+  t->mutable_train()->set_keep_checkpoints(1);
+  v1::StageSpec sample;
+  sample.set_name("sample");
+  sample.add_depends_on("train");
+  v1::SampleConfig* s = sample.mutable_spec()->mutable_sample()->mutable_sample();
+  s->set_count(1);
+  s->set_checkpoint_step(checkpoint_step);
+  return Sweep(name, {collect, train, sample});
+}
+
 // A train job with snapshot_every keeps those checkpoints through pruning and through a retry
 // that resumed after them, and publishes each as "checkpoint@STEP" when it succeeds; a child
 // sample stage gets them as inputs.
 TEST_F(SchedulerTest, SnapshotsOutliveCheckpointPruningAndRetriesAndArePublishedOnSuccess) {
-  v1::StageSpec collect;
-  collect.set_name("collect");
-  collect.mutable_spec()->mutable_collect()->mutable_collect()->mutable_task()->set_kind(
-      v1::TASK_KIND_MAZE);
-  collect.mutable_spec()->mutable_collect()->mutable_collect()->set_count(1);
-  v1::StageSpec train;
-  train.set_name("train");
-  train.add_depends_on("collect");
-  v1::TrainSpec* spec = train.mutable_spec()->mutable_train();
-  spec->mutable_model()->set_architecture(v1::ARCHITECTURE_EQNET);
-  spec->mutable_train()->set_steps(10);
-  spec->mutable_train()->set_snapshot_every(4);
-  spec->mutable_train()->set_keep_checkpoints(1);
-  v1::StageSpec sample;
-  sample.set_name("sample");
-  sample.add_depends_on("train");
-  sample.mutable_spec()->mutable_sample()->mutable_sample()->set_count(1);
-  sample.mutable_spec()->mutable_sample()->mutable_sample()->set_checkpoint_step(4);
-  auto submitted = scheduler_->Submit(Sweep("snapshots", {collect, train, sample}));
+  auto submitted = scheduler_->Submit(SnapshotPipeline("snapshots", 4, 4));
   ASSERT_TRUE(submitted.ok()) << submitted.status();
   ASSERT_TRUE(Complete(MustLease(), {{"dataset", Blob("dataset")}}).ok());
 
@@ -366,37 +372,19 @@ TEST_F(SchedulerTest, SnapshotsOutliveCheckpointPruningAndRetriesAndArePublished
 }
 
 TEST_F(SchedulerTest, ASampleOfAStepTheTrainStageDoesNotSnapshotIsRefusedNamingTheField) {
-  v1::StageSpec collect;
-  collect.set_name("collect");
-  collect.mutable_spec()->mutable_collect()->mutable_collect()->mutable_task()->set_kind(
-      v1::TASK_KIND_MAZE);
-  collect.mutable_spec()->mutable_collect()->mutable_collect()->set_count(1);
-  v1::StageSpec train;
-  train.set_name("train");
-  train.add_depends_on("collect");
-  train.mutable_spec()->mutable_train()->mutable_model()->set_architecture(v1::ARCHITECTURE_EQNET);
-  train.mutable_spec()->mutable_train()->mutable_train()->set_steps(10);
-  v1::StageSpec sample;
-  sample.set_name("sample");
-  sample.add_depends_on("train");
-  sample.mutable_spec()->mutable_sample()->mutable_sample()->set_count(1);
-  sample.mutable_spec()->mutable_sample()->mutable_sample()->set_checkpoint_step(4);
-
-  auto refused = scheduler_->Submit(Sweep("no-snapshots", {collect, train, sample}));
+  auto refused = scheduler_->Submit(SnapshotPipeline("no-snapshots", 0, 4));
   ASSERT_FALSE(refused.ok());
   EXPECT_THAT(std::string(refused.status().message()),
               HasSubstr("stage sample: checkpoint_step: 4 is not a snapshot of stage 'train'"));
   EXPECT_THAT(std::string(refused.status().message()), HasSubstr("set train.snapshot_every"));
 
-  train.mutable_spec()->mutable_train()->mutable_train()->set_snapshot_every(3);
-  refused = scheduler_->Submit(Sweep("off-grid", {collect, train, sample}));
+  refused = scheduler_->Submit(SnapshotPipeline("off-grid", 3, 4));
   ASSERT_FALSE(refused.ok());
   EXPECT_THAT(std::string(refused.status().message()), HasSubstr("train.snapshot_every 3"));
 
   // Multiples of snapshot_every below steps, and steps itself.
   for (int step : {3, 6, 9, 10}) {
-    sample.mutable_spec()->mutable_sample()->mutable_sample()->set_checkpoint_step(step);
-    EXPECT_TRUE(scheduler_->Submit(Sweep(absl::StrCat("ok-", step), {collect, train, sample})).ok())
+    EXPECT_TRUE(scheduler_->Submit(SnapshotPipeline(absl::StrCat("ok-", step), 3, step)).ok())
         << step;
   }
 }
