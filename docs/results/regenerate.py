@@ -354,6 +354,32 @@ def early_stopping():
             f"{fmt(mean_at(first, 'completion_rate'), True)} to "
             f"{fmt(mean_at(last, 'completion_rate'), True)}; verdict at {last:,} steps: "
             f"{verdict(mean_at(last, 'completion_rate'), mean_at(last, 'novelty_rate'), last_value)}.")
+        # The effect: an earlier peak whose 95 % interval lies above the last step's mean.
+        _, peak_half = mean_interval(list(data[net][peak]["novel_and_complete_rate"].values()))
+        shows = peak < last and last_value < peak_value - (peak_half or 0)
+        lines.append(
+            f"  The paper's early-stopping effect (novel and complete higher before the last step, "
+            f"beyond the peak's 95 % interval) {'shows' if shows else 'does not show'} over these "
+            f"steps.")
+    # The same training seeds on the same dataset without snapshots: the final snapshot must
+    # sample what the run without them sampled (snapshots change no weight).
+    heldout = os.path.join(HERE, "fourier-features-heldout.csv")
+    if os.path.exists(heldout):
+        finals = {}
+        for _, stages in by_trial(rows_of("fourier-features-heldout.csv")).items():
+            sample = stages.get("sample")
+            if sample and network(sample["train.model"]) == "Eq-Net + Fourier" and \
+                    sample["collect.seed"] == "1":
+                finals[int(sample["train.train.seed"])] = float(sample["novel_and_complete_rate"])
+        net = next((n for n in nets if "Fourier" in n), None)
+        last = max(data[net]) if net else None
+        ours = data[net][last]["novel_and_complete_rate"] if net else {}
+        same = [t for t in sorted(ours) if t in finals and finals[t] == ours[t]]
+        if ours and finals:
+            lines.append(
+                f"- Check: at {last:,} steps the {net}'s novel and complete equals, seed for seed, "
+                f"that of `fourier-features-heldout.yaml`'s collect seed 1 runs, trained without "
+                f"snapshots, in {len(same)} of {len(ours)} training seeds.")
     return "\n".join(lines)
 
 
