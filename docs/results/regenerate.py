@@ -390,7 +390,8 @@ GC_VALUES = [("success_rate", "success (reached the goal alive)", True),
              ("novelty_rate", "novel", True),
              ("evaluation_pairs", "evaluation pairs", "count"),
              ("rollouts_per_pair", "rollouts per pair", "count"),
-             ("samples", "plans", "count")]
+             ("samples", "plans", "count"),
+             ("locality_integral", "`locality_integral`", False)]
 
 
 def maze_gc_per_pair():
@@ -398,10 +399,11 @@ def maze_gc_per_pair():
     seed's value in brackets, beside the paper's Eq-Net."""
     if not os.path.exists(os.path.join(HERE, "maze-gc-per-pair.csv")):
         return "No run `docs/results/maze-gc-per-pair.csv` is committed yet."
-    per_seed = {}
+    per_seed = {}  # training seed -> the sample row, with the analyze row's values merged in
     for _, stages in sorted(by_trial(rows_of("maze-gc-per-pair.csv")).items()):
-        if "sample" in stages:
-            per_seed[int(stages["sample"]["train.train.seed"])] = stages["sample"]
+        if "sample" in stages and "analyze" in stages:
+            per_seed[int(stages["sample"]["train.train.seed"])] = {
+                **stages["sample"], **{k: v for k, v in stages["analyze"].items() if v != ""}}
     if not per_seed:
         return "No sample job of `docs/results/maze-gc-per-pair.csv` has finished yet."
     seeds = sorted(per_seed)

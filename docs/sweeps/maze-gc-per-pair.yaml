@@ -8,6 +8,7 @@
 # the released dataset's recipe (280 walks), 10,000 steps of batch 64 at lr 1e-3, EMA 0.995,
 # horizon 64 × skip 8, 500 DDPM steps at temperature 0.5. Those settings were chosen on collect
 # seed 0; this file reports on collect seed 1, whose evaluation pairs differ.
+# Receptive-field and shift-equivariance analyses as in maze-gc.yaml.
 # Trials: 3 training seeds; a sample job is about 6,000 plans, 11 minutes of one core at
 # 9 plans/s; about 20 minutes per trial.
 name: maze-gc-per-pair
@@ -32,5 +33,12 @@ stages:
     steps: 500
     temperature: 0.5
     goal_conditioned: true
+  analyze:
+    kind: analyze
+    after: train
+    receptive_field: true
+    shift_equivariance: true
+    samples: 16
+    steps: 50
 parameters:
   train.train.seed: {values: [0, 1, 2]}
