@@ -27,21 +27,12 @@ std::string ReadFile(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+// Probe trials of `seconds` over `steps` progress steps each, each its own job.
 v1::SweepSpec ProbeSweep(const std::string& name, int trials, double seconds, int steps) {
-  v1::StageSpec stage = testing::ProbeStage("probe", 0);
-  v1::ProbeConfig* probe = stage.mutable_spec()->mutable_probe()->mutable_probe();
-  probe->set_sleep_seconds(seconds);
-  probe->set_steps(steps);
-  v1::SweepSpec spec = testing::Sweep(name, {stage}, trials);
-  for (int t = 0; t < trials; ++t) {
-    spec.mutable_trials(t)
-        ->mutable_stages(0)
-        ->mutable_spec()
-        ->mutable_probe()
-        ->mutable_probe()
-        ->set_seed(100 + t);
-  }
-  return spec;
+  v1::ProbeConfig probe;
+  probe.set_sleep_seconds(seconds);
+  probe.set_steps(steps);
+  return testing::SeededProbeSweep(name, trials, probe, /*first_seed=*/100);
 }
 
 void SubmitOrDie(Cluster& cluster, const v1::SweepSpec& spec) {

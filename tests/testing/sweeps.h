@@ -31,18 +31,17 @@ inline v1::SweepSpec Sweep(const std::string& name, const std::vector<v1::StageS
   return spec;
 }
 
-// A sweep of `trials` trials of one probe stage "p", trial t with probe seed t + 1 (so each is
-// its own job) and the parameter p.seed saying so.
-inline v1::SweepSpec SeededProbeSweep(const std::string& name, int trials) {
+// A sweep of `trials` trials of one probe stage "p", trial t with probe `base` at seed
+// first_seed + t (so each is its own job) and the parameter p.seed saying so.
+inline v1::SweepSpec SeededProbeSweep(const std::string& name, int trials,
+                                      const v1::ProbeConfig& base = {}, uint64_t first_seed = 1) {
   v1::SweepSpec spec = Sweep(name, {ProbeStage("p", 0)}, trials);
   for (int t = 0; t < trials; ++t) {
-    spec.mutable_trials(t)
-        ->mutable_stages(0)
-        ->mutable_spec()
-        ->mutable_probe()
-        ->mutable_probe()
-        ->set_seed(t + 1);
-    (*spec.mutable_trials(t)->mutable_params())["p.seed"] = std::to_string(t + 1);
+    v1::ProbeConfig* probe =
+        spec.mutable_trials(t)->mutable_stages(0)->mutable_spec()->mutable_probe()->mutable_probe();
+    *probe = base;
+    probe->set_seed(first_seed + t);
+    (*spec.mutable_trials(t)->mutable_params())["p.seed"] = std::to_string(first_seed + t);
   }
   return spec;
 }
