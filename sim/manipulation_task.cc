@@ -80,31 +80,59 @@ std::vector<float> ManipulationTask::StartState() const {
           static_cast<float>(h.opening)};
 }
 
+// The plan-following controller as an Episode: each step moves toward the next plan state from
+// the measured one, capped at the gripper's limits; a non-finite target holds the gripper and
+// marks the rollout as not survived.
+class ManipulationEpisode final : public Episode {
+ public:
+  ManipulationEpisode(const ManipulationTask& task, const GripperState& start)
+      : Episode(task.episode_steps()), task_(task), world_(task.scene(), start) {
+    executed_.state_dim = 4;
+    Append(executed_, world_.gripper());
+  }
+
+  std::vector<float> State() const override {
+    const GripperState g = world_.gripper();
+    return {static_cast<float>(g.x), static_cast<float>(g.y), static_cast<float>(g.z),
+            static_cast<float>(g.opening)};
+  }
+
+  Rollout Finish() override { return task_.Finish(world_, std::move(executed_), finite_); }
+
+ private:
+  void StepToward(const float* next) override {
+    GripperState target = world_.gripper();
+    if (next != nullptr && Finite(next)) {
+      target =
+          Toward(world_.gripper(), {next[0], next[1], next[2], next[3]}, task_.scene().gripper, 1);
+    } else {
+      finite_ = false;
+    }
+    world_.Step(target);
+    Append(executed_, world_.gripper());
+  }
+
+  const ManipulationTask& task_;
+  GripperWorld world_;
+  Trajectory executed_;
+  bool finite_ = true;
+};
+
 Rollout ManipulationTask::Execute(const Trajectory& plan) const {
-  Trajectory executed;
-  executed.state_dim = 4;
   if (plan.length() == 0 || plan.state_dim != 4 || !Finite(plan.state(0))) {
     Rollout rollout;
-    rollout.executed = executed;
+    rollout.executed.state_dim = 4;
     rollout.survived = false;
     return rollout;
   }
   const float* first = plan.state(0);
-  GripperWorld world(scene_, {first[0], first[1], first[2], first[3]});
-  Append(executed, world.gripper());
-  bool finite = true;
-  for (int t = 0; t < episode_steps_; ++t) {
-    const float* next = plan.state(std::min(t + 1, plan.length() - 1));
-    GripperState target = world.gripper();
-    if (Finite(next)) {
-      target = Toward(world.gripper(), {next[0], next[1], next[2], next[3]}, scene_.gripper, 1);
-    } else {
-      finite = false;
-    }
-    world.Step(target);
-    Append(executed, world.gripper());
-  }
-  return Finish(world, std::move(executed), finite);
+  std::unique_ptr<Episode> episode = Begin({first[0], first[1], first[2], first[3]});
+  episode->Follow(plan, episode_steps_);
+  return episode->Finish();
+}
+
+std::unique_ptr<Episode> ManipulationTask::Begin(const GripperState& start) const {
+  return std::make_unique<ManipulationEpisode>(*this, start);
 }
 
 Rollout ManipulationTask::FollowKeypoints(const std::vector<Keypoint>& keypoints,

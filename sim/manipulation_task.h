@@ -1,11 +1,13 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/status/status.h"
+#include "sim/episode.h"
 #include "sim/gripper_world.h"
 #include "sim/manipulation_scene.h"
 #include "sim/trajectory.h"
@@ -77,6 +79,9 @@ class ManipulationTask {
   // the plan's first state: each step moves toward the next plan state from the measured one,
   // capped at the gripper's per-step limits (a saturated P controller on position and gap).
   Rollout Execute(const Trajectory& plan) const;
+  // The same controller piece by piece (sim/episode.h), from `start` (x, y, z, opening), for
+  // planners that replan from the simulated state.
+  std::unique_ptr<Episode> Begin(const GripperState& start) const;
   // The scripted demonstrator: from `start`, drives the gripper to each keypoint in turn with
   // an impedance-style law (a step of half the remaining error, capped), then holds the last one.
   Rollout FollowKeypoints(const std::vector<Keypoint>& keypoints, const GripperState& start) const;
@@ -90,6 +95,7 @@ class ManipulationTask {
                    int default_episode_steps);
 
  private:
+  friend class ManipulationEpisode;
   Rollout Finish(const GripperWorld& world, Trajectory executed, bool survived) const;
 
   ManipulationScene scene_;

@@ -141,38 +141,81 @@ int64_t Maze::CountMonotonePaths() const {
   return count;
 }
 
-Rollout Maze::Execute(const Trajectory& plan) const {
-  return Execute(plan, {IntersectionX(size()), IntersectionY(size())});
-}
+namespace {
+
+// The maze's controller as an Episode: action = target − position, capped at max_step; the
+// kill rule counts consecutive steps inside a block.
+class MazeEpisode final : public Episode {
+ public:
+  MazeEpisode(const Maze& maze, std::pair<double, double> start, std::pair<double, double> goal)
+      : Episode(maze.episode_steps()),
+        maze_(maze),
+        world_(maze.blocks(), maze.block_side()),
+        kill_(maze.options().strict_collision ? 1 : maze.options().kill_after_steps),
+        x_(start.first),
+        y_(start.second),
+        goal_(goal) {
+    executed_.state_dim = 2;
+    kill_.Observe(world_.MoveAgent(x_, y_));
+    Record();
+  }
+
+  std::vector<float> State() const override {
+    return {static_cast<float>(x_), static_cast<float>(y_)};
+  }
+
+  Rollout Finish() override {
+    Rollout rollout;
+    rollout.survived = !kill_.dead() && !unusable_plan_;
+    rollout.succeeded =
+        rollout.survived && std::hypot(x_ - goal_.first, y_ - goal_.second) <= kGoalDistance;
+    rollout.primitives = maze_.Primitives(executed_);
+    rollout.executed = std::move(executed_);
+    return rollout;
+  }
+
+ private:
+  void StepToward(const float* target) override {
+    if (target == nullptr) unusable_plan_ = true;
+    if (!kill_.dead() && !unusable_plan_) {
+      Step(x_, y_, target[0] - x_, target[1] - y_, maze_.options().max_step);
+      kill_.Observe(world_.MoveAgent(x_, y_));
+    }
+    Record();
+  }
+  void Record() {
+    const float state[2] = {static_cast<float>(x_), static_cast<float>(y_)};
+    executed_.Append(state);
+  }
+
+  const Maze& maze_;
+  MazeWorld world_;
+  KillRule kill_;
+  double x_, y_;
+  std::pair<double, double> goal_;
+  bool unusable_plan_ = false;
+  Trajectory executed_;
+};
+
+}  // namespace
+
+Rollout Maze::Execute(const Trajectory& plan) const { return Execute(plan, Goal()); }
 
 Rollout Maze::Execute(const Trajectory& plan, std::pair<double, double> goal) const {
-  Rollout rollout;
-  rollout.executed.state_dim = 2;
   if (plan.length() == 0 || plan.state_dim != 2) {
+    Rollout rollout;
+    rollout.executed.state_dim = 2;
     rollout.survived = false;
     return rollout;
   }
-  MazeWorld world(blocks_, block_side());
-  KillRule kill(options_.strict_collision ? 1 : options_.kill_after_steps);
-  double x = plan.state(0)[0], y = plan.state(0)[1];
-  kill.Observe(world.MoveAgent(x, y));
-  float state[2] = {static_cast<float>(x), static_cast<float>(y)};
-  rollout.executed.Append(state);
-  for (int t = 0; t < episode_steps_; ++t) {
-    if (!kill.dead()) {
-      const float* target = plan.state(std::min(t + 1, plan.length() - 1));
-      Step(x, y, target[0] - x, target[1] - y, options_.max_step);
-      kill.Observe(world.MoveAgent(x, y));
-    }
-    state[0] = static_cast<float>(x);
-    state[1] = static_cast<float>(y);
-    rollout.executed.Append(state);
-  }
-  rollout.survived = !kill.dead();
-  rollout.succeeded =
-      rollout.survived && std::hypot(x - goal.first, y - goal.second) <= kGoalDistance;
-  rollout.primitives = Primitives(rollout.executed);
-  return rollout;
+  std::unique_ptr<Episode> episode = Begin({plan.state(0)[0], plan.state(0)[1]}, goal);
+  episode->Follow(plan, episode_steps_);
+  return episode->Finish();
+}
+
+std::unique_ptr<Episode> Maze::Begin(std::pair<double, double> start,
+                                     std::pair<double, double> goal) const {
+  return std::make_unique<MazeEpisode>(*this, start, goal);
 }
 
 Rollout Maze::Walk(int row, int col, const std::vector<Move>& moves, uint64_t seed) const {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "sim/episode.h"
 #include "sim/trajectory.h"
 
 namespace stitchlab::sim {
@@ -51,6 +52,11 @@ class Maze {
   // alive and within 0.05 of `goal` (default: the bottom-right corner) at the end.
   Rollout Execute(const Trajectory& plan) const;
   Rollout Execute(const Trajectory& plan, std::pair<double, double> goal) const;
+  // The same controller piece by piece (sim/episode.h), from `start` (x, y), for planners that
+  // replan from the simulated state; success as for Execute.
+  std::unique_ptr<Episode> Begin(std::pair<double, double> start,
+                                 std::pair<double, double> goal) const;
+  std::pair<double, double> Goal() const { return {IntersectionX(size()), IntersectionY(size())}; }
   // The scripted demonstrator walking from intersection (row, col) through `moves` (each one
   // intersection right, left, down or up), with Gaussian action noise, then hovering at the
   // last intersection until the episode ends. Deterministic for a seed.

@@ -137,6 +137,12 @@ sim::Rollout TaskRuntime::Execute(const sim::Trajectory& plan, int goal) const {
   return gc_->maze().Execute(plan);
 }
 
+std::unique_ptr<sim::Episode> TaskRuntime::Begin(const std::vector<float>& start, int goal) const {
+  if (manipulation_) return manipulation_->Begin({start[0], start[1], start[2], start[3]});
+  const sim::Maze& maze = gc_->maze();
+  return maze.Begin({start[0], start[1]}, goal >= 0 ? gc_->Position(goal) : maze.Goal());
+}
+
 TaskRuntime::Demonstrations TaskRuntime::Demonstrate(
     int count, uint64_t seed, int threads, const std::function<bool(int)>& progress) const {
   Demonstrations out;

@@ -60,6 +60,9 @@ class TaskRuntime {
   // Follows a full-rate plan; `goal` is an endpoint for goal-conditioned tasks, or -1 for the
   // task's own goal.
   sim::Rollout Execute(const sim::Trajectory& plan, int goal = -1) const;
+  // The same controller piece by piece (sim/episode.h) from `start` [state_dim], for planners
+  // that replan from the simulated state.
+  std::unique_ptr<sim::Episode> Begin(const std::vector<float>& start, int goal = -1) const;
   // The task's scripted demonstrations for a collect job, with each one's start and goal
   // endpoints (-1 where the task has none) and, for Maze-GC, the evaluation pairs they leave.
   // Manipulation demonstrations run `threads` at a time; `progress(done)` is called after each
