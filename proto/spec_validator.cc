@@ -50,7 +50,7 @@ void CheckCollect(const v1::CollectConfig& c, Checker& k) {
 
 void CheckModel(const v1::ModelConfig& m, Checker& k) {
   k.Require(m.architecture() != v1::ARCHITECTURE_UNSPECIFIED, "model.architecture",
-            "required (eqnet, unet, dit)");
+            "required (eqnet, unet, dit, chi_unet)");
   k.Int(m.time_embedding_dim(), 0, 4096, "model.time_embedding_dim");
   k.Require(m.time_embedding_dim() % 2 == 0, "model.time_embedding_dim",
             "must be even (sinusoidal embedding)");
@@ -72,6 +72,18 @@ void CheckModel(const v1::ModelConfig& m, Checker& k) {
   k.Int(u.fourier_features(), 0, 256, "model.unet.fourier_features");
   k.Require(u.kernel_size() == 0 || u.kernel_size() % 2 == 1, "model.unet.kernel_size",
             absl::StrCat("must be odd, got ", u.kernel_size()));
+  const v1::ChiUNetConfig& c = m.chi_unet();
+  k.Int(c.model_dim(), 0, 4096, "model.chi_unet.model_dim");
+  k.Require(c.model_dim() % 8 == 0, "model.chi_unet.model_dim",
+            absl::StrCat("must be a multiple of 8 (GroupNorm), got ", c.model_dim()));
+  k.Int(c.dim_mults_size(), 0, 8, "model.chi_unet.dim_mults");
+  for (int i = 0; i < c.dim_mults_size(); ++i) {
+    k.Int(c.dim_mults(i), 1, 64, absl::StrCat("model.chi_unet.dim_mults[", i, "]"));
+  }
+  k.Int(c.kernel_size(), 0, 255, "model.chi_unet.kernel_size");
+  k.Require(c.kernel_size() == 0 || c.kernel_size() % 2 == 1, "model.chi_unet.kernel_size",
+            absl::StrCat("must be odd, got ", c.kernel_size()));
+  k.Int(c.observation_states(), 0, 64, "model.chi_unet.observation_states");
   const v1::DiTConfig& d = m.dit();
   k.Int(d.d_model(), 0, 8192, "model.dit.d_model");
   k.Int(d.depth(), 0, 256, "model.dit.depth");
@@ -105,6 +117,18 @@ void CheckTrain(const v1::TrainSpec& s, Checker& k) {
     k.Require(t.horizon() % 8 == 0, "train.horizon",
               absl::StrCat("must be divisible by 8 for the U-Net, got ", t.horizon()));
   }
+  if (s.model().architecture() == v1::ARCHITECTURE_CHI_UNET) {
+    const int levels =
+        s.model().chi_unet().dim_mults_size() > 0 ? s.model().chi_unet().dim_mults_size() : 3;
+    const int factor = 1 << (levels - 1);
+    const int horizon = t.horizon() > 0 ? t.horizon() : 64;
+    k.Require(horizon % factor == 0, "train.horizon",
+              absl::StrCat("must be divisible by ", factor, " for the Chi U-Net of ", levels,
+                           " levels, got ", horizon));
+    k.Require(s.model().chi_unet().observation_states() == 0 || t.free_start(), "train.free_start",
+              "must be true with model.chi_unet.observation_states: the window after the "
+              "observed states holds no known state");
+  }
 }
 
 void CheckSample(const v1::SampleConfig& s, Checker& k) {
@@ -116,6 +140,10 @@ void CheckSample(const v1::SampleConfig& s, Checker& k) {
             "needs goal_conditioned: true (plans per evaluation pair)");
   k.Int(s.batch_size(), 0, 65'536, "batch_size");
   k.Int(s.checkpoint_step(), 0, 100'000'000, "checkpoint_step");
+  k.Int(s.execution_horizon(), 0, 100'000, "execution_horizon");
+  k.Require(s.execution_horizon() == 0 || !s.goal_conditioned(), "execution_horizon",
+            "closed-loop execution of goal-conditioned tasks is not offered (a plan window "
+            "shorter than the episode cannot inpaint the goal)");
 }
 
 void CheckAnalyze(const v1::AnalysisConfig& a, Checker& k) {
@@ -134,6 +162,18 @@ void CheckProbe(const v1::ProbeConfig& p, Checker& k) {
   k.Int(p.steps(), 0, 1'000'000, "steps");
   k.Int(p.blob_bytes(), 0, 64 << 20, "blob_bytes");
   k.Int(p.fail_attempts(), 0, 100, "fail_attempts");
+}
+
+bool ReadsObservations(const v1::TrainSpec& s) {
+  return s.model().architecture() == v1::ARCHITECTURE_CHI_UNET &&
+         s.model().chi_unet().observation_states() > 0;
+}
+
+// The planned states after the present one in a train stage's plans: the whole window behind an
+// observation encoder, else all but the inpainted first state.
+int64_t PlannedFutureStates(const v1::TrainSpec& s) {
+  const int64_t horizon = s.train().horizon() > 0 ? s.train().horizon() : 64;
+  return ReadsObservations(s) ? horizon : horizon - 1;
 }
 
 std::string ErrorText(const FieldError& e) { return absl::StrCat(e.field, ": ", e.message); }
@@ -235,6 +275,23 @@ absl::Status ValidateSweepSpec(const v1::SweepSpec& sweep) {
         }
         const v1::JobSpec& parent_spec = it->second->spec();
         parent_kinds.insert(KindOf(parent_spec));
+        if (stage.spec().has_sample() && parent_spec.has_train()) {
+          const int64_t ta = stage.spec().sample().sample().execution_horizon();
+          const int64_t future = PlannedFutureStates(parent_spec.train());
+          if (ta > 0 && parent_spec.train().train().free_start() &&
+              !ReadsObservations(parent_spec.train())) {
+            return absl::InvalidArgumentError(absl::StrCat(
+                at, ": execution_horizon: a closed-loop planner must know the present; stage '",
+                parent,
+                "' neither inpaints it (free_start: false) nor reads it "
+                "(model.chi_unet.observation_states)"));
+          }
+          if (ta > future) {
+            return absl::InvalidArgumentError(
+                absl::StrCat(at, ": execution_horizon: ", ta, " exceeds the ", future,
+                             " future states a plan of stage '", parent, "' holds"));
+          }
+        }
         if (checkpoint_step > 0 && parent_spec.has_train() &&
             !IsSnapshotStep(parent_spec.train().train(), checkpoint_step)) {
           const v1::TrainConfig& train = parent_spec.train().train();

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <utility>
 #include <vector>
 
 #include "sim/trajectory.h"
@@ -18,6 +19,8 @@ class Episode {
 
   // The measured state now, [state_dim] (the start before any step).
   virtual std::vector<float> State() const = 0;
+  // The states so far: the start, then one per control step taken.
+  const Trajectory& executed() const { return executed_; }
   int steps_taken() const { return taken_; }
   int steps_left() const { return episode_steps_ - taken_; }
   // Runs min(steps, steps_left()) control steps of the task's plan-following controller.
@@ -31,17 +34,22 @@ class Episode {
   virtual Rollout Finish() = 0;
 
  protected:
-  explicit Episode(int episode_steps) : episode_steps_(episode_steps) {}
-  // One control step toward `target` (nullptr: the plan is unusable).
+  Episode(int episode_steps, int state_dim) : episode_steps_(episode_steps) {
+    executed_.state_dim = state_dim;
+  }
+  // One control step toward `target` (nullptr: the plan is unusable); Record()s the new state.
   virtual void StepToward(const float* target) = 0;
+  void Record(const float* state) { executed_.Append(state); }
+  Trajectory TakeExecuted() { return std::move(executed_); }
 
  private:
+  Trajectory executed_;
   int episode_steps_;
   int taken_ = 0;
 };
 
 inline void Episode::Follow(const Trajectory& plan, int steps) {
-  const bool usable = plan.length() > 0 && static_cast<int>(State().size()) == plan.state_dim;
+  const bool usable = plan.length() > 0 && plan.state_dim == executed_.state_dim;
   for (int k = 0; k < steps && taken_ < episode_steps_; ++k, ++taken_) {
     StepToward(usable ? plan.state(std::min(k + 1, plan.length() - 1)) : nullptr);
   }

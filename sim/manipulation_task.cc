@@ -86,9 +86,8 @@ std::vector<float> ManipulationTask::StartState() const {
 class ManipulationEpisode final : public Episode {
  public:
   ManipulationEpisode(const ManipulationTask& task, const GripperState& start)
-      : Episode(task.episode_steps()), task_(task), world_(task.scene(), start) {
-    executed_.state_dim = 4;
-    Append(executed_, world_.gripper());
+      : Episode(task.episode_steps(), 4), task_(task), world_(task.scene(), start) {
+    RecordGripper();
   }
 
   std::vector<float> State() const override {
@@ -97,7 +96,7 @@ class ManipulationEpisode final : public Episode {
             static_cast<float>(g.opening)};
   }
 
-  Rollout Finish() override { return task_.Finish(world_, std::move(executed_), finite_); }
+  Rollout Finish() override { return task_.Finish(world_, TakeExecuted(), finite_); }
 
  private:
   void StepToward(const float* next) override {
@@ -109,12 +108,15 @@ class ManipulationEpisode final : public Episode {
       finite_ = false;
     }
     world_.Step(target);
-    Append(executed_, world_.gripper());
+    RecordGripper();
+  }
+  void RecordGripper() {
+    const std::vector<float> state = State();
+    Record(state.data());
   }
 
   const ManipulationTask& task_;
   GripperWorld world_;
-  Trajectory executed_;
   bool finite_ = true;
 };
 

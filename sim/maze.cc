@@ -148,16 +148,15 @@ namespace {
 class MazeEpisode final : public Episode {
  public:
   MazeEpisode(const Maze& maze, std::pair<double, double> start, std::pair<double, double> goal)
-      : Episode(maze.episode_steps()),
+      : Episode(maze.episode_steps(), 2),
         maze_(maze),
         world_(maze.blocks(), maze.block_side()),
         kill_(maze.options().strict_collision ? 1 : maze.options().kill_after_steps),
         x_(start.first),
         y_(start.second),
         goal_(goal) {
-    executed_.state_dim = 2;
     kill_.Observe(world_.MoveAgent(x_, y_));
-    Record();
+    RecordPosition();
   }
 
   std::vector<float> State() const override {
@@ -169,8 +168,8 @@ class MazeEpisode final : public Episode {
     rollout.survived = !kill_.dead() && !unusable_plan_;
     rollout.succeeded =
         rollout.survived && std::hypot(x_ - goal_.first, y_ - goal_.second) <= kGoalDistance;
-    rollout.primitives = maze_.Primitives(executed_);
-    rollout.executed = std::move(executed_);
+    rollout.primitives = maze_.Primitives(executed());
+    rollout.executed = TakeExecuted();
     return rollout;
   }
 
@@ -181,11 +180,11 @@ class MazeEpisode final : public Episode {
       Step(x_, y_, target[0] - x_, target[1] - y_, maze_.options().max_step);
       kill_.Observe(world_.MoveAgent(x_, y_));
     }
-    Record();
+    RecordPosition();
   }
-  void Record() {
+  void RecordPosition() {
     const float state[2] = {static_cast<float>(x_), static_cast<float>(y_)};
-    executed_.Append(state);
+    Record(state);
   }
 
   const Maze& maze_;
@@ -194,7 +193,6 @@ class MazeEpisode final : public Episode {
   double x_, y_;
   std::pair<double, double> goal_;
   bool unusable_plan_ = false;
-  Trajectory executed_;
 };
 
 }  // namespace

@@ -131,8 +131,8 @@ TEST(SweepFileErrorTest, NegativeCountIsCaughtByTheValidator) {
 
 TEST(SweepFileErrorTest, MissingFieldReportsTheStageLine) {
   std::string text = PipelineWith("architecture: eqnet, ", "");
-  EXPECT_EQ(ErrorOf(text),
-            Where(text, "train:\n") + ": train.model.architecture: required (eqnet, unet, dit)");
+  EXPECT_EQ(ErrorOf(text), Where(text, "train:\n") +
+                               ": train.model.architecture: required (eqnet, unet, dit, chi_unet)");
 }
 
 TEST(SweepFileErrorTest, StageKinds) {

@@ -259,7 +259,7 @@ TEST(SweepFileTest, UnknownEnumValueListsShortNames) {
   std::string text = PipelineWith("architecture: eqnet", "architecture: resnet");
   EXPECT_EQ(ErrorOf(text), Where(text, "resnet") +
                                ": train.model.architecture: unknown Architecture 'resnet' "
-                               "(valid: eqnet, unet, dit)");
+                               "(valid: eqnet, unet, dit, chi_unet)");
 }
 
 TEST(SweepFileTest, NestedMessagesAndRepeatedFields) {

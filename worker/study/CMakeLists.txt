@@ -4,6 +4,7 @@
 add_library(stitchlab_study
   analyze_runner.cc
   default_registry.cc
+  closed_loop.cc
   parent_checkpoint.cc
   planner_config.cc
   sample_runner.cc

@@ -45,6 +45,9 @@ planner::ModelOptions ModelOptionsFrom(const v1::ModelConfig& model,
     case v1::ARCHITECTURE_DIT:
       options.architecture = planner::Architecture::kDiT;
       break;
+    case v1::ARCHITECTURE_CHI_UNET:
+      options.architecture = planner::Architecture::kChiUNet;
+      break;
     default:
       options.architecture = planner::Architecture::kEqNet;
   }
@@ -69,6 +72,12 @@ planner::ModelOptions ModelOptionsFrom(const v1::ModelConfig& model,
   options.dit.d_model = Or<int64_t>(d.d_model(), options.dit.d_model);
   options.dit.depth = Or<int64_t>(d.depth(), options.dit.depth);
   options.dit.heads = Or<int64_t>(d.heads(), options.dit.heads);
+  const v1::ChiUNetConfig& c = model.chi_unet();
+  options.chi_unet.model_dim = Or<int64_t>(c.model_dim(), options.chi_unet.model_dim);
+  if (c.dim_mults_size() > 0)
+    options.chi_unet.dim_mults.assign(c.dim_mults().begin(), c.dim_mults().end());
+  options.chi_unet.kernel_size = Or<int64_t>(c.kernel_size(), options.chi_unet.kernel_size);
+  options.chi_unet.observation_states = c.observation_states();
   options.time_embedding_dim = model.time_embedding_dim();
   options.integer_time_embedding = diffusion.integer_time_embedding();
   return options;

@@ -9,6 +9,7 @@
 #include "metrics/metrics.h"
 #include "proto/dataset_check.h"
 #include "worker/planner/train/windows.h"
+#include "worker/study/closed_loop.h"
 #include "worker/study/parent_checkpoint.h"
 #include "worker/study/planner_config.h"
 #include "worker/task_runtime.h"
@@ -123,35 +124,51 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
     if (context.ShouldStop()) return absl::AbortedError("sample: stopped");
     const int64_t b = std::min(batch_size, count - done);
     std::vector<PlanTarget> targets(all_targets.begin() + done, all_targets.begin() + done + b);
-    const planner::Inpainting inpainting = MakeInpainting(*task, trained, targets);
-    STITCHLAB_ASSIGN_OR_RETURN(
-        torch::Tensor plans,
-        sampler.Sample(*trained.model, b, horizon, task->state_dim(), inpainting, {}, generator));
-    const torch::Tensor raw = trained.checkpoint.normalizer.Unnormalize(plans).contiguous();
-    const torch::Tensor full = planner::Upsample(raw, skip).contiguous();
-    std::vector<sim::Trajectory> batch_plans(b);
-    for (int64_t k = 0; k < b; ++k) {
-      batch_plans[k].state_dim = task->state_dim();
-      const float* data = full[k].data_ptr<float>();
-      batch_plans[k].states.assign(data, data + full[k].numel());
-      sim::Trajectory short_plan;
-      short_plan.state_dim = task->state_dim();
-      const float* low = raw[k].data_ptr<float>();
-      short_plan.states.assign(low, low + raw[k].numel());
-      v1::TrajectoryRecord* record = samples.add_plans();
-      AddRecord(short_plan, record);
-      record->set_start(targets[k].start);
-      record->set_goal(targets[k].goal);
+    if (config.execution_horizon() > 0) {
+      std::vector<std::vector<float>> starts;
+      for (const PlanTarget& target : targets) starts.push_back(task->EndpointState(target.start));
+      STITCHLAB_ASSIGN_OR_RETURN(
+          ClosedLoopRollouts closed,
+          RunClosedLoop(*task, trained, sampler, config.execution_horizon(), starts, generator,
+                        threads, [&] { return context.ShouldStop(); }));
+      for (int64_t k = 0; k < b; ++k) {
+        rollouts[done + k] = std::move(closed.rollouts[k]);
+        v1::TrajectoryRecord* record = samples.add_plans();
+        AddRecord(closed.plans[k], record);
+        record->set_start(targets[k].start);
+        record->set_goal(targets[k].goal);
+      }
+    } else {
+      const planner::Inpainting inpainting = MakeInpainting(*task, trained, targets);
+      STITCHLAB_ASSIGN_OR_RETURN(
+          torch::Tensor plans,
+          sampler.Sample(*trained.model, b, horizon, task->state_dim(), inpainting, {}, generator));
+      const torch::Tensor raw = trained.checkpoint.normalizer.Unnormalize(plans).contiguous();
+      const torch::Tensor full = planner::Upsample(raw, skip).contiguous();
+      std::vector<sim::Trajectory> batch_plans(b);
+      for (int64_t k = 0; k < b; ++k) {
+        batch_plans[k].state_dim = task->state_dim();
+        const float* data = full[k].data_ptr<float>();
+        batch_plans[k].states.assign(data, data + full[k].numel());
+        sim::Trajectory short_plan;
+        short_plan.state_dim = task->state_dim();
+        const float* low = raw[k].data_ptr<float>();
+        short_plan.states.assign(low, low + raw[k].numel());
+        v1::TrajectoryRecord* record = samples.add_plans();
+        AddRecord(short_plan, record);
+        record->set_start(targets[k].start);
+        record->set_goal(targets[k].goal);
+      }
+      std::vector<std::thread> pool;
+      for (int w = 0; w < threads; ++w) {
+        pool.emplace_back([&, w] {
+          for (int64_t k = w; k < b; k += threads) {
+            rollouts[done + k] = task->Execute(batch_plans[k], targets[k].goal);
+          }
+        });
+      }
+      for (std::thread& t : pool) t.join();
     }
-    std::vector<std::thread> pool;
-    for (int w = 0; w < threads; ++w) {
-      pool.emplace_back([&, w] {
-        for (int64_t k = w; k < b; k += threads) {
-          rollouts[done + k] = task->Execute(batch_plans[k], targets[k].goal);
-        }
-      });
-    }
-    for (std::thread& t : pool) t.join();
     done += b;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -173,6 +190,7 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
     AddRecord(rollout.executed, record);
     record->mutable_primitives()->Add(rollout.primitives.begin(), rollout.primitives.end());
     record->set_succeeded(rollout.succeeded);
+    record->mutable_replan_steps()->Add(rollout.replan_steps.begin(), rollout.replan_steps.end());
     record->set_start(all_targets[i].start);
     record->set_goal(all_targets[i].goal);
     STITCHLAB_ASSIGN_OR_RETURN(const metrics::OutcomeScore score,
@@ -235,6 +253,12 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   values["plans_per_second"] = wall > 0 ? count / wall : 0;
+  if (config.execution_horizon() > 0) {
+    int64_t replans = 0;
+    for (const sim::Rollout& rollout : rollouts) replans += rollout.replan_steps.size();
+    values["execution_horizon"] = config.execution_horizon();
+    values["plans_per_rollout"] = static_cast<double>(replans) / count;
+  }
   return outcome;
 }
 

@@ -77,10 +77,13 @@ NoisedBatch Diffusion::AddNoise(const torch::Tensor& x0, const torch::Tensor& ma
 }
 
 torch::Tensor Diffusion::Loss(DenoiserImpl& model, const torch::Tensor& x0,
-                              const torch::Tensor& mask, torch::Generator& generator) const {
+                              const torch::Tensor& mask, torch::Generator& generator,
+                              const torch::Tensor& observations) const {
   const NoisedBatch batch = AddNoise(x0, mask, generator);
-  const torch::Tensor error =
-      (model.forward(batch.x_t, batch.network_time) - batch.target).square();
+  const torch::Tensor prediction =
+      observations.defined() ? model.ConditionedForward(batch.x_t, batch.network_time, observations)
+                             : model.forward(batch.x_t, batch.network_time);
+  const torch::Tensor error = (prediction - batch.target).square();
   if (!mask.defined()) return error.mean();
   const torch::Tensor keep = torch::logical_not(mask).expand_as(error).to(error.scalar_type());
   return (error * keep).sum() / keep.sum().clamp_min(1.0);

@@ -73,9 +73,10 @@ class Diffusion {
                        torch::Generator& generator) const;
 
   // Mean squared error of model(x_t, t) against the target over the unmasked entries (a 0-dim
-  // tensor that carries the graph). Throws c10::Error on shape errors (callers adapt).
+  // tensor that carries the graph); `observations`, when defined, is the history a conditioned
+  // network reads (DenoiserImpl::ConditionedForward). Throws c10::Error on shape errors.
   torch::Tensor Loss(DenoiserImpl& model, const torch::Tensor& x0, const torch::Tensor& mask,
-                     torch::Generator& generator) const;
+                     torch::Generator& generator, const torch::Tensor& observations = {}) const;
 
   // x_0 = (x_t − σ ε) / α and ε = (x_t − α x_0) / σ. α and σ broadcast against x_t (0-dim
   // tensors, or [B, 1, 1]).

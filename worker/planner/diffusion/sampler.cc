@@ -96,7 +96,9 @@ torch::Tensor Sampler::Step(DenoiserImpl& model, const torch::Tensor& x, int64_t
   torch::Tensor prediction;
   {
     ScopedBf16Compute compute(options_.bf16);
-    prediction = model.forward(x, time);
+    prediction = inpainting.observations.defined()
+                     ? model.ConditionedForward(x, time, inpainting.observations)
+                     : model.forward(x, time);
   }
   auto [clean, noise] =
       diffusion_.CleanAndNoise(x, scalar(from.alpha), scalar(from.sigma), prediction);

@@ -28,12 +28,14 @@ struct SamplerOptions {
   bool bf16 = false;
 };
 
-// Known entries of the plans (goal conditioning, the fixed first state). Before sampling and
-// after every step, entries where `mask` is true are overwritten with `prior` (bitwise).
-// Both undefined: unconditional sampling.
+// What the plans are conditioned on. Known entries (goal conditioning, the fixed first state):
+// before sampling and after every step, entries where `mask` is true are overwritten with
+// `prior` (bitwise). The observation history of a conditioned network (Diffusion Policy's
+// encoder, DenoiserImpl::condition_states). All undefined: unconditional sampling.
 struct Inpainting {
-  torch::Tensor mask;   // bool, broadcastable to [B, H, D].
-  torch::Tensor prior;  // float32, broadcastable to [B, H, D]; only masked entries are read.
+  torch::Tensor mask;          // bool, broadcastable to [B, H, D].
+  torch::Tensor prior;         // float32, broadcastable to [B, H, D]; only masked entries are read.
+  torch::Tensor observations;  // float32 [B, To, D], normalised, oldest first.
 };
 
 // What the per-step callback sees: the step x_t → x_next between two levels of the schedule.

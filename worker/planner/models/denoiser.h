@@ -11,6 +11,15 @@ namespace stitchlab::planner {
 class DenoiserImpl : public torch::nn::Module {
  public:
   virtual torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& t) = 0;
+  // Networks conditioned on an observation history (Diffusion Policy's encoder): the number of
+  // states To it reads; 0 for the others.
+  virtual int64_t condition_states() const { return 0; }
+  // forward with the history `observations` [batch, condition_states(), state_dim] (normalised,
+  // oldest first); networks without one ignore it.
+  virtual torch::Tensor ConditionedForward(const torch::Tensor& x, const torch::Tensor& t,
+                                           const torch::Tensor& observations) {
+    return forward(x, t);
+  }
   // Receptive field along the horizon in states (1 + Σ 2(k−1) for Eq-Net), 0 when unbounded.
   virtual int64_t receptive_field() const { return 0; }
 };

@@ -80,6 +80,30 @@ absl::Status CheckDiT(const DiTOptions& o) {
   return CheckTimeEmbedding("dit", o.time_embedding_dim);
 }
 
+absl::Status CheckChiUNet(const ChiUNetOptions& o, int64_t horizon) {
+  if (o.model_dim <= 0 || o.model_dim % 8 != 0) {
+    return Invalid(
+        absl::StrCat("chi_unet: model_dim ", o.model_dim, " must be a positive multiple of 8"));
+  }
+  if (o.dim_mults.empty()) return Invalid("chi_unet: dim_mults must not be empty");
+  for (int64_t m : o.dim_mults) {
+    if (m <= 0) return Invalid(absl::StrCat("chi_unet: dim_mults entry ", m, " must be > 0"));
+  }
+  if (o.kernel_size <= 0 || o.kernel_size % 2 == 0) {
+    return Invalid(absl::StrCat("chi_unet: kernel_size ", o.kernel_size, " must be odd and > 0"));
+  }
+  if (o.observation_states < 0) {
+    return Invalid(
+        absl::StrCat("chi_unet: observation_states ", o.observation_states, " must be >= 0"));
+  }
+  const int64_t factor = int64_t{1} << (o.dim_mults.size() - 1);
+  if (horizon % factor != 0) {
+    return Invalid(absl::StrCat("chi_unet: horizon ", horizon, " must be divisible by ", factor,
+                                " (", o.dim_mults.size(), " levels)"));
+  }
+  return CheckTimeEmbedding("chi_unet", o.time_embedding_dim);
+}
+
 template <typename Options>
 Options WithTimeEmbedding(Options options, const ModelOptions& model) {
   if (model.time_embedding_dim > 0) options.time_embedding_dim = model.time_embedding_dim;
@@ -147,6 +171,16 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> BuildDenoiser(const ModelOptions& 
               std::make_shared<FastUNetImpl>(o, state_dim));
         }
         return std::static_pointer_cast<DenoiserImpl>(std::make_shared<UNetImpl>(o, state_dim));
+      }
+      case Architecture::kChiUNet: {
+        ChiUNetOptions o = options.chi_unet;
+        if (options.time_embedding_dim > 0) o.time_embedding_dim = options.time_embedding_dim;
+        if (options.integer_time_embedding) {
+          return Invalid(
+              "chi_unet: integer_time_embedding is not offered (its embedding is positional)");
+        }
+        if (absl::Status s = CheckChiUNet(o, horizon); !s.ok()) return s;
+        return std::static_pointer_cast<DenoiserImpl>(std::make_shared<ChiUNetImpl>(o, state_dim));
       }
       case Architecture::kDiT: {
         const DiTOptions o = WithTimeEmbedding(options.dit, options);

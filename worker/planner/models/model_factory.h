@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "absl/status/statusor.h"
+#include "worker/planner/models/chi_unet.h"
 #include "worker/planner/models/denoiser.h"
 #include "worker/planner/models/dit.h"
 #include "worker/planner/models/eqnet.h"
@@ -11,7 +12,7 @@
 
 namespace stitchlab::planner {
 
-enum class Architecture { kEqNet, kUNet, kDiT };
+enum class Architecture { kEqNet, kUNet, kDiT, kChiUNet };
 
 // Which implementation computes the network. Both build the same module tree, parameters and
 // initialisation, so checkpoints and seeds carry over; the reference is LibTorch modules
@@ -23,13 +24,15 @@ enum class Kernels {
 
 // Which network to build and how. Only the chosen architecture's options are read. The two
 // time-embedding fields apply to whichever is built: time_embedding_dim > 0 replaces the
-// options struct's own E (0 keeps it: 64 for Eq-Net and U-Net, 128 for DiT), and
-// integer_time_embedding replaces its flag.
+// options struct's own E (0 keeps it: 64 for Eq-Net and U-Net, 128 for DiT, 256 for the Chi
+// U-Net), and integer_time_embedding replaces its flag (the Chi U-Net has none: its positional
+// embedding is CleanDiffuser's, and the flag is refused).
 struct ModelOptions {
   Architecture architecture = Architecture::kEqNet;
   EqNetOptions eqnet;
   UNetOptions unet;
   DiTOptions dit;
+  ChiUNetOptions chi_unet;
   int64_t time_embedding_dim = 0;
   bool integer_time_embedding = false;
   Kernels kernels = Kernels::kFast;

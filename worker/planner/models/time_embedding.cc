@@ -14,6 +14,15 @@ torch::Tensor SinusoidalEmbedding(const torch::Tensor& t, int64_t dim, bool inte
   return torch::cat({angles.sin(), angles.cos()}, 1);
 }
 
+torch::Tensor PositionalEmbedding(const torch::Tensor& t, int64_t dim) {
+  const int64_t half = dim / 2;
+  const torch::Tensor frequencies =
+      torch::pow(1.0 / 10000.0, torch::arange(half, t.options().dtype(torch::kFloat32)) /
+                                    static_cast<double>(half));
+  const torch::Tensor angles = t.to(torch::kFloat32).unsqueeze(1) * frequencies.unsqueeze(0);
+  return torch::cat({angles.cos(), angles.sin()}, 1);
+}
+
 TimeMlpImpl::TimeMlpImpl(int64_t dim, bool integer_frequencies)
     : dim_(dim), integer_frequencies_(integer_frequencies) {
   first_ = register_module("first", torch::nn::Linear(dim, 4 * dim));

@@ -10,6 +10,11 @@ namespace stitchlab::planner {
 // defect (its issue #54: only the 1 rad/step component survives). `dim` must be even.
 torch::Tensor SinusoidalEmbedding(const torch::Tensor& t, int64_t dim, bool integer_frequencies);
 
+// Positional embedding of t [batch] → [batch, dim]: half cosines, half sines of
+// t · 10000^(−i/(dim/2)), i = 0 … dim/2 − 1 (CleanDiffuser's PositionalEmbedding, which its
+// ChiUNet1d uses). `dim` must be even.
+torch::Tensor PositionalEmbedding(const torch::Tensor& t, int64_t dim);
+
 // Sinusoidal embedding → Linear(E, 4E) → Mish → Linear(4E, E).
 class TimeMlpImpl : public torch::nn::Module {
  public:

@@ -37,10 +37,11 @@ absl::Status ValidateOptions(const TrainOptions& options) {
   return absl::OkStatus();
 }
 
-// Normalises the trajectories and windows them.
+// Normalises the trajectories and windows them: `history` states that a conditioned network reads
+// (DenoiserImpl::condition_states), then the horizon it denoises.
 absl::StatusOr<WindowDataset> MakeWindows(const std::vector<torch::Tensor>& trajectories,
-                                          const Normalizer& normalizer,
-                                          const TrainOptions& options) {
+                                          const Normalizer& normalizer, const TrainOptions& options,
+                                          int64_t history) {
   std::vector<torch::Tensor> normalised;
   for (size_t i = 0; i < trajectories.size(); ++i) {
     const torch::Tensor& trajectory = trajectories[i];
@@ -50,7 +51,7 @@ absl::StatusOr<WindowDataset> MakeWindows(const std::vector<torch::Tensor>& traj
     }
     normalised.push_back(normalizer.Normalize(trajectory.to(torch::kFloat32)));
   }
-  return WindowDataset::Create(normalised, options.horizon, options.skip);
+  return WindowDataset::Create(normalised, history + options.horizon, options.skip);
 }
 
 }  // namespace
@@ -91,7 +92,8 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(
                                               ? Normalizer::Fit(trajectories)
                                               : Normalizer::Identity(trajectories[0].size(1));
   if (!normalizer.ok()) return normalizer.status();
-  absl::StatusOr<WindowDataset> windows = MakeWindows(trajectories, *normalizer, options);
+  absl::StatusOr<WindowDataset> windows =
+      MakeWindows(trajectories, *normalizer, options, model->condition_states());
   if (!windows.ok()) return windows.status();
   return std::unique_ptr<Trainer>(new Trainer(std::move(model), std::move(model_config),
                                               *std::move(process), options, *std::move(normalizer),
@@ -120,7 +122,7 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Resume(
                                             checkpoint.train.steps, "]"));
   }
   absl::StatusOr<WindowDataset> windows =
-      MakeWindows(trajectories, checkpoint.normalizer, checkpoint.train);
+      MakeWindows(trajectories, checkpoint.normalizer, checkpoint.train, model->condition_states());
   if (!windows.ok()) return windows.status();
   std::unique_ptr<Trainer> trainer(new Trainer(std::move(model), checkpoint.model_config,
                                                *std::move(process), checkpoint.train,
@@ -167,12 +169,19 @@ absl::StatusOr<double> Trainer::Step() {
     }
     torch::Tensor batch = windows_.Sample(options_.batch_size, generator_);
     if (options_.shift_augmentation) batch = ShiftAugment(batch, generator_);
+    // A conditioned network reads the window's first states and denoises the rest.
+    const int64_t history = model_->condition_states();
+    torch::Tensor observations;
+    if (history > 0) {
+      observations = batch.slice(1, 0, history);
+      batch = batch.slice(1, history);
+    }
     model_->train();
     optimizer_->zero_grad();
     torch::Tensor loss;
     {
       ScopedBf16Compute compute(options_.bf16);
-      loss = diffusion_.Loss(*model_, batch, mask_, generator_);
+      loss = diffusion_.Loss(*model_, batch, mask_, generator_, observations);
     }
     const double value = loss.item<double>();
     if (!std::isfinite(value)) {

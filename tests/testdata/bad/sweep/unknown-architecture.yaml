@@ -1,4 +1,4 @@
-# expect: train.model.architecture: unknown Architecture 'transformerxl' (valid: eqnet, unet, dit)
+# expect: train.model.architecture: unknown Architecture 'transformerxl' (valid: eqnet, unet, dit, chi_unet)
 name: x
 stages:
   collect: {kind: collect, count: 10, task: {kind: maze, maze: {size: 5}}}

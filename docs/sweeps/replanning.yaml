@@ -1,0 +1,58 @@
+# The paper's replanning comparison (Figure "replanning", section "Replanning During Inference vs
+# Architectural Design") on Maze 5×5, held-out demonstrations: Diffusion Policy, which plans
+# short windows and replans from the simulated state, beside the Eq-Net with Fourier features
+# and the U-Net control of fourier-features-heldout.yaml (docs/replanning.md).
+# Diffusion Policy in the paper's navigation form (its Table "diffusion_policy_params", Maze):
+#   - To 1: the present state inpainted as the window's first state;
+#   - Tp 16 planned states, Ta 15 executed before replanning; here every planner plans states
+#     `skip` = 8 environment steps apart, so a plan spans 120 control steps and a 500-step
+#     episode takes 5 plans;
+#   - noise prediction, 100 sampler steps;
+#   - the Chi U-Net backbone (FiLM), at a CPU scale: model_dim 32, widths (1, 2, 4), kernel 5,
+#     E 64 (the paper's 256-wide network has 65.2 million parameters; this one 1.1
+#     million).
+# Budget: 10,000 steps of batch 64 at lr 1e-3, EMA 0.995, as the other two (not calibrated for
+# Diffusion Policy yet: its settings are the paper's, scaled). The Eq-Net and U-Net trials are
+# fourier-features-heldout.yaml's collect-seed-1 trials spec for spec, so a coordinator that ran
+# that file reuses their jobs.
+# Trials: 3 planners × 3 training seeds = 9 on collect seed 1.
+name: replanning
+stages:
+  collect:
+    kind: collect
+    task: {kind: maze, maze: {size: 5}}
+    count: 50
+    seed: 1
+  train:
+    kind: train
+    after: collect
+    model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
+    diffusion: {form: continuous, prediction: noise}
+    train: {steps: 10000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
+            horizon: 64, skip: 8}
+  sample:
+    kind: sample
+    after: train
+    count: 200
+    steps: 500
+    temperature: 0.5
+  analyze:
+    kind: analyze
+    after: train
+    receptive_field: true
+    shift_equivariance: true
+    samples: 16
+    steps: 50
+zip:
+  - train.model:
+      - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4,
+                                      fourier_features: 8}}
+      - {architecture: unet, unet: {model_dim: 16, fourier_features: 8}}
+      - {architecture: chi_unet, time_embedding_dim: 64,
+         chi_unet: {model_dim: 32, dim_mults: [1, 2, 4], kernel_size: 5}}
+    train.train.horizon: [64, 64, 16]
+    sample.steps: [500, 500, 100]
+    sample.execution_horizon: [0, 0, 15]
+    train.priority: [10, 0, 5]
+parameters:
+  train.train.seed: {values: [0, 1, 2]}

@@ -1,0 +1,169 @@
+// Closed-loop execution (Diffusion Policy: sample.execution_horizon) through `stitchlab-worker
+// run`'s local path, on real Bullet mazes and real LibTorch models: when the planner replans,
+// what it plans from, and that what is scored is what was executed.
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/str_cat.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "sim/maze.h"
+#include "stitchlab/v1/dataset.pb.h"
+#include "sweep/sweep_file.h"
+#include "testing/temp_dir.h"
+#include "worker/local_run.h"
+#include "worker/planner/train/windows.h"
+#include "worker/study/default_registry.h"
+
+namespace stitchlab::worker {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+double ResultValue(const std::string& json, const std::string& key) {
+  const size_t at = json.find("\"" + key + "\"");
+  if (at == std::string::npos) return std::nan("");
+  return std::stod(json.substr(json.find(':', at) + 1));
+}
+
+// A tiny Maze 5×5 study whose train and sample stages are given as YAML.
+absl::StatusOr<v1::SweepSpec> Study(const testing::TempDir& dir, const std::string& train,
+                                    const std::string& sample) {
+  const std::string path = dir.File("sweep.yaml");
+  std::ofstream(path) << "name: closed-loop\nstages:\n"
+                      << "  collect: {kind: collect, count: 3, seed: 0, task: {kind: maze}}\n"
+                      << "  train: {kind: train, after: collect, " << train << "}\n"
+                      << "  sample: {kind: sample, after: train, count: 3, steps: 3, seed: 4"
+                      << (sample.empty() ? "" : ", ") << sample << "}\n";
+  return ParseSweepFile(path);
+}
+
+v1::SampleSet RunStudy(const testing::TempDir& dir, const v1::SweepSpec& spec) {
+  std::unique_ptr<RunnerRegistry> registry = DefaultRegistry();
+  LocalRunOptions options;
+  options.out_dir = dir.File("out");
+  options.threads = 1;
+  const absl::Status status = RunTrialLocally(spec, *registry, options);
+  EXPECT_TRUE(status.ok()) << status;
+  v1::SampleSet samples;
+  EXPECT_TRUE(samples.ParseFromString(Read(options.out_dir + "/sample/samples.pb")));
+  return samples;
+}
+
+constexpr char kChiUNet[] =
+    "model: {architecture: chi_unet, time_embedding_dim: 16, chi_unet: {model_dim: 8, "
+    "dim_mults: [1, 2], kernel_size: 3";
+
+TEST(ClosedLoopTest, DiffusionPolicyReplansEveryExecutionHorizonFromTheSimulatedState) {
+  testing::TempDir dir;
+  absl::StatusOr<v1::SweepSpec> spec =
+      Study(dir, absl::StrCat(kChiUNet, "}}, train: {steps: 3, batch_size: 8, horizon: 16}"),
+            "execution_horizon: 15");
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  const v1::SampleSet samples = RunStudy(dir, *spec);
+  const sim::Maze maze = sim::Maze::Create({}).value();
+  ASSERT_EQ(samples.rollouts_size(), 3);
+  ASSERT_EQ(samples.plans_size(), 3);
+  // 500 control steps, 15 planned states of 8 steps each per plan: plans at 0, 120, …, 480.
+  const std::vector<int32_t> expected = {0, 120, 240, 360, 480};
+  for (int i = 0; i < 3; ++i) {
+    const v1::TrajectoryRecord& rollout = samples.rollouts(i);
+    const v1::TrajectoryRecord& plans = samples.plans(i);
+    EXPECT_EQ(std::vector<int32_t>(rollout.replan_steps().begin(), rollout.replan_steps().end()),
+              expected);
+    ASSERT_EQ(rollout.length(), maze.episode_steps() + 1);
+    ASSERT_EQ(plans.length(), 5 * 16);  // the plans back to back.
+    for (int p = 0; p < 5; ++p) {
+      // Each plan starts at the state the agent was in when it was drawn (inpainted).
+      for (int d = 0; d < 2; ++d) {
+        EXPECT_NEAR(plans.states(p * 16 * 2 + d), rollout.states(expected[p] * 2 + d), 1e-5)
+            << "rollout " << i << " plan " << p;
+      }
+    }
+    // The scored primitives are those of the executed trajectory.
+    sim::Trajectory executed{2, {rollout.states().begin(), rollout.states().end()}};
+    EXPECT_EQ(std::vector<int32_t>(rollout.primitives().begin(), rollout.primitives().end()),
+              maze.Primitives(executed));
+  }
+  const std::string result = Read(dir.File("out") + "/sample/result.json");
+  EXPECT_EQ(ResultValue(result, "plans_per_rollout"), 5);
+  EXPECT_EQ(ResultValue(result, "execution_horizon"), 15);
+}
+
+// With one plan covering the episode, closed-loop execution is open-loop execution of that plan.
+TEST(ClosedLoopTest, OnePlanForTheWholeEpisodeIsExecutedAsAnOpenLoopPlan) {
+  testing::TempDir dir;
+  absl::StatusOr<v1::SweepSpec> spec =
+      Study(dir, absl::StrCat(kChiUNet, "}}, train: {steps: 3, batch_size: 8, horizon: 64}"),
+            "execution_horizon: 63");
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  const v1::SampleSet samples = RunStudy(dir, *spec);
+  const sim::Maze maze = sim::Maze::Create({}).value();
+  for (int i = 0; i < samples.rollouts_size(); ++i) {
+    const v1::TrajectoryRecord& rollout = samples.rollouts(i);
+    ASSERT_EQ(rollout.replan_steps_size(), 1);  // 63 · 8 = 504 ≥ 500 steps.
+    const v1::TrajectoryRecord& plan = samples.plans(i);
+    ASSERT_EQ(plan.length(), 64);
+    const torch::Tensor low =
+        torch::from_blob(const_cast<float*>(plan.states().data()), {1, 64, 2}, torch::kFloat32);
+    const torch::Tensor full = planner::Upsample(low, 8).contiguous();
+    sim::Trajectory open{2, {full.data_ptr<float>(), full.data_ptr<float>() + full.numel()}};
+    const sim::Rollout executed = maze.Execute(open);
+    ASSERT_EQ(rollout.states_size(), static_cast<int>(executed.executed.states.size()));
+    for (int k = 0; k < rollout.states_size(); ++k) {
+      ASSERT_NEAR(rollout.states(k), executed.executed.states[k], 1e-5) << k;
+    }
+    EXPECT_EQ(std::vector<int32_t>(rollout.primitives().begin(), rollout.primitives().end()),
+              executed.primitives);
+    EXPECT_EQ(rollout.succeeded(), executed.succeeded);
+  }
+}
+
+TEST(ClosedLoopTest, AnObservationEncoderPlansTheWholeWindowAheadOfThePresent) {
+  testing::TempDir dir;
+  absl::StatusOr<v1::SweepSpec> spec =
+      Study(dir,
+            absl::StrCat(kChiUNet,
+                         ", observation_states: 2}}, "
+                         "train: {steps: 3, batch_size: 8, horizon: 16, free_start: true}"),
+            "execution_horizon: 16");
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  const v1::SampleSet samples = RunStudy(dir, *spec);
+  ASSERT_EQ(samples.rollouts_size(), 3);
+  // 16 planned states of 8 steps: plans at 0, 128, 256, 384.
+  EXPECT_THAT(samples.rollouts(0).replan_steps(), ::testing::ElementsAre(0, 128, 256, 384));
+  EXPECT_EQ(samples.plans(0).length(), 4 * 16);
+  EXPECT_EQ(samples.rollouts(0).length(), 501);
+}
+
+TEST(ClosedLoopTest, ExecutionHorizonsAPlanCannotServeAreRefusedNamingTheField) {
+  testing::TempDir dir;
+  // Sweep files are validated as they are read; the error names the stage and the field.
+  const auto refusal = [&](const std::string& train, const std::string& sample) {
+    return std::string(Study(dir, train, sample).status().message());
+  };
+  const std::string train = absl::StrCat(kChiUNet, "}}, train: {steps: 3, horizon: 16}");
+  EXPECT_THAT(refusal(train, "execution_horizon: 16"),
+              HasSubstr("sample.execution_horizon: 16 exceeds the 15 future states"));
+  EXPECT_TRUE(Study(dir, train, "execution_horizon: 15").ok());
+  EXPECT_THAT(
+      refusal(absl::StrCat(kChiUNet, "}}, train: {steps: 3, horizon: 16, free_start: true}"),
+              "execution_horizon: 8"),
+      HasSubstr("execution_horizon: a closed-loop planner must know the present"));
+  EXPECT_THAT(refusal(absl::StrCat(kChiUNet, ", observation_states: 2}}, train: {steps: 3}"), ""),
+              HasSubstr("train.free_start: must be true with model.chi_unet.observation_states"));
+  EXPECT_THAT(refusal(train, "execution_horizon: 8, goal_conditioned: true"),
+              HasSubstr("execution_horizon: closed-loop execution of goal-conditioned"));
+  EXPECT_THAT(refusal(absl::StrCat(kChiUNet, "}}, train: {steps: 3, horizon: 17}"), ""),
+              HasSubstr("train.horizon: must be divisible by 2"));
+}
+
+}  // namespace
+}  // namespace stitchlab::worker

@@ -1,0 +1,123 @@
+#include "worker/planner/models/chi_unet.h"
+
+#include <string>
+
+#include "worker/planner/models/layers.h"
+#include "worker/planner/models/time_embedding.h"
+#include "worker/planner/models/unet.h"
+
+namespace stitchlab::planner {
+namespace {
+
+namespace nn = torch::nn;
+
+// Conv1d (same length), GroupNorm (CleanDiffuser's GroupNorm1d(dim, 8, 4)), Mish; the
+// convolution's output back in float32 for the normalisation (planner/precision.h).
+nn::Sequential ConvBlock(int64_t in, int64_t out, int64_t kernel) {
+  nn::Sequential block;
+  block->push_back("conv", nn::Conv1d(nn::Conv1dOptions(in, out, kernel).padding(kernel / 2)));
+  block->push_back("float32", nn::Functional(Float32));
+  block->push_back("norm", nn::GroupNorm(nn::GroupNormOptions(UNetGroups(out), out)));
+  block->push_back("mish", nn::Mish());
+  return block;
+}
+
+}  // namespace
+
+ChiResidualBlockImpl::ChiResidualBlockImpl(int64_t in, int64_t out, int64_t emb_dim, int64_t kernel)
+    : out_(out) {
+  block1_ = register_module("block1", ConvBlock(in, out, kernel));
+  block2_ = register_module("block2", ConvBlock(out, out, kernel));
+  film_ = register_module("film", nn::Linear(emb_dim, 2 * out));
+  if (in != out) residual_ = register_module("residual", nn::Conv1d(in, out, 1));
+}
+
+torch::Tensor ChiResidualBlockImpl::forward(const torch::Tensor& x, const torch::Tensor& emb) {
+  const torch::Tensor film = Float32(film_(Mish(emb))).view({emb.size(0), 2, out_, 1});
+  torch::Tensor h = film.select(1, 0) * block1_->forward(x) + film.select(1, 1);
+  h = block2_->forward(h);
+  return h + (residual_ ? Float32(residual_(x)) : x);
+}
+
+ChiUNetImpl::ChiUNetImpl(const ChiUNetOptions& options, int64_t state_dim)
+    : options_(options), state_dim_(state_dim) {
+  const int64_t md = options.model_dim, k = options.kernel_size, e = options.time_embedding_dim;
+  time_first_ = register_module("time_first", nn::Linear(e, 4 * e));
+  time_second_ = register_module("time_second", nn::Linear(4 * e, e));
+  int64_t emb_dim = e;
+  if (options.observation_states > 0) {
+    observation_encoder_ = register_module("observation_encoder",
+                                           nn::Linear(options.observation_states * state_dim, e));
+    emb_dim = 2 * e;
+  }
+  std::vector<int64_t> dims = {state_dim};
+  for (int64_t m : options.dim_mults) dims.push_back(md * m);
+  const size_t levels = options.dim_mults.size();
+  auto add_block = [&](std::vector<ChiResidualBlock>& to, const std::string& name, int64_t in,
+                       int64_t out) {
+    to.push_back(
+        register_module(name + std::to_string(to.size()), ChiResidualBlock(in, out, emb_dim, k)));
+  };
+  for (size_t level = 0; level < levels; ++level) {
+    add_block(down_blocks_, "down", dims[level], dims[level + 1]);
+    add_block(down_blocks_, "down", dims[level + 1], dims[level + 1]);
+    if (level + 1 < levels) {
+      downsamples_.push_back(register_module(
+          "downsample" + std::to_string(level),
+          nn::Conv1d(nn::Conv1dOptions(dims[level + 1], dims[level + 1], 3).stride(2).padding(1))));
+    }
+  }
+  add_block(mid_blocks_, "mid", dims[levels], dims[levels]);
+  add_block(mid_blocks_, "mid", dims[levels], dims[levels]);
+  for (size_t level = levels - 1; level >= 1; --level) {  // in_out[1:] reversed.
+    add_block(up_blocks_, "up", 2 * dims[level + 1], dims[level]);
+    add_block(up_blocks_, "up", dims[level], dims[level]);
+    upsamples_.push_back(register_module(
+        "upsample" + std::to_string(upsamples_.size()),
+        nn::ConvTranspose1d(
+            nn::ConvTranspose1dOptions(dims[level], dims[level], 4).stride(2).padding(1))));
+  }
+  final_ = register_module("final", ConvBlock(md, md, k));
+  final_->push_back("out", nn::Conv1d(md, state_dim, 1));
+}
+
+torch::Tensor ChiUNetImpl::TimeEmbedding(const torch::Tensor& t) {
+  return Float32(
+      time_second_(Mish(time_first_(PositionalEmbedding(t, options_.time_embedding_dim)))));
+}
+
+torch::Tensor ChiUNetImpl::forward(const torch::Tensor& x, const torch::Tensor& t) {
+  torch::Tensor emb = TimeEmbedding(t);
+  // CleanDiffuser's ChiUNet1d without a condition: zeros in the condition's half.
+  if (observation_encoder_) emb = torch::cat({emb, torch::zeros_like(emb)}, 1);
+  return Run(x, emb);
+}
+
+torch::Tensor ChiUNetImpl::ConditionedForward(const torch::Tensor& x, const torch::Tensor& t,
+                                              const torch::Tensor& observations) {
+  if (!observation_encoder_) return forward(x, t);
+  return Run(
+      x, torch::cat({TimeEmbedding(t), Float32(observation_encoder_(observations.flatten(1)))}, 1));
+}
+
+torch::Tensor ChiUNetImpl::Run(const torch::Tensor& x, const torch::Tensor& emb) {
+  torch::Tensor h = x.permute({0, 2, 1});
+  std::vector<torch::Tensor> skips;
+  for (size_t level = 0; level < options_.dim_mults.size(); ++level) {
+    h = down_blocks_[2 * level](h, emb);
+    h = down_blocks_[2 * level + 1](h, emb);
+    skips.push_back(h);
+    if (level < downsamples_.size()) h = Float32(downsamples_[level](h));
+  }
+  h = mid_blocks_[1](mid_blocks_[0](h, emb), emb);
+  for (size_t i = 0; i < upsamples_.size(); ++i) {
+    h = torch::cat({h, skips.back()}, 1);
+    skips.pop_back();
+    h = up_blocks_[2 * i](h, emb);
+    h = up_blocks_[2 * i + 1](h, emb);
+    h = Float32(upsamples_[i](h));
+  }
+  return Float32(final_->forward(h)).permute({0, 2, 1});
+}
+
+}  // namespace stitchlab::planner

@@ -1,0 +1,36 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "sim/trajectory.h"
+#include "worker/planner/diffusion/sampler.h"
+#include "worker/study/planner_config.h"
+#include "worker/task_runtime.h"
+
+namespace stitchlab::worker {
+
+// What closed-loop execution of one batch produced, per rollout.
+struct ClosedLoopRollouts {
+  std::vector<sim::Rollout> rollouts;  // the executed trajectories, scored as any rollout.
+  std::vector<sim::Trajectory> plans;  // every plan drawn, back to back, raw units, low rate.
+  std::vector<std::vector<int32_t>> replan_steps;  // control step of each plan, 0 first.
+};
+
+// Diffusion Policy's execution (paper §"comp_methods", Chi et al. 2023): each of the batch's
+// episodes starts at its start state; all of them then repeatedly plan a window from the
+// simulated present (its first state inpainted, or the last observation_states states, `skip`
+// apart and the start repeated before it, read by the network's encoder), follow the plan's
+// next `execution_horizon` states (execution_horizon · skip control steps, up-sampled as
+// open-loop plans are), and plan again, until the episodes end. The batch's plans are drawn in
+// one sampler call per round; rollouts are followed on `threads` threads.
+// InvalidArgumentError naming sample.execution_horizon when the plans hold fewer future states;
+// AbortedError when `stop` returns true between rounds.
+absl::StatusOr<ClosedLoopRollouts> RunClosedLoop(
+    const TaskRuntime& task, const TrainedModel& trained, const planner::Sampler& sampler,
+    int64_t execution_horizon, const std::vector<std::vector<float>>& starts,
+    torch::Generator& generator, int threads, const std::function<bool()>& stop);
+
+}  // namespace stitchlab::worker
