@@ -1,6 +1,7 @@
 #include "bench/planner_cases.h"
 
 #include <functional>
+#include <optional>
 
 #include "absl/strings/str_cat.h"
 #include "sweep/sweep_file.h"
@@ -9,20 +10,31 @@
 namespace stitchlab::bench {
 namespace {
 
-// The train stage of the first trial of `file` whose model satisfies `pick`.
+// The first trial of `file` whose train stage's model satisfies `pick`.
 template <typename Pick>
-absl::StatusOr<v1::TrainSpec> TrainSpecOf(const std::string& dir, const std::string& file,
-                                          Pick pick) {
+absl::StatusOr<v1::TrialSpec> TrialOf(const std::string& dir, const std::string& file, Pick pick) {
   absl::StatusOr<v1::SweepSpec> sweep = ParseSweepFile(dir + "/" + file);
   if (!sweep.ok()) return sweep.status();
   for (const v1::TrialSpec& trial : sweep->trials()) {
     for (const v1::StageSpec& stage : trial.stages()) {
-      if (stage.spec().has_train() && pick(stage.spec().train().model())) {
-        return stage.spec().train();
-      }
+      if (stage.spec().has_train() && pick(stage.spec().train().model())) return trial;
     }
   }
   return absl::NotFoundError(absl::StrCat("bench: no matching train stage in ", file));
+}
+
+const v1::TrainSpec& TrainOf(const v1::TrialSpec& trial) {
+  for (const v1::StageSpec& stage : trial.stages()) {
+    if (stage.spec().has_train()) return stage.spec().train();
+  }
+  return v1::TrainSpec::default_instance();
+}
+
+const v1::SampleConfig& SampleOf(const v1::TrialSpec& trial) {
+  for (const v1::StageSpec& stage : trial.stages()) {
+    if (stage.spec().has_sample()) return stage.spec().sample().sample();
+  }
+  return v1::SampleConfig::default_instance();
 }
 
 PlannerCase FromSpec(std::string name, std::string key, std::string source,
@@ -75,8 +87,9 @@ absl::StatusOr<std::vector<PlannerCase>> PlannerCases(const std::string& sweeps_
        true},
   };
   for (const Entry& e : entries) {
-    absl::StatusOr<v1::TrainSpec> spec = TrainSpecOf(sweeps_dir, e.file, e.pick);
-    if (!spec.ok()) return spec.status();
+    absl::StatusOr<v1::TrialSpec> trial = TrialOf(sweeps_dir, e.file, e.pick);
+    if (!trial.ok()) return trial.status();
+    std::optional<v1::TrainSpec> spec = TrainOf(*trial);
     std::string source = e.file;
     if (e.maze11) {  // the override in arch-compare-maze.yaml's header
       spec->mutable_train()->set_horizon(128);
@@ -87,6 +100,24 @@ absl::StatusOr<std::vector<PlannerCase>> PlannerCases(const std::string& sweeps_
     }
     cases.push_back(FromSpec(e.name, e.key, source, *spec));
   }
+
+  PlannerCase chi{"Chi U-Net 256 x(1,2,4), E 256, H16", "chi_unet_ref",
+                  "CleanDiffuser's ChiUNet1d size (docs/replanning.md)"};
+  chi.model.architecture = planner::Architecture::kChiUNet;
+  chi.horizon = 16;
+  cases.push_back(chi);
+  absl::StatusOr<v1::TrialSpec> policy =
+      TrialOf(sweeps_dir, "replanning.yaml", is(v1::ARCHITECTURE_CHI_UNET));
+  if (!policy.ok()) return policy.status();
+  PlannerCase dp = FromSpec("Diffusion Policy Chi U-Net 32 H16", "chi_unet_dp", "replanning.yaml",
+                            TrainOf(*policy));
+  const v1::SampleConfig& sample = SampleOf(*policy);
+  dp.sample_steps = sample.steps() > 0 ? sample.steps() : 100;
+  // Maze 5×5's 500-step episode in plans of execution_horizon · skip control steps.
+  const int64_t span = sample.execution_horizon() * worker::TrainOptionsFrom(
+                                                        TrainOf(*policy).train(), false).skip;
+  dp.plans_per_rollout = span > 0 ? (500 + span - 1) / span : 1;
+  cases.push_back(dp);
   return cases;
 }
 
