@@ -114,8 +114,8 @@ absl::StatusOr<std::vector<PlannerCase>> PlannerCases(const std::string& sweeps_
   const v1::SampleConfig& sample = SampleOf(*policy);
   dp.sample_steps = sample.steps() > 0 ? sample.steps() : 100;
   // Maze 5×5's 500-step episode in plans of execution_horizon · skip control steps.
-  const int64_t span = sample.execution_horizon() * worker::TrainOptionsFrom(
-                                                        TrainOf(*policy).train(), false).skip;
+  const int64_t span =
+      sample.execution_horizon() * worker::TrainOptionsFrom(TrainOf(*policy).train(), false).skip;
   dp.plans_per_rollout = span > 0 ? (500 + span - 1) / span : 1;
   cases.push_back(dp);
   return cases;

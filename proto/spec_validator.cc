@@ -84,6 +84,7 @@ void CheckModel(const v1::ModelConfig& m, Checker& k) {
   k.Require(c.kernel_size() == 0 || c.kernel_size() % 2 == 1, "model.chi_unet.kernel_size",
             absl::StrCat("must be odd, got ", c.kernel_size()));
   k.Int(c.observation_states(), 0, 64, "model.chi_unet.observation_states");
+  k.Int(m.neighbour_overlap(), 0, 10'000, "model.neighbour_overlap");
   const v1::DiTConfig& d = m.dit();
   k.Int(d.d_model(), 0, 8192, "model.dit.d_model");
   k.Int(d.depth(), 0, 256, "model.dit.depth");
@@ -113,18 +114,30 @@ void CheckTrain(const v1::TrainSpec& s, Checker& k) {
   k.Int(t.snapshot_every(), 0, t.steps(), "train.snapshot_every");
   k.Int(t.threads(), 0, 256, "train.threads");
   k.Int(t.goal_states(), 0, 100'000, "train.goal_states");
+  // A CompDiffuser chunk network's architecture runs on the window and both overlaps.
+  const int overlap = s.model().neighbour_overlap();
+  const int network_horizon = (t.horizon() > 0 ? t.horizon() : 64) + 2 * overlap;
+  const std::string with_overlaps =
+      overlap > 0 ? std::string(" (train.horizon + 2 · model.neighbour_overlap)") : std::string();
   if (s.model().architecture() == v1::ARCHITECTURE_UNET) {
-    k.Require(t.horizon() % 8 == 0, "train.horizon",
-              absl::StrCat("must be divisible by 8 for the U-Net, got ", t.horizon()));
+    k.Require(network_horizon % 8 == 0, "train.horizon",
+              absl::StrCat("must be divisible by 8 for the U-Net", with_overlaps, ", got ",
+                           network_horizon));
+  }
+  if (overlap > 0) {
+    k.Require(2 * overlap <= network_horizon - 2 * overlap, "model.neighbour_overlap",
+              absl::StrCat("must be at most train.horizon / 2, got ", overlap));
+    k.Require(t.free_start(), "train.free_start",
+              "must be true with model.neighbour_overlap: a chunk's first state is known only "
+              "for the plan's first chunk");
   }
   if (s.model().architecture() == v1::ARCHITECTURE_CHI_UNET) {
     const int levels =
         s.model().chi_unet().dim_mults_size() > 0 ? s.model().chi_unet().dim_mults_size() : 3;
     const int factor = 1 << (levels - 1);
-    const int horizon = t.horizon() > 0 ? t.horizon() : 64;
-    k.Require(horizon % factor == 0, "train.horizon",
+    k.Require(network_horizon % factor == 0, "train.horizon",
               absl::StrCat("must be divisible by ", factor, " for the Chi U-Net of ", levels,
-                           " levels, got ", horizon));
+                           " levels", with_overlaps, ", got ", network_horizon));
     k.Require(s.model().chi_unet().observation_states() == 0 || t.free_start(), "train.free_start",
               "must be true with model.chi_unet.observation_states: the window after the "
               "observed states holds no known state");
@@ -141,6 +154,10 @@ void CheckSample(const v1::SampleConfig& s, Checker& k) {
   k.Int(s.batch_size(), 0, 65'536, "batch_size");
   k.Int(s.checkpoint_step(), 0, 100'000'000, "checkpoint_step");
   k.Int(s.execution_horizon(), 0, 100'000, "execution_horizon");
+  k.Int(s.chunks(), 0, 64, "chunks");
+  k.Require(s.chunks() != 1, "chunks", "a chunked plan needs at least 2 chunks (0: none)");
+  k.Require(s.chunks() == 0 || s.execution_horizon() == 0, "chunks",
+            "chunked plans are executed open loop; drop execution_horizon or chunks");
   k.Require(s.execution_horizon() == 0 || !s.goal_conditioned(), "execution_horizon",
             "closed-loop execution of goal-conditioned tasks is not offered (a plan window "
             "shorter than the episode cannot inpaint the goal)");
@@ -276,6 +293,17 @@ absl::Status ValidateSweepSpec(const v1::SweepSpec& sweep) {
         const v1::JobSpec& parent_spec = it->second->spec();
         parent_kinds.insert(KindOf(parent_spec));
         if (stage.spec().has_sample() && parent_spec.has_train()) {
+          const bool chunked = parent_spec.train().model().neighbour_overlap() > 0;
+          if (chunked != (stage.spec().sample().sample().chunks() > 0)) {
+            return absl::InvalidArgumentError(
+                absl::StrCat(at, ": chunks: ",
+                             chunked ? "stage '" + parent +
+                                           "' trains a chunk network (model.neighbour_overlap); "
+                                           "set chunks to the plan's number of chunks (>= 2)"
+                                     : "stage '" + parent +
+                                           "' trains a whole-plan network; chunks needs "
+                                           "model.neighbour_overlap"));
+          }
           const int64_t ta = stage.spec().sample().sample().execution_horizon();
           const int64_t future = PlannedFutureStates(parent_spec.train());
           if (ta > 0 && parent_spec.train().train().free_start() &&
@@ -303,6 +331,19 @@ absl::Status ValidateSweepSpec(const v1::SweepSpec& sweep) {
         }
       }
       const JobKind kind = KindOf(stage.spec());
+      if (kind == v1::JOB_KIND_TRAIN && stage.spec().train().model().neighbour_overlap() > 0) {
+        for (const std::string& parent : stage.depends_on()) {
+          const v1::JobSpec& collect = earlier[parent]->spec();
+          const v1::TaskKind task = collect.collect().collect().task().kind();
+          if (collect.has_collect() &&
+              (task == v1::TASK_KIND_MAZE_GC || task == v1::TASK_KIND_DIDACTIC)) {
+            return absl::InvalidArgumentError(
+                at +
+                ": model.neighbour_overlap: chunk networks of goal-conditioned tasks are "
+                "not offered (their training pins each window's end to the goal)");
+          }
+        }
+      }
       if (kind == v1::JOB_KIND_TRAIN && !parent_kinds.count(v1::JOB_KIND_COLLECT)) {
         return absl::InvalidArgumentError(at + ": after: a train stage needs a collect stage");
       }

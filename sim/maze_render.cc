@@ -54,8 +54,8 @@ absl::Status RenderMazePng(const Maze& maze, const MazeFigure& figure,
     cairo_move_to(cr, px(t.state(0)[0]), py(t.state(0)[1]));
     for (int k = 1; k < t.length(); ++k) cairo_line_to(cr, px(t.state(k)[0]), py(t.state(k)[1]));
     cairo_stroke(cr);
-    // Where a closed-loop planner planned anew: an open ring on the path.
-    for (int32_t step : figure.rollouts[i].replan_steps) {
+    // Marked steps (replans, chunk overlaps): an open ring on the path.
+    for (int32_t step : figure.rollouts[i].marked_steps) {
       if (step <= 0 || step >= t.length()) continue;
       cairo_new_sub_path(cr);
       cairo_arc(cr, px(t.state(step)[0]), py(t.state(step)[1]), 4, 0, 2 * M_PI);

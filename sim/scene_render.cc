@@ -152,9 +152,9 @@ absl::Status RenderScenePng(const ManipulationTask& task, const SceneFigure& fig
       }
       cairo_stroke(cr);
     }
-    // Where a closed-loop planner planned anew: an open ring on the path, in both views.
+    // Marked steps (replans, chunk overlaps): an open ring on the path, in both views.
     cairo_set_dash(cr, nullptr, 0, 0);
-    for (int32_t step : figure.rollouts[r].replan_steps) {
+    for (int32_t step : figure.rollouts[r].marked_steps) {
       if (step <= 0 || step >= t.length()) continue;
       for (const auto& [view, axis] : {std::pair{&above, 1}, std::pair{&side, 2}}) {
         cairo_new_sub_path(cr);

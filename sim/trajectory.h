@@ -21,9 +21,9 @@ struct Rollout {
   bool survived = true;    // false: the agent was killed (e.g. stayed inside a maze block).
   bool succeeded = false;  // the task's goal was reached alive.
   std::vector<int32_t> primitives;  // sorted, unique primitive ids (see the task's docs).
-  // Closed-loop rollouts: the control steps at which the planner planned anew (0 first);
-  // figures mark the executed state at each later one. Empty for open-loop rollouts.
-  std::vector<int32_t> replan_steps;
+  // Control steps that figures mark with a ring on the executed path: where a closed-loop
+  // planner planned anew (0 first, not drawn), or where a chunked plan's chunks overlap.
+  std::vector<int32_t> marked_steps;
   // Manipulation tasks: the scene at the end, for figures: per cube (x, y, z, up), where `up`
   // is the z component of its local z axis; and per button, whether its light is on.
   std::vector<float> final_cubes;

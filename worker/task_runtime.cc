@@ -131,6 +131,13 @@ std::vector<float> TaskRuntime::EndpointState(int endpoint) const {
   return {static_cast<float>(x), static_cast<float>(y)};
 }
 
+std::vector<float> TaskRuntime::GoalState(int goal) const {
+  if (goal >= 0) return EndpointState(goal);
+  if (manipulation_) return {};
+  const auto [x, y] = gc_->maze().Goal();
+  return {static_cast<float>(x), static_cast<float>(y)};
+}
+
 sim::Rollout TaskRuntime::Execute(const sim::Trajectory& plan, int goal) const {
   if (manipulation_) return manipulation_->Execute(plan);
   if (goal >= 0) return gc_->Execute(plan, goal);

@@ -57,6 +57,10 @@ class TaskRuntime {
   // border pairs no training walk connects; for Didactic the one pair (A, B).
   const std::vector<std::pair<int, int>>& evaluation_pairs() const { return pairs_; }
   std::vector<float> EndpointState(int endpoint) const;
+  // The state a plan toward `goal` (an endpoint, or -1 for the task's own goal) should end in:
+  // the maze's goal corner or the pair's goal intersection, Didactic's area B; empty for the
+  // manipulation tasks, whose goals are arrangements rather than states.
+  std::vector<float> GoalState(int goal) const;
   // Follows a full-rate plan; `goal` is an endpoint for goal-conditioned tasks, or -1 for the
   // task's own goal.
   sim::Rollout Execute(const sim::Trajectory& plan, int goal = -1) const;

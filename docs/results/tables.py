@@ -34,7 +34,7 @@ def rows_of(name):
 def network(model, steps=None):
     """'{architecture: eqnet, eqnet: {..., fourier_features: 8}}' -> 'Eq-Net + Fourier'."""
     arch = re.search(r"architecture: (\w+)", model).group(1)
-    name = {"eqnet": "Eq-Net", "unet": "U-Net", "dit": "DiT"}.get(arch, arch)
+    name = {"eqnet": "Eq-Net", "unet": "U-Net", "dit": "DiT", "chi_unet": "Chi U-Net"}.get(arch, arch)
     if re.search(r"fourier_features: \d+", model):
         name += " + Fourier"
     return f"{name}, {int(steps):,} steps" if steps else name
@@ -398,6 +398,79 @@ def maze_gc_per_pair():
     return "\n".join(lines)
 
 
+REPLANNING_VALUES = [("sample", "success_rate", "success", True),
+                     ("sample", "completion_rate", "completion", True),
+                     ("sample", "novelty_rate", "novelty", True),
+                     ("sample", "novel_and_complete_rate", "novel and complete", True),
+                     ("sample", "unique_novel_and_complete", "distinct novel complete paths",
+                      "count"),
+                     ("sample", "plans_per_rollout", "plans per executed rollout", "count"),
+                     ("analyze", "rf_first_window", "receptive-field window, first step (states)",
+                      "count"),
+                     ("analyze", "equivariance_error", "shift-equivariance error", False)]
+
+
+def replanning():
+    """Per planner: mean ± 95 % over training seeds, the runs in brackets; then the comparison
+    the paper's Figure "replanning" makes, read from the numbers."""
+    if not os.path.exists(os.path.join(HERE, "replanning.csv")):
+        return "No run `docs/results/replanning.csv` is committed yet."
+    data = {}  # planner -> value -> [runs in training-seed order]
+    spans = {}  # planner -> control steps one plan spans
+    for _, stages in sorted(by_trial(rows_of("replanning.csv")).items()):
+        if not all(stage in stages for stage in ("train", "sample", "analyze")):
+            continue
+        sample = stages["sample"]
+        net = network(stages["train"]["train.model"])
+        ta = int(float(sample.get("sample.execution_horizon") or 0))
+        if ta > 0:
+            net = f"Diffusion Policy ({net}, Ta {ta})"
+        horizon = int(sample["train.train.horizon"])
+        spans[net] = (ta if ta > 0 else horizon - 1) * 8
+        for stage, key, _, _ in REPLANNING_VALUES:
+            raw = stages[stage].get(key, "")
+            value = float(raw) if raw != "" else 1.0  # open loop: one plan per rollout
+            data.setdefault(net, {}).setdefault(key, []).append(value)
+    nets = list(data)
+    lines = ["| | " + " | ".join(f"{n} (n = {len(data[n]['completion_rate'])})" for n in nets) +
+             " |", "|---" * (len(nets) + 1) + "|"]
+    for _, key, title, rate in REPLANNING_VALUES:
+        cells = []
+        for net in nets:
+            values = data[net][key]
+            m, half = mean_interval(values)
+            text = fmt(m, rate) + (f" ± {fmt(half, rate)}" if half is not None else "")
+            cells.append(text + " (" + ", ".join(fmt(v, rate) for v in values) + ")")
+        lines.append(f"| {title} | " + " | ".join(cells) + " |")
+    lines.append("| control steps executed per plan | " +
+                 " | ".join(str(spans[n]) for n in nets) + " |")
+    lines.append("")
+    both = {n: mean_interval(data[n]["novel_and_complete_rate"]) for n in nets}
+    ranked = sorted(nets, key=lambda n: -both[n][0])
+    lines.append("Ranked by novel and complete: " + ", ".join(
+        f"{n} {fmt(both[n][0], True)}" for n in ranked) + ".")
+    for net in nets:
+        verdicts = [verdict(c, v, b) for c, v, b in zip(data[net]["completion_rate"],
+                                                        data[net]["novelty_rate"],
+                                                        data[net]["novel_and_complete_rate"])]
+        counts = {name: verdicts.count(name) for name in dict.fromkeys(verdicts)}
+        text = ", ".join(f"{name} in {n} of {len(verdicts)}" for name, n in counts.items())
+        lines.append(f"- {net}: {text} runs (the demo's thresholds, `report/verdict.h`).")
+    policy = [n for n in nets if n.startswith("Diffusion Policy")]
+    eqnet = [n for n in nets if n.startswith("Eq-Net")]
+    if policy and eqnet:
+        p, e = policy[0], eqnet[0]
+        (pm, ph), (em, eh) = both[p], both[e]
+        apart = ph is not None and eh is not None and (pm - ph > em + eh or em - eh > pm + ph)
+        lines.append("")
+        lines.append(
+            f"Diffusion Policy's novel-and-complete rate is {fmt(abs(pm - em), True)} "
+            f"{'above' if pm > em else 'below'} the Eq-Net's; their 95 % intervals "
+            f"{'do not overlap' if apart else 'overlap'}. The paper finds the two comparable on "
+            "manipulation (Figure \"replanning\").")
+    return "\n".join(lines)
+
+
 def fast_path_equivalence():
     out = io.StringIO()
     with redirect_stdout(out):
@@ -414,4 +487,5 @@ GENERATORS = {
     "fast-path-equivalence": fast_path_equivalence,
     "fourier-heldout": fourier_heldout,
     "maze-gc-per-pair": maze_gc_per_pair,
+    "replanning": replanning,
 }

@@ -104,7 +104,7 @@ absl::StatusOr<ClosedLoopRollouts> RunClosedLoop(
   }
   for (int64_t k = 0; k < batch; ++k) {
     out.rollouts.push_back(episodes[k]->Finish());
-    out.rollouts.back().replan_steps = std::move(replan_steps[k]);
+    out.rollouts.back().marked_steps = std::move(replan_steps[k]);
   }
   return out;
 }

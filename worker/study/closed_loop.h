@@ -14,9 +14,10 @@ namespace stitchlab::worker {
 
 // What closed-loop execution of one batch produced, per rollout.
 struct ClosedLoopRollouts {
-  std::vector<sim::Rollout> rollouts;  // the executed trajectories, scored as any rollout.
+  // The executed trajectories, scored as any rollout; marked_steps: the control step of each
+  // plan, 0 first.
+  std::vector<sim::Rollout> rollouts;
   std::vector<sim::Trajectory> plans;  // every plan drawn, back to back, raw units, low rate.
-  std::vector<std::vector<int32_t>> replan_steps;  // control step of each plan, 0 first.
 };
 
 // Diffusion Policy's execution (paper §"comp_methods", Chi et al. 2023): each of the batch's

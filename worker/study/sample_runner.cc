@@ -8,6 +8,7 @@
 #include "common/status_macros.h"
 #include "metrics/metrics.h"
 #include "proto/dataset_check.h"
+#include "worker/planner/diffusion/chunked.h"
 #include "worker/planner/train/windows.h"
 #include "worker/study/closed_loop.h"
 #include "worker/study/parent_checkpoint.h"
@@ -55,6 +56,38 @@ planner::Inpainting MakeInpainting(const TaskRuntime& task, const TrainedModel& 
   }
   inpainting.prior = trained.checkpoint.normalizer.Normalize(prior);
   return inpainting;
+}
+
+// CompDiffuser's plans for a batch (planner/diffusion/chunked.h), stitched: [batch, chunks ·
+// horizon − (chunks − 1) · N, D], normalised; the start and, where the task has one, the goal
+// condition the outer chunks.
+absl::StatusOr<torch::Tensor> SampleChunkedPlans(const TaskRuntime& task,
+                                                 const TrainedModel& trained,
+                                                 const planner::Sampler& sampler, int64_t chunks,
+                                                 const std::vector<PlanTarget>& targets,
+                                                 torch::Generator& generator) {
+  const int64_t batch = static_cast<int64_t>(targets.size()), dim = task.state_dim();
+  const planner::Normalizer& normalizer = trained.checkpoint.normalizer;
+  planner::ChunkedPlan plan;
+  plan.chunks = chunks;
+  torch::Tensor start = torch::empty({batch, dim}), goal = torch::empty({batch, dim});
+  bool goals = true;
+  for (int64_t k = 0; k < batch; ++k) {
+    start[k].copy_(torch::tensor(task.EndpointState(targets[k].start)));
+    const std::vector<float> g = task.GoalState(targets[k].goal);
+    if (g.empty()) {
+      goals = false;
+    } else {
+      goal[k].copy_(torch::tensor(g));
+    }
+  }
+  plan.start = normalizer.Normalize(start);
+  if (goals) plan.goal = normalizer.Normalize(goal);
+  STITCHLAB_ASSIGN_OR_RETURN(
+      const torch::Tensor parts,
+      planner::SampleChunks(sampler, *trained.model, batch, trained.checkpoint.train.horizon, dim,
+                            plan, generator));
+  return planner::BlendChunks(parts, trained.model->neighbour_overlap());
 }
 
 void AddRecord(const sim::Trajectory& t, v1::TrajectoryRecord* record) {
@@ -139,10 +172,16 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
         record->set_goal(targets[k].goal);
       }
     } else {
-      const planner::Inpainting inpainting = MakeInpainting(*task, trained, targets);
-      STITCHLAB_ASSIGN_OR_RETURN(
-          torch::Tensor plans,
-          sampler.Sample(*trained.model, b, horizon, task->state_dim(), inpainting, {}, generator));
+      torch::Tensor plans;
+      if (config.chunks() > 0) {
+        STITCHLAB_ASSIGN_OR_RETURN(plans, SampleChunkedPlans(*task, trained, sampler,
+                                                             config.chunks(), targets, generator));
+      } else {
+        const planner::Inpainting inpainting = MakeInpainting(*task, trained, targets);
+        STITCHLAB_ASSIGN_OR_RETURN(
+            plans, sampler.Sample(*trained.model, b, horizon, task->state_dim(), inpainting, {},
+                                  generator));
+      }
       const torch::Tensor raw = trained.checkpoint.normalizer.Unnormalize(plans).contiguous();
       const torch::Tensor full = planner::Upsample(raw, skip).contiguous();
       std::vector<sim::Trajectory> batch_plans(b);
@@ -159,11 +198,19 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
         record->set_start(targets[k].start);
         record->set_goal(targets[k].goal);
       }
+      // Chunked plans: the control step at the centre of each overlap.
+      std::vector<int32_t> overlap_steps;
+      const int64_t overlap = trained.model->neighbour_overlap();
+      for (int64_t c = 1; c < config.chunks(); ++c) {
+        overlap_steps.push_back(
+            static_cast<int32_t>((c * (horizon - overlap) + overlap / 2) * skip));
+      }
       std::vector<std::thread> pool;
       for (int w = 0; w < threads; ++w) {
         pool.emplace_back([&, w] {
           for (int64_t k = w; k < b; k += threads) {
             rollouts[done + k] = task->Execute(batch_plans[k], targets[k].goal);
+            rollouts[done + k].marked_steps = overlap_steps;
           }
         });
       }
@@ -190,7 +237,9 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
     AddRecord(rollout.executed, record);
     record->mutable_primitives()->Add(rollout.primitives.begin(), rollout.primitives.end());
     record->set_succeeded(rollout.succeeded);
-    record->mutable_replan_steps()->Add(rollout.replan_steps.begin(), rollout.replan_steps.end());
+    auto* marks =
+        config.chunks() > 0 ? record->mutable_overlap_steps() : record->mutable_replan_steps();
+    marks->Add(rollout.marked_steps.begin(), rollout.marked_steps.end());
     record->set_start(all_targets[i].start);
     record->set_goal(all_targets[i].goal);
     STITCHLAB_ASSIGN_OR_RETURN(const metrics::OutcomeScore score,
@@ -255,9 +304,13 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
   values["plans_per_second"] = wall > 0 ? count / wall : 0;
   if (config.execution_horizon() > 0) {
     int64_t replans = 0;
-    for (const sim::Rollout& rollout : rollouts) replans += rollout.replan_steps.size();
+    for (const sim::Rollout& rollout : rollouts) replans += rollout.marked_steps.size();
     values["execution_horizon"] = config.execution_horizon();
     values["plans_per_rollout"] = static_cast<double>(replans) / count;
+  }
+  if (config.chunks() > 0) {
+    values["chunks"] = config.chunks();
+    values["neighbour_overlap"] = static_cast<double>(trained.model->neighbour_overlap());
   }
   return outcome;
 }

@@ -8,6 +8,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "worker/planner/diffusion/chunked.h"
 #include "worker/planner/diffusion/sampler.h"
 #include "worker/planner/diffusion/schedule.h"
 #include "worker/planner/models/denoiser.h"
@@ -308,6 +309,35 @@ TEST_F(DiffusionTest, CleanPredictionLearnsTwoModesDiscrete) {
                   .train_steps = 100,
                   .prediction = Prediction::kClean},
                  2000, 100);
+}
+
+// CompDiffuser's stitching on a hand-made overlap: chunks of 10 states, all 1, all 3 and all 7,
+// overlapping by 4, β = 2: w = (e^(−2i/3) − e^(−2)) / (1 − e^(−2)) = 1, 0.4373, 0.1483, 0.
+TEST(BlendChunksTest, OverlapsAreBlendedExponentiallyAndTheRestIsCopied) {
+  const torch::Tensor chunks = torch::stack({torch::full({10, 1}, 1.0f), torch::full({10, 1}, 3.0f),
+                                             torch::full({10, 1}, 7.0f)})
+                                   .unsqueeze(0);  // [1, 3, 10, 1]
+  const torch::Tensor plan = BlendChunks(chunks, 4);
+  ASSERT_EQ(plan.sizes(), (std::vector<int64_t>{1, 3 * 10 - 2 * 4, 1}));
+  const auto w = [](int i) {
+    return (std::exp(-2.0 * i / 3) - std::exp(-2.0)) / (1 - std::exp(-2.0));
+  };
+  std::vector<double> expected(6, 1.0);                                       // chunk 0 alone
+  for (int i = 0; i < 4; ++i) expected.push_back(w(i) * 1 + (1 - w(i)) * 3);  // 0 | 1
+  expected.insert(expected.end(), 2, 3.0);                                    // chunk 1 alone
+  for (int i = 0; i < 4; ++i) expected.push_back(w(i) * 3 + (1 - w(i)) * 7);  // 1 | 2
+  expected.insert(expected.end(), 6, 7.0);                                    // chunk 2 alone
+  ASSERT_EQ(plan.size(1), static_cast<int64_t>(expected.size()));
+  for (size_t j = 0; j < expected.size(); ++j) {
+    EXPECT_NEAR(plan[0][j][0].item<double>(), expected[j], 1e-6) << j;
+  }
+  EXPECT_NEAR(w(1), 0.4373, 1e-4);
+  EXPECT_NEAR(w(2), 0.1483, 1e-4);
+  // Overlap 1: the earlier chunk's state is kept.
+  const torch::Tensor single = BlendChunks(chunks, 1);
+  EXPECT_EQ(single.size(1), 3 * 10 - 2);
+  EXPECT_EQ(single[0][9][0].item<float>(), 1.0f);
+  EXPECT_EQ(single[0][10][0].item<float>(), 3.0f);
 }
 
 }  // namespace

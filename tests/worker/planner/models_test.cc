@@ -551,5 +551,37 @@ TEST_F(ModelsTest, ChiUNetOptionsOutOfRangeAreRefusedNamingTheField) {
               HasSubstr("chi_unet: integer_time_embedding"));
 }
 
+// CompDiffuser's chunk network: the backbone at horizon + 2N, the chunk's part of its output,
+// and an output that moves with the neighbours' overlaps.
+TEST_F(ModelsTest, ANeighbourConditionedChunkReadsItsNeighboursOverlaps) {
+  torch::NoGradGuard no_grad;
+  ModelOptions options = SmallUNet();
+  options.neighbour_overlap = 4;
+  std::shared_ptr<DenoiserImpl> chunk = Make(options, 2, 16);
+  ASSERT_NE(chunk, nullptr);
+  EXPECT_EQ(chunk->neighbour_overlap(), 4);
+  ModelOptions backbone = SmallUNet();
+  EXPECT_EQ(CountParameters(*chunk), CountParameters(*Make(backbone, 2, 24)));
+  const torch::Tensor x = torch::randn({3, 16, 2}), t = torch::full({3}, 300.0f);
+  const torch::Tensor neighbours = torch::randn({3, 8, 2});
+  const torch::Tensor out = chunk->ConditionedForward(x, t, neighbours);
+  EXPECT_EQ(out.sizes(), x.sizes());
+  // Either neighbour changes the chunk's output.
+  torch::Tensor previous = neighbours.clone(), next = neighbours.clone();
+  previous.slice(1, 0, 4).add_(1.0);
+  next.slice(1, 4, 8).add_(1.0);
+  const torch::Tensor by_previous = (chunk->ConditionedForward(x, t, previous) - out).abs();
+  const torch::Tensor by_next = (chunk->ConditionedForward(x, t, next) - out).abs();
+  EXPECT_GT(by_previous.max().item<double>(), 1e-4);
+  EXPECT_GT(by_next.max().item<double>(), 1e-4);
+  // On its own a chunk stands in for its neighbours with its own ends.
+  EXPECT_TRUE(torch::allclose(
+      chunk->forward(x, t),
+      chunk->ConditionedForward(x, t, torch::cat({x.slice(1, 0, 4), x.slice(1, 12, 16)}, 1))));
+  options.neighbour_overlap = 9;
+  EXPECT_THAT(std::string(MakeDenoiser(options, 2, 16).status().message()),
+              HasSubstr("neighbour_overlap 9 must be in [0, horizon / 2]"));
+}
+
 }  // namespace
 }  // namespace stitchlab::planner

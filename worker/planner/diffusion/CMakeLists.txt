@@ -3,4 +3,5 @@ target_sources(stitchlab_planner PRIVATE
   schedule.cc
   diffusion.cc
   sampler.cc
+  chunked.cc
 )

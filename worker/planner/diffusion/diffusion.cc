@@ -73,7 +73,8 @@ NoisedBatch Diffusion::AddNoise(const torch::Tensor& x0, const torch::Tensor& ma
   alpha = alpha.view({batch, 1, 1});
   sigma = sigma.view({batch, 1, 1});
   torch::Tensor x_t = ApplyMask(alpha * x0 + sigma * noise, mask, x0);
-  return NoisedBatch{x_t, network_time, options_.prediction == Prediction::kNoise ? noise : x0};
+  return NoisedBatch{x_t, network_time, options_.prediction == Prediction::kNoise ? noise : x0,
+                     alpha, sigma};
 }
 
 torch::Tensor Diffusion::Loss(DenoiserImpl& model, const torch::Tensor& x0,

@@ -44,6 +44,7 @@ struct NoisedBatch {
   torch::Tensor x_t;           // α x_0 + σ ε, with masked entries equal to x_0.
   torch::Tensor network_time;  // what the denoiser is given.
   torch::Tensor target;        // ε or x_0, by the prediction target.
+  torch::Tensor alpha, sigma;  // [B, 1, 1]: the level each sample was noised to.
 };
 
 // The VP diffusion process: noising for training, the training loss, and the conversions
@@ -74,7 +75,10 @@ class Diffusion {
 
   // Mean squared error of model(x_t, t) against the target over the unmasked entries (a 0-dim
   // tensor that carries the graph); `observations`, when defined, is the history a conditioned
-  // network reads (DenoiserImpl::ConditionedForward). Throws c10::Error on shape errors.
+  // network reads (DenoiserImpl::ConditionedForward). A network that reads its neighbours'
+  // overlaps (neighbour_overlap() = N > 0, CompDiffuser) is given noisy copies of the window's
+  // own first and last N states: the same level as x_t, noise of their own (the paper's
+  // appendix "baseline"). Throws c10::Error on shape errors.
   torch::Tensor Loss(DenoiserImpl& model, const torch::Tensor& x0, const torch::Tensor& mask,
                      torch::Generator& generator, const torch::Tensor& observations = {}) const;
 

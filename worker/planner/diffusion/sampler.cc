@@ -151,7 +151,9 @@ absl::StatusOr<torch::Tensor> Sampler::Sample(DenoiserImpl& model, int64_t batch
     x = InitialNoise(batch, horizon, state_dim, inpainting, generator);
     for (int64_t level = options_.steps; level >= 1 && status.ok(); --level) {
       const torch::Tensor x_t = hooks.gradients ? x.detach().requires_grad_(true) : x;
-      const torch::Tensor x_next = Step(model, x_t, level, inpainting, generator);
+      Inpainting step = inpainting;
+      if (hooks.condition_of) step.observations = hooks.condition_of(x_t, level);
+      const torch::Tensor x_next = Step(model, x_t, level, step, generator);
       if (hooks.on_step) {
         status = hooks.on_step(SamplerStep{options_.steps - level, level, levels_[level],
                                            levels_[level - 1], x_t, x_next});

@@ -50,6 +50,9 @@ struct SamplerStep {
 struct SampleHooks {
   // Called after every step; a non-OK status stops sampling and is returned.
   std::function<absl::Status(const SamplerStep&)> on_step;
+  // Called before every step with x_t and its level: the network's condition for that step,
+  // replacing inpainting.observations (CompDiffuser's neighbours, which move as x does).
+  std::function<torch::Tensor(const torch::Tensor& x_t, int64_t level)> condition_of;
   // Run each step with autograd on, so that on_step can take ∂x_next/∂x_t (e.g.
   // torch::autograd::grad({x_next[:, centre].sum()}, {x_t})). Off: the whole loop runs under
   // torch::NoGradGuard. The random draws are the same either way.

@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "worker/planner/fast/fast_eqnet.h"
 #include "worker/planner/fast/fast_unet.h"
+#include "worker/planner/models/neighbour_conditioned.h"
 
 namespace stitchlab::planner {
 namespace {
@@ -144,7 +145,25 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeSeededDenoiser(const ModelOpti
 
 namespace {
 
+absl::StatusOr<std::shared_ptr<DenoiserImpl>> BuildBackbone(const ModelOptions& options,
+                                                            int64_t state_dim, int64_t horizon);
+
 absl::StatusOr<std::shared_ptr<DenoiserImpl>> BuildDenoiser(const ModelOptions& options,
+                                                            int64_t state_dim, int64_t horizon) {
+  const int64_t n = options.neighbour_overlap;
+  if (n == 0) return BuildBackbone(options, state_dim, horizon);
+  if (n < 0 || 2 * n > horizon) {
+    return Invalid(absl::StrCat("model: neighbour_overlap ", n, " must be in [0, horizon / 2] (",
+                                horizon, " states)"));
+  }
+  absl::StatusOr<std::shared_ptr<DenoiserImpl>> backbone =
+      BuildBackbone(options, state_dim, horizon + 2 * n);
+  if (!backbone.ok()) return backbone.status();
+  return std::static_pointer_cast<DenoiserImpl>(
+      std::make_shared<NeighbourConditionedImpl>(*std::move(backbone), n));
+}
+
+absl::StatusOr<std::shared_ptr<DenoiserImpl>> BuildBackbone(const ModelOptions& options,
                                                             int64_t state_dim, int64_t horizon) {
   if (state_dim <= 0) return Invalid(absl::StrCat("model: state_dim ", state_dim, " must be > 0"));
   if (horizon <= 0) return Invalid(absl::StrCat("model: horizon ", horizon, " must be > 0"));

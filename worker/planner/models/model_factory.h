@@ -36,6 +36,9 @@ struct ModelOptions {
   int64_t time_embedding_dim = 0;
   bool integer_time_embedding = false;
   Kernels kernels = Kernels::kFast;
+  // N > 0: CompDiffuser's chunk network (models/neighbour_conditioned.h): the architecture is
+  // built for horizon + 2N states and reads the neighbours' N-state overlaps beside the chunk.
+  int64_t neighbour_overlap = 0;
 };
 
 // Builds the denoiser for trajectories [batch, horizon, state_dim], initialised from LibTorch's

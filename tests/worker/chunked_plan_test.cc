@@ -1,0 +1,131 @@
+// CompDiffuser's chunked plans (model.neighbour_overlap, sample.chunks) through `stitchlab-worker
+// run`'s local path, on real Bullet mazes and real LibTorch models: the stitched plan's length
+// and ends, where the figure marks the overlaps, that what is scored is the executed stitched
+// plan, and the refusals of what cannot run.
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/str_cat.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "sim/maze.h"
+#include "stitchlab/v1/dataset.pb.h"
+#include "sweep/sweep_file.h"
+#include "testing/temp_dir.h"
+#include "worker/local_run.h"
+#include "worker/planner/train/windows.h"
+#include "worker/study/default_registry.h"
+
+namespace stitchlab::worker {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+double ResultValue(const std::string& json, const std::string& key) {
+  const size_t at = json.find("\"" + key + "\"");
+  if (at == std::string::npos) return std::nan("");
+  return std::stod(json.substr(json.find(':', at) + 1));
+}
+
+// A tiny study of `task` whose model, train and sample settings are given as YAML.
+absl::StatusOr<v1::SweepSpec> Study(const testing::TempDir& dir, const std::string& model,
+                                    const std::string& train, const std::string& sample,
+                                    const std::string& task = "maze") {
+  const std::string path = dir.File("sweep.yaml");
+  std::ofstream(path) << "name: chunked\nstages:\n"
+                      << "  collect: {kind: collect, count: 3, seed: 0, task: {kind: " << task
+                      << "}}\n"
+                      << "  train: {kind: train, after: collect, model: " << model
+                      << ", train: {steps: 3, batch_size: 8, " << train << "}}\n"
+                      << "  sample: {kind: sample, after: train, count: 3, steps: 3, seed: 2"
+                      << (sample.empty() ? "" : ", ") << sample << "}\n";
+  return ParseSweepFile(path);
+}
+
+constexpr char kChunkUNet[] =
+    "{architecture: unet, time_embedding_dim: 16, unet: {model_dim: 8}, neighbour_overlap: 4}";
+
+TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
+  testing::TempDir dir;
+  absl::StatusOr<v1::SweepSpec> spec =
+      Study(dir, kChunkUNet, "horizon: 16, free_start: true", "chunks: 4");
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  std::unique_ptr<RunnerRegistry> registry = DefaultRegistry();
+  LocalRunOptions options;
+  options.out_dir = dir.File("out");
+  options.threads = 1;
+  ASSERT_TRUE(RunTrialLocally(*spec, *registry, options).ok());
+  v1::SampleSet samples;
+  ASSERT_TRUE(samples.ParseFromString(Read(options.out_dir + "/sample/samples.pb")));
+  const sim::Maze maze = sim::Maze::Create({}).value();
+  ASSERT_EQ(samples.plans_size(), 3);
+  for (int i = 0; i < 3; ++i) {
+    const v1::TrajectoryRecord& plan = samples.plans(i);
+    ASSERT_EQ(plan.length(), 4 * 16 - 3 * 4);  // 52 states, 408 control steps at skip 8.
+    // The start inpainted in the first chunk, the maze's goal in the last.
+    EXPECT_NEAR(plan.states(0), maze.IntersectionX(0), 1e-5);
+    EXPECT_NEAR(plan.states(1), maze.IntersectionY(0), 1e-5);
+    EXPECT_NEAR(plan.states(2 * 51), maze.Goal().first, 1e-5);
+    EXPECT_NEAR(plan.states(2 * 51 + 1), maze.Goal().second, 1e-5);
+    // The centres of the overlaps: states 14, 26, 38.
+    const v1::TrajectoryRecord& rollout = samples.rollouts(i);
+    EXPECT_THAT(rollout.overlap_steps(), ElementsAre(14 * 8, 26 * 8, 38 * 8));
+    EXPECT_EQ(rollout.replan_steps_size(), 0);
+    // What is scored is the stitched plan, executed open loop.
+    const torch::Tensor low =
+        torch::from_blob(const_cast<float*>(plan.states().data()), {1, 52, 2}, torch::kFloat32);
+    const torch::Tensor full = planner::Upsample(low, 8).contiguous();
+    const sim::Rollout executed = maze.Execute(
+        sim::Trajectory{2, {full.data_ptr<float>(), full.data_ptr<float>() + full.numel()}});
+    ASSERT_EQ(rollout.states_size(), static_cast<int>(executed.executed.states.size()));
+    for (int k = 0; k < rollout.states_size(); ++k) {
+      ASSERT_NEAR(rollout.states(k), executed.executed.states[k], 1e-5) << k;
+    }
+    EXPECT_EQ(std::vector<int32_t>(rollout.primitives().begin(), rollout.primitives().end()),
+              executed.primitives);
+  }
+  const std::string result = Read(options.out_dir + "/sample/result.json");
+  EXPECT_EQ(ResultValue(result, "chunks"), 4);
+  EXPECT_EQ(ResultValue(result, "neighbour_overlap"), 4);
+  EXPECT_EQ(Read(options.out_dir + "/sample/rollouts_png.png").substr(1, 3), "PNG");
+}
+
+TEST(ChunkedPlanTest, WhatAChunkNetworkCannotRunIsRefusedNamingTheField) {
+  testing::TempDir dir;
+  const auto refusal = [&](const std::string& model, const std::string& train,
+                           const std::string& sample, const std::string& task = "maze") {
+    return std::string(Study(dir, model, train, sample, task).status().message());
+  };
+  const std::string plain = "{architecture: unet, unet: {model_dim: 8}}";
+  EXPECT_THAT(refusal(plain, "horizon: 16", "chunks: 4"),
+              HasSubstr("sample.chunks: stage 'train' trains a whole-plan network"));
+  EXPECT_THAT(refusal(kChunkUNet, "horizon: 16, free_start: true", ""),
+              HasSubstr("sample.chunks: stage 'train' trains a chunk network"));
+  EXPECT_THAT(refusal(kChunkUNet, "horizon: 16, free_start: true", "chunks: 1"),
+              HasSubstr("sample.chunks: a chunked plan needs at least 2 chunks"));
+  EXPECT_THAT(refusal(kChunkUNet, "horizon: 16", "chunks: 4"),
+              HasSubstr("train.free_start: must be true with model.neighbour_overlap"));
+  EXPECT_THAT(refusal(kChunkUNet, "horizon: 12, free_start: true", "chunks: 4"),
+              HasSubstr("train.horizon: must be divisible by 8 for the U-Net (train.horizon + 2 · "
+                        "model.neighbour_overlap), got 20"));
+  EXPECT_THAT(refusal("{architecture: eqnet, neighbour_overlap: 9}",
+                      "horizon: 16, free_start: true", "chunks: 4"),
+              HasSubstr("model.neighbour_overlap: must be at most train.horizon / 2, got 9"));
+  EXPECT_THAT(
+      refusal(kChunkUNet, "horizon: 16, free_start: true", "chunks: 4, execution_horizon: 8"),
+      HasSubstr("sample.chunks: chunked plans are executed open loop"));
+  EXPECT_THAT(refusal(kChunkUNet, "horizon: 16, free_start: true",
+                      "chunks: 4, goal_conditioned: true", "maze_gc"),
+              HasSubstr("model.neighbour_overlap: chunk networks of goal-conditioned tasks"));
+}
+
+}  // namespace
+}  // namespace stitchlab::worker

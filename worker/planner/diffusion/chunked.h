@@ -1,0 +1,35 @@
+#pragma once
+
+#include <cstdint>
+
+#include "absl/status/statusor.h"
+#include "worker/planner/diffusion/sampler.h"
+#include "worker/planner/models/denoiser.h"
+#include "worker/planner/torch.h"
+
+namespace stitchlab::planner {
+
+// CompDiffuser's parallel inference (Luo et al. 2025; the paper's appendix "baseline"): a plan
+// of K chunks of `horizon` states, each overlapping its neighbours by N = model.
+// neighbour_overlap() states, all denoised in one batch. Before every step each chunk is given
+// its neighbours' current noisy overlaps; the first chunk's missing previous neighbour is the
+// start repeated N times and the last chunk's missing next one the goal repeated (each noised
+// to the step's level with noise of its own), or the chunk's own last N states when there is no
+// goal. The start is also inpainted as the first chunk's first state, and the goal, when
+// given, as the last chunk's last state. Returns the chunks [batch, K, horizon, D], normalised.
+struct ChunkedPlan {
+  int64_t chunks = 5;
+  torch::Tensor start;  // [batch, D], normalised.
+  torch::Tensor goal;   // [batch, D], normalised; undefined: none.
+};
+absl::StatusOr<torch::Tensor> SampleChunks(const Sampler& sampler, DenoiserImpl& model,
+                                           int64_t batch, int64_t horizon, int64_t state_dim,
+                                           const ChunkedPlan& plan, torch::Generator& generator);
+
+// The chunks [batch, K, H, D] stitched into [batch, K·H − (K − 1)·N, D]: outside the overlaps
+// each chunk's own states; in an overlap, chunk k's last N states a and chunk k+1's first N
+// states b blended as w_i·a_i + (1 − w_i)·b_i, w_i = (e^(−β i/(N−1)) − e^(−β)) / (1 − e^(−β)),
+// i = 0 … N − 1 (CompDiffuser's exponential blending; w_0 = 1, w_(N−1) = 0; N = 1 takes a).
+torch::Tensor BlendChunks(const torch::Tensor& chunks, int64_t overlap, double beta = 2.0);
+
+}  // namespace stitchlab::planner
