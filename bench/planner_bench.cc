@@ -326,15 +326,15 @@ int Bench::Run() {
     Target(c.key + "_f32_2t_train_gflop_per_step", train_gflop);
     Target(c.key + "_f32_train_2t_over_1t",
            figures[{2, false, best}].train / figures[{1, false, best}].train);
-    std::printf("  sample job: %lld denoiser calls per executed plan (%lld plans of %lld steps)\n",
-                static_cast<long long>(c.plans_per_rollout * c.sample_steps),
-                static_cast<long long>(c.plans_per_rollout),
-                static_cast<long long>(c.sample_steps));
+    std::printf(
+        "  sample job: %lld denoiser calls per executed plan (%lld windows of %lld steps)\n",
+        static_cast<long long>(c.plans_per_rollout * c.sample_steps),
+        static_cast<long long>(c.plans_per_rollout), static_cast<long long>(c.sample_steps));
     for (bool bf16 : {false, true}) {
       if (bf16 && !options_.bf16) continue;
       // A sample job of 200 executed plans on one core, in batches of 50, from the forward rate
       // (the sampler's own arithmetic per step is negligible beside the network): 500 DDPM
-      // steps per plan, or a closed-loop case's plans per rollout × its sampler steps.
+      // steps per plan, or a chunked or closed-loop case's windows per rollout × its steps.
       Target(absl::StrCat(c.key, bf16 ? "_bf16" : "_f32", "_1t_sample_job_seconds"),
              4.0 * c.plans_per_rollout * c.sample_steps / figures[{1, bf16, best}].forward);
     }

@@ -118,6 +118,15 @@ absl::StatusOr<std::vector<PlannerCase>> PlannerCases(const std::string& sweeps_
       sample.execution_horizon() * worker::TrainOptionsFrom(TrainOf(*policy).train(), false).skip;
   dp.plans_per_rollout = span > 0 ? (500 + span - 1) / span : 1;
   cases.push_back(dp);
+  absl::StatusOr<v1::TrialSpec> chunked =
+      TrialOf(sweeps_dir, "replanning.yaml",
+              [](const ModelConfig& m) { return m.neighbour_overlap() > 0; });
+  if (!chunked.ok()) return chunked.status();
+  PlannerCase comp = FromSpec("CompDiffuser U-Net 16 K8, 5 x 32", "compdiffuser", "replanning.yaml",
+                              TrainOf(*chunked));
+  comp.sample_steps = SampleOf(*chunked).steps() > 0 ? SampleOf(*chunked).steps() : 100;
+  comp.plans_per_rollout = SampleOf(*chunked).chunks();  // chunks denoised side by side
+  cases.push_back(comp);
   return cases;
 }
 

@@ -16,8 +16,9 @@ struct PlannerCase {
   std::string source;  // where its configuration comes from
   planner::ModelOptions model;
   int64_t state_dim = 2, horizon = 128, train_batch = 64, forward_batch = 50;
-  // What executing one plan of a sample job costs in denoiser calls: sampler steps per plan,
-  // and plans per executed rollout (closed loop: one per execution horizon; else 1).
+  // What executing one plan of a sample job costs in denoiser calls: sampler steps per window,
+  // and windows per executed rollout (closed loop: one plan per execution horizon; chunked:
+  // the chunks, denoised side by side; else 1).
   int64_t sample_steps = 500, plans_per_rollout = 1;
 };
 
@@ -27,7 +28,7 @@ struct PlannerCase {
 // Fourier Eq-Net of fourier-features.yaml, the DiT of arch-compare-maze.yaml, and that file's
 // Eq-Net and U-Net at its documented Maze 11×11 override (horizon 128, Eq-Net KER 2); then
 // Diffusion Policy's Chi U-Net at CleanDiffuser's size (horizon 16) and at replanning.yaml's,
-// with that file's closed-loop sampling cost.
+// with that file's closed-loop sampling cost, and its CompDiffuser chunk network.
 absl::StatusOr<std::vector<PlannerCase>> PlannerCases(const std::string& sweeps_dir);
 
 }  // namespace stitchlab::bench

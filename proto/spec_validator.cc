@@ -84,6 +84,7 @@ void CheckModel(const v1::ModelConfig& m, Checker& k) {
   k.Require(c.kernel_size() == 0 || c.kernel_size() % 2 == 1, "model.chi_unet.kernel_size",
             absl::StrCat("must be odd, got ", c.kernel_size()));
   k.Int(c.observation_states(), 0, 64, "model.chi_unet.observation_states");
+  k.Int(c.fourier_features(), 0, 256, "model.chi_unet.fourier_features");
   k.Int(m.neighbour_overlap(), 0, 10'000, "model.neighbour_overlap");
   const v1::DiTConfig& d = m.dit();
   k.Int(d.d_model(), 0, 8192, "model.dit.d_model");

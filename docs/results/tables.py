@@ -423,10 +423,18 @@ def replanning():
         sample = stages["sample"]
         net = network(stages["train"]["train.model"])
         ta = int(float(sample.get("sample.execution_horizon") or 0))
+        chunks = int(float(sample.get("sample.chunks") or 0))
+        horizon = int(sample["train.train.horizon"])
+        skip = int(sample.get("train.train.skip") or 8)
         if ta > 0:
             net = f"Diffusion Policy ({net}, Ta {ta})"
-        horizon = int(sample["train.train.horizon"])
-        spans[net] = (ta if ta > 0 else horizon - 1) * 8
+            spans[net] = ta * skip
+        elif chunks > 0:
+            overlap = int(re.search(r"neighbour_overlap: (\d+)", sample["train.model"]).group(1))
+            net = f"CompDiffuser ({net}, {chunks} × {horizon})"
+            spans[net] = (chunks * horizon - (chunks - 1) * overlap - 1) * skip
+        else:
+            spans[net] = (horizon - 1) * skip
         for stage, key, _, _ in REPLANNING_VALUES:
             raw = stages[stage].get(key, "")
             value = float(raw) if raw != "" else 1.0  # open loop: one plan per rollout
@@ -442,7 +450,7 @@ def replanning():
             text = fmt(m, rate) + (f" ± {fmt(half, rate)}" if half is not None else "")
             cells.append(text + " (" + ", ".join(fmt(v, rate) for v in values) + ")")
         lines.append(f"| {title} | " + " | ".join(cells) + " |")
-    lines.append("| control steps executed per plan | " +
+    lines.append("| control steps one plan spans | " +
                  " | ".join(str(spans[n]) for n in nets) + " |")
     lines.append("")
     both = {n: mean_interval(data[n]["novel_and_complete_rate"]) for n in nets}

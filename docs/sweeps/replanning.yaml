@@ -11,12 +11,13 @@
 #   - noise prediction, 100 sampler steps;
 #   - the Chi U-Net backbone (FiLM), at a CPU scale: model_dim 32, widths (1, 2, 4), kernel 5,
 #     E 64 (the paper's 256-wide network has 65.2 million parameters; this one 1.1
-#     million).
+#     million); as in the paper, and with the Fourier state features (K = 8) that the Eq-Net
+#     and the U-Net here carry, so that the comparison differs in chunking alone.
 # CompDiffuser in the paper's navigation form (its Table "compdiffuser_params"):
 #   - 5 chunks of 32 states denoised in parallel, 128 states in all, so neighbours overlap by 8
 #     (model.neighbour_overlap, sample.chunks); at skip 4 the plan spans 508 control steps;
-#   - clean prediction, 100 sampler steps, a U-Net backbone (here the control's, model_dim 16,
-#     on 32 + 2 · 8 states);
+#   - clean prediction, 100 sampler steps, a U-Net backbone: the control's, model_dim 16 with
+#     Fourier features K = 8, on 32 + 2 · 8 states;
 #   - the paper's modifications: each chunk's neighbours noised at its own level with noise of
 #     their own, the start (and the maze's goal corner) repeated to fill the outer overlaps,
 #     exponential blending with β = 2 on the overlaps only.
@@ -24,7 +25,8 @@
 # Diffusion Policy yet: its settings are the paper's, scaled). The Eq-Net and U-Net trials are
 # fourier-features-heldout.yaml's collect-seed-1 trials spec for spec, so a coordinator that ran
 # that file reuses their jobs.
-# Trials: 4 planners × 3 training seeds = 12 on collect seed 1.
+# Trials: 5 planners × 3 training seeds = 15 on collect seed 1. The Diffusion Policy and
+# CompDiffuser jobs cost about 25 minutes of one core per seed.
 name: replanning
 stages:
   collect:
@@ -59,14 +61,16 @@ zip:
       - {architecture: unet, unet: {model_dim: 16, fourier_features: 8}}
       - {architecture: chi_unet, time_embedding_dim: 64,
          chi_unet: {model_dim: 32, dim_mults: [1, 2, 4], kernel_size: 5}}
-      - {architecture: unet, unet: {model_dim: 16}, neighbour_overlap: 8}
-    train.diffusion.prediction: [noise, noise, noise, clean]
-    train.train.horizon: [64, 64, 16, 32]
-    train.train.skip: [8, 8, 8, 4]
-    train.train.free_start: [false, false, false, true]
-    sample.steps: [500, 500, 100, 100]
-    sample.execution_horizon: [0, 0, 15, 0]
-    sample.chunks: [0, 0, 0, 5]
-    train.priority: [10, 0, 5, 5]
+      - {architecture: chi_unet, time_embedding_dim: 64,
+         chi_unet: {model_dim: 32, dim_mults: [1, 2, 4], kernel_size: 5, fourier_features: 8}}
+      - {architecture: unet, unet: {model_dim: 16, fourier_features: 8}, neighbour_overlap: 8}
+    train.diffusion.prediction: [noise, noise, noise, noise, clean]
+    train.train.horizon: [64, 64, 16, 16, 32]
+    train.train.skip: [8, 8, 8, 8, 4]
+    train.train.free_start: [false, false, false, false, true]
+    sample.steps: [500, 500, 100, 100, 100]
+    sample.execution_horizon: [0, 0, 15, 15, 0]
+    sample.chunks: [0, 0, 0, 0, 5]
+    train.priority: [10, 0, 5, 5, 5]
 parameters:
   train.train.seed: {values: [0, 1, 2]}

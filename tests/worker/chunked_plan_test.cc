@@ -3,7 +3,6 @@
 // and ends, where the figure marks the overlaps, that what is scored is the executed stitched
 // plan, and the refusals of what cannot run.
 #include <fstream>
-#include <sstream>
 
 #include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
@@ -11,6 +10,7 @@
 #include "sim/maze.h"
 #include "stitchlab/v1/dataset.pb.h"
 #include "sweep/sweep_file.h"
+#include "testing/local_run_output.h"
 #include "testing/temp_dir.h"
 #include "worker/local_run.h"
 #include "worker/planner/train/windows.h"
@@ -21,19 +21,7 @@ namespace {
 
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
-double ResultValue(const std::string& json, const std::string& key) {
-  const size_t at = json.find("\"" + key + "\"");
-  if (at == std::string::npos) return std::nan("");
-  return std::stod(json.substr(json.find(':', at) + 1));
-}
+using testing::ResultValue;
 
 // A tiny study of `task` whose model, train and sample settings are given as YAML.
 absl::StatusOr<v1::SweepSpec> Study(const testing::TempDir& dir, const std::string& model,
@@ -64,7 +52,7 @@ TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
   options.threads = 1;
   ASSERT_TRUE(RunTrialLocally(*spec, *registry, options).ok());
   v1::SampleSet samples;
-  ASSERT_TRUE(samples.ParseFromString(Read(options.out_dir + "/sample/samples.pb")));
+  ASSERT_TRUE(samples.ParseFromString(testing::ReadFile(options.out_dir + "/sample/samples.pb")));
   const sim::Maze maze = sim::Maze::Create({}).value();
   ASSERT_EQ(samples.plans_size(), 3);
   for (int i = 0; i < 3; ++i) {
@@ -92,10 +80,10 @@ TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
     EXPECT_EQ(std::vector<int32_t>(rollout.primitives().begin(), rollout.primitives().end()),
               executed.primitives);
   }
-  const std::string result = Read(options.out_dir + "/sample/result.json");
+  const std::string result = testing::ReadFile(options.out_dir + "/sample/result.json");
   EXPECT_EQ(ResultValue(result, "chunks"), 4);
   EXPECT_EQ(ResultValue(result, "neighbour_overlap"), 4);
-  EXPECT_EQ(Read(options.out_dir + "/sample/rollouts_png.png").substr(1, 3), "PNG");
+  EXPECT_EQ(testing::ReadFile(options.out_dir + "/sample/rollouts_png.png").substr(1, 3), "PNG");
 }
 
 TEST(ChunkedPlanTest, WhatAChunkNetworkCannotRunIsRefusedNamingTheField) {

@@ -2,7 +2,6 @@
 // run`'s local path, on real Bullet mazes and real LibTorch models: when the planner replans,
 // what it plans from, and that what is scored is what was executed.
 #include <fstream>
-#include <sstream>
 
 #include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
@@ -10,6 +9,7 @@
 #include "sim/maze.h"
 #include "stitchlab/v1/dataset.pb.h"
 #include "sweep/sweep_file.h"
+#include "testing/local_run_output.h"
 #include "testing/temp_dir.h"
 #include "worker/local_run.h"
 #include "worker/planner/train/windows.h"
@@ -19,19 +19,7 @@ namespace stitchlab::worker {
 namespace {
 
 using ::testing::HasSubstr;
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
-double ResultValue(const std::string& json, const std::string& key) {
-  const size_t at = json.find("\"" + key + "\"");
-  if (at == std::string::npos) return std::nan("");
-  return std::stod(json.substr(json.find(':', at) + 1));
-}
+using testing::ResultValue;
 
 // A tiny Maze 5×5 study whose train and sample stages are given as YAML.
 absl::StatusOr<v1::SweepSpec> Study(const testing::TempDir& dir, const std::string& train,
@@ -53,7 +41,7 @@ v1::SampleSet RunStudy(const testing::TempDir& dir, const v1::SweepSpec& spec) {
   const absl::Status status = RunTrialLocally(spec, *registry, options);
   EXPECT_TRUE(status.ok()) << status;
   v1::SampleSet samples;
-  EXPECT_TRUE(samples.ParseFromString(Read(options.out_dir + "/sample/samples.pb")));
+  EXPECT_TRUE(samples.ParseFromString(testing::ReadFile(options.out_dir + "/sample/samples.pb")));
   return samples;
 }
 
@@ -92,7 +80,7 @@ TEST(ClosedLoopTest, DiffusionPolicyReplansEveryExecutionHorizonFromTheSimulated
     EXPECT_EQ(std::vector<int32_t>(rollout.primitives().begin(), rollout.primitives().end()),
               maze.Primitives(executed));
   }
-  const std::string result = Read(dir.File("out") + "/sample/result.json");
+  const std::string result = testing::ReadFile(dir.File("out") + "/sample/result.json");
   EXPECT_EQ(ResultValue(result, "plans_per_rollout"), 5);
   EXPECT_EQ(ResultValue(result, "execution_horizon"), 15);
 }

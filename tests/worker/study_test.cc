@@ -15,6 +15,7 @@
 #include "sim/maze.h"
 #include "stitchlab/v1/dataset.pb.h"
 #include "sweep/sweep_file.h"
+#include "testing/local_run_output.h"
 #include "testing/temp_dir.h"
 #include "worker/local_run.h"
 #include "worker/planner/train/windows.h"
@@ -26,24 +27,11 @@ namespace stitchlab::worker {
 namespace {
 
 using ::testing::HasSubstr;
+using testing::ResultValue;
 
 std::string RepoPath(const std::string& relative) {
   const std::string here = __FILE__;
   return here.substr(0, here.rfind('/') + 1) + "../../" + relative;
-}
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
-// A result value from a stage's result.json ("key": value).
-double ResultValue(const std::string& json, const std::string& key) {
-  const size_t at = json.find("\"" + key + "\"");
-  if (at == std::string::npos) return std::nan("");
-  return std::stod(json.substr(json.find(':', at) + 1));
 }
 
 v1::SweepSpec TinyStudy() {
@@ -74,25 +62,25 @@ TEST_F(StudyTest, EveryStageStoresItsOutputsAndResults) {
   const std::string out = dir_.File("eqnet");
   ASSERT_TRUE(Run(0, out).ok());
 
-  EXPECT_EQ(ResultValue(Read(out + "/collect/result.json"), "trajectories"), 12);
-  const std::string train = Read(out + "/train/result.json");
+  EXPECT_EQ(ResultValue(testing::ReadFile(out + "/collect/result.json"), "trajectories"), 12);
+  const std::string train = testing::ReadFile(out + "/train/result.json");
   EXPECT_EQ(ResultValue(train, "steps"), 60);
   EXPECT_GT(ResultValue(train, "parameters"), 1000);
   EXPECT_GT(ResultValue(train, "receptive_field"), 1);  // Eq-Net: bounded
-  const std::string loss = Read(out + "/train/metrics.csv");
+  const std::string loss = testing::ReadFile(out + "/train/metrics.csv");
   EXPECT_THAT(loss, HasSubstr("loss,1,"));
   EXPECT_THAT(loss, HasSubstr("loss,60,"));
   EXPECT_THAT(loss, HasSubstr("learning_rate,60,"));
 
-  const std::string sample = Read(out + "/sample/result.json");
+  const std::string sample = testing::ReadFile(out + "/sample/result.json");
   EXPECT_EQ(ResultValue(sample, "samples"), 20);
   for (const char* rate : {"success_rate", "completion_rate", "novelty_rate"}) {
     const double v = ResultValue(sample, rate);
     EXPECT_TRUE(v >= 0 && v <= 1) << rate << " = " << v;
   }
-  EXPECT_THAT(Read(out + "/sample/metrics.csv"), HasSubstr("memorization,20,"));
+  EXPECT_THAT(testing::ReadFile(out + "/sample/metrics.csv"), HasSubstr("memorization,20,"));
   v1::SampleSet samples;
-  ASSERT_TRUE(samples.ParseFromString(Read(out + "/sample/samples.pb")));
+  ASSERT_TRUE(samples.ParseFromString(testing::ReadFile(out + "/sample/samples.pb")));
   ASSERT_EQ(samples.plans_size(), 20);
   ASSERT_EQ(samples.rollouts_size(), 20);
   EXPECT_EQ(samples.novel_size(), 20);
@@ -107,13 +95,13 @@ TEST_F(StudyTest, EveryStageStoresItsOutputsAndResults) {
   }
 
   v1::ReceptiveFieldRecord field;
-  ASSERT_TRUE(field.ParseFromString(Read(out + "/analyze/receptive_field.pb")));
+  ASSERT_TRUE(field.ParseFromString(testing::ReadFile(out + "/analyze/receptive_field.pb")));
   EXPECT_EQ(field.steps(), 10);
   EXPECT_EQ(field.horizon(), 64);
   EXPECT_EQ(field.gradient_size(), 10 * 64);
   EXPECT_EQ(field.window_size(), 10);
-  EXPECT_EQ(Read(out + "/analyze/receptive_field_png.png").substr(1, 3), "PNG");
-  const std::string analyze = Read(out + "/analyze/result.json");
+  EXPECT_EQ(testing::ReadFile(out + "/analyze/receptive_field_png.png").substr(1, 3), "PNG");
+  const std::string analyze = testing::ReadFile(out + "/analyze/result.json");
   EXPECT_GT(ResultValue(analyze, "locality_fraction"), 0);
   EXPECT_LE(ResultValue(analyze, "locality_fraction"), 1);
 }
@@ -121,17 +109,18 @@ TEST_F(StudyTest, EveryStageStoresItsOutputsAndResults) {
 TEST_F(StudyTest, EqNetIsShiftEquivariantWithABoundedFieldTheUNetIsNeither) {
   ASSERT_TRUE(Run(0, dir_.File("eqnet")).ok());
   ASSERT_TRUE(Run(1, dir_.File("unet")).ok());
-  const std::string eqnet = Read(dir_.File("eqnet/analyze/result.json"));
-  const std::string unet = Read(dir_.File("unet/analyze/result.json"));
+  const std::string eqnet = testing::ReadFile(dir_.File("eqnet/analyze/result.json"));
+  const std::string unet = testing::ReadFile(dir_.File("unet/analyze/result.json"));
   EXPECT_LT(ResultValue(eqnet, "equivariance_error"), 0.01);
   EXPECT_GT(ResultValue(unet, "equivariance_error"), 0.01);
-  EXPECT_EQ(ResultValue(Read(dir_.File("unet/train/result.json")), "receptive_field"), 0);
+  EXPECT_EQ(ResultValue(testing::ReadFile(dir_.File("unet/train/result.json")), "receptive_field"),
+            0);
 }
 
 TEST_F(StudyTest, ARerunReusesFinishedJobs) {
   const std::string out = dir_.File("run");
   ASSERT_TRUE(Run(0, out, "collect").ok());
-  const std::string dataset = Read(out + "/collect/dataset.pb");
+  const std::string dataset = testing::ReadFile(out + "/collect/dataset.pb");
   std::filesystem::remove(out + "/collect/dataset.pb");
   ASSERT_TRUE(Run(0, out, "collect").ok());
   EXPECT_FALSE(std::filesystem::exists(out + "/collect/dataset.pb"));  // not run again
@@ -164,10 +153,10 @@ TEST_F(StudyTest, AStoppedTrainingResumesExactlyWhereItStopped) {
   watcher.join();
   ASSERT_FALSE(first.ok()) << "training finished before the stop";
   EXPECT_EQ(first.code(), absl::StatusCode::kAborted) << first;
-  const std::string losses_before = Read(stopped + "/train/metrics.csv");
+  const std::string losses_before = testing::ReadFile(stopped + "/train/metrics.csv");
 
   ASSERT_TRUE(Run(0, stopped, "train").ok());
-  const std::string losses_after = Read(stopped + "/train/metrics.csv");
+  const std::string losses_after = testing::ReadFile(stopped + "/train/metrics.csv");
   // The loss of every step, in order: the interrupted and the resumed attempt together equal the
   // uninterrupted run bit for bit (losses are printed with 9 significant digits).
   auto losses = [](const std::string& csv) {
@@ -182,7 +171,7 @@ TEST_F(StudyTest, AStoppedTrainingResumesExactlyWhereItStopped) {
   ASSERT_FALSE(joined.empty());
   ASSERT_LT(joined.size(), 60u);
   for (const std::string& line : losses(losses_after)) joined.push_back(line);
-  EXPECT_EQ(joined, losses(Read(straight + "/train/metrics.csv")));
+  EXPECT_EQ(joined, losses(testing::ReadFile(straight + "/train/metrics.csv")));
 }
 
 // train.snapshot_every publishes the checkpoints along the run; sample.checkpoint_step samples
@@ -203,14 +192,17 @@ TEST_F(StudyTest, ASampleOfASnapshotRunsTheWeightsOfThatStep) {
         << step;
   }
   EXPECT_FALSE(std::filesystem::exists(out + "/train/checkpoint@10.pb"));
-  EXPECT_EQ(Read(out + "/train/checkpoint@60.pb"), Read(out + "/train/checkpoint.pb"));
-  EXPECT_EQ(ResultValue(Read(out + "/sample/result.json"), "trained_steps"), 20);
+  EXPECT_EQ(testing::ReadFile(out + "/train/checkpoint@60.pb"),
+            testing::ReadFile(out + "/train/checkpoint.pb"));
+  EXPECT_EQ(ResultValue(testing::ReadFile(out + "/sample/result.json"), "trained_steps"), 20);
 
   const std::string final_weights = dir_.File("final");
   spec_ = TinyStudy();
   ASSERT_TRUE(Run(0, final_weights, "sample").ok());
-  EXPECT_EQ(ResultValue(Read(final_weights + "/sample/result.json"), "trained_steps"), 60);
-  EXPECT_NE(Read(out + "/sample/samples.pb"), Read(final_weights + "/sample/samples.pb"));
+  EXPECT_EQ(ResultValue(testing::ReadFile(final_weights + "/sample/result.json"), "trained_steps"),
+            60);
+  EXPECT_NE(testing::ReadFile(out + "/sample/samples.pb"),
+            testing::ReadFile(final_weights + "/sample/samples.pb"));
 }
 
 TEST_F(StudyTest, AGoalConditionedSampleOfAPlainMazeIsRefusedNamingTheField) {
@@ -265,19 +257,19 @@ TEST(ManipulationStudyTest, CollectTrainAndSampleBlockStackAndDidactic) {
     ASSERT_TRUE(RunTrialLocally(*spec, *registry, options).ok()) << trial;
   }
   const std::string stack = dir.File("trial0"), didactic = dir.File("trial1");
-  const std::string collected = Read(stack + "/collect/result.json");
+  const std::string collected = testing::ReadFile(stack + "/collect/result.json");
   EXPECT_EQ(ResultValue(collected, "trajectories"), 3);
   EXPECT_EQ(ResultValue(collected, "success_rate"), 1);
   EXPECT_EQ(ResultValue(collected, "distinct_paths"), 3);  // three colour orders.
   v1::Dataset dataset;
-  ASSERT_TRUE(dataset.ParseFromString(Read(stack + "/collect/dataset.pb")));
+  ASSERT_TRUE(dataset.ParseFromString(testing::ReadFile(stack + "/collect/dataset.pb")));
   EXPECT_EQ(dataset.state_dim(), 4);
   EXPECT_EQ(dataset.primitive_universe(), 36);
   EXPECT_EQ(dataset.trajectories(0).primitives_size(), 6);
   EXPECT_EQ(dataset.trajectories(0).length(), 1201);
 
   v1::SampleSet samples;
-  ASSERT_TRUE(samples.ParseFromString(Read(stack + "/sample/samples.pb")));
+  ASSERT_TRUE(samples.ParseFromString(testing::ReadFile(stack + "/sample/samples.pb")));
   ASSERT_EQ(samples.rollouts_size(), 4);
   for (const v1::TrajectoryRecord& plan : samples.plans()) {
     ASSERT_EQ(plan.length(), 32);
@@ -285,9 +277,9 @@ TEST(ManipulationStudyTest, CollectTrainAndSampleBlockStackAndDidactic) {
     EXPECT_NEAR(plan.states(3), 0.08f, 1e-5);  // open
   }
   EXPECT_EQ(samples.rollouts(0).length(), 1201);
-  EXPECT_EQ(Read(stack + "/sample/rollouts_png.png").substr(1, 3), "PNG");
+  EXPECT_EQ(testing::ReadFile(stack + "/sample/rollouts_png.png").substr(1, 3), "PNG");
 
-  ASSERT_TRUE(samples.ParseFromString(Read(didactic + "/sample/samples.pb")));
+  ASSERT_TRUE(samples.ParseFromString(testing::ReadFile(didactic + "/sample/samples.pb")));
   ASSERT_EQ(samples.plans_size(), 4);
   for (const v1::TrajectoryRecord& plan : samples.plans()) {
     EXPECT_EQ(plan.start(), 0);
@@ -295,7 +287,8 @@ TEST(ManipulationStudyTest, CollectTrainAndSampleBlockStackAndDidactic) {
     EXPECT_NEAR(plan.states(0), -0.2f, 1e-5);                       // above A ...
     EXPECT_NEAR(plan.states(4 * (plan.length() - 1)), 0.2f, 1e-5);  // ... to above B
   }
-  EXPECT_EQ(ResultValue(Read(didactic + "/sample/result.json"), "evaluation_pairs"), 1);
+  EXPECT_EQ(ResultValue(testing::ReadFile(didactic + "/sample/result.json"), "evaluation_pairs"),
+            1);
 }
 
 // sample.rollouts_per_pair on Maze-GC: that many plans for every evaluation pair, and the
@@ -320,13 +313,13 @@ stages:
   options.out_dir = dir.File("out");
   options.threads = 1;
   ASSERT_TRUE(RunTrialLocally(*spec, *registry, options).ok());
-  const std::string result = Read(options.out_dir + "/sample/result.json");
+  const std::string result = testing::ReadFile(options.out_dir + "/sample/result.json");
   const double pairs = ResultValue(result, "evaluation_pairs");
   ASSERT_GE(pairs, 2);
   EXPECT_EQ(ResultValue(result, "samples"), 2 * pairs);
   EXPECT_EQ(ResultValue(result, "rollouts_per_pair"), 2);
   v1::SampleSet samples;
-  ASSERT_TRUE(samples.ParseFromString(Read(options.out_dir + "/sample/samples.pb")));
+  ASSERT_TRUE(samples.ParseFromString(testing::ReadFile(options.out_dir + "/sample/samples.pb")));
   std::map<std::pair<int, int>, int> per_pair;
   std::map<std::pair<int, int>, std::set<std::vector<int32_t>>> successful;
   for (const v1::TrajectoryRecord& rollout : samples.rollouts()) {
@@ -381,7 +374,7 @@ parameters:
       options.trial = trial;
       options.threads = seed == 1 ? 2 : 1;
       ASSERT_TRUE(RunTrialLocally(*spec, *registry, options).ok()) << trial;
-      bytes.push_back(Read(options.out_dir + "/collect/dataset.pb"));
+      bytes.push_back(testing::ReadFile(options.out_dir + "/collect/dataset.pb"));
       v1::Dataset dataset;
       ASSERT_TRUE(dataset.ParseFromString(bytes.back()));
       // Maze-GC: 80 border-to-corner walks besides the 3 corner walks, each mirrored 4 ways.

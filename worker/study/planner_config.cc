@@ -78,6 +78,7 @@ planner::ModelOptions ModelOptionsFrom(const v1::ModelConfig& model,
     options.chi_unet.dim_mults.assign(c.dim_mults().begin(), c.dim_mults().end());
   options.chi_unet.kernel_size = Or<int64_t>(c.kernel_size(), options.chi_unet.kernel_size);
   options.chi_unet.observation_states = c.observation_states();
+  options.chi_unet.fourier_features = c.fourier_features();
   options.neighbour_overlap = model.neighbour_overlap();
   options.time_embedding_dim = model.time_embedding_dim();
   options.integer_time_embedding = diffusion.integer_time_embedding();

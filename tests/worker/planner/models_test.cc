@@ -528,6 +528,13 @@ TEST_F(ModelsTest, ChiUNetReadsItsObservationHistoryAndOnlyThat) {
   older.select(1, 0).add_(0.5);
   EXPECT_GT(MaxAbs(out - conditioned->ConditionedForward(x, t, older)), 1e-6);
 
+  // Fourier features of the states widen the first blocks' input only.
+  ModelOptions fourier = SmallChiUNet(0);
+  fourier.chi_unet.fourier_features = 8;
+  const int64_t widened =
+      CountParameters(*Make(fourier, 2, 16)) - CountParameters(*Make(SmallChiUNet(0), 2, 16));
+  EXPECT_EQ(widened, 2 * 8 * 2 * 16 * (3 + 1));  // 32 more input channels: conv k3 and 1×1.
+
   // Without an encoder the history is ignored; the plan is all the network reads.
   std::shared_ptr<DenoiserImpl> plain = Make(SmallChiUNet(0), 2, 16);
   ASSERT_NE(plain, nullptr);

@@ -15,6 +15,7 @@ struct ChiUNetOptions {
   std::vector<int64_t> dim_mults = {1, 2, 4};
   int64_t kernel_size = 5;           // odd; of every residual block's convolutions.
   int64_t time_embedding_dim = 256;  // E (CleanDiffuser's emb_dim), even.
+  int64_t fourier_features = 0;      // K > 0: the input also carries StateFourierFeatures(x, K).
   // Diffusion Policy's observation encoder: To > 0 stacked states [batch, To, state_dim] go
   // through Linear(To·state_dim, E) and are concatenated to the time embedding, which every
   // block's FiLM reads (CleanDiffuser's obs_as_global_cond). 0: no condition (plans are

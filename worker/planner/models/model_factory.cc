@@ -93,6 +93,7 @@ absl::Status CheckChiUNet(const ChiUNetOptions& o, int64_t horizon) {
   if (o.kernel_size <= 0 || o.kernel_size % 2 == 0) {
     return Invalid(absl::StrCat("chi_unet: kernel_size ", o.kernel_size, " must be odd and > 0"));
   }
+  if (absl::Status s = CheckFourierFeatures("chi_unet", o.fourier_features); !s.ok()) return s;
   if (o.observation_states < 0) {
     return Invalid(
         absl::StrCat("chi_unet: observation_states ", o.observation_states, " must be >= 0"));

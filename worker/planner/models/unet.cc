@@ -5,6 +5,7 @@
 
 #include "worker/planner/models/layers.h"
 #include "worker/planner/models/time_embedding.h"
+#include "worker/planner/models/unet_levels.h"
 
 namespace stitchlab::planner {
 namespace {
@@ -48,31 +49,9 @@ UNetImpl::UNetImpl(const UNetOptions& options, int64_t state_dim) : options_(opt
   time_second_ = register_module("time_second", nn::Linear(4 * md, md));
   std::vector<int64_t> dims = {state_dim * (1 + 2 * options.fourier_features)};
   for (int64_t m : options.dim_mults) dims.push_back(md * m);
-  const size_t levels = options.dim_mults.size();
-  auto add_block = [&](std::vector<UNetResidualBlock>& to, const std::string& name, int64_t in,
-                       int64_t out) {
-    to.push_back(
-        register_module(name + std::to_string(to.size()), UNetResidualBlock(in, out, md, k)));
-  };
-  for (size_t level = 0; level < levels; ++level) {
-    add_block(down_blocks_, "down", dims[level], dims[level + 1]);
-    add_block(down_blocks_, "down", dims[level + 1], dims[level + 1]);
-    if (level + 1 < levels) {
-      downsamples_.push_back(register_module(
-          "downsample" + std::to_string(level),
-          nn::Conv1d(nn::Conv1dOptions(dims[level + 1], dims[level + 1], 3).stride(2).padding(1))));
-    }
-  }
-  add_block(mid_blocks_, "mid", dims[levels], dims[levels]);
-  add_block(mid_blocks_, "mid", dims[levels], dims[levels]);
-  for (size_t level = levels - 1; level >= 1; --level) {  // in_out[1:] reversed.
-    add_block(up_blocks_, "up", 2 * dims[level + 1], dims[level]);
-    add_block(up_blocks_, "up", dims[level], dims[level]);
-    upsamples_.push_back(register_module(
-        "upsample" + std::to_string(upsamples_.size()),
-        nn::ConvTranspose1d(
-            nn::ConvTranspose1dOptions(dims[level], dims[level], 4).stride(2).padding(1))));
-  }
+  UNetLevels::Build(
+      *this, dims, [&](int64_t in, int64_t out) { return UNetResidualBlock(in, out, md, k); },
+      down_blocks_, mid_blocks_, up_blocks_, downsamples_, upsamples_);
   final_ = register_module("final", ConvBlock(md, md, 5));
   final_->push_back("3", nn::Conv1d(md, state_dim, 1));
 }
@@ -81,22 +60,9 @@ torch::Tensor UNetImpl::forward(const torch::Tensor& x, const torch::Tensor& t) 
   torch::Tensor emb =
       SinusoidalEmbedding(t, options_.time_embedding_dim, options_.integer_time_embedding);
   emb = Float32(time_second_(Mish(time_first_(emb))));
-  torch::Tensor h = StateFourierFeatures(x, options_.fourier_features).permute({0, 2, 1});
-  std::vector<torch::Tensor> skips;
-  for (size_t level = 0; level < options_.dim_mults.size(); ++level) {
-    h = down_blocks_[2 * level](h, emb);
-    h = down_blocks_[2 * level + 1](h, emb);
-    skips.push_back(h);
-    if (level < downsamples_.size()) h = downsamples_[level](h);
-  }
-  h = mid_blocks_[1](mid_blocks_[0](h, emb), emb);
-  for (size_t i = 0; i < upsamples_.size(); ++i) {
-    h = torch::cat({h, skips.back()}, 1);
-    skips.pop_back();
-    h = up_blocks_[2 * i](h, emb);
-    h = up_blocks_[2 * i + 1](h, emb);
-    h = upsamples_[i](h);
-  }
+  const torch::Tensor h =
+      UNetLevels::Run(StateFourierFeatures(x, options_.fourier_features).permute({0, 2, 1}), emb,
+                      down_blocks_, mid_blocks_, up_blocks_, downsamples_, upsamples_);
   return Float32(final_->forward(h)).permute({0, 2, 1});
 }
 
