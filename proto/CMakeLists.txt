@@ -30,6 +30,7 @@ add_library(stitchlab_proto
   dataset_check.cc
   job_key.cc
   names.cc
+  unknown_fields.cc
 )
 target_include_directories(stitchlab_proto PUBLIC ${PROTO_GEN_DIR})
 target_link_libraries(stitchlab_proto PUBLIC stitchlab_common protobuf::libprotobuf absl::status

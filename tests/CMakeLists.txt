@@ -9,6 +9,8 @@ function(stitchlab_test name source)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+stitchlab_test(unknown_fields_test proto/unknown_fields_test.cc)
+target_link_libraries(unknown_fields_test PRIVATE stitchlab_proto)
 stitchlab_test(sweep_file_test sweep/sweep_file_test.cc)
 target_link_libraries(sweep_file_test PRIVATE stitchlab_sweep)
 stitchlab_test(sweep_file_errors_test sweep/sweep_file_errors_test.cc)

@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "common/logging.h"
 #include "proto/names.h"
+#include "proto/unknown_fields.h"
 #include "spdlog/spdlog.h"
 #include "worker/job_session.h"
 
@@ -84,10 +85,17 @@ absl::StatusOr<std::optional<v1::LeasedJob>> Worker::RunJob(v1::LeasedJob leased
   JobSession session(client_, worker_id_, std::move(leased), heartbeat_ms_, options_.threads,
                      &draining_);
   Runner* runner = registry_->Find(job.kind());
-  absl::StatusOr<JobOutcome> outcome =
-      runner != nullptr ? runner->Run(session)
-                        : absl::UnimplementedError(absl::StrCat(
-                              "no runner for job kind ", KindName(job.kind()), " on this worker"));
+  absl::StatusOr<JobOutcome> outcome;
+  if (const std::optional<std::string> unknown = FirstUnknownField(job.spec())) {
+    outcome = absl::FailedPreconditionError(
+        absl::StrCat("job spec: ", *unknown,
+                     " is unknown to this worker, which predates the coordinator; upgrade it"));
+  } else if (runner == nullptr) {
+    outcome = absl::UnimplementedError(
+        absl::StrCat("no runner for job kind ", KindName(job.kind()), " on this worker"));
+  } else {
+    outcome = runner->Run(session);
+  }
   ++jobs_done_;
   if (session.cancelled() || session.lease_lost()) {
     spdlog::info("job {}: {}; nothing reported", job.id(),

@@ -12,6 +12,7 @@
 
 #include "absl/strings/str_split.h"
 #include "gmock/gmock.h"
+#include "google/protobuf/unknown_field_set.h"
 #include "gtest/gtest.h"
 #include "sweep/sweep_file.h"
 #include "testing/sweeps.h"
@@ -315,6 +316,36 @@ TEST(ClusterTest, IdleWorkerExitsOnItsOwn) {
   std::optional<int> code = cluster.worker(w).Wait(15'000);
   ASSERT_TRUE(code.has_value()) << "worker did not exit when idle";
   EXPECT_EQ(*code, 0);
+}
+
+// A spec holding a field this worker's build does not know (set by a newer client through a
+// newer coordinator) is not run with the field ignored: the attempt fails naming the field.
+TEST(ClusterTest, AWorkerRefusesAJobWhoseSpecHoldsFieldsItDoesNotKnow) {
+  testing::TempDir dir;
+  Cluster cluster(dir);
+  cluster.StartCoordinator(/*lease_seconds=*/30);
+  v1::SweepSpec spec = ProbeSweep("newer", 1, 0.1, 1);
+  v1::StageSpec* stage = spec.mutable_trials(0)->mutable_stages(0);
+  stage->set_max_attempts(1);
+  v1::ProbeConfig* probe = stage->mutable_spec()->mutable_probe()->mutable_probe();
+  probe->GetReflection()->MutableUnknownFields(probe)->AddVarint(99, 7);
+  SubmitOrDie(cluster, spec);
+  cluster.StartWorker("older");
+  std::optional<v1::Job> failed;
+  for (int i = 0; i < 600 && !failed; ++i) {
+    v1::ListJobsRequest request;
+    request.mutable_sweep()->set_ref("newer");
+    request.set_state(v1::JOB_STATE_FAILED);
+    v1::ListJobsResponse response;
+    if (cluster.user().ListJobs(Cluster::UserContext().get(), request, &response).ok() &&
+        response.jobs_size() > 0) {
+      failed = response.jobs(0);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(failed.has_value()) << "the job was not refused";
+  EXPECT_THAT(failed->error(),
+              HasSubstr("job spec: probe.probe: field 99 is unknown to this worker"));
 }
 
 }  // namespace
