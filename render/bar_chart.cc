@@ -128,17 +128,34 @@ std::vector<Point> BarPoints(const BarChart& chart, const BarSlots& slots, const
 
 absl::Status DrawBarChart(const BarChart& chart, const PngTarget& target) {
   STITCHLAB_RETURN_IF_ERROR(CheckBarChart(chart));
-  Canvas c(chart.width, chart.height);
   Axis x, y = BarYAxis(chart);
-  const Rect plot = PlotArea(c, chart.title, false, !chart.y_label.empty(), y);
+  // A legend that would cover bars or not fit goes below the plot, on a taller canvas.
+  Canvas probe(chart.width, chart.height);
+  Rect plot = PlotArea(probe, chart.title, false, !chart.y_label.empty(), y);
   Place(plot, x, y);
+  const bool inside = LegendFitsInside(
+      probe, plot, chart.series,
+      BarPoints(chart, BarSlots{plot, chart.groups.size(), chart.series.size()}, y));
+  const Point legend = LegendSize(probe, chart.series);
+  const double below = inside ? 0 : legend.y + 12;
+  Canvas c(std::max<int>(chart.width, static_cast<int>(std::ceil(plot.x + legend.x + 10))),
+           chart.height + static_cast<int>(std::ceil(below)));
+  if (!inside) {
+    plot = PlotArea(c, chart.title, false, !chart.y_label.empty(), y);
+    plot.h -= below;
+    Place(plot, x, y);
+  }
   const BarSlots slots{plot, chart.groups.size(), chart.series.size()};
   DrawFrame(c, plot, chart.title, "", chart.y_label);
   DrawYAxis(c, plot, y);
   DrawGroupLabels(c, chart, slots);
   DrawBarData(c, chart, slots, y);
   DrawBorder(c, plot);
-  DrawLegend(c, plot, chart.series, false, BarPoints(chart, slots, y));
+  if (inside) {
+    DrawLegend(c, plot, chart.series, false, BarPoints(chart, slots, y));
+  } else {
+    DrawLegendAt(c, {plot.x, plot.y + plot.h + 28}, chart.series, false);
+  }
   return c.Write(target);
 }
 

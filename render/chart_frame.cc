@@ -95,8 +95,31 @@ void DrawBorder(Canvas& c, const Rect& plot) {
   cairo_stroke(c.cr());
 }
 
-void DrawLegend(Canvas& c, const Rect& plot, const std::vector<std::string>& labels, bool line,
-                const std::vector<Point>& occupied) {
+namespace {
+
+constexpr double kLegendPad = 8, kLegendRow = 18;
+
+void DrawLegendBox(Canvas& c, const Rect& box, const std::vector<std::string>& labels, bool line) {
+  cairo_rectangle(c.cr(), Snap(box.x), Snap(box.y), std::round(box.w), std::round(box.h));
+  cairo_set_source_rgba(c.cr(), 1, 1, 1, 0.88);
+  cairo_fill_preserve(c.cr());
+  c.Rgb(kAxisGrey);
+  cairo_set_line_width(c.cr(), 1);
+  cairo_stroke(c.cr());
+  c.Font(kLegendSize);
+  double y = box.y + kLegendPad + (kLegendRow - 4) / 2;
+  for (size_t i = 0; i < labels.size(); ++i) {
+    if (labels[i].empty()) continue;
+    DrawSwatch(c, SeriesColour(static_cast<int>(i)), line, box.x + kLegendPad, y);
+    c.Rgb(kInk);
+    c.Text(labels[i], box.x + kLegendPad + 26, y, 0, 0.5);
+    y += kLegendRow;
+  }
+}
+
+}  // namespace
+
+Point LegendSize(Canvas& c, const std::vector<std::string>& labels) {
   c.Font(kLegendSize);
   double text_width = 0, rows = 0;
   for (const std::string& label : labels) {
@@ -104,23 +127,30 @@ void DrawLegend(Canvas& c, const Rect& plot, const std::vector<std::string>& lab
     text_width = std::max(text_width, c.TextWidth(label));
     ++rows;
   }
-  if (rows == 0) return;
-  const double pad = 8, row = 18;
-  const Rect box = BestCorner(plot, 2 * pad + 26 + text_width, 2 * pad + rows * row - 4, occupied);
-  cairo_rectangle(c.cr(), Snap(box.x), Snap(box.y), std::round(box.w), std::round(box.h));
-  cairo_set_source_rgba(c.cr(), 1, 1, 1, 0.88);
-  cairo_fill_preserve(c.cr());
-  c.Rgb(kAxisGrey);
-  cairo_set_line_width(c.cr(), 1);
-  cairo_stroke(c.cr());
-  double y = box.y + pad + (row - 4) / 2;
-  for (size_t i = 0; i < labels.size(); ++i) {
-    if (labels[i].empty()) continue;
-    DrawSwatch(c, SeriesColour(static_cast<int>(i)), line, box.x + pad, y);
-    c.Rgb(kInk);
-    c.Text(labels[i], box.x + pad + 26, y, 0, 0.5);
-    y += row;
-  }
+  if (rows == 0) return {0, 0};
+  return {2 * kLegendPad + 26 + text_width, 2 * kLegendPad + rows * kLegendRow - 4};
+}
+
+bool LegendFitsInside(Canvas& c, const Rect& plot, const std::vector<std::string>& labels,
+                      const std::vector<Point>& occupied) {
+  const Point size = LegendSize(c, labels);
+  if (size.x == 0) return true;
+  if (size.x > plot.w - 20 || size.y > plot.h - 20) return false;
+  const Rect box = BestCorner(plot, size.x, size.y, occupied);
+  return std::none_of(occupied.begin(), occupied.end(), [&](Point p) { return box.Contains(p); });
+}
+
+void DrawLegend(Canvas& c, const Rect& plot, const std::vector<std::string>& labels, bool line,
+                const std::vector<Point>& occupied) {
+  const Point size = LegendSize(c, labels);
+  if (size.x == 0) return;
+  DrawLegendBox(c, BestCorner(plot, size.x, size.y, occupied), labels, line);
+}
+
+void DrawLegendAt(Canvas& c, Point at, const std::vector<std::string>& labels, bool line) {
+  const Point size = LegendSize(c, labels);
+  if (size.x == 0) return;
+  DrawLegendBox(c, {at.x, at.y, size.x, size.y}, labels, line);
 }
 
 }  // namespace stitchlab::render::chart_internal

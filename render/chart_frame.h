@@ -45,5 +45,12 @@ void DrawBorder(Canvas& c, const Rect& plot);
 // covers the fewest `occupied` points; `line` swatches for line charts.
 void DrawLegend(Canvas& c, const Rect& plot, const std::vector<std::string>& labels, bool line,
                 const std::vector<Point>& occupied);
+// The legend's box size (w, h) for `labels` in the legend font.
+Point LegendSize(Canvas& c, const std::vector<std::string>& labels);
+// Whether the legend fits inside `plot` without covering any `occupied` point.
+bool LegendFitsInside(Canvas& c, const Rect& plot, const std::vector<std::string>& labels,
+                      const std::vector<Point>& occupied);
+// The legend in the box whose top-left corner is `at` (a legend drawn outside the plot).
+void DrawLegendAt(Canvas& c, Point at, const std::vector<std::string>& labels, bool line);
 
 }  // namespace stitchlab::render::chart_internal

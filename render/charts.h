@@ -10,7 +10,9 @@
 namespace stitchlab::render {
 
 // PNG charts drawn with Cairo for reports: a white background, title, axis labels, "nice" ticks,
-// light grey grid lines and a legend inside the plot area.
+// light grey grid lines and a legend in the corner of the plot area that covers the least data
+// (a bar chart's legend that would cover bars or is too wide goes below the plot instead, on a
+// canvas taller, and if need be wider, than the chart's width × height).
 
 // One line of a line chart.
 struct Series {

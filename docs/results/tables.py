@@ -464,18 +464,23 @@ def replanning():
         counts = {name: verdicts.count(name) for name in dict.fromkeys(verdicts)}
         text = ", ".join(f"{name} in {n} of {len(verdicts)}" for name, n in counts.items())
         lines.append(f"- {net}: {text} runs (the demo's thresholds, `report/verdict.h`).")
-    policy = [n for n in nets if n.startswith("Diffusion Policy")]
     eqnet = [n for n in nets if n.startswith("Eq-Net")]
-    if policy and eqnet:
-        p, e = policy[0], eqnet[0]
-        (pm, ph), (em, eh) = both[p], both[e]
-        apart = ph is not None and eh is not None and (pm - ph > em + eh or em - eh > pm + ph)
-        lines.append("")
-        lines.append(
-            f"Diffusion Policy's novel-and-complete rate is {fmt(abs(pm - em), True)} "
-            f"{'above' if pm > em else 'below'} the Eq-Net's; their 95 % intervals "
-            f"{'do not overlap' if apart else 'overlap'}. The paper finds the two comparable on "
-            "manipulation (Figure \"replanning\").")
+    chunked = [n for n in nets if n.startswith(("Diffusion Policy", "CompDiffuser"))]
+    lines.append("")
+    for net in chunked:
+        completion = statistics.mean(data[net]["completion_rate"])
+        if completion < GROUNDED_COMPLETION:
+            lines.append(
+                f"- {net} completes {fmt(completion, True)} of its plans on average, below the "
+                f"{fmt(GROUNDED_COMPLETION, True)} at which a planner counts as grounded: at this "
+                "budget its novelty does not measure composition.")
+        elif eqnet:
+            (pm, ph), (em, eh) = both[net], both[eqnet[0]]
+            apart = ph is not None and eh is not None and (pm - ph > em + eh or em - eh > pm + ph)
+            lines.append(
+                f"- {net}'s novel-and-complete rate is {100 * abs(pm - em):.1f} points "
+                f"{'above' if pm > em else 'below'} the Eq-Net's; their 95 % intervals "
+                f"{'do not overlap' if apart else 'overlap'}.")
     return "\n".join(lines)
 
 

@@ -205,5 +205,27 @@ TEST(ChartsTest, PaletteCycles) {
   EXPECT_EQ(negative.r, last.r);
 }
 
+// A legend too wide for the plot, or one that would cover bars, goes under the plot on a
+// taller canvas; one that fits keeps the chart's size.
+TEST(ChartsTest, ABarChartsLegendThatWouldCoverBarsGoesBelowThePlot) {
+  testing::TempDir dir;
+  BarChart chart = ThreeByFour();
+  chart.series = {std::string(140, 'm'), "transformer", "unet"};
+  ASSERT_TRUE(WriteBarChartPng(chart, dir.File("wide.png")).ok());
+  const Decoded wide = Decode(dir.File("wide.png"));
+  EXPECT_GT(wide.height, 560 + 3 * 18);  // the legend's three rows below
+  EXPECT_GE(wide.width, 900);
+  EXPECT_GT(wide.near_first, 100);
+
+  chart = ThreeByFour();
+  for (BarGroup& group : chart.groups) group.values = group.high = group.low = {1, 1, 1};
+  chart.y_max = 1;  // full-height bars everywhere: no corner is free
+  ASSERT_TRUE(WriteBarChartPng(chart, dir.File("full.png")).ok());
+  EXPECT_GT(Decode(dir.File("full.png")).height, 560);
+
+  ASSERT_TRUE(WriteBarChartPng(ThreeByFour(), dir.File("fits.png")).ok());
+  EXPECT_EQ(Decode(dir.File("fits.png")).height, 560);
+}
+
 }  // namespace
 }  // namespace stitchlab::render
