@@ -131,6 +131,9 @@ void CheckTrain(const v1::TrainSpec& s, Checker& k) {
     k.Require(t.free_start(), "train.free_start",
               "must be true with model.neighbour_overlap: a chunk's first state is known only "
               "for the plan's first chunk");
+    k.Require(s.model().chi_unet().observation_states() == 0, "model.neighbour_overlap",
+              "a chunk network reads its neighbours, not an observation history; drop "
+              "model.chi_unet.observation_states");
   }
   if (s.model().architecture() == v1::ARCHITECTURE_CHI_UNET) {
     const int levels =
