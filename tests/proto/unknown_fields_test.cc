@@ -24,8 +24,7 @@ TEST(UnknownFieldsTest, FieldsAndEnumValuesOfANewerBuildAreFoundWithTheirPath) {
   EXPECT_EQ(FirstUnknownField(newer_field), "train.model: field 42");
 
   v1::JobSpec newer_value = TrainSpec();
-  newer_value.mutable_train()->mutable_model()->set_architecture(
-      static_cast<v1::Architecture>(77));
+  newer_value.mutable_train()->mutable_model()->set_architecture(static_cast<v1::Architecture>(77));
   EXPECT_EQ(FirstUnknownField(newer_value), "train.model.architecture: value 77");
 
   // Read back from bytes, as a worker receives a spec.
