@@ -115,6 +115,9 @@ void CheckTrain(const v1::TrainSpec& s, Checker& k) {
   k.Int(t.snapshot_every(), 0, t.steps(), "train.snapshot_every");
   k.Int(t.threads(), 0, 256, "train.threads");
   k.Int(t.goal_states(), 0, 100'000, "train.goal_states");
+  k.Real(t.endpoint_conditions(), 0, 1, "train.endpoint_conditions");
+  k.Require(t.endpoint_conditions() == 0 || s.model().neighbour_overlap() > 0,
+            "train.endpoint_conditions", "needs a chunk network (model.neighbour_overlap)");
   // A CompDiffuser chunk network's architecture runs on the window and both overlaps.
   const int overlap = s.model().neighbour_overlap();
   const int network_horizon = (t.horizon() > 0 ? t.horizon() : 64) + 2 * overlap;

@@ -43,8 +43,8 @@ constexpr char kChunkUNet[] =
 
 TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
   testing::TempDir dir;
-  absl::StatusOr<v1::SweepSpec> spec =
-      Study(dir, kChunkUNet, "horizon: 16, free_start: true", "chunks: 4");
+  absl::StatusOr<v1::SweepSpec> spec = Study(
+      dir, kChunkUNet, "horizon: 16, free_start: true, endpoint_conditions: 0.25", "chunks: 4");
   ASSERT_TRUE(spec.ok()) << spec.status();
   std::unique_ptr<RunnerRegistry> registry = DefaultRegistry();
   LocalRunOptions options;

@@ -340,5 +340,33 @@ TEST(BlendChunksTest, OverlapsAreBlendedExponentiallyAndTheRestIsCopied) {
   EXPECT_EQ(single[0][10][0].item<float>(), 3.0f);
 }
 
+// A chunk network's training conditions: the window's own first and last n states, or with the
+// given probability per side its endpoint state repeated (what a plan's outer chunks read).
+TEST(NeighbourConditionsTest, SidesAreTheWindowsOwnEndsOrItsEndpointsRepeated) {
+  const torch::Tensor x0 = torch::randn({200, 10, 2});
+  torch::Generator generator = MakeGenerator(3);
+  const torch::Tensor own = NeighbourConditions(x0, 3, 0.0, generator);
+  ASSERT_EQ(own.sizes(), (std::vector<int64_t>{200, 6, 2}));
+  EXPECT_TRUE(torch::equal(own.slice(1, 0, 3), x0.slice(1, 0, 3)));
+  EXPECT_TRUE(torch::equal(own.slice(1, 3), x0.slice(1, 7)));
+  const torch::Tensor ends = NeighbourConditions(x0, 3, 1.0, generator);
+  EXPECT_TRUE(torch::equal(ends.slice(1, 0, 3), x0.slice(1, 0, 1).expand({200, 3, 2})));
+  EXPECT_TRUE(torch::equal(ends.slice(1, 3), x0.slice(1, 9).expand({200, 3, 2})));
+  const torch::Tensor half = NeighbourConditions(x0, 3, 0.5, generator);
+  int repeated_first = 0, repeated_last = 0;
+  for (int64_t b = 0; b < 200; ++b) {
+    const bool first = torch::equal(half[b].slice(0, 0, 3), ends[b].slice(0, 0, 3));
+    const bool last = torch::equal(half[b].slice(0, 3), ends[b].slice(0, 3));
+    EXPECT_TRUE(first || torch::equal(half[b].slice(0, 0, 3), own[b].slice(0, 0, 3))) << b;
+    EXPECT_TRUE(last || torch::equal(half[b].slice(0, 3), own[b].slice(0, 3))) << b;
+    repeated_first += first;
+    repeated_last += last;
+  }
+  // Binomial(200, 0.5): within ±5 standard deviations.
+  EXPECT_NEAR(repeated_first, 100, 36);
+  EXPECT_NEAR(repeated_last, 100, 36);
+  EXPECT_NE(repeated_first, repeated_last);  // the sides are drawn apart (seeded: 3)
+}
+
 }  // namespace
 }  // namespace stitchlab::planner

@@ -246,6 +246,18 @@ TEST_F(TrainTest, WarmUpRisesLinearlyThenTheCosineSpansTheRemainingSteps) {
   EXPECT_THAT(refused.status().message(), HasSubstr("train.warmup_steps"));
 }
 
+TEST_F(TrainTest, EndpointConditionsAreStoredInCheckpointsAndRangeChecked) {
+  TrainOptions options = SmallOptions(2);
+  options.endpoint_conditions = 0.25;
+  auto trainer = *Trainer::Create(std::make_shared<TinyMlp>(), "tiny", Walks(4), {}, options);
+  RunSteps(*trainer);
+  EXPECT_EQ(DecodeCheckpoint(*trainer->SaveCheckpoint())->train.endpoint_conditions, 0.25);
+  options.endpoint_conditions = 1.5;
+  absl::StatusOr<std::unique_ptr<Trainer>> refused =
+      Trainer::Create(std::make_shared<TinyMlp>(), "tiny", Walks(4), {}, options);
+  EXPECT_THAT(refused.status().message(), HasSubstr("train.endpoint_conditions"));
+}
+
 TEST_F(TrainTest, EncodeDecodeKeepsBinaryConfig) {
   Checkpoint checkpoint;
   checkpoint.model_config = std::string("a\0b\xff", 4);

@@ -79,7 +79,7 @@ NoisedBatch Diffusion::AddNoise(const torch::Tensor& x0, const torch::Tensor& ma
 
 torch::Tensor Diffusion::Loss(DenoiserImpl& model, const torch::Tensor& x0,
                               const torch::Tensor& mask, torch::Generator& generator,
-                              const torch::Tensor& observations) const {
+                              const torch::Tensor& observations, double endpoint_conditions) const {
   const NoisedBatch batch = AddNoise(x0, mask, generator);
   const torch::Tensor prediction =
       observations.defined() ? model.ConditionedForward(batch.x_t, batch.network_time, observations)
@@ -111,6 +111,20 @@ std::pair<torch::Tensor, torch::Tensor> Diffusion::CleanAndNoise(
 
 torch::Generator MakeGenerator(uint64_t seed) {
   return at::make_generator<at::CPUGeneratorImpl>(seed);
+}
+
+torch::Tensor NeighbourConditions(const torch::Tensor& x0, int64_t n, double endpoints,
+                                  torch::Generator& generator) {
+  const int64_t b = x0.size(0), h = x0.size(1), d = x0.size(2);
+  torch::Tensor previous = x0.slice(1, 0, n), next = x0.slice(1, h - n);
+  if (endpoints > 0) {
+    const auto options = x0.options().dtype(torch::kFloat32);
+    const torch::Tensor repeat_first = torch::rand({b, 1, 1}, generator, options) < endpoints;
+    const torch::Tensor repeat_last = torch::rand({b, 1, 1}, generator, options) < endpoints;
+    previous = torch::where(repeat_first, x0.slice(1, 0, 1).expand({b, n, d}), previous);
+    next = torch::where(repeat_last, x0.slice(1, h - 1).expand({b, n, d}), next);
+  }
+  return torch::cat({previous, next}, 1);
 }
 
 torch::Tensor ApplyMask(const torch::Tensor& x, const torch::Tensor& mask,

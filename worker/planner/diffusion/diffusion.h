@@ -77,10 +77,12 @@ class Diffusion {
   // tensor that carries the graph); `observations`, when defined, is the history a conditioned
   // network reads (DenoiserImpl::ConditionedForward). A network that reads its neighbours'
   // overlaps (neighbour_overlap() = N > 0, CompDiffuser) is given noisy copies of the window's
-  // own first and last N states: the same level as x_t, noise of their own (the paper's
-  // appendix "baseline"). Throws c10::Error on shape errors.
+  // own first and last N states, or with probability `endpoint_conditions` per side its
+  // endpoint state repeated (NeighbourConditions): the same level as x_t, noise of their own
+  // (the paper's appendix "baseline"). Throws c10::Error on shape errors.
   torch::Tensor Loss(DenoiserImpl& model, const torch::Tensor& x0, const torch::Tensor& mask,
-                     torch::Generator& generator, const torch::Tensor& observations = {}) const;
+                     torch::Generator& generator, const torch::Tensor& observations = {},
+                     double endpoint_conditions = 0) const;
 
   // x_0 = (x_t − σ ε) / α and ε = (x_t − α x_0) / σ. α and σ broadcast against x_t (0-dim
   // tensors, or [B, 1, 1]).
@@ -104,6 +106,14 @@ class Diffusion {
 // A CPU generator seeded with `seed`: the planner draws all randomness from generators passed
 // in, never from the global one.
 torch::Generator MakeGenerator(uint64_t seed);
+
+// The clean neighbour conditions of training windows x0 [B, H, D] for a chunk network of overlap
+// n: [B, 2n, D], the window's first n states then its last n; with probability `endpoints` per
+// window and side (drawn from `generator` only when endpoints > 0), that side is instead the
+// window's first (last) state repeated n times, as the start and the goal are for a plan's outer
+// chunks.
+torch::Tensor NeighbourConditions(const torch::Tensor& x0, int64_t n, double endpoints,
+                                  torch::Generator& generator);
 
 // Replaces the masked entries of `x` with those of `prior` (bitwise). `mask` undefined: `x`.
 torch::Tensor ApplyMask(const torch::Tensor& x, const torch::Tensor& mask,

@@ -112,6 +112,7 @@ void WriteOptions(const Checkpoint& c, OutputArchive& archive) {
   put("train_fixed_first_states", t.fixed_first_states);
   put("train_fixed_last_states", t.fixed_last_states);
   put("train_seed", static_cast<int64_t>(t.seed));
+  put("train_endpoint_conditions", t.endpoint_conditions);
 }
 
 void ReadOptions(InputArchive& archive, Checkpoint& c) {
@@ -138,6 +139,10 @@ void ReadOptions(InputArchive& archive, Checkpoint& c) {
   t.shift_augmentation = ReadBool(archive, "train_shift_augmentation");
   t.normalize = ReadBool(archive, "train_normalize");
   t.fixed_first_states = ReadInt(archive, "train_fixed_first_states");
+  // Absent from checkpoints written before the option: own-end conditions only.
+  c10::IValue endpoints;
+  t.endpoint_conditions =
+      archive.try_read("train_endpoint_conditions", endpoints) ? endpoints.toDouble() : 0.0;
   t.fixed_last_states = ReadInt(archive, "train_fixed_last_states");
   t.seed = static_cast<uint64_t>(ReadInt(archive, "train_seed"));
 }

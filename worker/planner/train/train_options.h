@@ -25,6 +25,10 @@ struct TrainOptions {
   int64_t fixed_first_states = 0;
   int64_t fixed_last_states = 0;
   uint64_t seed = 0;  // seeds the trainer's generator (data, times, noise).
+  // Chunk networks (DenoiserImpl::neighbour_overlap): the fraction of windows whose neighbour
+  // conditions are their endpoint states repeated (NeighbourConditions in
+  // planner/diffusion/diffusion.h). 0 = their own first and last N states.
+  double endpoint_conditions = 0;
   // BF16 compute for the forward pass (planner/precision.h); weights, gradients, optimiser state
   // and the loss stay float32. A compute choice taken from the job, not stored in checkpoints.
   bool bf16 = false;

@@ -26,6 +26,9 @@ absl::Status ValidateOptions(const TrainOptions& options) {
   if (!(options.ema_rate >= 0 && options.ema_rate <= 1)) {
     return bad("ema_rate", options.ema_rate, "in [0, 1]");
   }
+  if (!(options.endpoint_conditions >= 0 && options.endpoint_conditions <= 1)) {
+    return bad("endpoint_conditions", options.endpoint_conditions, "in [0, 1]");
+  }
   if (options.horizon < 1) return bad("horizon", options.horizon, "> 0");
   if (options.skip < 1) return bad("skip", options.skip, "> 0");
   if (options.fixed_first_states < 0 || options.fixed_last_states < 0 ||
@@ -181,7 +184,8 @@ absl::StatusOr<double> Trainer::Step() {
     torch::Tensor loss;
     {
       ScopedBf16Compute compute(options_.bf16);
-      loss = diffusion_.Loss(*model_, batch, mask_, generator_, observations);
+      loss = diffusion_.Loss(*model_, batch, mask_, generator_, observations,
+                             options_.endpoint_conditions);
     }
     const double value = loss.item<double>();
     if (!std::isfinite(value)) {
