@@ -56,6 +56,20 @@ def fmt(value, rate, digits=1):
     return f"{100 * value:.{digits}f} %" if rate else f"{value:.{max(digits, 2)}f}"
 
 
+def interval_text(values, rate, runs=True):
+    """'59.0 % ± 4.1 %' (mean and 95 % half width), then the runs in brackets if `runs`."""
+    m, half = mean_interval(values)
+    text = fmt(m, rate) + (f" ± {fmt(half, rate)}" if half is not None else "")
+    return text + (" (" + ", ".join(fmt(v, rate) for v in values) + ")" if runs else "")
+
+
+def verdict_line(net, verdicts):
+    """'- net: composed in 3 of 3 runs (...)' for a network's per-run verdicts."""
+    counts = {name: verdicts.count(name) for name in dict.fromkeys(verdicts)}
+    text = ", ".join(f"{name} in {n} of {len(verdicts)}" for name, n in counts.items())
+    return f"- {net}: {text} runs (the demo's thresholds, `report/verdict.h`)."
+
+
 def verdict(completion, novelty, both):
     if both >= COMPOSED_NOVEL_AND_COMPLETE:
         return "composed"
@@ -143,10 +157,7 @@ def demo_runs(prefix="demo", show_wall=True):
             continue
         cells = []
         for n in nets:
-            values = per_net[n][key]
-            m, half = mean_interval(values)
-            text = fmt(m, rate) + (f" ± {fmt(half, rate)}" if half is not None else "")
-            cells.append(f"{text} ({', '.join(fmt(v, rate) for v in values)})")
+            cells.append(interval_text(per_net[n][key], rate))
         lines.append(f"| {title} | " + " | ".join(cells) + " |")
     wall_text = ", ".join(f"{w // 60} min {w % 60:02d} s" + (" (shared the cores)" if shared else "")
                           for w, shared in walls)
@@ -174,16 +185,18 @@ def demo_runs(prefix="demo", show_wall=True):
     return "\n".join(lines)
 
 
-HELDOUT_VALUES = [("sample", "success_rate", "success", True),
+# The rows of a sample job's outcomes that the held-out and replanning tables share.
+OUTCOME_VALUES = [("sample", "success_rate", "success", True),
                   ("sample", "completion_rate", "completion", True),
                   ("sample", "novelty_rate", "novelty", True),
                   ("sample", "novel_and_complete_rate", "novel and complete", True),
-                  ("sample", "unique_novel_and_complete", "distinct novel complete paths", "count"),
-                  ("analyze", "equivariance_error", "shift-equivariance error", False),
-                  ("analyze", "locality_integral", "`locality_integral`", False),
-                  # Rates, not wall times: a job resumed from a checkpoint ran only part of its steps.
-                  ("train", "steps_per_second", "train steps/s (one thread, beside another job)",
-                   "count")]
+                  ("sample", "unique_novel_and_complete", "distinct novel complete paths", "count")]
+
+HELDOUT_VALUES = OUTCOME_VALUES + [
+    ("analyze", "equivariance_error", "shift-equivariance error", False),
+    ("analyze", "locality_integral", "`locality_integral`", False),
+    # Rates, not wall times: a job resumed from a checkpoint ran only part of its steps.
+    ("train", "steps_per_second", "train steps/s (one thread, beside another job)", "count")]
 
 
 def demo_calibration_seeds():
@@ -252,13 +265,8 @@ def fourier_heldout():
             runs = [data[net][seed]] if seed is not None else \
                 [data[net][s] for s in sorted(data[net])]
             values = [v for run in runs for _, v in sorted(run[key].items())]
-            m, half = mean_interval(values)
-            text = fmt(m, rate) + (f" ± {fmt(half, rate)}" if half is not None else "")
-            if seed is not None:
-                text += " (" + ", ".join(fmt(v, rate) for v in values) + ")"
-            else:
-                text += f" (n = {len(values)})"
-            cells.append(text)
+            cells.append(interval_text(values, rate) if seed is not None else
+                         interval_text(values, rate, runs=False) + f" (n = {len(values)})")
         lines.append(f"| {title} | " + " | ".join(cells) + " |")
     lines.append("")
     for net in data:
@@ -268,9 +276,7 @@ def fourier_heldout():
             for t in sorted(v["completion_rate"]):
                 verdicts.append(verdict(v["completion_rate"][t], v["novelty_rate"][t],
                                         v["novel_and_complete_rate"][t]))
-        counts = {name: verdicts.count(name) for name in dict.fromkeys(verdicts)}
-        text = ", ".join(f"{name} in {n} of {len(verdicts)}" for name, n in counts.items())
-        lines.append(f"- {net}: {text} runs (the demo's thresholds, `report/verdict.h`).")
+        lines.append(verdict_line(net, verdicts))
     return "\n".join(lines)
 
 
@@ -309,8 +315,7 @@ def early_stopping():
                 if not values:
                     cells.append("")
                     continue
-                m, half = mean_interval(values)
-                cells.append(fmt(m, True) + (f" ± {fmt(half, True)}" if half is not None else "") +
+                cells.append(interval_text(values, True, runs=False) +
                              (f" (n = {len(values)})" if len(values) < 3 else ""))
         lines.append("| " + " | ".join(cells) + " |")
     lines.append("")
@@ -391,23 +396,14 @@ def maze_gc_per_pair():
              "|---|---|---|"]
     for key, title, rate in GC_VALUES:
         values = [float(per_seed[t][key]) for t in seeds]
-        m, half = mean_interval(values)
-        text = fmt(m, rate) + (f" ± {fmt(half, rate)}" if half is not None else "")
-        lines.append(f"| {title} | {text} ({', '.join(fmt(v, rate) for v in values)}) | "
-                     f"{paper.get(key, '')} |")
+        lines.append(f"| {title} | {interval_text(values, rate)} | {paper.get(key, '')} |")
     return "\n".join(lines)
 
 
-REPLANNING_VALUES = [("sample", "success_rate", "success", True),
-                     ("sample", "completion_rate", "completion", True),
-                     ("sample", "novelty_rate", "novelty", True),
-                     ("sample", "novel_and_complete_rate", "novel and complete", True),
-                     ("sample", "unique_novel_and_complete", "distinct novel complete paths",
-                      "count"),
-                     ("sample", "plans_per_rollout", "plans per executed rollout", "count"),
-                     ("analyze", "rf_first_window", "receptive-field window, first step (states)",
-                      "count"),
-                     ("analyze", "equivariance_error", "shift-equivariance error", False)]
+REPLANNING_VALUES = OUTCOME_VALUES + [
+    ("sample", "plans_per_rollout", "plans per executed rollout", "count"),
+    ("analyze", "rf_first_window", "receptive-field window, first step (states)", "count"),
+    ("analyze", "equivariance_error", "shift-equivariance error", False)]
 
 
 def replanning():
@@ -443,13 +439,8 @@ def replanning():
     lines = ["| | " + " | ".join(f"{n} (n = {len(data[n]['completion_rate'])})" for n in nets) +
              " |", "|---" * (len(nets) + 1) + "|"]
     for _, key, title, rate in REPLANNING_VALUES:
-        cells = []
-        for net in nets:
-            values = data[net][key]
-            m, half = mean_interval(values)
-            text = fmt(m, rate) + (f" ± {fmt(half, rate)}" if half is not None else "")
-            cells.append(text + " (" + ", ".join(fmt(v, rate) for v in values) + ")")
-        lines.append(f"| {title} | " + " | ".join(cells) + " |")
+        lines.append(f"| {title} | " +
+                     " | ".join(interval_text(data[net][key], rate) for net in nets) + " |")
     lines.append("| control steps one plan spans | " +
                  " | ".join(str(spans[n]) for n in nets) + " |")
     lines.append("")
@@ -458,12 +449,9 @@ def replanning():
     lines.append("Ranked by novel and complete: " + ", ".join(
         f"{n} {fmt(both[n][0], True)}" for n in ranked) + ".")
     for net in nets:
-        verdicts = [verdict(c, v, b) for c, v, b in zip(data[net]["completion_rate"],
-                                                        data[net]["novelty_rate"],
-                                                        data[net]["novel_and_complete_rate"])]
-        counts = {name: verdicts.count(name) for name in dict.fromkeys(verdicts)}
-        text = ", ".join(f"{name} in {n} of {len(verdicts)}" for name, n in counts.items())
-        lines.append(f"- {net}: {text} runs (the demo's thresholds, `report/verdict.h`).")
+        lines.append(verdict_line(net, [verdict(c, v, b) for c, v, b in zip(
+            data[net]["completion_rate"], data[net]["novelty_rate"],
+            data[net]["novel_and_complete_rate"])]))
     eqnet = [n for n in nets if n.startswith("Eq-Net")]
     chunked = [n for n in nets if n.startswith(("Diffusion Policy", "CompDiffuser"))]
     lines.append("")
