@@ -1,7 +1,6 @@
 #include "bench/planner_cases.h"
 
 #include <functional>
-#include <optional>
 
 #include "absl/strings/str_cat.h"
 #include "sweep/sweep_file.h"
@@ -89,16 +88,16 @@ absl::StatusOr<std::vector<PlannerCase>> PlannerCases(const std::string& sweeps_
   for (const Entry& e : entries) {
     absl::StatusOr<v1::TrialSpec> trial = TrialOf(sweeps_dir, e.file, e.pick);
     if (!trial.ok()) return trial.status();
-    std::optional<v1::TrainSpec> spec = TrainOf(*trial);
+    v1::TrainSpec spec = TrainOf(*trial);
     std::string source = e.file;
     if (e.maze11) {  // the override in arch-compare-maze.yaml's header
-      spec->mutable_train()->set_horizon(128);
-      if (spec->model().architecture() == v1::ARCHITECTURE_EQNET) {
-        spec->mutable_model()->mutable_eqnet()->set_kernel_expansion_rate(2);
+      spec.mutable_train()->set_horizon(128);
+      if (spec.model().architecture() == v1::ARCHITECTURE_EQNET) {
+        spec.mutable_model()->mutable_eqnet()->set_kernel_expansion_rate(2);
       }
       source += " + its Maze 11x11 override";
     }
-    cases.push_back(FromSpec(e.name, e.key, source, *spec));
+    cases.push_back(FromSpec(e.name, e.key, source, spec));
   }
 
   PlannerCase chi{"Chi U-Net 256 x(1,2,4), E 256, H16", "chi_unet_ref",
@@ -124,8 +123,9 @@ absl::StatusOr<std::vector<PlannerCase>> PlannerCases(const std::string& sweeps_
   if (!chunked.ok()) return chunked.status();
   PlannerCase comp = FromSpec("CompDiffuser U-Net 16 K8, 5 x 32", "compdiffuser", "replanning.yaml",
                               TrainOf(*chunked));
-  comp.sample_steps = SampleOf(*chunked).steps() > 0 ? SampleOf(*chunked).steps() : 100;
-  comp.plans_per_rollout = SampleOf(*chunked).chunks();  // chunks denoised side by side
+  const v1::SampleConfig& chunked_sample = SampleOf(*chunked);
+  comp.sample_steps = chunked_sample.steps() > 0 ? chunked_sample.steps() : 100;
+  comp.plans_per_rollout = chunked_sample.chunks();  // chunks denoised side by side
   cases.push_back(comp);
   return cases;
 }
