@@ -368,5 +368,50 @@ TEST(NeighbourConditionsTest, SidesAreTheWindowsOwnEndsOrItsEndpointsRepeated) {
   EXPECT_NE(repeated_first, repeated_last);  // the sides are drawn apart (seeded: 3)
 }
 
+// Training a chunk network: its neighbours' overlaps are the window's ends (or its endpoints
+// repeated) at x_t's level with noise of their own, never x_t's own noisy ends, which the
+// sampler's neighbours (other chunks) never equal.
+TEST_F(DiffusionTest, AChunkNetworkTrainsOnNeighboursNoisedApart) {
+  struct Probe : DenoiserImpl {
+    torch::Tensor forward(const torch::Tensor& x, const torch::Tensor&) override {
+      ADD_FAILURE() << "a chunk network is trained through ConditionedForward";
+      return torch::zeros_like(x);
+    }
+    torch::Tensor ConditionedForward(const torch::Tensor& x, const torch::Tensor& t,
+                                     const torch::Tensor& neighbours) override {
+      seen_x = x;
+      seen_t = t;
+      seen_neighbours = neighbours;
+      return torch::zeros_like(x);
+    }
+    int64_t neighbour_overlap() const override { return 3; }
+    torch::Tensor seen_x, seen_t, seen_neighbours;
+  };
+  Diffusion diffusion = *Diffusion::Create({.form = TimeForm::kDiscrete, .train_steps = 100});
+  const torch::Tensor x0 = torch::randn({4000, 10, 2});
+  for (double endpoints : {0.0, 1.0}) {
+    Probe probe;
+    torch::Generator generator = MakeGenerator(11);
+    diffusion.Loss(probe, x0, {}, generator, {}, endpoints);
+    ASSERT_EQ(probe.seen_neighbours.sizes(), (std::vector<int64_t>{4000, 6, 2}));
+    std::vector<double> alpha, sigma;
+    for (int64_t b = 0; b < 4000; ++b) {
+      const NoiseLevel level = diffusion.Level(probe.seen_t[b].item<double>());
+      alpha.push_back(level.alpha);
+      sigma.push_back(level.sigma);
+    }
+    const torch::Tensor a = torch::tensor(alpha, torch::kFloat32).view({4000, 1, 1});
+    const torch::Tensor s = torch::tensor(sigma, torch::kFloat32).view({4000, 1, 1});
+    torch::Generator unused = MakeGenerator(0);
+    const torch::Tensor clean = NeighbourConditions(x0, 3, endpoints, unused);
+    const torch::Tensor own_noise = (probe.seen_x - a * x0) / s;
+    const torch::Tensor neighbour_noise = (probe.seen_neighbours - a * clean) / s;
+    // Unit-variance noise, uncorrelated with the chunk's own noise at the same states.
+    EXPECT_NEAR(neighbour_noise.std().item<double>(), 1.0, 0.03) << endpoints;
+    const torch::Tensor own_ends = torch::cat({own_noise.slice(1, 0, 3), own_noise.slice(1, 7)}, 1);
+    EXPECT_LT(std::abs((neighbour_noise * own_ends).mean().item<double>()), 0.03) << endpoints;
+  }
+}
+
 }  // namespace
 }  // namespace stitchlab::planner

@@ -81,9 +81,17 @@ torch::Tensor Diffusion::Loss(DenoiserImpl& model, const torch::Tensor& x0,
                               const torch::Tensor& mask, torch::Generator& generator,
                               const torch::Tensor& observations, double endpoint_conditions) const {
   const NoisedBatch batch = AddNoise(x0, mask, generator);
+  torch::Tensor conditions = observations;
+  if (const int64_t n = model.neighbour_overlap(); n > 0 && !conditions.defined()) {
+    // The neighbours' overlaps are drawn at x_t's level with noise of their own, as the chunks
+    // beside a chunk are when a plan is sampled (SampleChunks).
+    const torch::Tensor clean = NeighbourConditions(x0, n, endpoint_conditions, generator);
+    conditions =
+        batch.alpha * clean + batch.sigma * torch::randn(clean.sizes(), generator, clean.options());
+  }
   const torch::Tensor prediction =
-      observations.defined() ? model.ConditionedForward(batch.x_t, batch.network_time, observations)
-                             : model.forward(batch.x_t, batch.network_time);
+      conditions.defined() ? model.ConditionedForward(batch.x_t, batch.network_time, conditions)
+                           : model.forward(batch.x_t, batch.network_time);
   const torch::Tensor error = (prediction - batch.target).square();
   if (!mask.defined()) return error.mean();
   const torch::Tensor keep = torch::logical_not(mask).expand_as(error).to(error.scalar_type());
