@@ -4,8 +4,10 @@
 #include "bench/planner_bench.h"
 #include "bench/queue_bench.h"
 #include "bench/sim_bench.h"
+#include "worker/planner/allocator.h"
 
 int main(int argc, char** argv) {
+  stitchlab::planner::UseTrainingAllocatorSettings();
   CLI::App app{"stitchlab-bench: benchmarks"};
   app.require_subcommand(1);
   stitchlab::bench::QueueBenchOptions queue;

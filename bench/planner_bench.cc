@@ -20,6 +20,7 @@
 #include "worker/planner/diffusion/diffusion.h"
 #include "worker/planner/models/model_factory.h"
 #include "worker/planner/precision.h"
+#include "worker/planner/train/trainer.h"
 
 namespace stitchlab::bench {
 namespace {
@@ -86,6 +87,34 @@ absl::StatusOr<ReferenceRates> RunPythonPeer(const PlannerBenchOptions& options)
   return ParseReference(in, "python peer");
 }
 
+// A trainer as a train job runs one (window sampling, loss, backward, AdamW, EMA) on random
+// walks, with seed-0 weights, with the job's compute choices (worker/study/train_runner.cc): on
+// the fast path the fused update and, where they pay, data-parallel steps; on the reference path
+// neither.
+absl::StatusOr<std::unique_ptr<planner::Trainer>> BenchTrainer(const PlannerCase& c,
+                                                               Kernels kernels, bool bf16) {
+  planner::ModelOptions model_options = c.model;
+  model_options.kernels = kernels;
+  auto model = planner::MakeSeededDenoiser(model_options, c.state_dim, c.horizon, 0);
+  if (!model.ok()) return model.status();
+  torch::manual_seed(1);
+  std::vector<torch::Tensor> walks;
+  for (int i = 0; i < 8; ++i) {
+    walks.push_back(torch::randn({c.horizon + 64, c.state_dim}).cumsum(0));
+  }
+  planner::TrainOptions options;
+  options.steps = 1'000'000;  // the learning rate barely moves while timed
+  options.batch_size = c.train_batch;
+  options.horizon = c.horizon;
+  options.skip = 1;
+  auto trainer = planner::Trainer::Create(*std::move(model), "bench", walks, {}, options);
+  if (trainer.ok()) {
+    (*trainer)->SetCompute(bf16, planner::DataParallelPays(model_options, c.state_dim),
+                           kernels == Kernels::kFast);
+  }
+  return trainer;
+}
+
 // One timed configuration's figures.
 struct Figures {
   double train = 0, forward = 0;  // steps/s, calls/s
@@ -121,64 +150,43 @@ class Bench {
 };
 
 absl::StatusOr<Figures> Bench::Time(const PlannerCase& c, const Row& row) {
-  planner::ModelOptions model_options = c.model;
-  model_options.kernels = row.kernels;
-  torch::manual_seed(0);
-  auto model = planner::MakeDenoiser(model_options, c.state_dim, c.horizon);
-  if (!model.ok()) return model.status();
-  auto diffusion = planner::Diffusion::Create({});
-  if (!diffusion.ok()) return diffusion.status();
-  torch::optim::AdamW optimizer((*model)->parameters(),
-                                torch::optim::AdamWOptions(2e-4).weight_decay(1e-5));
-  torch::Generator generator = at::detail::createCPUGenerator(1);
-  const torch::Tensor x0 = torch::randn({c.train_batch, c.horizon, c.state_dim}) * 0.5;
+  torch::set_num_threads(row.threads);
+  absl::StatusOr<std::unique_ptr<planner::Trainer>> trainer =
+      BenchTrainer(c, row.kernels, row.bf16);
+  if (!trainer.ok()) return trainer.status();
+  planner::DenoiserImpl& model = *(*trainer)->model();
+  absl::Status failed;
+  Figures f;
+  f.train = RatePerSecond(options_.repetitions, options_.train_steps, [&] {
+    if (absl::StatusOr<double> loss = (*trainer)->Step(); !loss.ok()) failed = loss.status();
+  });
+  if (!failed.ok()) return failed;
+  torch::manual_seed(2);
   const torch::Tensor noisy = torch::randn({c.forward_batch, c.horizon, c.state_dim});
   const torch::Tensor t = torch::full({c.forward_batch}, 500.0);
-  torch::set_num_threads(row.threads);
-  Figures f;
-  (*model)->train();
-  f.train = RatePerSecond(options_.repetitions, options_.train_steps, [&] {
-    optimizer.zero_grad();
-    torch::Tensor loss;
-    {
-      planner::ScopedBf16Compute compute(row.bf16);
-      loss = diffusion->Loss(**model, x0, torch::Tensor(), generator);
-    }
-    loss.backward();
-    optimizer.step();
-  });
-  (*model)->eval();
+  model.eval();
   f.forward = RatePerSecond(options_.repetitions, options_.forward_calls, [&] {
     torch::InferenceMode inference;
     planner::ScopedBf16Compute compute(row.bf16);
-    (*model)->forward(noisy, t);
+    model.forward(noisy, t);
   });
   return f;
 }
 
 absl::Status Bench::Profile(const PlannerCase& c, Kernels kernels) {
-  planner::ModelOptions model_options = c.model;
-  model_options.kernels = kernels;
   torch::set_num_threads(1);
-  torch::manual_seed(0);
-  auto model = planner::MakeDenoiser(model_options, c.state_dim, c.horizon);
-  if (!model.ok()) return model.status();
-  auto diffusion = planner::Diffusion::Create({});
-  if (!diffusion.ok()) return diffusion.status();
-  torch::optim::AdamW optimizer((*model)->parameters(),
-                                torch::optim::AdamWOptions(2e-4).weight_decay(1e-5));
-  torch::Generator generator = at::detail::createCPUGenerator(1);
-  const torch::Tensor x0 = torch::randn({c.train_batch, c.horizon, c.state_dim}) * 0.5;
+  absl::StatusOr<std::unique_ptr<planner::Trainer>> trainer = BenchTrainer(c, kernels, false);
+  if (!trainer.ok()) return trainer.status();
+  absl::Status failed;
   const auto step = [&] {
-    optimizer.zero_grad();
-    diffusion->Loss(**model, x0, torch::Tensor(), generator).backward();
-    optimizer.step();
+    if (absl::StatusOr<double> loss = (*trainer)->Step(); !loss.ok()) failed = loss.status();
   };
   step();
   constexpr int kSteps = 5;
   const OpProfile profile = ProfileOps([&] {
     for (int i = 0; i < kSteps; ++i) step();
   });
+  if (!failed.ok()) return failed;
   std::printf("  profile, %s path, 1 thread: %.1f ms per train step\n",
               kernels == Kernels::kFast ? "fast" : "reference",
               1e3 * profile.total_seconds / kSteps);

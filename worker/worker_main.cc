@@ -18,6 +18,7 @@
 #include "spdlog/spdlog.h"
 #include "sweep/sweep_file.h"
 #include "worker/local_run.h"
+#include "worker/planner/allocator.h"
 #include "worker/study/default_registry.h"
 #include "worker/worker.h"
 
@@ -60,6 +61,7 @@ std::string Env(const char* name) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  stitchlab::planner::UseTrainingAllocatorSettings();
   CLI::App app{"stitchlab-worker: runs stitchlab jobs leased from a coordinator"};
   stitchlab::ChannelOptions channel;
   channel.address = Env("STITCHLAB_COORDINATOR");

@@ -3,7 +3,9 @@
 
 # One library with one precompiled torch header; each part (a subfolder) adds its sources to it
 # in its own CMakeLists.txt.
-add_library(stitchlab_planner)
+add_library(stitchlab_planner allocator.cc)
+set_source_files_properties(allocator.cc TARGET_DIRECTORY stitchlab_planner PROPERTIES
+  SKIP_PRECOMPILE_HEADERS ON)
 add_subdirectory(models)
 add_subdirectory(diffusion)
 add_subdirectory(train)

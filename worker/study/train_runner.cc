@@ -104,6 +104,12 @@ absl::StatusOr<JobOutcome> TrainRunner::Run(JobContext& context) {
                                           DiffusionOptionsFrom(spec.diffusion()), options));
   }
 
+  // Not stored in checkpoints: BF16 as the job asks; on the fast path the fused update, and
+  // data-parallel steps where they pay.
+  const planner::ModelOptions model_options = ModelOptionsFrom(spec.model(), spec.diffusion());
+  trainer->SetCompute(spec.train().bf16(),
+                      planner::DataParallelPays(model_options, dataset.state_dim()),
+                      model_options.kernels == planner::Kernels::kFast);
   const int64_t every =
       spec.train().checkpoint_every() > 0 ? spec.train().checkpoint_every() : 1000;
   const int64_t first_step = trainer->step();

@@ -80,22 +80,48 @@ NoisedBatch Diffusion::AddNoise(const torch::Tensor& x0, const torch::Tensor& ma
 torch::Tensor Diffusion::Loss(DenoiserImpl& model, const torch::Tensor& x0,
                               const torch::Tensor& mask, torch::Generator& generator,
                               const torch::Tensor& observations, double endpoint_conditions) const {
-  const NoisedBatch batch = AddNoise(x0, mask, generator);
-  torch::Tensor conditions = observations;
-  if (const int64_t n = model.neighbour_overlap(); n > 0 && !conditions.defined()) {
+  return LossOf(model, DrawLossTerms(x0, mask, generator, observations, endpoint_conditions,
+                                     model.neighbour_overlap()));
+}
+
+LossTerms Diffusion::DrawLossTerms(const torch::Tensor& x0, const torch::Tensor& mask,
+                                   torch::Generator& generator, const torch::Tensor& observations,
+                                   double endpoint_conditions, int64_t neighbour_overlap) const {
+  LossTerms terms{AddNoise(x0, mask, generator), observations, mask};
+  if (neighbour_overlap > 0 && !terms.conditions.defined()) {
     // The neighbours' overlaps are drawn at x_t's level with noise of their own, as the chunks
     // beside a chunk are when a plan is sampled (SampleChunks).
-    const torch::Tensor clean = NeighbourConditions(x0, n, endpoint_conditions, generator);
-    conditions =
-        batch.alpha * clean + batch.sigma * torch::randn(clean.sizes(), generator, clean.options());
+    const torch::Tensor clean =
+        NeighbourConditions(x0, neighbour_overlap, endpoint_conditions, generator);
+    terms.conditions = terms.noised.alpha * clean +
+                       terms.noised.sigma * torch::randn(clean.sizes(), generator, clean.options());
   }
+  return terms;
+}
+
+torch::Tensor Diffusion::LossOf(DenoiserImpl& model, const LossTerms& terms) {
+  const NoisedBatch& batch = terms.noised;
   const torch::Tensor prediction =
-      conditions.defined() ? model.ConditionedForward(batch.x_t, batch.network_time, conditions)
-                           : model.forward(batch.x_t, batch.network_time);
+      terms.conditions.defined()
+          ? model.ConditionedForward(batch.x_t, batch.network_time, terms.conditions)
+          : model.forward(batch.x_t, batch.network_time);
   const torch::Tensor error = (prediction - batch.target).square();
-  if (!mask.defined()) return error.mean();
-  const torch::Tensor keep = torch::logical_not(mask).expand_as(error).to(error.scalar_type());
+  if (!terms.mask.defined()) return error.mean();
+  const torch::Tensor keep =
+      torch::logical_not(terms.mask).expand_as(error).to(error.scalar_type());
   return (error * keep).sum() / keep.sum().clamp_min(1.0);
+}
+
+LossTerms LossTerms::Slice(int64_t begin, int64_t end) const {
+  const auto rows = [&](const torch::Tensor& t) {
+    return t.defined() ? t.slice(0, begin, end) : t;
+  };
+  // The mask broadcasts over the batch unless it has one row per sample.
+  const torch::Tensor sliced_mask = mask.defined() && mask.size(0) > 1 ? rows(mask) : mask;
+  return LossTerms{{rows(noised.x_t), rows(noised.network_time), rows(noised.target),
+                    rows(noised.alpha), rows(noised.sigma)},
+                   rows(conditions),
+                   sliced_mask};
 }
 
 torch::Tensor Diffusion::CleanFromNoise(const torch::Tensor& x_t, const torch::Tensor& alpha,

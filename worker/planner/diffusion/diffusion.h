@@ -47,6 +47,19 @@ struct NoisedBatch {
   torch::Tensor alpha, sigma;  // [B, 1, 1]: the level each sample was noised to.
 };
 
+// Everything random in one training loss, drawn by Diffusion::DrawLossTerms: the noised batch,
+// the network's conditions (history or neighbours' overlaps; undefined when none) and the mask.
+// Slice(begin, end) is the same terms for samples [begin, end). With a mask that broadcasts over
+// the batch (the trainer's), every sample has as many unmasked entries, so the losses (LossOf)
+// of slices, each weighted by its share of the batch, sum to the whole batch's.
+struct LossTerms {
+  NoisedBatch noised;
+  torch::Tensor conditions;
+  torch::Tensor mask;
+  int64_t batch() const { return noised.x_t.size(0); }
+  LossTerms Slice(int64_t begin, int64_t end) const;
+};
+
 // The VP diffusion process: noising for training, the training loss, and the conversions
 // between ε- and x_0-prediction. Immutable after Create; thread-safe (random draws use the
 // generator passed in, which callers must not share across threads).
@@ -83,6 +96,12 @@ class Diffusion {
   torch::Tensor Loss(DenoiserImpl& model, const torch::Tensor& x0, const torch::Tensor& mask,
                      torch::Generator& generator, const torch::Tensor& observations = {},
                      double endpoint_conditions = 0) const;
+  // Loss in two halves: the draws (for a network reading `neighbour_overlap` states of each
+  // neighbour), then the network's error on them. Loss(...) = LossOf(model, DrawLossTerms(...)).
+  LossTerms DrawLossTerms(const torch::Tensor& x0, const torch::Tensor& mask,
+                          torch::Generator& generator, const torch::Tensor& observations,
+                          double endpoint_conditions, int64_t neighbour_overlap) const;
+  static torch::Tensor LossOf(DenoiserImpl& model, const LossTerms& terms);
 
   // x_0 = (x_t − σ ε) / α and ε = (x_t − α x_0) / σ. α and σ broadcast against x_t (0-dim
   // tensors, or [B, 1, 1]).

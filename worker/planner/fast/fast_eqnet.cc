@@ -293,28 +293,26 @@ torch::Tensor FastEqNetImpl::forward(const torch::Tensor& x, const torch::Tensor
   const torch::Tensor emb = Mish(time_mlp_(t));
   const torch::Tensor features = StateFourierFeatures(Float32(x), options_.fourier_features);
   torch::Tensor h = PadTime(features, plans_[0]->pad(), options_.padding);
-  if (options_.positional_encoding != PositionalEncoding::kNone &&
-      (!positional_encoding_.defined() || positional_encoding_.size(0) != length)) {
-    positional_encoding_ = (options_.positional_encoding == PositionalEncoding::kReleased
-                                ? ReleasedPositionalEncoding(options_.channels, length)
-                                : StandardPositionalEncoding(options_.channels, length))
-                               .t()
-                               .contiguous();
+  torch::Tensor encoding;  // [length, C], this call's (the member may change under another's).
+  if (options_.positional_encoding != PositionalEncoding::kNone) {
+    std::lock_guard<std::mutex> lock(positional_encoding_mutex_);
+    if (!positional_encoding_.defined() || positional_encoding_.size(0) != length) {
+      positional_encoding_ = (options_.positional_encoding == PositionalEncoding::kReleased
+                                  ? ReleasedPositionalEncoding(options_.channels, length)
+                                  : StandardPositionalEncoding(options_.channels, length))
+                                 .t()
+                                 .contiguous();
+    }
+    encoding = positional_encoding_;
   }
   const bool record = torch::GradMode::is_enabled();
   for (size_t i = 0; i < plans_.size(); ++i) {
     Plan& plan = *plans_[i];
     const torch::Tensor e =
         Float32(torch::linear(emb, plan.emb_weight, plan.emb_bias)).contiguous();
-    const BlockCall call{&plan,
-                         batch,
-                         length,
-                         i + 1 < plans_.size() ? plans_[i + 1]->pad() : 0,
-                         bf16,
-                         i == 0 && positional_encoding_.defined() &&
-                                 options_.positional_encoding != PositionalEncoding::kNone
-                             ? Data<float>(positional_encoding_)
-                             : nullptr};
+    const BlockCall call{&plan,  batch,
+                         length, i + 1 < plans_.size() ? plans_[i + 1]->pad() : 0,
+                         bf16,   i == 0 && encoding.defined() ? Data<float>(encoding) : nullptr};
     if (record) {
       h = BlockFunction::apply(h, e, torch::TensorList(plan.params), &call);
     } else {

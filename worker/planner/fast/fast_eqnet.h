@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "worker/planner/models/eqnet.h"
@@ -23,7 +24,8 @@ namespace stitchlab::planner {
 //   weights and write float32; normalisations, activations and the residual stream stay float32.
 // The time MLP and the per-block embedding projections stay LibTorch modules (tiny). Autograd
 // works as for EqNetImpl, with respect to x and every parameter; without grad mode no
-// intermediate is kept. One thread at a time, as any module.
+// intermediate is kept. Threads may run forward and backward side by side (each packs its own
+// copy of the weights).
 class FastEqNetImpl : public EqNetImpl {
  public:
   FastEqNetImpl(const EqNetOptions& options, int64_t state_dim);
@@ -34,7 +36,8 @@ class FastEqNetImpl : public EqNetImpl {
 
  private:
   std::vector<std::unique_ptr<BlockPlan>> plans_;
-  torch::Tensor positional_encoding_;  // [horizon, C] time-major, for the horizon last seen.
+  std::mutex positional_encoding_mutex_;
+  torch::Tensor positional_encoding_;  // guarded: [horizon, C] time-major, the last horizon seen.
 };
 TORCH_MODULE(FastEqNet);
 

@@ -1,6 +1,8 @@
 #include "worker/planner/fast/onednn_conv.h"
 
+#include <atomic>
 #include <map>
+#include <mutex>
 #include <oneapi/dnnl/dnnl.hpp>
 #include <tuple>
 
@@ -22,6 +24,11 @@ dnnl::stream& Stream() {
   return stream;
 }
 
+uint64_t NextId() {
+  static std::atomic<uint64_t> next{1};
+  return next.fetch_add(1);
+}
+
 memory::dims Dims(int64_t a, int64_t b, int64_t c) { return {a, b, c}; }
 
 // One weight layout, packed from the torch tensor when its (storage, version) changed.
@@ -29,13 +36,25 @@ struct PackedLayout {
   memory packed;
   const void* data = nullptr;
   uint32_t version = 0;
-  const void* owner = nullptr;  // the Conv1dPrimitives it was packed for.
+  bool packed_once = false;
 };
 
 }  // namespace
 
+// One pair of layouts per set of primitives, i.e. per thread (and thread count) that runs the
+// layer: threads running one model side by side each pack their own copy, and the map's lock is
+// held only to find it (a std::map's elements stay where they are).
 struct PackedWeights::State {
-  PackedLayout forward, backward_data;
+  struct Layouts {
+    PackedLayout forward, backward_data;
+  };
+  std::mutex mutex;
+  std::map<uint64_t, Layouts> by_primitives;  // by Conv1dPrimitives::id()
+
+  Layouts& For(const Conv1dPrimitives& primitives) {
+    std::lock_guard<std::mutex> lock(mutex);
+    return by_primitives[primitives.id()];
+  }
 };
 
 PackedWeights::PackedWeights() : state_(std::make_unique<State>()) {}
@@ -56,15 +75,15 @@ struct Conv1dPrimitives::Impl {
 
   // The packed weights of `layout` for `desc`, reordered from `weight` when stale.
   const memory& Pack(PackedLayout& layout, const memory::desc& desc, const dnnl::reorder& pack,
-                     const torch::Tensor& weight, const void* owner) const {
+                     const torch::Tensor& weight) const {
     const uint32_t version = weight._version();
-    if (layout.owner == owner && layout.data == weight.data_ptr() && layout.version == version) {
+    if (layout.packed_once && layout.data == weight.data_ptr() && layout.version == version) {
       return layout.packed;
     }
-    if (layout.owner != owner) layout.packed = memory(desc, Engine());
+    if (!layout.packed_once) layout.packed = memory(desc, Engine());
     memory user(user_weights, Engine(), weight.data_ptr());
     pack.execute(Stream(), user, layout.packed);
-    layout.owner = owner;
+    layout.packed_once = true;
     layout.data = weight.data_ptr();
     layout.version = version;
     return layout.packed;
@@ -72,7 +91,7 @@ struct Conv1dPrimitives::Impl {
 };
 
 Conv1dPrimitives::Conv1dPrimitives(const ConvShape& shape)
-    : shape_(shape), impl_(std::make_unique<Impl>()) {
+    : shape_(shape), id_(NextId()), impl_(std::make_unique<Impl>()) {
   const Type low = shape.bf16 ? Type::bf16 : Type::f32;
   const memory::dims input = Dims(shape.batch, shape.in, shape.padded_length());
   const memory::dims output = Dims(shape.batch, shape.out, shape.length);
@@ -142,8 +161,8 @@ void Conv1dPrimitives::Forward(const void* input, const torch::Tensor& weight,
                                const torch::Tensor& bias, PackedWeights& packed,
                                float* output) const {
   const Impl& p = *impl_;
-  const memory& weights =
-      p.Pack(packed.state_->forward, p.forward_pd.weights_desc(), p.pack_forward, weight, this);
+  const memory& weights = p.Pack(packed.state_->For(*this).forward, p.forward_pd.weights_desc(),
+                                 p.pack_forward, weight);
   memory src(p.src, Engine(), const_cast<void*>(input));
   memory b(p.bias, Engine(), bias.data_ptr());
   memory dst(p.dst, Engine(), output);
@@ -155,12 +174,12 @@ void Conv1dPrimitives::Forward(const void* input, const torch::Tensor& weight,
 void Conv1dPrimitives::BackwardData(const void* grad_output, const torch::Tensor& weight,
                                     PackedWeights& packed, float* grad_input) const {
   const Impl& p = *impl_;
+  PackedWeights::State::Layouts& layouts = packed.state_->For(*this);
   const memory& weights =
       p.backward_data_shares_layout
-          ? p.Pack(packed.state_->forward, p.forward_pd.weights_desc(), p.pack_forward, weight,
-                   this)
-          : p.Pack(packed.state_->backward_data, p.backward_data_pd.weights_desc(),
-                   p.pack_backward_data, weight, this);
+          ? p.Pack(layouts.forward, p.forward_pd.weights_desc(), p.pack_forward, weight)
+          : p.Pack(layouts.backward_data, p.backward_data_pd.weights_desc(), p.pack_backward_data,
+                   weight);
   memory diff_dst(p.diff_dst, Engine(), const_cast<void*>(grad_output));
   memory diff_src(p.diff_src, Engine(), grad_input);
   p.backward_data.execute(

@@ -19,7 +19,7 @@ struct ConvShape {
 // A torch Conv1d weight [out, in, kernel] (f32) reordered into the layouts the convolution
 // primitives want, refreshed only when the weight tensor changes (its version counter), so that
 // sampling packs the weights once per job and training once per optimiser step. One per layer;
-// one thread at a time.
+// threads that run the layer side by side each keep their own packed copy.
 class PackedWeights {
  public:
   PackedWeights();
@@ -55,11 +55,14 @@ class Conv1dPrimitives {
                        torch::Tensor& grad_bias) const;
 
   const ConvShape& shape() const { return shape_; }
+  // Unique in the process (an address may be reused once a thread's primitives are gone).
+  uint64_t id() const { return id_; }
 
  private:
   explicit Conv1dPrimitives(const ConvShape& shape);
   struct Impl;
   ConvShape shape_;
+  uint64_t id_;
   std::unique_ptr<Impl> impl_;
 };
 

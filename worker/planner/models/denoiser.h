@@ -7,7 +7,10 @@ namespace stitchlab::planner {
 // A network of the study: maps a noisy trajectory x [batch, horizon, state_dim] and a diffusion
 // time t [batch] (a float: the continuous time in (0, 1], or the discrete step index as a
 // float) to a tensor of x's shape (predicted noise or clean trajectory, by the diffusion
-// config). Implementations are torch::nn modules; one instance is used by one thread at a time.
+// config). Implementations are torch::nn modules. Several threads may run forward (and the
+// backward of their own graphs) on one instance at once, as the trainer's data-parallel step
+// does (TrainOptions::data_parallel); what an implementation keeps between calls is guarded.
+// Changing the parameters or the mode (train/eval) is for one thread, with no call under way.
 class DenoiserImpl : public torch::nn::Module {
  public:
   virtual torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& t) = 0;

@@ -228,6 +228,11 @@ bool HasFastPath(const ModelOptions& options, int64_t state_dim) {
   return state_dim * (1 + 2 * o.fourier_features) != o.channels && state_dim != o.channels;
 }
 
+bool DataParallelPays(const ModelOptions& options, int64_t state_dim) {
+  return options.kernels == Kernels::kFast && options.architecture == Architecture::kEqNet &&
+         options.neighbour_overlap == 0 && HasFastPath(options, state_dim);
+}
+
 int64_t CountParameters(const torch::nn::Module& module) {
   int64_t count = 0;
   for (const torch::Tensor& p : module.parameters()) {

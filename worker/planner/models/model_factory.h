@@ -57,6 +57,12 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeSeededDenoiser(const ModelOpti
 // the reference).
 bool HasFastPath(const ModelOptions& options, int64_t state_dim);
 
+// Whether the trainer's data-parallel steps (TrainOptions::data_parallel) pay for this network:
+// the fast Eq-Net only (stitchlab-bench planner, 2 threads: 1.17× the one-pass step). The fast
+// U-Net's many small LibTorch convolutions cost nearly as much at half the batch (0.93×), and
+// the networks without a fast path already spread their large matrix products over threads.
+bool DataParallelPays(const ModelOptions& options, int64_t state_dim);
+
 // The number of trainable parameter elements of a module.
 int64_t CountParameters(const torch::nn::Module& module);
 

@@ -4,4 +4,5 @@ target_sources(stitchlab_planner PRIVATE
   windows.cc
   checkpoint.cc
   trainer.cc
+  thread_team.cc
 )

@@ -32,6 +32,18 @@ struct TrainOptions {
   // BF16 compute for the forward pass (planner/precision.h); weights, gradients, optimiser state
   // and the loss stay float32. A compute choice taken from the job, not stored in checkpoints.
   bool bf16 = false;
+  // With torch::get_num_threads() = T > 1: each step's batch is split into T shares whose
+  // forward and backward run side by side, one per thread of one intra-op thread each (a
+  // ThreadTeam), and the shares' gradients are summed in share order. The same draws and the
+  // same loss as one pass over the batch, to float summation order; runs stay bit-identical for
+  // a given seed and T. The network's forward must allow concurrent calls (DenoiserImpl). Pays
+  // where the network's ops scale worse over threads than over batch shares; the fast path's
+  // choice. A compute choice taken from the job, not stored in checkpoints.
+  bool data_parallel = false;
+  // AdamW and the EMA as one pass over each parameter (fast/fused_update.h) instead of about a
+  // dozen LibTorch ops, into the same optimiser state (checkpoints are alike). Equal to float
+  // rounding. The fast path's choice; not stored.
+  bool fused_update = false;
 };
 
 }  // namespace stitchlab::planner

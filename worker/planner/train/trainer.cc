@@ -1,10 +1,12 @@
 #include "worker/planner/train/trainer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
 #include "absl/strings/str_cat.h"
+#include "worker/planner/fast/fused_update.h"
 #include "worker/planner/precision.h"
 
 namespace stitchlab::planner {
@@ -180,30 +182,130 @@ absl::StatusOr<double> Trainer::Step() {
       batch = batch.slice(1, history);
     }
     model_->train();
+    const LossTerms terms =
+        diffusion_.DrawLossTerms(batch, mask_, generator_, observations,
+                                 options_.endpoint_conditions, model_->neighbour_overlap());
+    absl::StatusOr<double> value = LossAndGradients(terms);
+    if (!value.ok()) return value.status();
+    if (options_.grad_clip > 0) torch::nn::utils::clip_grad_norm_(parameters_, options_.grad_clip);
+    if (options_.fused_update) {
+      FusedUpdate();
+    } else {
+      optimizer_->step();
+      torch::NoGradGuard no_grad;
+      for (size_t i = 0; i < ema_.size(); ++i) {
+        ema_[i].mul_(options_.ema_rate).add_(parameters_[i].detach(), 1.0 - options_.ema_rate);
+      }
+    }
+    ++step_;
+    return *value;
+  } catch (const c10::Error& error) {
+    return absl::InternalError(
+        absl::StrCat("training step ", step_ + 1, " failed: ", error.what_without_backtrace()));
+  }
+}
+
+absl::StatusOr<double> Trainer::LossAndGradients(const LossTerms& terms) {
+  const int threads = at::get_num_threads();
+  const int shares =
+      options_.data_parallel ? static_cast<int>(std::min<int64_t>(threads, terms.batch())) : 1;
+  double value = 0;
+  if (shares > 1) {
+    value = ShareLossesAndGradients(terms, shares);
+  } else {
     optimizer_->zero_grad();
     torch::Tensor loss;
     {
       ScopedBf16Compute compute(options_.bf16);
-      loss = diffusion_.Loss(*model_, batch, mask_, generator_, observations,
-                             options_.endpoint_conditions);
+      loss = Diffusion::LossOf(*model_, terms);
     }
-    const double value = loss.item<double>();
-    if (!std::isfinite(value)) {
-      return absl::InternalError(absl::StrCat("training diverged: loss ", value, " at step ",
-                                              step_ + 1, " of ", options_.steps));
+    value = loss.item<double>();
+    if (std::isfinite(value)) loss.backward();
+  }
+  if (!std::isfinite(value)) {
+    return absl::InternalError(absl::StrCat("training diverged: loss ", value, " at step ",
+                                            step_ + 1, " of ", options_.steps));
+  }
+  return value;
+}
+
+double Trainer::ShareLossesAndGradients(const LossTerms& terms, int shares) {
+  if (team_ == nullptr || team_->size() != shares) team_ = std::make_unique<ThreadTeam>(shares);
+  const int64_t batch = terms.batch();
+  std::vector<double> losses(shares);
+  std::vector<torch::autograd::variable_list> grads(shares);
+  team_->Run([&](int share) {
+    const int64_t begin = batch * share / shares, end = batch * (share + 1) / shares;
+    const double weight = static_cast<double>(end - begin) / static_cast<double>(batch);
+    torch::Tensor loss;
+    {
+      ScopedBf16Compute compute(options_.bf16);
+      loss = Diffusion::LossOf(*model_, terms.Slice(begin, end)) * weight;
     }
-    loss.backward();
-    if (options_.grad_clip > 0) torch::nn::utils::clip_grad_norm_(parameters_, options_.grad_clip);
-    optimizer_->step();
-    torch::NoGradGuard no_grad;
-    for (size_t i = 0; i < ema_.size(); ++i) {
-      ema_[i].mul_(options_.ema_rate).add_(parameters_[i].detach(), 1.0 - options_.ema_rate);
+    losses[share] = loss.item<double>();
+    if (!std::isfinite(losses[share])) return;
+    grads[share] = torch::autograd::grad({loss}, parameters_, /*grad_outputs=*/{},
+                                         /*retain_graph=*/false, /*create_graph=*/false,
+                                         /*allow_unused=*/true);
+  });
+  double value = 0;
+  for (double loss : losses) value += loss;
+  if (!std::isfinite(value)) return value;
+  torch::NoGradGuard no_grad;
+  for (size_t i = 0; i < parameters_.size(); ++i) {
+    torch::Tensor sum;
+    for (const torch::autograd::variable_list& share : grads) {
+      if (!share[i].defined()) continue;
+      sum = sum.defined() ? sum + share[i] : share[i];
     }
-    ++step_;
-    return value;
-  } catch (const c10::Error& error) {
-    return absl::InternalError(
-        absl::StrCat("training step ", step_ + 1, " failed: ", error.what_without_backtrace()));
+    parameters_[i].mutable_grad() = sum;
+  }
+  return value;
+}
+
+void Trainer::FusedUpdate() {
+  torch::NoGradGuard no_grad;
+  const auto& group = optimizer_->param_groups().at(0);
+  const auto& options = static_cast<const torch::optim::AdamWOptions&>(group.options());
+  const double beta1 = std::get<0>(options.betas()), beta2 = std::get<1>(options.betas());
+  auto& states = optimizer_->state();
+  for (size_t i = 0; i < parameters_.size(); ++i) {
+    torch::Tensor& p = parameters_[i];
+    if (!p.grad().defined()) continue;
+    const torch::Tensor grad = p.grad().contiguous();
+    TORCH_CHECK(p.is_contiguous() && p.scalar_type() == torch::kFloat32 &&
+                    grad.scalar_type() == torch::kFloat32,
+                "fused update: parameter ", i, " is not contiguous float32");
+    // The state AdamW itself keeps, under its own key, so that either update continues the other.
+    std::unique_ptr<torch::optim::OptimizerParamState>& slot =
+        states[c10::guts::to_string(p.unsafeGetTensorImpl())];
+    if (slot == nullptr) {
+      auto fresh = std::make_unique<torch::optim::AdamWParamState>();
+      fresh->step(0);
+      fresh->exp_avg(torch::zeros_like(p, torch::MemoryFormat::Preserve));
+      fresh->exp_avg_sq(torch::zeros_like(p, torch::MemoryFormat::Preserve));
+      slot = std::move(fresh);
+    }
+    auto& state = static_cast<torch::optim::AdamWParamState&>(*slot);
+    state.step(state.step() + 1);
+    const double bias_correction1 = 1 - std::pow(beta1, state.step());
+    const double bias_correction2 = 1 - std::pow(beta2, state.step());
+    const fast::AdamWEmaStep step{static_cast<float>(1 - options.lr() * options.weight_decay()),
+                                  static_cast<float>(beta1),
+                                  static_cast<float>(1 - beta1),
+                                  static_cast<float>(beta2),
+                                  static_cast<float>(1 - beta2),
+                                  static_cast<float>(std::sqrt(bias_correction2)),
+                                  static_cast<float>(options.eps()),
+                                  static_cast<float>(-options.lr() / bias_correction1),
+                                  static_cast<float>(options_.ema_rate),
+                                  static_cast<float>(1 - options_.ema_rate)};
+    fast::AdamWEmaUpdate(p.data_ptr<float>(), grad.data_ptr<float>(),
+                         state.exp_avg().data_ptr<float>(), state.exp_avg_sq().data_ptr<float>(),
+                         ema_[i].data_ptr<float>(), p.numel(), step);
+    // Written through pointers: the version counters tell the fast path's weight packs.
+    p.unsafeGetTensorImpl()->bump_version();
+    ema_[i].unsafeGetTensorImpl()->bump_version();
   }
 }
 

@@ -14,6 +14,7 @@
 #include "worker/planner/torch.h"
 #include "worker/planner/train/checkpoint.h"
 #include "worker/planner/train/normalizer.h"
+#include "worker/planner/train/thread_team.h"
 #include "worker/planner/train/train_options.h"
 #include "worker/planner/train/windows.h"
 
@@ -69,6 +70,14 @@ class Trainer {
   // Steps until step() == options().steps, reporting each step to `progress` (may be null).
   absl::Status Train(const ProgressCallback& progress = nullptr);
 
+  // The compute choices of the job at hand (TrainOptions::bf16, data_parallel, fused_update),
+  // which a checkpoint does not carry: a resumed run takes them from the job that resumes it.
+  void SetCompute(bool bf16, bool data_parallel, bool fused_update) {
+    options_.bf16 = bf16;
+    options_.data_parallel = data_parallel;
+    options_.fused_update = fused_update;
+  }
+
   int64_t step() const { return step_; }
   const TrainOptions& options() const { return options_; }
   const Diffusion& diffusion() const { return diffusion_; }
@@ -96,6 +105,12 @@ class Trainer {
           const TrainOptions& options, Normalizer normalizer, WindowDataset windows);
 
   NamedTensors EmaState() const;
+  // The loss of `terms` and its gradient in the parameters' .grad: in one pass, or in shares
+  // side by side (TrainOptions::data_parallel). InternalError for a non-finite loss.
+  absl::StatusOr<double> LossAndGradients(const LossTerms& terms);
+  double ShareLossesAndGradients(const LossTerms& terms, int shares);
+  // optimizer_->step() and the EMA update, in one pass per parameter (TrainOptions::fused_update).
+  void FusedUpdate();
 
   std::shared_ptr<DenoiserImpl> model_;
   std::string model_config_;
@@ -108,6 +123,7 @@ class Trainer {
   std::vector<torch::Tensor> ema_;
   std::unique_ptr<torch::optim::AdamW> optimizer_;
   torch::Generator generator_;
+  std::unique_ptr<ThreadTeam> team_;  // data_parallel's threads, made on first use.
   int64_t step_ = 0;
 };
 
