@@ -235,8 +235,9 @@ int Bench::Run() {
     python = *std::move(read);
   }
   std::printf(
-      "planner benchmark: medians of %d runs; train = forward + ε-loss + backward + AdamW at the "
-      "case's batch, forward = one call at batch 50 (inference mode); GFLOP counted from the "
+      "planner benchmark: medians of %d runs; train = one Trainer::Step as a train job runs it "
+      "(window draw, forward, ε-loss, backward, AdamW, EMA) at the case's batch, forward = one "
+      "call at batch 50 (inference mode); GFLOP counted from the "
       "convolutions and matrix products the reference path dispatches; roofline = those ops at "
       "each shape's fastest kernel, this run\n",
       options_.repetitions);
