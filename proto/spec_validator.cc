@@ -179,6 +179,10 @@ void CheckAnalyze(const v1::AnalysisConfig& a, Checker& k) {
   k.Int(a.patch_width(), 0, 100'000, "patch_width");
   k.Int(a.shift(), 0, 100'000, "shift");
   k.Int(a.checkpoint_step(), 0, 100'000'000, "checkpoint_step");
+  k.Int(a.chunks(), 0, 64, "chunks");
+  k.Require(a.chunks() != 1, "chunks", "a chunked plan needs at least 2 chunks (0: none)");
+  k.Require(a.chunks() == 0 || a.receptive_field(), "chunks",
+            "chunks sets the receptive field's plan; it needs receptive_field");
 }
 
 void CheckProbe(const v1::ProbeConfig& p, Checker& k) {
@@ -299,6 +303,13 @@ absl::Status ValidateSweepSpec(const v1::SweepSpec& sweep) {
         }
         const v1::JobSpec& parent_spec = it->second->spec();
         parent_kinds.insert(KindOf(parent_spec));
+        if (stage.spec().has_analyze() && parent_spec.has_train() &&
+            stage.spec().analyze().analysis().chunks() > 0 &&
+            parent_spec.train().model().neighbour_overlap() == 0) {
+          return absl::InvalidArgumentError(
+              absl::StrCat(at, ": chunks: stage '", parent,
+                           "' trains a whole-plan network; chunks needs model.neighbour_overlap"));
+        }
         if (stage.spec().has_sample() && parent_spec.has_train()) {
           const bool chunked = parent_spec.train().model().neighbour_overlap() > 0;
           if (chunked != (stage.spec().sample().sample().chunks() > 0)) {

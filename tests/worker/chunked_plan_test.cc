@@ -86,6 +86,48 @@ TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
   EXPECT_EQ(testing::ReadFile(options.out_dir + "/sample/rollouts_png.png").substr(1, 3), "PNG");
 }
 
+// The analyze job measures a chunk network's field over a stitched plan of analysis.chunks
+// chunks (exact values on a hand-made network: AnalysisTest). 4 chunks of 16 overlapping by 4
+// cover plan positions [12c, 12c + 16); the centre, 26, is blended from chunks 1 and 2, whose
+// networks read [12, 28) and [24, 40) with their neighbours' overlaps: one step's gradient
+// lies there and nowhere else.
+TEST(ChunkedPlanTest, TheAnalysisMeasuresTheStitchedPlansField) {
+  testing::TempDir dir;
+  const std::string path = dir.File("sweep.yaml");
+  std::ofstream(path) << "name: chunked-field\nstages:\n"
+                      << "  collect: {kind: collect, count: 3, seed: 0, task: {kind: maze}}\n"
+                      << "  train: {kind: train, after: collect, model: " << kChunkUNet
+                      << ", train: {steps: 3, batch_size: 8, horizon: 16, free_start: true}}\n"
+                      << "  analyze: {kind: analyze, after: train, receptive_field: true, "
+                         "samples: 2, steps: 3, chunks: 4}\n";
+  absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(path);
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  std::unique_ptr<RunnerRegistry> registry = DefaultRegistry();
+  LocalRunOptions options;
+  options.out_dir = dir.File("out");
+  options.threads = 1;
+  ASSERT_TRUE(RunTrialLocally(*spec, *registry, options).ok());
+  v1::ReceptiveFieldRecord field;
+  ASSERT_TRUE(
+      field.ParseFromString(testing::ReadFile(options.out_dir + "/analyze/receptive_field.pb")));
+  ASSERT_EQ(field.horizon(), 4 * 16 - 3 * 4);
+  EXPECT_EQ(field.centre(), 26);
+  ASSERT_EQ(field.gradient_size(), 3 * 52);
+  for (int step = 0; step < 3; ++step) {
+    double inside = 0;
+    for (int j = 0; j < 52; ++j) {
+      const float g = field.gradient(step * 52 + j);
+      if (j >= 12 && j < 40) {
+        inside += g;
+      } else {
+        EXPECT_EQ(g, 0.0f) << "step " << step << ", position " << j;
+      }
+    }
+    EXPECT_GT(inside, 0) << "step " << step;
+  }
+  EXPECT_GT(field.window(0), 1);
+}
+
 TEST(ChunkedPlanTest, WhatAChunkNetworkCannotRunIsRefusedNamingTheField) {
   testing::TempDir dir;
   const auto refusal = [&](const std::string& model, const std::string& train,
@@ -113,6 +155,15 @@ TEST(ChunkedPlanTest, WhatAChunkNetworkCannotRunIsRefusedNamingTheField) {
   EXPECT_THAT(refusal(kChunkUNet, "horizon: 16, free_start: true",
                       "chunks: 4, goal_conditioned: true", "maze_gc"),
               HasSubstr("model.neighbour_overlap: chunk networks of goal-conditioned tasks"));
+  const std::string whole_plan = dir.File("whole.yaml");
+  std::ofstream(whole_plan) << "name: whole\nstages:\n"
+                            << "  collect: {kind: collect, count: 3, seed: 0, task: {kind: maze}}\n"
+                            << "  train: {kind: train, after: collect, model: " << plain
+                            << ", train: {steps: 3, batch_size: 8, horizon: 16}}\n"
+                            << "  analyze: {kind: analyze, after: train, receptive_field: true, "
+                               "chunks: 4}\n";
+  EXPECT_THAT(std::string(ParseSweepFile(whole_plan).status().message()),
+              HasSubstr("analyze.chunks: stage 'train' trains a whole-plan network"));
 }
 
 }  // namespace

@@ -70,6 +70,7 @@ absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
     options.of = config.gradient_of() == v1::GRADIENT_TARGET_SAMPLER_STEP
                      ? planner::GradientOf::kStep
                      : planner::GradientOf::kCleanEstimate;
+    options.chunks = config.chunks();
     v1::Progress progress;
     progress.set_message("receptive field");
     context.SetProgress(progress);

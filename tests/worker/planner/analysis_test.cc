@@ -99,6 +99,56 @@ TEST(ReceptiveFieldTest, TheStepJacobianIsDominatedByTheIdentityTheCleanEstimate
   EXPECT_GT(output->locality_fraction, step->locality_fraction);
 }
 
+// A chunk network whose every output state is the mean of its neighbours' overlap states, so that
+// the stitched plan's centre depends on x_t only through the neighbour conditioning: 3 chunks of
+// 8 states overlapping by 2 make a plan of 20; its centre (10) is the middle chunk's state 4,
+// whose neighbours are chunk 0's last two states (plan 6, 7) and chunk 2's first two (plan 12,
+// 13). Each of those four states carries 1/4 of the centre's sum over 2 dimensions per
+// dimension: Σ_d |∂y/∂x| = 0.5; every other position 0.
+TEST(ReceptiveFieldTest, AStitchedPlansFieldRunsThroughTheNeighbourConditioning) {
+  struct NeighbourMean : DenoiserImpl {
+    torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& t) override {
+      return ConditionedForward(x, t, torch::cat({x.slice(1, 0, 2), x.slice(1, 6)}, 1));
+    }
+    torch::Tensor ConditionedForward(const torch::Tensor& x, const torch::Tensor&,
+                                     const torch::Tensor& neighbours) override {
+      return 0 * x + neighbours.mean(1, /*keepdim=*/true);
+    }
+    int64_t neighbour_overlap() const override { return 2; }
+  };
+  NeighbourMean model;
+  SamplerOptions sampler_options;
+  sampler_options.steps = 3;
+  const Sampler sampler =
+      *Sampler::Create(*Diffusion::Create({.prediction = Prediction::kClean}), sampler_options);
+  ReceptiveFieldOptions options;
+  options.samples = 4;
+  options.horizon = 8;
+  options.chunks = 3;
+  absl::StatusOr<ReceptiveFieldMap> map = MeasureReceptiveField(model, sampler, options);
+  ASSERT_TRUE(map.ok()) << map.status();
+  ASSERT_EQ(map->gradient.sizes(), (std::vector<int64_t>{3, 20}));
+  EXPECT_EQ(map->centre, 10);
+  for (int64_t step = 0; step < 3; ++step) {
+    for (int64_t j = 0; j < 20; ++j) {
+      const bool neighbour = j == 6 || j == 7 || j == 12 || j == 13;
+      EXPECT_NEAR(map->gradient[step][j].item<double>(), neighbour ? 0.5 : 0.0, 1e-6)
+          << "step " << step << ", position " << j;
+    }
+    EXPECT_EQ(map->window[step], 7);  // 10 ± 3 holds half: plan 7 and 13
+  }
+  // Standing alone (no chunks), the chunk's own ends stand in for its neighbours.
+  options.chunks = 0;
+  map = MeasureReceptiveField(model, sampler, options);
+  ASSERT_TRUE(map.ok()) << map.status();
+  EXPECT_EQ(map->gradient.size(1), 8);
+  options.chunks = 3;
+  const std::shared_ptr<DenoiserImpl> whole = Model(Architecture::kEqNet, Padding::kReplicate, 8);
+  absl::StatusOr<ReceptiveFieldMap> refused = MeasureReceptiveField(*whole, sampler, options);
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(refused.status().message().find("neighbour_overlap"), std::string::npos);
+}
+
 TEST(ShiftProbeTest, EqNetWithCircularPaddingIsEquivariantUNetIsNot) {
   torch::manual_seed(1);
   torch::set_num_threads(1);

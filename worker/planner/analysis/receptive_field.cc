@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "worker/planner/diffusion/chunked.h"
 
 namespace stitchlab::planner {
 
@@ -30,8 +31,19 @@ absl::StatusOr<ReceptiveFieldMap> MeasureReceptiveField(DenoiserImpl& model, con
   if (!(options.mass > 0 && options.mass <= 1)) {
     return absl::InvalidArgumentError("receptive_field: mass must be in (0, 1]");
   }
+  const int64_t chunks = options.chunks, overlap = model.neighbour_overlap();
+  const int64_t h = options.horizon;
+  if (chunks != 0 && (chunks < 2 || overlap < 1 || overlap >= h)) {
+    return absl::InvalidArgumentError(absl::StrCat("receptive_field: chunks ", chunks,
+                                                   overlap < 1
+                                                       ? " needs a chunk network (model."
+                                                         "neighbour_overlap is 0)"
+                                                       : " must be >= 2 with overlap < horizon"));
+  }
+  const int64_t stride = h - overlap;  // where chunk c starts in the stitched plan: c · stride
+  const int64_t length = chunks > 0 ? chunks * h - (chunks - 1) * overlap : h;
   ReceptiveFieldMap map;
-  map.centre = options.horizon / 2;
+  map.centre = length / 2;
   std::vector<torch::Tensor> rows;
   SampleHooks hooks;
   hooks.gradients = true;
@@ -41,28 +53,47 @@ absl::StatusOr<ReceptiveFieldMap> MeasureReceptiveField(DenoiserImpl& model, con
       if (options.of == GradientOf::kCleanEstimate) {
         const torch::Tensor time =
             torch::full({step.x_t.size(0)}, step.from.network_time, torch::kFloat32);
+        const torch::Tensor output = step.condition.defined()
+                                         ? model.ConditionedForward(step.x_t, time, step.condition)
+                                         : model.forward(step.x_t, time);
         y = sampler.diffusion()
                 .CleanAndNoise(step.x_t, torch::scalar_tensor(step.from.alpha, torch::kFloat64),
-                               torch::scalar_tensor(step.from.sigma, torch::kFloat64),
-                               model.forward(step.x_t, time))
+                               torch::scalar_tensor(step.from.sigma, torch::kFloat64), output)
                 .first;
       }
+      if (chunks > 0) y = BlendChunks(y.view({-1, chunks, h, options.state_dim}), overlap);
       torch::Tensor target = y.select(1, map.centre).sum();
       torch::Tensor grad = torch::autograd::grad({target}, {step.x_t})[0];
-      rows.push_back(grad.abs().sum(2).mean(0).detach());  // [horizon]
+      torch::Tensor profile = grad.abs().sum(2);  // [samples (· chunks), h]
+      if (chunks > 0) {
+        const torch::Tensor per_chunk = profile.view({-1, chunks, h});
+        torch::Tensor plan = torch::zeros({per_chunk.size(0), length}, profile.options());
+        for (int64_t c = 0; c < chunks; ++c) {
+          plan.slice(1, c * stride, c * stride + h) += per_chunk.select(1, c);
+        }
+        profile = plan;
+      }
+      rows.push_back(profile.mean(0).detach());  // [length]
     } catch (const c10::Error& e) {
       return absl::InternalError(absl::StrCat("receptive field: ", e.what_without_backtrace()));
     }
     return absl::OkStatus();
   };
-  absl::StatusOr<torch::Tensor> plans =
-      sampler.Sample(model, options.samples, options.horizon, options.state_dim, {}, hooks);
+  absl::StatusOr<torch::Tensor> plans;
+  if (chunks > 0) {
+    torch::Generator generator = MakeGenerator(sampler.options().seed);
+    const ChunkedPlan plan{chunks, torch::zeros({options.samples, options.state_dim}), {}};
+    plans =
+        SampleChunks(sampler, model, options.samples, h, options.state_dim, plan, generator, hooks);
+  } else {
+    plans = sampler.Sample(model, options.samples, h, options.state_dim, {}, hooks);
+  }
   if (!plans.ok()) return plans.status();
   map.gradient = torch::stack(rows);
   for (int64_t s = 0; s < map.gradient.size(0); ++s) {
     const int64_t w = CentredMassWindow(map.gradient[s], map.centre, options.mass);
     map.window.push_back(w);
-    map.locality_integral += static_cast<double>(w) / static_cast<double>(options.horizon);
+    map.locality_integral += static_cast<double>(w) / static_cast<double>(length);
   }
   map.locality_fraction = map.locality_integral / static_cast<double>(map.window.size());
   return map;

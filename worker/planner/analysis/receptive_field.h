@@ -29,11 +29,19 @@ struct ReceptiveFieldOptions {
   int64_t state_dim = 2;
   double mass = 0.5;  // the window holds this fraction of the gradient mass.
   GradientOf of = GradientOf::kCleanEstimate;
+  // K >= 2, for a chunk network (DenoiserImpl::neighbour_overlap() = N > 0, CompDiffuser): plans
+  // of K chunks of `horizon` states sampled as SampleChunks does (from the origin of the
+  // normalised space, no goal), y stitched by BlendChunks, and the map over the stitched plan's
+  // K·horizon − (K − 1)·N positions, each x_t state's gradient counted where it lies in the plan.
+  // The gradient reaches other chunks through the neighbours' overlaps: the field through
+  // neighbour conditioning. 0: a chunk network's chunk stands alone (its own ends as neighbours).
+  int64_t chunks = 0;
 };
 
 // The receptive field of a denoiser during generation (paper §4.4).
 struct ReceptiveFieldMap {
-  // [steps, horizon]: for denoising step s (0 = the first, from noise), the mean over samples of
+  // [steps, horizon] (the stitched plan's length with chunks): for denoising step s (0 = the
+  // first, from noise), the mean over samples of
   // Σ_d |∂(Σ_d' y[centre, d']) / ∂x_t[j, d]| for every position j, with y = x̂_0(x_t) or x_next, by
   // ReceptiveFieldOptions::of.
   torch::Tensor gradient;

@@ -9,7 +9,8 @@ namespace stitchlab::planner {
 
 absl::StatusOr<torch::Tensor> SampleChunks(const Sampler& sampler, DenoiserImpl& model,
                                            int64_t batch, int64_t horizon, int64_t state_dim,
-                                           const ChunkedPlan& plan, torch::Generator& generator) {
+                                           const ChunkedPlan& plan, torch::Generator& generator,
+                                           const SampleHooks& extra) {
   const int64_t n = model.neighbour_overlap(), k = plan.chunks;
   if (n < 1) {
     return absl::InvalidArgumentError(
@@ -31,7 +32,7 @@ absl::StatusOr<torch::Tensor> SampleChunks(const Sampler& sampler, DenoiserImpl&
   inpainting.mask = inpainting.mask.view({batch * k, horizon, state_dim});
   inpainting.prior = prior.view({batch * k, horizon, state_dim});
   const std::vector<NoiseLevel>& levels = sampler.levels();
-  SampleHooks hooks;
+  SampleHooks hooks = extra;
   hooks.condition_of = [&](const torch::Tensor& x_t, int64_t level) {
     const torch::Tensor x = x_t.view({batch, k, horizon, state_dim});
     const auto noised = [&](const torch::Tensor& state) {  // [batch, D] → [batch, 1, N, D]

@@ -17,6 +17,8 @@ namespace stitchlab::planner {
 // to the step's level with noise of its own), or the chunk's own last N states when there is no
 // goal. The start is also inpainted as the first chunk's first state, and the goal, when
 // given, as the last chunk's last state. Returns the chunks [batch, K, horizon, D], normalised.
+// `hooks` may add on_step and gradients (the chunks are the batch: row b·K + c is chunk c of
+// plan b); the neighbours are SampleChunks' own condition_of.
 struct ChunkedPlan {
   int64_t chunks = 5;
   torch::Tensor start;  // [batch, D], normalised.
@@ -24,7 +26,8 @@ struct ChunkedPlan {
 };
 absl::StatusOr<torch::Tensor> SampleChunks(const Sampler& sampler, DenoiserImpl& model,
                                            int64_t batch, int64_t horizon, int64_t state_dim,
-                                           const ChunkedPlan& plan, torch::Generator& generator);
+                                           const ChunkedPlan& plan, torch::Generator& generator,
+                                           const SampleHooks& hooks = {});
 
 // The chunks [batch, K, H, D] stitched into [batch, K·H − (K − 1)·N, D]: outside the overlaps
 // each chunk's own states; in an overlap, chunk k's last N states a and chunk k+1's first N

@@ -156,7 +156,7 @@ absl::StatusOr<torch::Tensor> Sampler::Sample(DenoiserImpl& model, int64_t batch
       const torch::Tensor x_next = Step(model, x_t, level, step, generator);
       if (hooks.on_step) {
         status = hooks.on_step(SamplerStep{options_.steps - level, level, levels_[level],
-                                           levels_[level - 1], x_t, x_next});
+                                           levels_[level - 1], x_t, x_next, step.observations});
       }
       x = x_next.detach();
     }

@@ -45,6 +45,9 @@ struct SamplerStep {
   NoiseLevel from, to;
   const torch::Tensor& x_t;     // [B, H, D]; a leaf that requires grad when hooks ask for it.
   const torch::Tensor& x_next;  // [B, H, D]; carries this one step's graph in that case.
+  // The network's condition at this step (history or neighbours; undefined when none). A
+  // condition made from x_t by SampleHooks::condition_of carries x_t's graph.
+  const torch::Tensor& condition;
 };
 
 struct SampleHooks {
