@@ -265,7 +265,6 @@ int Bench::Run() {
     });
     const double train_gflop = planner::TotalFlops(train_ops) / 1e9;
     const double forward_gflop = planner::TotalFlops(forward_ops) / 1e9;
-    const bool fast = planner::HasFastPath(c.model, c.state_dim);
     std::printf(
         "\n%s [%s] (%s): %.2fM parameters, horizon %lld, train batch %lld: %.3f GFLOP per train "
         "step, %.3f per forward call\n",
@@ -282,7 +281,6 @@ int Bench::Run() {
         const double roof_train = roofline_.ModelRate(train_ops, bf16);
         const double roof_forward = roofline_.ModelRate(forward_ops, bf16);
         for (Kernels kernels : {Kernels::kReference, Kernels::kFast}) {
-          if (kernels == Kernels::kFast && !fast) continue;
           const Row row{threads, bf16, kernels};
           absl::StatusOr<Figures> f = Time(c, row);
           if (!f.ok()) {
@@ -302,20 +300,18 @@ int Bench::Run() {
           if (const auto it = python.find({c.name, threads}); it != python.end()) {
             std::printf(" %8.2fx %8.2fx", f->train / it->second.train,
                         f->forward / it->second.forward);
-            if (kernels == Kernels::kFast || !fast) {
+            if (kernels == Kernels::kFast) {
               Target(prefix + "train_speedup_vs_python", f->train / it->second.train);
               Target(prefix + "forward_speedup_vs_python", f->forward / it->second.forward);
             }
           }
           std::printf("\n");
           std::fflush(stdout);
-          if (kernels == Kernels::kFast || !fast) {
+          if (kernels == Kernels::kFast) {
             Target(prefix + "train_pct_roofline", 100 * train_rate / roof_train);
             Target(prefix + "forward_pct_roofline", 100 * forward_rate / roof_forward);
-            if (fast) {
-              Target(prefix + "train_speedup_vs_reference", f->train / base.train);
-              Target(prefix + "forward_speedup_vs_reference", f->forward / base.forward);
-            }
+            Target(prefix + "train_speedup_vs_reference", f->train / base.train);
+            Target(prefix + "forward_speedup_vs_reference", f->forward / base.forward);
           }
         }
         std::printf("  %-13s %8s %8.1f %7s %7s %8s %8.1f   (roofline, %dt %s)\n", "", "",
@@ -324,17 +320,15 @@ int Bench::Run() {
     }
     if (options_.profile) {
       for (Kernels kernels : {Kernels::kReference, Kernels::kFast}) {
-        if (kernels == Kernels::kFast && !fast) continue;
         if (absl::Status status = Profile(c, kernels); !status.ok()) {
           std::fprintf(stderr, "bench: %s: %s\n", c.name.c_str(), status.ToString().c_str());
           return 1;
         }
       }
     }
-    const Kernels best = fast ? Kernels::kFast : Kernels::kReference;
     Target(c.key + "_f32_2t_train_gflop_per_step", train_gflop);
     Target(c.key + "_f32_train_2t_over_1t",
-           figures[{2, false, best}].train / figures[{1, false, best}].train);
+           figures[{2, false, Kernels::kFast}].train / figures[{1, false, Kernels::kFast}].train);
     std::printf(
         "  sample job: %lld denoiser calls per executed plan (%lld windows of %lld steps)\n",
         static_cast<long long>(c.plans_per_rollout * c.sample_steps),
@@ -344,8 +338,9 @@ int Bench::Run() {
       // A sample job of 200 executed plans on one core, in batches of 50, from the forward rate
       // (the sampler's own arithmetic per step is negligible beside the network): 500 DDPM
       // steps per plan, or a chunked or closed-loop case's windows per rollout × its steps.
-      Target(absl::StrCat(c.key, bf16 ? "_bf16" : "_f32", "_1t_sample_job_seconds"),
-             4.0 * c.plans_per_rollout * c.sample_steps / figures[{1, bf16, best}].forward);
+      Target(
+          absl::StrCat(c.key, bf16 ? "_bf16" : "_f32", "_1t_sample_job_seconds"),
+          4.0 * c.plans_per_rollout * c.sample_steps / figures[{1, bf16, Kernels::kFast}].forward);
     }
   }
   std::printf("\n");

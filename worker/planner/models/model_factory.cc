@@ -229,8 +229,9 @@ bool HasFastPath(const ModelOptions& options, int64_t state_dim) {
 }
 
 bool DataParallelPays(const ModelOptions& options, int64_t state_dim) {
-  return options.kernels == Kernels::kFast && options.architecture == Architecture::kEqNet &&
-         options.neighbour_overlap == 0 && HasFastPath(options, state_dim);
+  if (options.kernels != Kernels::kFast || options.neighbour_overlap > 0) return false;
+  return options.architecture == Architecture::kDiT ||
+         (options.architecture == Architecture::kEqNet && HasFastPath(options, state_dim));
 }
 
 int64_t CountParameters(const torch::nn::Module& module) {
