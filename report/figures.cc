@@ -136,40 +136,58 @@ absl::StatusOr<std::optional<Figure>> LossCurves(StudyReader& reader, const Swee
   chart.x_label = "optimiser step";
   chart.y_label = "loss (block mean)";
   std::set<std::string> drawn;  // groups that differ only after training share a train job
+  std::vector<std::string> labels;
+  std::vector<std::map<std::string, std::string>> training;  // each line's parameters
   for (const TrialGroup& group : run.groups) {
     const StageRun* train = FirstSucceeded(group, v1::JOB_KIND_TRAIN);
     if (train == nullptr || !drawn.insert(train->job_id).second) continue;
     auto series = LoadSeries(reader, train->job_id, "loss");
     if (!series.ok()) return series.status();
-    std::vector<std::string> after_training;
+    std::map<std::string, std::string> params;
     for (const auto& [key, value] : group.params) {
-      if (absl::StartsWith(key, "sample.") || absl::StartsWith(key, "analyze.")) {
-        after_training.push_back(key);
+      if (!absl::StartsWith(key, "sample.") && !absl::StartsWith(key, "analyze.")) {
+        params[key] = value;
       }
     }
     Series line;
-    line.label = GroupLabel(group.params, after_training);
     for (const auto& [step, value] : *series) {
       if (!std::isfinite(value)) continue;
       line.x.push_back(static_cast<double>(step));
       line.y.push_back(value);
     }
-    if (!line.x.empty()) chart.series.push_back(std::move(line));
+    if (line.x.empty()) continue;
+    labels.push_back(GroupLabel(params));
+    training.push_back(std::move(params));
+    chart.series.push_back(std::move(line));
   }
+  DistinguishLabels(labels, training);  // two widths of one architecture: "eqnet, channels=128"
+  for (size_t i = 0; i < labels.size(); ++i) chart.series[i].label = labels[i];
   return LineFigure(chart, "loss.png");
 }
 
 std::vector<Series> SeriesVsParameter(const SweepRun& run, const std::string& parameter,
                                       v1::JobKind kind, const std::string& key) {
-  std::map<std::string, std::vector<std::pair<double, metrics::MeanInterval>>> points;
+  // A line per set of the other parameters: groups that differ only inside a model map (two
+  // widths of one architecture) get the fields that tell them apart, as the table's labels do.
+  std::vector<std::string> labels;
+  std::vector<std::map<std::string, std::string>> others;
   for (const TrialGroup& group : run.groups) {
+    std::map<std::string, std::string> rest = group.params;
+    rest.erase(parameter);
+    labels.push_back(GroupLabel(rest));
+    others.push_back(std::move(rest));
+  }
+  DistinguishLabels(labels, others);
+  std::map<std::string, std::vector<std::pair<double, metrics::MeanInterval>>> points;
+  for (size_t i = 0; i < run.groups.size(); ++i) {
+    const TrialGroup& group = run.groups[i];
     auto x_it = group.params.find(parameter);
     double x = 0;
     if (x_it == group.params.end() || !absl::SimpleAtod(x_it->second, &x)) continue;
     if (x <= 0) continue;  // 0 is a default ("final", "none"), and a log axis has no place for it
     const metrics::MeanInterval v = group.Value(kind, key);
     if (v.n == 0) continue;
-    points[GroupLabel(group.params, {parameter})].emplace_back(x, v);
+    points[labels[i]].emplace_back(x, v);
   }
   std::vector<Series> lines;
   for (auto& [label, at] : points) {

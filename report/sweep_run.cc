@@ -92,15 +92,16 @@ std::map<std::string, std::string> MapLeaves(const std::map<std::string, std::st
 
 }  // namespace
 
-void DistinguishGroupLabels(std::vector<TrialGroup>& groups) {
-  std::map<std::string, std::vector<TrialGroup*>> by_label;
-  for (TrialGroup& group : groups) by_label[group.label].push_back(&group);
+void DistinguishLabels(std::vector<std::string>& labels,
+                       const std::vector<std::map<std::string, std::string>>& params) {
+  std::map<std::string, std::vector<size_t>> by_label;
+  for (size_t i = 0; i < labels.size(); ++i) by_label[labels[i]].push_back(i);
   for (auto& [label, same] : by_label) {
     if (same.size() < 2) continue;
     std::vector<std::map<std::string, std::string>> leaves;
     std::set<std::string> keys;
-    for (const TrialGroup* group : same) {
-      leaves.push_back(MapLeaves(group->params));
+    for (const size_t i : same) {
+      leaves.push_back(MapLeaves(params[i]));
       for (const auto& [key, value] : leaves.back()) keys.insert(key);
     }
     for (size_t i = 0; i < same.size(); ++i) {
@@ -113,10 +114,21 @@ void DistinguishGroupLabels(std::vector<TrialGroup>& groups) {
         });
         if (!differs) continue;
         const std::vector<std::string> path = absl::StrSplit(key, '.');
-        absl::StrAppend(&same[i]->label, ", ", path.back(), "=", mine->second);
+        absl::StrAppend(&labels[same[i]], ", ", path.back(), "=", mine->second);
       }
     }
   }
+}
+
+void DistinguishGroupLabels(std::vector<TrialGroup>& groups) {
+  std::vector<std::string> labels;
+  std::vector<std::map<std::string, std::string>> params;
+  for (const TrialGroup& group : groups) {
+    labels.push_back(group.label);
+    params.push_back(group.params);
+  }
+  DistinguishLabels(labels, params);
+  for (size_t i = 0; i < groups.size(); ++i) groups[i].label = labels[i];
 }
 
 absl::StatusOr<SweepRun> LoadSweepRun(StudyReader& reader, const std::string& sweep) {

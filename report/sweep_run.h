@@ -57,6 +57,10 @@ bool IsSchedulingParameter(const std::string& key);
 // leaves that tell them apart appended: "eqnet" and "eqnet, fourier_features=8". Values that
 // are flow maps are compared leaf by leaf; a leaf absent from a group is left out of its label.
 void DistinguishGroupLabels(std::vector<TrialGroup>& groups);
+// The same for labels of parameter sets (labels[i] of params[i]), e.g. a figure's series whose
+// groups differ only in their model maps once the x-axis parameter is left out.
+void DistinguishLabels(std::vector<std::string>& labels,
+                       const std::vector<std::map<std::string, std::string>>& params);
 
 // A short label for a set of parameters: an architecture inside a model map stands for the
 // map ("{architecture: eqnet, eqnet: {...}}" → "eqnet"), other values read "leaf=value";

@@ -127,6 +127,21 @@ TEST(ReportFiguresTest, TrainingCurvesRunAlongTheSnapshotStepsOfEachArchitecture
   EXPECT_NEAR(novelty[0].y[0], 0.7, 1e-12);
   EXPECT_NEAR(novelty[1].y[1], 0.0, 1e-12);
 
+  // Two widths of one architecture are two lines, each told by its width, not one line that
+  // zigzags between them.
+  SweepRun widths;
+  widths.groups = {at_step(kEqNet, "1000", 0.1), at_step(kEqNet, "2000", 0.2),
+                   at_step("{architecture: eqnet, eqnet: {channels: 128}}", "1000", 0.5),
+                   at_step("{architecture: eqnet, eqnet: {channels: 128}}", "2000", 0.6)};
+  const std::vector<render::Series> by_width =
+      SeriesVsParameter(widths, "sample.checkpoint_step", v1::JOB_KIND_SAMPLE, "novelty_rate");
+  ASSERT_EQ(by_width.size(), 2u);
+  EXPECT_EQ(by_width[0].label, "count=50, eqnet, channels=128");
+  EXPECT_EQ(by_width[0].x, (std::vector<double>{1000, 2000}));
+  EXPECT_NEAR(by_width[0].y[1], 0.6, 1e-12);
+  EXPECT_EQ(by_width[1].label, "count=50, eqnet, channels=64");
+  EXPECT_NEAR(by_width[1].y[0], 0.1, 1e-12);
+
   absl::StatusOr<std::vector<Figure>> figures = TrainingCurves(run);
   ASSERT_TRUE(figures.ok()) << figures.status();
   ASSERT_EQ(figures->size(), 1u);  // the groups report novelty only
