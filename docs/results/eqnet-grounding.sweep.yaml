@@ -1,5 +1,6 @@
 # sweep eqnet-grounding as submitted, from docs/sweeps/eqnet-grounding.yaml
 # regenerate: stitchlab sweep submit docs/sweeps/eqnet-grounding.yaml
+# partial: exported 2026-12-22 while the 15-block trial trained; its jobs are not in the CSV yet
 # Calibration: the paper's own Eq-Net (no Fourier features) grounded on Maze 5×5 (issue target:
 # ≥ 90 % completion and ≥ 50 % novel and complete over three seeds). At the comparison's 10,000
 # steps the 64-channel, 6-block Eq-Net completes 4 % of its plans (docs/reproduction.md, "Maze

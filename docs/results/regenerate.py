@@ -11,7 +11,9 @@ Each generated block in a Markdown file sits between
 and is the output of the generator NAME (tables.py's GENERATORS), computed from its CSV files (each one
 `stitchlab --format csv results SWEEP` of a documented run, stored beside `stitchlab sweep spec
 SWEEP`, the file and `--set` overrides that regenerate it). Texts that interpret results are
-generated too, from the same numbers.
+generated too, from the same numbers. A sweep still running may be committed as it stands: a
+line `# partial: WHY` added to its stored spec lets the CSV hold some of each stage's jobs
+(never others), and its generator must say what is missing.
 
     python3 docs/results/regenerate.py                 # rewrite the blocks in place
     python3 docs/results/regenerate.py --check \\
@@ -102,7 +104,11 @@ def check_citations(cli):
             problems.append(f"docs/results/{name}: no {os.path.basename(spec)} (its stored spec)")
             continue
         with open(spec) as f:
-            regen = re.search(r"^# regenerate: (.*)$", f.read(), re.M)
+            spec_text = f.read()
+        regen = re.search(r"^# regenerate: (.*)$", spec_text, re.M)
+        # A sweep still running may be committed as it stands, marked so in its stored spec:
+        # its CSV then holds some of each stage's jobs rather than all.
+        partial = re.search(r"^# partial: ", spec_text, re.M) is not None
         if regen is None:
             problems.append(f"docs/results/{os.path.basename(spec)}: no '# regenerate:' line")
             continue
@@ -141,7 +147,8 @@ def check_citations(cli):
                 for r in csv.DictReader(f):
                     stored.setdefault(r["stage"], set()).add(r["job"])
             for stage, jobs in sorted(stored.items()):
-                if jobs != expected.get(stage, set()):
+                wanted = expected.get(stage, set())
+                if (jobs - wanted) if partial else (jobs != wanted):
                     problems.append(
                         f"docs/results/{name}: stage {stage}: its command gives "
                         f"{len(expected.get(stage, ()))} jobs, {len(jobs & expected.get(stage, set()))} "
