@@ -38,6 +38,15 @@ absl::StatusOr<v1::SweepSpec> Study(const testing::TempDir& dir, const std::stri
   return ParseSweepFile(path);
 }
 
+// Runs the trial of `spec` as `stitchlab-worker run` does, on one thread, into `out`.
+absl::Status RunLocally(const v1::SweepSpec& spec, const std::string& out) {
+  std::unique_ptr<RunnerRegistry> registry = DefaultRegistry();
+  LocalRunOptions options;
+  options.out_dir = out;
+  options.threads = 1;
+  return RunTrialLocally(spec, *registry, options);
+}
+
 constexpr char kChunkUNet[] =
     "{architecture: unet, time_embedding_dim: 16, unet: {model_dim: 8}, neighbour_overlap: 4}";
 
@@ -46,13 +55,10 @@ TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
   absl::StatusOr<v1::SweepSpec> spec = Study(
       dir, kChunkUNet, "horizon: 16, free_start: true, endpoint_conditions: 0.25", "chunks: 4");
   ASSERT_TRUE(spec.ok()) << spec.status();
-  std::unique_ptr<RunnerRegistry> registry = DefaultRegistry();
-  LocalRunOptions options;
-  options.out_dir = dir.File("out");
-  options.threads = 1;
-  ASSERT_TRUE(RunTrialLocally(*spec, *registry, options).ok());
+  const std::string out = dir.File("out");
+  ASSERT_TRUE(RunLocally(*spec, out).ok());
   v1::SampleSet samples;
-  ASSERT_TRUE(samples.ParseFromString(testing::ReadFile(options.out_dir + "/sample/samples.pb")));
+  ASSERT_TRUE(samples.ParseFromString(testing::ReadFile(out + "/sample/samples.pb")));
   const sim::Maze maze = sim::Maze::Create({}).value();
   ASSERT_EQ(samples.plans_size(), 3);
   for (int i = 0; i < 3; ++i) {
@@ -80,10 +86,10 @@ TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
     EXPECT_EQ(std::vector<int32_t>(rollout.primitives().begin(), rollout.primitives().end()),
               executed.primitives);
   }
-  const std::string result = testing::ReadFile(options.out_dir + "/sample/result.json");
+  const std::string result = testing::ReadFile(out + "/sample/result.json");
   EXPECT_EQ(ResultValue(result, "chunks"), 4);
   EXPECT_EQ(ResultValue(result, "neighbour_overlap"), 4);
-  EXPECT_EQ(testing::ReadFile(options.out_dir + "/sample/rollouts_png.png").substr(1, 3), "PNG");
+  EXPECT_EQ(testing::ReadFile(out + "/sample/rollouts_png.png").substr(1, 3), "PNG");
 }
 
 // The analyze job measures a chunk network's field over a stitched plan of analysis.chunks
@@ -102,14 +108,10 @@ TEST(ChunkedPlanTest, TheAnalysisMeasuresTheStitchedPlansField) {
                          "samples: 2, steps: 3, chunks: 4}\n";
   absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(path);
   ASSERT_TRUE(spec.ok()) << spec.status();
-  std::unique_ptr<RunnerRegistry> registry = DefaultRegistry();
-  LocalRunOptions options;
-  options.out_dir = dir.File("out");
-  options.threads = 1;
-  ASSERT_TRUE(RunTrialLocally(*spec, *registry, options).ok());
+  const std::string out = dir.File("out");
+  ASSERT_TRUE(RunLocally(*spec, out).ok());
   v1::ReceptiveFieldRecord field;
-  ASSERT_TRUE(
-      field.ParseFromString(testing::ReadFile(options.out_dir + "/analyze/receptive_field.pb")));
+  ASSERT_TRUE(field.ParseFromString(testing::ReadFile(out + "/analyze/receptive_field.pb")));
   ASSERT_EQ(field.horizon(), 4 * 16 - 3 * 4);
   EXPECT_EQ(field.centre(), 26);
   ASSERT_EQ(field.gradient_size(), 3 * 52);
