@@ -1,10 +1,8 @@
 """The generated blocks of docs/ (see regenerate.py): one function per block NAME in GENERATORS,
 each computed from the result CSVs committed beside this file, texts that interpret results
-included."""
-import csv
+included. Shared helpers: table_helpers.py; some generators have modules of their own."""
 import io
 import json
-import math
 import os
 import re
 import statistics
@@ -13,79 +11,9 @@ from contextlib import redirect_stdout
 import yaml
 
 import equivalence_table
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-
-# Student's t 0.975 quantiles for 1..10 degrees of freedom (metrics/confidence.h has the same).
-T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228]
-
-# The demo's thresholds (report/verdict.h).
-COMPOSED_NOVEL_AND_COMPLETE = 0.25
-MEMORIZED_COMPLETION = 0.80
-MEMORIZED_NOVELTY = 0.05
-GROUNDED_COMPLETION = 0.50
-
-
-def rows_of(name):
-    with open(os.path.join(HERE, name), newline="") as f:
-        return [r for r in csv.DictReader(f) if r["state"] == "succeeded"]
-
-
-def network(model, steps=None):
-    """'{architecture: eqnet, eqnet: {..., fourier_features: 8}}' -> 'Eq-Net + Fourier'."""
-    arch = re.search(r"architecture: (\w+)", model).group(1)
-    name = {"eqnet": "Eq-Net", "unet": "U-Net", "dit": "DiT", "chi_unet": "Chi U-Net"}.get(arch, arch)
-    if re.search(r"fourier_features: \d+", model):
-        name += " + Fourier"
-    return f"{name}, {int(steps):,} steps" if steps else name
-
-
-def mean_interval(values):
-    """'59.0 % ± 4.1' style parts: (mean, half width of the 95 % Student-t interval)."""
-    m = statistics.mean(values)
-    if len(values) < 2:
-        return m, None
-    half = T975[len(values) - 2] * statistics.stdev(values) / math.sqrt(len(values))
-    return m, half
-
-
-def fmt(value, rate, digits=1):
-    """rate: True (a fraction, shown in percent), "count" (one decimal), or False (two)."""
-    if rate == "count":
-        return f"{value:.1f}".replace(".0", "") if float(value).is_integer() else f"{value:.1f}"
-    return f"{100 * value:.{digits}f} %" if rate else f"{value:.{max(digits, 2)}f}"
-
-
-def interval_text(values, rate, runs=True):
-    """'59.0 % ± 4.1 %' (mean and 95 % half width), then the runs in brackets if `runs`."""
-    m, half = mean_interval(values)
-    text = fmt(m, rate) + (f" ± {fmt(half, rate)}" if half is not None else "")
-    return text + (" (" + ", ".join(fmt(v, rate) for v in values) + ")" if runs else "")
-
-
-def verdict_line(net, verdicts):
-    """'- net: composed in 3 of 3 runs (...)' for a network's per-run verdicts."""
-    counts = {name: verdicts.count(name) for name in dict.fromkeys(verdicts)}
-    text = ", ".join(f"{name} in {n} of {len(verdicts)}" for name, n in counts.items())
-    return f"- {net}: {text} runs (the demo's thresholds, `report/verdict.h`)."
-
-
-def verdict(completion, novelty, both):
-    if both >= COMPOSED_NOVEL_AND_COMPLETE:
-        return "composed"
-    if completion >= MEMORIZED_COMPLETION and novelty <= MEMORIZED_NOVELTY:
-        return "memorized"
-    if completion < GROUNDED_COMPLETION:
-        return "not grounded"
-    return "neither"
-
-
-def by_trial(rows):
-    """{trial: {stage: row}}"""
-    out = {}
-    for r in rows:
-        out.setdefault(int(r["trial"]), {})[r["stage"]] = r
-    return out
+from grounding_table import eqnet_grounding
+from table_helpers import (GROUNDED_COMPLETION, HERE, by_trial, fmt, interval_text, mean_interval,
+                           network, rows_of, verdict, verdict_line)
 
 
 # ---- generators -------------------------------------------------------------------------------
@@ -477,74 +405,6 @@ def fast_path_equivalence():
     with redirect_stdout(out):
         equivalence_table.main(os.path.join(HERE, "fast-path-equivalence.csv"))
     return out.getvalue().strip()
-
-
-GROUNDING_TARGET_COMPLETION = 0.90  # issue 25 §3
-GROUNDING_TARGET_NOVEL_AND_COMPLETE = 0.50
-
-
-def grounding_config(model, horizon, skip):
-    """'{architecture: eqnet, eqnet: {channels: 128, depth: 6}}' -> '128 ch, 6 blocks, KER 4, ...'."""
-    def field(name, default):
-        m = re.search(name + r": (\d+)", model)
-        return int(m.group(1)) if m else default
-    return (f"{field('channels', 64)} ch, {field('depth', 6)} hidden blocks, "
-            f"KER {field('kernel_expansion_rate', 4)}, horizon {horizon} at skip {skip}")
-
-
-def eqnet_grounding():
-    """Per configuration and sampled snapshot: the rates of the one calibration run (collect and
-    training seed 0); then which configurations meet the grounding target, and which have not
-    been sampled yet."""
-    name = "eqnet-grounding.csv"
-    if not os.path.exists(os.path.join(HERE, name)):
-        return "No run `docs/results/eqnet-grounding.csv` is committed yet."
-    with open(os.path.join(HERE, name), newline="") as f:
-        everything = list(csv.DictReader(f))
-    configs = {}  # config -> {step: sample row}
-    for r in everything:
-        if r["stage"] != "collect":
-            continue
-        config = grounding_config(r["train.model"], r["train.train.horizon"], r["train.train.skip"])
-        configs.setdefault(config, {})
-    for _, stages in sorted(by_trial(rows_of(name)).items()):
-        if "sample" not in stages:
-            continue
-        sample = stages["sample"]
-        config = grounding_config(sample["train.model"], sample["train.train.horizon"],
-                                  sample["train.train.skip"])
-        step = int(sample["sample.checkpoint_step"])
-        assert int(float(sample["trained_steps"])) == step, "a sample of the wrong snapshot"
-        configs[config][step] = sample
-    header = ["configuration", "training steps", "success", "completion", "novelty",
-              "novel and complete", "distinct novel complete paths"]
-    lines = ["| " + " | ".join(header) + " |", "|---" * len(header) + "|"]
-    for config, steps in configs.items():
-        for step in sorted(steps):
-            r = steps[step]
-            lines.append(f"| {config} | {step:,} | {fmt(float(r['success_rate']), True)} | "
-                         f"{fmt(float(r['completion_rate']), True)} | "
-                         f"{fmt(float(r['novelty_rate']), True)} | "
-                         f"{fmt(float(r['novel_and_complete_rate']), True)} | "
-                         f"{int(float(r['unique_novel_and_complete']))} |")
-    lines.append("")
-    for config, steps in configs.items():
-        if not steps:
-            lines.append(f"- {config}: no snapshot sampled yet (its train job is still running).")
-            continue
-        best = max(steps, key=lambda step: float(steps[step]["novel_and_complete_rate"]))
-        completion = float(steps[best]["completion_rate"])
-        both = float(steps[best]["novel_and_complete_rate"])
-        meets = (completion >= GROUNDING_TARGET_COMPLETION and
-                 both >= GROUNDING_TARGET_NOVEL_AND_COMPLETE)
-        lines.append(
-            f"- {config}: best at {best:,} steps, {fmt(completion, True)} completion and "
-            f"{fmt(both, True)} novel and complete: "
-            f"{'meets' if meets else 'short of'} the target "
-            f"(≥ {fmt(GROUNDING_TARGET_COMPLETION, True, 0)} and "
-            f"≥ {fmt(GROUNDING_TARGET_NOVEL_AND_COMPLETE, True, 0)}); verdict "
-            f"{verdict(completion, float(steps[best]['novelty_rate']), both)}.")
-    return "\n".join(lines)
 
 
 GENERATORS = {

@@ -1,0 +1,80 @@
+"""What the generators of tables.py and its companion modules share: the committed CSVs'
+rows, labels, the 95 % interval cells and the demo's verdict thresholds."""
+import csv
+import math
+import os
+import re
+import statistics
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+# Student's t 0.975 quantiles for 1..10 degrees of freedom (metrics/confidence.h has the same).
+T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228]
+
+# The demo's thresholds (report/verdict.h).
+COMPOSED_NOVEL_AND_COMPLETE = 0.25
+MEMORIZED_COMPLETION = 0.80
+MEMORIZED_NOVELTY = 0.05
+GROUNDED_COMPLETION = 0.50
+
+
+def rows_of(name):
+    with open(os.path.join(HERE, name), newline="") as f:
+        return [r for r in csv.DictReader(f) if r["state"] == "succeeded"]
+
+
+def network(model, steps=None):
+    """'{architecture: eqnet, eqnet: {..., fourier_features: 8}}' -> 'Eq-Net + Fourier'."""
+    arch = re.search(r"architecture: (\w+)", model).group(1)
+    name = {"eqnet": "Eq-Net", "unet": "U-Net", "dit": "DiT", "chi_unet": "Chi U-Net"}.get(arch, arch)
+    if re.search(r"fourier_features: \d+", model):
+        name += " + Fourier"
+    return f"{name}, {int(steps):,} steps" if steps else name
+
+
+def mean_interval(values):
+    """'59.0 % ± 4.1' style parts: (mean, half width of the 95 % Student-t interval)."""
+    m = statistics.mean(values)
+    if len(values) < 2:
+        return m, None
+    half = T975[len(values) - 2] * statistics.stdev(values) / math.sqrt(len(values))
+    return m, half
+
+
+def fmt(value, rate, digits=1):
+    """rate: True (a fraction, shown in percent), "count" (one decimal), or False (two)."""
+    if rate == "count":
+        return f"{value:.1f}".replace(".0", "") if float(value).is_integer() else f"{value:.1f}"
+    return f"{100 * value:.{digits}f} %" if rate else f"{value:.{max(digits, 2)}f}"
+
+
+def interval_text(values, rate, runs=True):
+    """'59.0 % ± 4.1 %' (mean and 95 % half width), then the runs in brackets if `runs`."""
+    m, half = mean_interval(values)
+    text = fmt(m, rate) + (f" ± {fmt(half, rate)}" if half is not None else "")
+    return text + (" (" + ", ".join(fmt(v, rate) for v in values) + ")" if runs else "")
+
+
+def verdict_line(net, verdicts):
+    """'- net: composed in 3 of 3 runs (...)' for a network's per-run verdicts."""
+    counts = {name: verdicts.count(name) for name in dict.fromkeys(verdicts)}
+    text = ", ".join(f"{name} in {n} of {len(verdicts)}" for name, n in counts.items())
+    return f"- {net}: {text} runs (the demo's thresholds, `report/verdict.h`)."
+
+
+def verdict(completion, novelty, both):
+    if both >= COMPOSED_NOVEL_AND_COMPLETE:
+        return "composed"
+    if completion >= MEMORIZED_COMPLETION and novelty <= MEMORIZED_NOVELTY:
+        return "memorized"
+    if completion < GROUNDED_COMPLETION:
+        return "not grounded"
+    return "neither"
+
+
+def by_trial(rows):
+    """{trial: {stage: row}}"""
+    out = {}
+    for r in rows:
+        out.setdefault(int(r["trial"]), {})[r["stage"]] = r
+    return out
