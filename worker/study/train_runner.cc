@@ -78,6 +78,7 @@ absl::StatusOr<JobOutcome> TrainRunner::Run(JobContext& context) {
   torch::set_num_threads(spec.train().threads() > 0 ? spec.train().threads() : context.threads());
   const std::vector<torch::Tensor> trajectories = TrajectoryTensors(dataset);
 
+  const planner::ModelOptions model_options = ModelOptionsFrom(spec.model(), spec.diffusion());
   std::unique_ptr<planner::Trainer> trainer;
   const std::string& resume = context.leased().resume_checkpoint();
   if (!resume.empty()) {
@@ -95,10 +96,9 @@ absl::StatusOr<JobOutcome> TrainRunner::Run(JobContext& context) {
   } else {
     const planner::TrainOptions options =
         TrainOptionsFrom(spec.train(), IsGoalConditioned(dataset.task().kind()));
-    STITCHLAB_ASSIGN_OR_RETURN(
-        std::shared_ptr<planner::DenoiserImpl> model,
-        planner::MakeSeededDenoiser(ModelOptionsFrom(spec.model(), spec.diffusion()),
-                                    dataset.state_dim(), options.horizon, options.seed));
+    STITCHLAB_ASSIGN_OR_RETURN(std::shared_ptr<planner::DenoiserImpl> model,
+                               planner::MakeSeededDenoiser(model_options, dataset.state_dim(),
+                                                           options.horizon, options.seed));
     STITCHLAB_ASSIGN_OR_RETURN(
         trainer, planner::Trainer::Create(model, spec.SerializeAsString(), trajectories,
                                           DiffusionOptionsFrom(spec.diffusion()), options));
@@ -106,7 +106,6 @@ absl::StatusOr<JobOutcome> TrainRunner::Run(JobContext& context) {
 
   // Not stored in checkpoints: BF16 as the job asks; on the fast path the fused update, and
   // data-parallel steps where they pay.
-  const planner::ModelOptions model_options = ModelOptionsFrom(spec.model(), spec.diffusion());
   trainer->SetCompute(spec.train().bf16(),
                       planner::DataParallelPays(model_options, dataset.state_dim()),
                       model_options.kernels == planner::Kernels::kFast);

@@ -53,12 +53,10 @@ absl::StatusOr<ReceptiveFieldMap> MeasureReceptiveField(DenoiserImpl& model, con
       if (options.of == GradientOf::kCleanEstimate) {
         const torch::Tensor time =
             torch::full({step.x_t.size(0)}, step.from.network_time, torch::kFloat32);
-        const torch::Tensor output = step.condition.defined()
-                                         ? model.ConditionedForward(step.x_t, time, step.condition)
-                                         : model.forward(step.x_t, time);
         y = sampler.diffusion()
                 .CleanAndNoise(step.x_t, torch::scalar_tensor(step.from.alpha, torch::kFloat64),
-                               torch::scalar_tensor(step.from.sigma, torch::kFloat64), output)
+                               torch::scalar_tensor(step.from.sigma, torch::kFloat64),
+                               model.Predict(step.x_t, time, step.condition))
                 .first;
       }
       if (chunks > 0) y = BlendChunks(y.view({-1, chunks, h, options.state_dim}), overlap);

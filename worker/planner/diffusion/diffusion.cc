@@ -101,10 +101,7 @@ LossTerms Diffusion::DrawLossTerms(const torch::Tensor& x0, const torch::Tensor&
 
 torch::Tensor Diffusion::LossOf(DenoiserImpl& model, const LossTerms& terms) {
   const NoisedBatch& batch = terms.noised;
-  const torch::Tensor prediction =
-      terms.conditions.defined()
-          ? model.ConditionedForward(batch.x_t, batch.network_time, terms.conditions)
-          : model.forward(batch.x_t, batch.network_time);
+  const torch::Tensor prediction = model.Predict(batch.x_t, batch.network_time, terms.conditions);
   const torch::Tensor error = (prediction - batch.target).square();
   if (!terms.mask.defined()) return error.mean();
   const torch::Tensor keep =

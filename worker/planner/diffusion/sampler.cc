@@ -96,9 +96,7 @@ torch::Tensor Sampler::Step(DenoiserImpl& model, const torch::Tensor& x, int64_t
   torch::Tensor prediction;
   {
     ScopedBf16Compute compute(options_.bf16);
-    prediction = inpainting.observations.defined()
-                     ? model.ConditionedForward(x, time, inpainting.observations)
-                     : model.forward(x, time);
+    prediction = model.Predict(x, time, inpainting.observations);
   }
   auto [clean, noise] =
       diffusion_.CleanAndNoise(x, scalar(from.alpha), scalar(from.sigma), prediction);

@@ -28,6 +28,12 @@ class DenoiserImpl : public torch::nn::Module {
                                            const torch::Tensor& condition) {
     return forward(x, t);
   }
+  // The network's output for x at t with `condition` when it is defined, else without: what
+  // training, sampling and the analyses call.
+  torch::Tensor Predict(const torch::Tensor& x, const torch::Tensor& t,
+                        const torch::Tensor& condition) {
+    return condition.defined() ? ConditionedForward(x, t, condition) : forward(x, t);
+  }
   // Receptive field along the horizon in states (1 + Σ 2(k−1) for Eq-Net), 0 when unbounded.
   virtual int64_t receptive_field() const { return 0; }
 };
