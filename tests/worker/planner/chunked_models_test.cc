@@ -6,6 +6,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "testing/planner_models.h"
 #include "worker/planner/models/model_factory.h"
 #include "worker/planner/torch.h"
 
@@ -14,20 +15,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-class ChunkedModelsTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    torch::set_num_threads(1);
-    torch::manual_seed(0);
-  }
-};
-
-std::shared_ptr<DenoiserImpl> Make(const ModelOptions& options, int64_t state_dim,
-                                   int64_t horizon) {
-  absl::StatusOr<std::shared_ptr<DenoiserImpl>> model = MakeDenoiser(options, state_dim, horizon);
-  EXPECT_TRUE(model.ok()) << model.status();
-  return model.ok() ? *model : nullptr;
-}
+using testing::Make;
+using ChunkedModelsTest = testing::PlannerModelTest;
 
 double MaxAbs(const torch::Tensor& a) { return a.abs().max().item<double>(); }
 

@@ -8,6 +8,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "testing/planner_models.h"
 #include "worker/planner/models/model_factory.h"
 #include "worker/planner/precision.h"
 #include "worker/planner/torch.h"
@@ -17,20 +18,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-class ModelsTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    torch::set_num_threads(1);
-    torch::manual_seed(0);
-  }
-};
-
-std::shared_ptr<DenoiserImpl> Make(const ModelOptions& options, int64_t state_dim,
-                                   int64_t horizon) {
-  absl::StatusOr<std::shared_ptr<DenoiserImpl>> model = MakeDenoiser(options, state_dim, horizon);
-  EXPECT_TRUE(model.ok()) << model.status();
-  return model.ok() ? *model : nullptr;
-}
+using testing::Make;
+using ModelsTest = testing::PlannerModelTest;
 
 ModelOptions SmallEqNet(Padding padding, PositionalEncoding encoding = PositionalEncoding::kNone) {
   ModelOptions options;
