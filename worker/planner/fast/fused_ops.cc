@@ -2,6 +2,7 @@
 
 #include <ATen/Parallel.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -150,48 +151,63 @@ STITCHLAB_ROW_KERNEL float SquaredDeviationRow(const float* x, float mean, int64
   return sum;
 }
 
-// One channel of a group: out = Mish((x − mean)·rstd·gain + beta) + add, scalars per channel.
-STITCHLAB_ROW_KERNEL void ChannelNormMishRow(const float* x, float mean, float rstd, float gain,
-                                             float beta, float add, float* out, int64_t n) {
+// The U-Net's GroupNorm works on channel-major blocks: a group of `per_group` channels of a
+// sequence is one contiguous block of n = per_group · length values, channel after channel.
+// Its kernels run over the whole block, with the per-channel gain and beta given expanded to
+// one value per element (`gain_at`, `beta_at`), so that a channel of 8 time steps is not a
+// vector loop too short to run vectorised.
+
+// out = Mish((x − mean)·rstd·gain + beta) over a group's block.
+STITCHLAB_ROW_KERNEL void GroupNormMishBlock(const float* x, float mean, float rstd,
+                                             const float* gain_at, const float* beta_at, float* out,
+                                             int64_t n) {
 #pragma omp simd
   for (int64_t i = 0; i < n; ++i) {
-    const float z = (x[i] - mean) * rstd * gain + beta;
-    out[i] = z * Mish(z).ratio + add;
+    const float z = (x[i] - mean) * rstd * gain_at[i] + beta_at[i];
+    out[i] = z * Mish(z).ratio;
   }
 }
 
-// One channel's backward, first pass: grad_xhat (into grad_x) and the sums the channel adds to
-// its parameters and its group.
-struct ChannelSums {
-  float grad_gain = 0, grad_beta = 0, grad_out = 0, grad_xhat = 0, grad_xhat_xhat = 0;
+// A group's backward, first pass: grad_xhat (into grad_x), grad_z and grad_z·xhat per element
+// (for the channels' parameter sums), and the group's Σ grad_xhat and Σ grad_xhat·xhat.
+struct GroupSums {
+  float grad_xhat = 0, grad_xhat_xhat = 0;
 };
-STITCHLAB_ROW_KERNEL ChannelSums ChannelNormMishBackwardRow(const float* grad_out, const float* x,
-                                                            float mean, float rstd, float gain,
-                                                            float beta, float* grad_x, int64_t n) {
-  float gg = 0, gb = 0, go = 0, gx = 0, gxx = 0;
-#pragma omp simd reduction(+ : gg, gb, go, gx, gxx)
+STITCHLAB_ROW_KERNEL GroupSums GroupNormMishBackwardBlock(
+    const float* grad_out, const float* x, float mean, float rstd, const float* gain_at,
+    const float* beta_at, float* grad_x, float* grad_z, float* grad_z_xhat, int64_t n) {
+  float gx = 0, gxx = 0;
+#pragma omp simd reduction(+ : gx, gxx)
   for (int64_t i = 0; i < n; ++i) {
     const float xhat = (x[i] - mean) * rstd;
-    const float grad_z = grad_out[i] * Mish(xhat * gain + beta).slope;
-    gg += grad_z * xhat;
-    gb += grad_z;
-    go += grad_out[i];
-    const float grad_xhat = grad_z * gain;
+    const float gz = grad_out[i] * Mish(xhat * gain_at[i] + beta_at[i]).slope;
+    grad_z[i] = gz;
+    grad_z_xhat[i] = gz * xhat;
+    const float grad_xhat = gz * gain_at[i];
     grad_x[i] = grad_xhat;
     gx += grad_xhat;
     gxx += grad_xhat * xhat;
   }
-  return {gg, gb, go, gx, gxx};
+  return {gx, gxx};
 }
 
 // Second pass: grad_x = rstd·(grad_xhat − m1 − xhat·m2) with the group's means m1, m2.
-STITCHLAB_ROW_KERNEL void ChannelNormFinishRow(const float* x, float mean, float rstd, float m1,
+STITCHLAB_ROW_KERNEL void GroupNormFinishBlock(const float* x, float mean, float rstd, float m1,
                                                float m2, float* grad_x, int64_t n) {
 #pragma omp simd
   for (int64_t i = 0; i < n; ++i) {
     const float xhat = (x[i] - mean) * rstd;
     grad_x[i] = rstd * (grad_x[i] - m1 - xhat * m2);
   }
+}
+
+// values [channels] repeated `length` times each: [channels · length].
+std::vector<float> Expanded(const float* values, int64_t channels, int64_t length) {
+  std::vector<float> out(static_cast<size_t>(channels * length));
+  for (int64_t c = 0; c < channels; ++c) {
+    std::fill_n(out.begin() + c * length, length, values[c]);
+  }
+  return out;
 }
 
 const float* AddendRow(const Addend& addend, int64_t b, int64_t h) {
@@ -427,18 +443,23 @@ void ScaleBiasBackward(const float* grad, const float* y, float scale, Bf16* gra
 void GroupNormMishForward(const float* x, int64_t batch, int64_t channels, int64_t length,
                           int64_t groups, const float* gain, const float* beta, float eps,
                           const float* addend, float* out, float* mean, float* rstd) {
-  const int64_t per_group = channels / groups, l = length;
+  const int64_t per_group = channels / groups, l = length, n = per_group * l;
+  const std::vector<float> gain_at = Expanded(gain, channels, l),
+                           beta_at = Expanded(beta, channels, l);
   at::parallel_for(0, batch * groups, 1, [&](int64_t begin, int64_t end) {
     for (int64_t bg = begin; bg < end; ++bg) {
       const int64_t b = bg / groups, c0 = (bg % groups) * per_group;
-      const float* group = x + (b * channels + c0) * l;
-      const int64_t n = per_group * l;
-      const float m = SumRow(group, n) / static_cast<float>(n);
-      const float r = 1.0f / std::sqrt(SquaredDeviationRow(group, m, n) / n + eps);
-      for (int64_t c = c0; c < c0 + per_group; ++c) {
-        const int64_t row = (b * channels + c) * l;
-        ChannelNormMishRow(x + row, m, r, gain[c], beta[c],
-                           addend ? addend[b * channels + c] : 0.0f, out + row, l);
+      const int64_t offset = (b * channels + c0) * l;
+      const float m = SumRow(x + offset, n) / static_cast<float>(n);
+      const float r = 1.0f / std::sqrt(SquaredDeviationRow(x + offset, m, n) / n + eps);
+      GroupNormMishBlock(x + offset, m, r, gain_at.data() + c0 * l, beta_at.data() + c0 * l,
+                         out + offset, n);
+      if (addend != nullptr) {
+        for (int64_t c = c0; c < c0 + per_group; ++c) {
+          float* row = out + (b * channels + c) * l;
+          const float add = addend[b * channels + c];
+          for (int64_t h = 0; h < l; ++h) row[h] += add;
+        }
       }
       mean[bg] = m;
       rstd[bg] = r;
@@ -450,7 +471,9 @@ void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch,
                            int64_t length, int64_t groups, const float* mean, const float* rstd,
                            const float* gain, const float* beta, float* grad_x, float* grad_gain,
                            float* grad_beta, float* grad_addend) {
-  const int64_t per_group = channels / groups, l = length;
+  const int64_t per_group = channels / groups, l = length, n = per_group * l;
+  const std::vector<float> gain_at = Expanded(gain, channels, l),
+                           beta_at = Expanded(beta, channels, l);
   const int threads = at::get_num_threads();
   // Per-thread partial sums of the parameter gradients, added in thread order (deterministic
   // for a given thread count).
@@ -458,24 +481,27 @@ void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch,
   at::parallel_for(0, batch * groups, 1, [&](int64_t begin, int64_t end) {
     float* gain_sum = partial.data() + at::get_thread_num() * 2 * channels;
     float* beta_sum = gain_sum + channels;
+    std::vector<float> grad_z(n), grad_z_xhat(n);
     for (int64_t bg = begin; bg < end; ++bg) {
       const int64_t b = bg / groups, c0 = (bg % groups) * per_group;
-      float sum_gx = 0, sum_gxx = 0;
+      const int64_t offset = (b * channels + c0) * l;
+      const GroupSums sums = GroupNormMishBackwardBlock(
+          grad_out + offset, x + offset, mean[bg], rstd[bg], gain_at.data() + c0 * l,
+          beta_at.data() + c0 * l, grad_x + offset, grad_z.data(), grad_z_xhat.data(), n);
       for (int64_t c = c0; c < c0 + per_group; ++c) {
-        const int64_t row = (b * channels + c) * l;
-        const ChannelSums sums = ChannelNormMishBackwardRow(
-            grad_out + row, x + row, mean[bg], rstd[bg], gain[c], beta[c], grad_x + row, l);
-        gain_sum[c] += sums.grad_gain;
-        beta_sum[c] += sums.grad_beta;
-        if (grad_addend) grad_addend[b * channels + c] = sums.grad_out;
-        sum_gx += sums.grad_xhat;
-        sum_gxx += sums.grad_xhat_xhat;
+        const int64_t k = (c - c0) * l;
+        float gg = 0, gb = 0, go = 0;
+        for (int64_t h = 0; h < l; ++h) {
+          gg += grad_z_xhat[k + h];
+          gb += grad_z[k + h];
+          go += grad_out[offset + k + h];
+        }
+        gain_sum[c] += gg;
+        beta_sum[c] += gb;
+        if (grad_addend) grad_addend[b * channels + c] = go;
       }
-      const float n = static_cast<float>(per_group * l);
-      for (int64_t c = c0; c < c0 + per_group; ++c) {
-        const int64_t row = (b * channels + c) * l;
-        ChannelNormFinishRow(x + row, mean[bg], rstd[bg], sum_gx / n, sum_gxx / n, grad_x + row, l);
-      }
+      GroupNormFinishBlock(x + offset, mean[bg], rstd[bg], sums.grad_xhat / n,
+                           sums.grad_xhat_xhat / n, grad_x + offset, n);
     }
   });
   std::memset(grad_gain, 0, channels * sizeof(float));
