@@ -229,9 +229,8 @@ bool HasFastPath(const ModelOptions& options, int64_t state_dim) {
 }
 
 bool DataParallelPays(const ModelOptions& options, int64_t state_dim) {
-  if (options.kernels != Kernels::kFast || options.neighbour_overlap > 0) return false;
-  return options.architecture == Architecture::kDiT ||
-         (options.architecture == Architecture::kEqNet && HasFastPath(options, state_dim));
+  if (options.kernels != Kernels::kFast) return false;
+  return options.architecture != Architecture::kEqNet || HasFastPath(options, state_dim);
 }
 
 int64_t CountParameters(const torch::nn::Module& module) {

@@ -57,11 +57,11 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> MakeSeededDenoiser(const ModelOpti
 // the reference).
 bool HasFastPath(const ModelOptions& options, int64_t state_dim);
 
-// Whether the trainer's data-parallel steps (TrainOptions::data_parallel) pay for this network
-// with kernels: fast (stitchlab-bench planner, 2 threads, against the one-pass step): the fast
-// Eq-Net (1.17×) and the DiT (1.40×: its LibTorch ops barely use a second thread within one
-// call). Not the U-Nets, whose many small convolutions cost nearly as much at half the batch
-// (the fast U-Net 0.93×, the CompDiffuser chunk network 0.90×, the Chi U-Net 1.03×).
+// Whether the trainer's data-parallel steps (TrainOptions::data_parallel) pay for this network:
+// with kernels: fast, every architecture but an Eq-Net without a fast network. Measured with
+// stitchlab-bench planner on 2 threads against the one-pass step (docs/operations.md, "The
+// fast path"): LibTorch's many small ops barely use a second thread within one call, so two
+// half-batch shares side by side beat one full-batch pass for every network here.
 bool DataParallelPays(const ModelOptions& options, int64_t state_dim);
 
 // The number of trainable parameter elements of a module.
