@@ -165,6 +165,8 @@ void CheckSample(const v1::SampleConfig& s, Checker& k) {
   k.Require(s.chunks() != 1, "chunks", "a chunked plan needs at least 2 chunks (0: none)");
   k.Require(s.chunks() == 0 || s.execution_horizon() == 0, "chunks",
             "chunked plans are executed open loop; drop execution_horizon or chunks");
+  k.Require(s.chunks() > 0 || s.chunk_endpoints() == v1::CHUNK_ENDPOINTS_UNSPECIFIED,
+            "chunk_endpoints", "sets how a chunked plan meets its ends; it needs chunks");
   k.Require(s.execution_horizon() == 0 || !s.goal_conditioned(), "execution_horizon",
             "closed-loop execution of goal-conditioned tasks is not offered (a plan window "
             "shorter than the episode cannot inpaint the goal)");

@@ -6,6 +6,10 @@
 # their endpoint states repeated instead, each side drawn apart: 0 (replanning.yaml's), 0.25 and
 # 0.5, training seed 0. Everything else is replanning.yaml's CompDiffuser (the Fourier U-Net in
 # 5 chunks of 32 states overlapping by 8, skip 4, clean prediction, 100 sampler steps).
+# Each network is sampled both ways of sample.chunk_endpoints: inpaint_and_condition
+# (replanning.yaml's: the start inpainted clean as the first chunk's first state, which a network
+# trained with free_start has never seen among noisy states) and condition (the start and goal
+# only as the outer chunks' repeated neighbours, the paper's wording).
 # Cost: a 10,000-step train job takes about 10 minutes of one core; a sample job about a minute.
 name: compdiffuser-calibration
 stages:
@@ -37,3 +41,4 @@ stages:
     steps: 50
 parameters:
   train.train.endpoint_conditions: {values: [0, 0.25, 0.5]}
+  sample.chunk_endpoints: {values: [inpaint_and_condition, condition]}

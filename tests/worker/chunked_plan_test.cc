@@ -2,6 +2,7 @@
 // run`'s local path, on real Bullet mazes and real LibTorch models: the stitched plan's length
 // and ends, where the figure marks the overlaps, that what is scored is the executed stitched
 // plan, and the refusals of what cannot run.
+#include <cmath>
 #include <fstream>
 
 #include "absl/strings/str_cat.h"
@@ -92,6 +93,33 @@ TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
   EXPECT_EQ(testing::ReadFile(out + "/sample/rollouts_png.png").substr(1, 3), "PNG");
 }
 
+// With chunk_endpoints: condition the start and the goal reach the plan only as the outer
+// chunks' repeated neighbours: no state is inpainted (the last is not the goal), and the plan,
+// executed from its first state, still begins where the agent stands.
+TEST(ChunkedPlanTest, EndpointsGivenOnlyAsConditionsLeaveEveryStateDenoised) {
+  testing::TempDir dir;
+  absl::StatusOr<v1::SweepSpec> spec =
+      Study(dir, kChunkUNet, "horizon: 16, free_start: true, endpoint_conditions: 0.25",
+            "chunks: 4, chunk_endpoints: condition");
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  const std::string out = dir.File("out");
+  ASSERT_TRUE(RunLocally(*spec, out).ok());
+  v1::SampleSet samples;
+  ASSERT_TRUE(samples.ParseFromString(testing::ReadFile(out + "/sample/samples.pb")));
+  const sim::Maze maze = sim::Maze::Create({}).value();
+  ASSERT_EQ(samples.plans_size(), 3);
+  for (int i = 0; i < 3; ++i) {
+    const v1::TrajectoryRecord& plan = samples.plans(i);
+    ASSERT_EQ(plan.length(), 52);
+    EXPECT_NEAR(plan.states(0), maze.IntersectionX(0), 1e-5);
+    EXPECT_NEAR(plan.states(1), maze.IntersectionY(0), 1e-5);
+    const double to_goal = std::hypot(plan.states(2 * 51) - maze.Goal().first,
+                                      plan.states(2 * 51 + 1) - maze.Goal().second);
+    EXPECT_GT(to_goal, 1e-3) << "the goal was inpainted";
+    EXPECT_NEAR(samples.rollouts(i).states(0), plan.states(0), 1e-5);
+  }
+}
+
 // The analyze job measures a chunk network's field over a stitched plan of analysis.chunks
 // chunks (exact values on a hand-made network: AnalysisTest). 4 chunks of 16 overlapping by 4
 // cover plan positions [12c, 12c + 16); the centre, 26, is blended from chunks 1 and 2, whose
@@ -154,6 +182,12 @@ TEST(ChunkedPlanTest, WhatAChunkNetworkCannotRunIsRefusedNamingTheField) {
   EXPECT_THAT(
       refusal(kChunkUNet, "horizon: 16, free_start: true", "chunks: 4, execution_horizon: 8"),
       HasSubstr("sample.chunks: chunked plans are executed open loop"));
+  EXPECT_THAT(refusal(plain, "horizon: 16", "chunk_endpoints: condition"),
+              HasSubstr("sample.chunk_endpoints: sets how a chunked plan meets its ends; it "
+                        "needs chunks"));
+  EXPECT_THAT(
+      refusal(kChunkUNet, "horizon: 16, free_start: true", "chunks: 4, chunk_endpoints: nowhere"),
+      HasSubstr("chunk_endpoints"));
   EXPECT_THAT(refusal(kChunkUNet, "horizon: 16, free_start: true",
                       "chunks: 4, goal_conditioned: true", "maze_gc"),
               HasSubstr("model.neighbour_overlap: chunk networks of goal-conditioned tasks"));

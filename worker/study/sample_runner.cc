@@ -60,16 +60,18 @@ planner::Inpainting MakeInpainting(const TaskRuntime& task, const TrainedModel& 
 
 // CompDiffuser's plans for a batch (planner/diffusion/chunked.h), stitched: [batch, chunks ·
 // horizon − (chunks − 1) · N, D], normalised; the start and, where the task has one, the goal
-// condition the outer chunks.
+// condition the outer chunks, inpainted or not as config.chunk_endpoints says.
 absl::StatusOr<torch::Tensor> SampleChunkedPlans(const TaskRuntime& task,
                                                  const TrainedModel& trained,
-                                                 const planner::Sampler& sampler, int64_t chunks,
+                                                 const planner::Sampler& sampler,
+                                                 const v1::SampleConfig& config,
                                                  const std::vector<PlanTarget>& targets,
                                                  torch::Generator& generator) {
   const int64_t batch = static_cast<int64_t>(targets.size()), dim = task.state_dim();
   const planner::Normalizer& normalizer = trained.checkpoint.normalizer;
   planner::ChunkedPlan plan;
-  plan.chunks = chunks;
+  plan.chunks = config.chunks();
+  plan.inpaint_endpoints = config.chunk_endpoints() != v1::CHUNK_ENDPOINTS_CONDITION;
   torch::Tensor start = torch::empty({batch, dim}), goal = torch::empty({batch, dim});
   bool goals = true;
   for (int64_t k = 0; k < batch; ++k) {
@@ -87,7 +89,10 @@ absl::StatusOr<torch::Tensor> SampleChunkedPlans(const TaskRuntime& task,
       const torch::Tensor parts,
       planner::SampleChunks(sampler, *trained.model, batch, trained.checkpoint.train.horizon, dim,
                             plan, generator));
-  return planner::BlendChunks(parts, trained.model->neighbour_overlap());
+  torch::Tensor stitched = planner::BlendChunks(parts, trained.model->neighbour_overlap());
+  // A plan is executed from its first state: it must be where the agent stands.
+  if (!plan.inpaint_endpoints) stitched.select(1, 0).copy_(plan.start);
+  return stitched;
 }
 
 void AddRecord(const sim::Trajectory& t, v1::TrajectoryRecord* record) {
@@ -174,8 +179,8 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
     } else {
       torch::Tensor plans;
       if (config.chunks() > 0) {
-        STITCHLAB_ASSIGN_OR_RETURN(plans, SampleChunkedPlans(*task, trained, sampler,
-                                                             config.chunks(), targets, generator));
+        STITCHLAB_ASSIGN_OR_RETURN(
+            plans, SampleChunkedPlans(*task, trained, sampler, config, targets, generator));
       } else {
         const planner::Inpainting inpainting = MakeInpainting(*task, trained, targets);
         STITCHLAB_ASSIGN_OR_RETURN(

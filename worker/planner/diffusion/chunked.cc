@@ -21,16 +21,18 @@ absl::StatusOr<torch::Tensor> SampleChunks(const Sampler& sampler, DenoiserImpl&
   }
   // Chunk c of plan b is row b·K + c of the batch.
   Inpainting inpainting;
-  inpainting.mask = torch::zeros({batch, k, horizon, state_dim}, torch::kBool);
-  torch::Tensor prior = torch::zeros({batch, k, horizon, state_dim});
-  inpainting.mask.select(1, 0).select(1, 0).fill_(true);
-  prior.select(1, 0).select(1, 0).copy_(plan.start);
-  if (plan.goal.defined()) {
-    inpainting.mask.select(1, k - 1).select(1, horizon - 1).fill_(true);
-    prior.select(1, k - 1).select(1, horizon - 1).copy_(plan.goal);
+  if (plan.inpaint_endpoints) {
+    inpainting.mask = torch::zeros({batch, k, horizon, state_dim}, torch::kBool);
+    torch::Tensor prior = torch::zeros({batch, k, horizon, state_dim});
+    inpainting.mask.select(1, 0).select(1, 0).fill_(true);
+    prior.select(1, 0).select(1, 0).copy_(plan.start);
+    if (plan.goal.defined()) {
+      inpainting.mask.select(1, k - 1).select(1, horizon - 1).fill_(true);
+      prior.select(1, k - 1).select(1, horizon - 1).copy_(plan.goal);
+    }
+    inpainting.mask = inpainting.mask.view({batch * k, horizon, state_dim});
+    inpainting.prior = prior.view({batch * k, horizon, state_dim});
   }
-  inpainting.mask = inpainting.mask.view({batch * k, horizon, state_dim});
-  inpainting.prior = prior.view({batch * k, horizon, state_dim});
   const std::vector<NoiseLevel>& levels = sampler.levels();
   SampleHooks hooks = extra;
   hooks.condition_of = [&](const torch::Tensor& x_t, int64_t level) {

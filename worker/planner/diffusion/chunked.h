@@ -15,14 +15,16 @@ namespace stitchlab::planner {
 // its neighbours' current noisy overlaps; the first chunk's missing previous neighbour is the
 // start repeated N times and the last chunk's missing next one the goal repeated (each noised
 // to the step's level with noise of its own), or the chunk's own last N states when there is no
-// goal. The start is also inpainted as the first chunk's first state, and the goal, when
-// given, as the last chunk's last state. Returns the chunks [batch, K, horizon, D], normalised.
+// goal. With inpaint_endpoints the start is also inpainted as the first chunk's first state, and
+// the goal, when given, as the last chunk's last state; without, every state is denoised.
+// Returns the chunks [batch, K, horizon, D], normalised.
 // `hooks` may add on_step and gradients (the chunks are the batch: row b·K + c is chunk c of
 // plan b); the neighbours are SampleChunks' own condition_of.
 struct ChunkedPlan {
   int64_t chunks = 5;
   torch::Tensor start;  // [batch, D], normalised.
   torch::Tensor goal;   // [batch, D], normalised; undefined: none.
+  bool inpaint_endpoints = true;
 };
 absl::StatusOr<torch::Tensor> SampleChunks(const Sampler& sampler, DenoiserImpl& model,
                                            int64_t batch, int64_t horizon, int64_t state_dim,
