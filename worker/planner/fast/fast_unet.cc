@@ -64,12 +64,31 @@ torch::Tensor ConvBlock(const ConvBlockParams& p, const torch::Tensor& x,
   return GroupNormMishFunction::apply(y, p.gain, p.beta, e, p.groups);
 }
 
-torch::Tensor Residual(const ResidualParams& p, const torch::Tensor& x, const torch::Tensor& emb) {
-  const torch::Tensor e = Float32(torch::linear(Mish(emb), p.emb_weight, p.emb_bias)).contiguous();
+// `projections` [B, ΣC]: every block's time-embedding projection, from one matrix product.
+torch::Tensor Residual(const ResidualParams& p, const torch::Tensor& x,
+                       const torch::Tensor& projections) {
+  const int64_t c = p.emb_weight.size(0);
+  const torch::Tensor e = projections.slice(1, p.emb_offset, p.emb_offset + c).contiguous();
   torch::Tensor out = ConvBlock(p.block2, ConvBlock(p.block1, x, e));
   return out + (p.residual_weight.defined()
                     ? Float32(torch::conv1d(x, p.residual_weight, p.residual_bias))
                     : x);
+}
+
+// ConvTranspose1d(kernel 4, stride 2, padding 1) with weight w [in, out, 4] as one stride-1
+// kernel-3 convolution to 2·out channels, the even and the odd output positions:
+// y[2m] = w₁·x[m] + w₃·x[m − 1] and y[2m + 1] = w₂·x[m] + w₀·x[m + 1]. LibTorch runs it on
+// oneDNN, where its transposed convolution takes the slow path (slow_conv_transpose2d).
+torch::Tensor UpsampleByPhases(const torch::Tensor& x, const torch::Tensor& w,
+                               const torch::Tensor& b) {
+  const torch::Tensor taps = w.permute({1, 0, 2});  // [out, in, 4]
+  const torch::Tensor none = torch::zeros_like(taps.select(2, 0));
+  const torch::Tensor even = torch::stack({taps.select(2, 3), taps.select(2, 1), none}, 2);
+  const torch::Tensor odd = torch::stack({none, taps.select(2, 2), taps.select(2, 0)}, 2);
+  const torch::Tensor y =
+      torch::conv1d(x, torch::cat({even, odd}), torch::cat({b, b}), 1, 1);  // [B, 2·out, L]
+  const int64_t batch = x.size(0), out = w.size(1), length = x.size(2);
+  return y.view({batch, 2, out, length}).permute({0, 2, 3, 1}).reshape({batch, out, 2 * length});
 }
 
 ConvBlockParams BlockParams(torch::OrderedDict<std::string, torch::Tensor>& named,
@@ -78,7 +97,8 @@ ConvBlockParams BlockParams(torch::OrderedDict<std::string, torch::Tensor>& name
           named[prefix + ".1.bias"], UNetGroups(channels)};
 }
 
-std::vector<ResidualParams> ResidualsOf(const std::vector<UNetResidualBlock>& blocks) {
+std::vector<ResidualParams> ResidualsOf(const std::vector<UNetResidualBlock>& blocks,
+                                        int64_t& emb_offset) {
   std::vector<ResidualParams> out;
   for (const UNetResidualBlock& block : blocks) {
     auto named = block->named_parameters(true);
@@ -87,6 +107,8 @@ std::vector<ResidualParams> ResidualsOf(const std::vector<UNetResidualBlock>& bl
     p.block2 = BlockParams(named, "block2", named["block2.0.weight"].size(0));
     p.emb_weight = named["emb_linear.weight"];
     p.emb_bias = named["emb_linear.bias"];
+    p.emb_offset = emb_offset;
+    emb_offset += p.emb_weight.size(0);
     if (named.contains("residual.weight")) {
       p.residual_weight = named["residual.weight"];
       p.residual_bias = named["residual.bias"];
@@ -100,9 +122,16 @@ std::vector<ResidualParams> ResidualsOf(const std::vector<UNetResidualBlock>& bl
 
 FastUNetImpl::FastUNetImpl(const UNetOptions& options, int64_t state_dim)
     : UNetImpl(options, state_dim) {
-  down_ = ResidualsOf(down_blocks_);
-  mid_ = ResidualsOf(mid_blocks_);
-  up_ = ResidualsOf(up_blocks_);
+  int64_t emb_offset = 0;
+  down_ = ResidualsOf(down_blocks_, emb_offset);
+  mid_ = ResidualsOf(mid_blocks_, emb_offset);
+  up_ = ResidualsOf(up_blocks_, emb_offset);
+  for (const std::vector<ResidualParams>* blocks : {&down_, &mid_, &up_}) {
+    for (const ResidualParams& p : *blocks) {
+      emb_weights_.push_back(p.emb_weight);
+      emb_biases_.push_back(p.emb_bias);
+    }
+  }
   auto named = final_->named_parameters(true);
   final_block_ = {named["0.weight"], named["0.bias"], named["1.weight"], named["1.bias"],
                   UNetGroups(options.model_dim)};
@@ -114,21 +143,24 @@ torch::Tensor FastUNetImpl::forward(const torch::Tensor& x, const torch::Tensor&
   torch::Tensor emb =
       SinusoidalEmbedding(t, options_.time_embedding_dim, options_.integer_time_embedding);
   emb = Float32(time_second_(Mish(time_first_(emb))));
+  // Every block's Linear(Mish(emb)) at once: the same products as block by block.
+  const torch::Tensor projections =
+      Float32(torch::linear(Mish(emb), torch::cat(emb_weights_), torch::cat(emb_biases_)));
   torch::Tensor h = StateFourierFeatures(x, options_.fourier_features).permute({0, 2, 1});
   std::vector<torch::Tensor> skips;
   for (size_t level = 0; level < options_.dim_mults.size(); ++level) {
-    h = Residual(down_[2 * level], h, emb);
-    h = Residual(down_[2 * level + 1], h, emb);
+    h = Residual(down_[2 * level], h, projections);
+    h = Residual(down_[2 * level + 1], h, projections);
     skips.push_back(h);
     if (level < downsamples_.size()) h = downsamples_[level](h);
   }
-  h = Residual(mid_[1], Residual(mid_[0], h, emb), emb);
+  h = Residual(mid_[1], Residual(mid_[0], h, projections), projections);
   for (size_t i = 0; i < upsamples_.size(); ++i) {
     h = torch::cat({Float32(h), skips.back()}, 1);
     skips.pop_back();
-    h = Residual(up_[2 * i], h, emb);
-    h = Residual(up_[2 * i + 1], h, emb);
-    h = upsamples_[i](h);
+    h = Residual(up_[2 * i], h, projections);
+    h = Residual(up_[2 * i + 1], h, projections);
+    h = UpsampleByPhases(h, upsamples_[i]->weight, upsamples_[i]->bias);
   }
   h = ConvBlock(final_block_, Float32(h));
   return Float32(torch::conv1d(h, final_weight_, final_bias_)).permute({0, 2, 1});
