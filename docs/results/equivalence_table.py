@@ -3,9 +3,13 @@
 docs/sweeps/fast-path-equivalence.yaml: per network and result value, each path's mean over its
 training seeds (± its standard deviation), and whether the fast path's mean lies within the
 reference path's seed-to-seed spread: |fast − reference| ≤ 2 standard deviations of the
-reference's seeds and, for rates, ≤ 10 points.
+reference's seeds and, for rates, ≤ 10 points. Given a second table, of
+docs/sweeps/fast-path-bf16.yaml (the fast path under BF16 compute, same demonstrations, settings
+and seeds), the same comparison for it against the first table's reference path.
 
     python3 docs/results/equivalence_table.py docs/results/fast-path-equivalence.csv
+    python3 docs/results/equivalence_table.py docs/results/fast-path-equivalence.csv \
+        docs/results/fast-path-bf16.csv
 """
 import csv
 import re
@@ -29,16 +33,17 @@ def network(model):
     return arch + (f" + Fourier K={fourier.group(1)}" if fourier else "")
 
 
-def load(path):
-    """{(network, kernels): {value: {seed: value}}}, with the train jobs' steps_per_second and
-    wall_seconds beside the result values."""
+def load(path, label=None):
+    """{(network, path): {value: {seed: value}}}, with the train jobs' steps_per_second and
+    wall_seconds beside the result values; the path is the row's train.model.kernels, or
+    `label` for every row."""
     rows = {}
     extra = [("train", "steps_per_second", "", False), ("train", "wall_seconds", "", False)]
     with open(path, newline="") as f:
         for row in csv.DictReader(f):
             if row["state"] != "succeeded":
                 continue
-            key = (network(row["train.model"]), row["train.model.kernels"])
+            key = (network(row["train.model"]), label or row["train.model.kernels"])
             for stage, value, _, _ in VALUES + extra:
                 if row["stage"] == stage and row.get(value, "") != "":
                     seed = int(row["train.train.seed"])
@@ -58,15 +63,24 @@ def cell(values, rate):
     return mean, sd, f"{mean:.{digits}f} ± {sd:.{digits}f} (n={len(values)})"
 
 
-def main(path):
+TITLES = {"fast": "fast", "bf16": "fast + BF16"}
+
+
+def main(path, bf16_path=None):
     data = load(path)
-    networks = sorted({n for n, _ in data}, key=lambda n: list(data).index((n, "fast")))
-    print("| network | value | reference: mean ± sd over seeds | fast: mean ± sd | "
-          "fast − reference | within the reference's spread |")
+    candidate = "fast"
+    if bf16_path:
+        data.update(load(bf16_path, label="bf16"))
+        candidate = "bf16"
+    name = TITLES[candidate]
+    networks = sorted({n for n, p in data if p == candidate},
+                      key=lambda n: list(data).index((n, candidate)))
+    print(f"| network | value | reference: mean ± sd over seeds | {name}: mean ± sd | "
+          f"{name} − reference | within the reference's spread |")
     print("|---|---|---|---|---|---|")
     held, checked = 0, 0
     for net in networks:
-        fast, ref = data.get((net, "fast"), {}), data.get((net, "reference"), {})
+        fast, ref = data.get((net, candidate), {}), data.get((net, "reference"), {})
         for _, value, title, rate in VALUES:
             if value not in fast or value not in ref:
                 continue
@@ -82,12 +96,14 @@ def main(path):
     print(f"\n{held} of {checked} comparisons within the reference path's spread.\n")
     # Per seed: do the two paths' runs from the same seed give the same table values (to the
     # CSV's four decimals)? And what did a train job cost on each path (one-thread workers,
-    # side by side)?
-    print("| network | seeds with equal values on both paths | train steps/s, reference → fast "
-          "(median) | train job minutes, reference → fast (median) |")
+    # side by side)? Not for a second table: it ran on another day, maybe another machine.
+    if candidate != "fast":
+        return
+    print(f"| network | seeds with equal values on both paths | train steps/s, reference → "
+          f"{name} (median) | train job minutes, reference → {name} (median) |")
     print("|---|---|---|---|")
     for net in networks:
-        fast, ref = data.get((net, "fast"), {}), data.get((net, "reference"), {})
+        fast, ref = data.get((net, candidate), {}), data.get((net, "reference"), {})
         seeds = sorted(set.intersection(*[set(fast.get(v, {})) & set(ref.get(v, {}))
                                           for _, v, _, _ in VALUES]))
         equal = sum(all(round(fast[v][s], 4) == round(ref[v][s], 4) for _, v, _, _ in VALUES)
@@ -99,4 +115,4 @@ def main(path):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(*sys.argv[1:3])

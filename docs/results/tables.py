@@ -12,6 +12,7 @@ import yaml
 
 import equivalence_table
 from grounding_table import eqnet_grounding
+from robustness_table import fourier_robustness
 from table_helpers import (GROUNDED_COMPLETION, HERE, by_trial, fmt, interval_text, mean_interval,
                            network, rows_of, verdict, verdict_line)
 
@@ -407,6 +408,17 @@ def fast_path_equivalence():
     return out.getvalue().strip()
 
 
+def fast_path_bf16():
+    """BF16 compute (fast-path-bf16.csv) against fast-path-equivalence.csv's reference path."""
+    if not os.path.exists(os.path.join(HERE, "fast-path-bf16.csv")):
+        return "No run `docs/results/fast-path-bf16.csv` is committed yet."
+    out = io.StringIO()
+    with redirect_stdout(out):
+        equivalence_table.main(os.path.join(HERE, "fast-path-equivalence.csv"),
+                               os.path.join(HERE, "fast-path-bf16.csv"))
+    return out.getvalue().strip()
+
+
 GENERATORS = {
     "demo-calibration": demo_calibration,
     "demo-calibration-seeds": demo_calibration_seeds,
@@ -414,8 +426,10 @@ GENERATORS = {
     "demo-v1-runs": lambda: demo_runs("demo-v1", show_wall=False),
     "early-stopping": early_stopping,
     "eqnet-grounding": eqnet_grounding,
+    "fast-path-bf16": fast_path_bf16,
     "fast-path-equivalence": fast_path_equivalence,
     "fourier-heldout": fourier_heldout,
+    "fourier-robustness": fourier_robustness,
     "maze-gc-per-pair": maze_gc_per_pair,
     "replanning": replanning,
 }
