@@ -11,6 +11,7 @@ from contextlib import redirect_stdout
 import yaml
 
 import equivalence_table
+from compdiffuser_table import compdiffuser_calibration
 from grounding_table import eqnet_grounding
 from robustness_table import fourier_robustness
 from table_helpers import (GROUNDED_COMPLETION, HERE, by_trial, fmt, interval_text, mean_interval,
@@ -420,6 +421,7 @@ def fast_path_bf16():
 
 
 GENERATORS = {
+    "compdiffuser-calibration": compdiffuser_calibration,
     "demo-calibration": demo_calibration,
     "demo-calibration-seeds": demo_calibration_seeds,
     "demo-runs": demo_runs,
