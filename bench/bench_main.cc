@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   p->add_flag("--python", planner.python,
               "run the Python peer (bench/python_reference, Debian's python3-torch) in this run");
   p->add_option("--sweeps", planner.sweeps, "the sweep files of the study-scale models");
+  p->add_option("--data-parallel", planner.data_parallel,
+                "the fast path's data-parallel steps: auto (where they pay), on or off")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   p->add_option("--reference", planner.reference,
                 "JSON lines of bench/python_reference/reference_bench.py run on this machine");
   p->callback([&] { code = stitchlab::bench::RunPlannerBench(planner); });

@@ -89,10 +89,11 @@ absl::StatusOr<ReferenceRates> RunPythonPeer(const PlannerBenchOptions& options)
 
 // A trainer as a train job runs one (window sampling, loss, backward, AdamW, EMA) on random
 // walks, with seed-0 weights, with the job's compute choices (worker/study/train_runner.cc): on
-// the fast path the fused update and, where they pay, data-parallel steps; on the reference path
-// neither.
+// the fast path the fused update and, where they pay (or as `data_parallel` forces),
+// data-parallel steps; on the reference path neither.
 absl::StatusOr<std::unique_ptr<planner::Trainer>> BenchTrainer(const PlannerCase& c,
-                                                               Kernels kernels, bool bf16) {
+                                                               Kernels kernels, bool bf16,
+                                                               const std::string& data_parallel) {
   planner::ModelOptions model_options = c.model;
   model_options.kernels = kernels;
   auto model = planner::MakeSeededDenoiser(model_options, c.state_dim, c.horizon, 0);
@@ -109,8 +110,11 @@ absl::StatusOr<std::unique_ptr<planner::Trainer>> BenchTrainer(const PlannerCase
   options.skip = 1;
   auto trainer = planner::Trainer::Create(*std::move(model), "bench", walks, {}, options);
   if (trainer.ok()) {
-    (*trainer)->SetCompute(bf16, planner::DataParallelPays(model_options, c.state_dim),
-                           kernels == Kernels::kFast);
+    const bool fast = kernels == Kernels::kFast;
+    const bool shares = data_parallel == "auto"
+                            ? planner::DataParallelPays(model_options, c.state_dim)
+                            : fast && data_parallel == "on";
+    (*trainer)->SetCompute(bf16, shares, fast);
   }
   return trainer;
 }
@@ -152,7 +156,7 @@ class Bench {
 absl::StatusOr<Figures> Bench::Time(const PlannerCase& c, const Row& row) {
   torch::set_num_threads(row.threads);
   absl::StatusOr<std::unique_ptr<planner::Trainer>> trainer =
-      BenchTrainer(c, row.kernels, row.bf16);
+      BenchTrainer(c, row.kernels, row.bf16, options_.data_parallel);
   if (!trainer.ok()) return trainer.status();
   planner::DenoiserImpl& model = *(*trainer)->model();
   absl::Status failed;
@@ -175,7 +179,8 @@ absl::StatusOr<Figures> Bench::Time(const PlannerCase& c, const Row& row) {
 
 absl::Status Bench::Profile(const PlannerCase& c, Kernels kernels) {
   torch::set_num_threads(1);
-  absl::StatusOr<std::unique_ptr<planner::Trainer>> trainer = BenchTrainer(c, kernels, false);
+  absl::StatusOr<std::unique_ptr<planner::Trainer>> trainer =
+      BenchTrainer(c, kernels, false, options_.data_parallel);
   if (!trainer.ok()) return trainer.status();
   absl::Status failed;
   const auto step = [&] {

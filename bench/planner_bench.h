@@ -15,6 +15,9 @@ struct PlannerBenchOptions {
   bool python = false;     // run that script first, in this process's run (/usr/bin/python3).
   std::string sweeps;      // the committed sweep files (docs/sweeps) the study-scale models use.
   std::string source_dir;  // the checkout, for the Python peer's script.
+  // The fast path's data-parallel steps: "auto" where they pay (planner::DataParallelPays, as a
+  // train job chooses), "on" or "off" on every fast row, to measure that choice.
+  std::string data_parallel = "auto";
 };
 
 // For each model of bench/planner_cases.h, on 1 and 2 threads, in float32 (and with bf16 under

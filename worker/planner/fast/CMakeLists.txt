@@ -1,11 +1,12 @@
 # Sources of worker/planner/fast (the fast path: oneDNN convolutions and fused element-wise
 # passes), added to stitchlab_planner; only the planner library sees these headers.
-target_sources(stitchlab_planner PRIVATE onednn_conv.cc fused_ops.cc fused_update.cc
-  fast_eqnet.cc fast_unet.cc)
-# -O3 for the row kernels' vectorisation (the target_clones in fused_ops.cc pick the ISA);
+target_sources(stitchlab_planner PRIVATE onednn_conv.cc fused_ops.cc group_norm_mish.cc
+  fused_update.cc fast_eqnet.cc fast_unet.cc)
+# -O3 for the row kernels' vectorisation (the target_clones of simd_math.h pick the ISA);
 # -fopenmp-simd for their `omp simd` reductions, without OpenMP's runtime. Other flags than the
-# precompiled header's, so that file parses its headers itself.
-set_source_files_properties(fused_ops.cc TARGET_DIRECTORY stitchlab_planner PROPERTIES
+# precompiled header's, so those files parse their headers themselves.
+set_source_files_properties(fused_ops.cc group_norm_mish.cc TARGET_DIRECTORY stitchlab_planner
+  PROPERTIES
   COMPILE_OPTIONS "-O3;-fopenmp-simd"
   SKIP_PRECOMPILE_HEADERS ON)
 # The optimiser pass: also -fno-math-errno, so that its square roots vectorise.
