@@ -7,7 +7,7 @@
 # CompDiffuser: the Fourier U-Net in 5 chunks of 32 states overlapping by 8, skip 4, clean
 # prediction, 100 sampler steps, training seed 0.
 # Cost: the train job about 45 minutes of one core beside another job; 6 sample jobs of about a
-# minute.
+# minute, one analyze job (of the final weights) of less.
 name: compdiffuser-budget
 stages:
   collect:
@@ -31,6 +31,13 @@ stages:
     steps: 100
     temperature: 0.5
     chunks: 5
+  analyze:
+    kind: analyze
+    after: train
+    receptive_field: true
+    shift_equivariance: true
+    samples: 16
+    steps: 50
 parameters:
   sample.checkpoint_step: {values: [10000, 20000, 30000]}
   sample.chunk_endpoints: {values: [inpaint_and_condition, condition]}
