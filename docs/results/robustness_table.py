@@ -49,6 +49,7 @@ def fourier_robustness():
         return "No run `docs/results/fourier-robustness.csv` is committed yet."
     data = collect("fourier-features-heldout.csv",
                    lambda s: s["sample"]["collect.seed"] == "1" and
+                   "architecture: eqnet" in s["train"]["train.model"] and
                    "fourier_features: 8" in s["train"]["train.model"],
                    lambda _: REFERENCE)
     data.update(collect("fourier-robustness.csv", lambda _: True, variant))
@@ -69,10 +70,14 @@ def fourier_robustness():
                            ("completion_rate", "completion"), ("novelty_rate", "novelty")):
             vm, vh = mean_interval(list(data[net][key].values()))
             rm, rh = mean_interval(list(ref[key].values()))
-            apart = vh is not None and rh is not None and (vm - vh > rm + rh or rm - rh > vm + vh)
+            if vh is None or rh is None:
+                spread = "one run on a side, no interval"
+            elif vm - vh > rm + rh or rm - rh > vm + vh:
+                spread = "the 95 % intervals do not overlap"
+            else:
+                spread = "the 95 % intervals overlap"
             lines.append(f"- {net}: {title} {fmt(vm, True)} against the reference's "
-                         f"{fmt(rm, True)} ({100 * (vm - rm):+.1f} points; the 95 % intervals "
-                         f"{'do not overlap' if apart else 'overlap'}).")
+                         f"{fmt(rm, True)} ({100 * (vm - rm):+.1f} points; {spread}).")
     for net in nets:
         v = data[net]
         lines.append(verdict_line(net, [verdict(v["completion_rate"][t], v["novelty_rate"][t],
