@@ -51,15 +51,23 @@ absl::Status RunLocally(const v1::SweepSpec& spec, const std::string& out) {
 constexpr char kChunkUNet[] =
     "{architecture: unet, time_embedding_dim: 16, unet: {model_dim: 8}, neighbour_overlap: 4}";
 
+// Runs the 4-chunk study of kChunkUNet with `sample` settings into `out`; its sample set.
+v1::SampleSet RunChunkedStudy(const testing::TempDir& dir, const std::string& sample,
+                              const std::string& out) {
+  absl::StatusOr<v1::SweepSpec> spec =
+      Study(dir, kChunkUNet, "horizon: 16, free_start: true, endpoint_conditions: 0.25", sample);
+  EXPECT_TRUE(spec.ok()) << spec.status();
+  v1::SampleSet samples;
+  if (!spec.ok()) return samples;
+  EXPECT_TRUE(RunLocally(*spec, out).ok());
+  EXPECT_TRUE(samples.ParseFromString(testing::ReadFile(out + "/sample/samples.pb")));
+  return samples;
+}
+
 TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
   testing::TempDir dir;
-  absl::StatusOr<v1::SweepSpec> spec = Study(
-      dir, kChunkUNet, "horizon: 16, free_start: true, endpoint_conditions: 0.25", "chunks: 4");
-  ASSERT_TRUE(spec.ok()) << spec.status();
   const std::string out = dir.File("out");
-  ASSERT_TRUE(RunLocally(*spec, out).ok());
-  v1::SampleSet samples;
-  ASSERT_TRUE(samples.ParseFromString(testing::ReadFile(out + "/sample/samples.pb")));
+  const v1::SampleSet samples = RunChunkedStudy(dir, "chunks: 4", out);
   const sim::Maze maze = sim::Maze::Create({}).value();
   ASSERT_EQ(samples.plans_size(), 3);
   for (int i = 0; i < 3; ++i) {
@@ -98,14 +106,8 @@ TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
 // executed from its first state, still begins where the agent stands.
 TEST(ChunkedPlanTest, EndpointsGivenOnlyAsConditionsLeaveEveryStateDenoised) {
   testing::TempDir dir;
-  absl::StatusOr<v1::SweepSpec> spec =
-      Study(dir, kChunkUNet, "horizon: 16, free_start: true, endpoint_conditions: 0.25",
-            "chunks: 4, chunk_endpoints: condition");
-  ASSERT_TRUE(spec.ok()) << spec.status();
-  const std::string out = dir.File("out");
-  ASSERT_TRUE(RunLocally(*spec, out).ok());
-  v1::SampleSet samples;
-  ASSERT_TRUE(samples.ParseFromString(testing::ReadFile(out + "/sample/samples.pb")));
+  const v1::SampleSet samples =
+      RunChunkedStudy(dir, "chunks: 4, chunk_endpoints: condition", dir.File("out"));
   const sim::Maze maze = sim::Maze::Create({}).value();
   ASSERT_EQ(samples.plans_size(), 3);
   for (int i = 0; i < 3; ++i) {
