@@ -17,6 +17,13 @@ MEMORIZED_COMPLETION = 0.80
 MEMORIZED_NOVELTY = 0.05
 GROUNDED_COMPLETION = 0.50
 
+# The rows of a sample job's outcomes that the held-out and replanning tables share.
+OUTCOME_VALUES = [("sample", "success_rate", "success", True),
+                  ("sample", "completion_rate", "completion", True),
+                  ("sample", "novelty_rate", "novelty", True),
+                  ("sample", "novel_and_complete_rate", "novel and complete", True),
+                  ("sample", "unique_novel_and_complete", "distinct novel complete paths", "count")]
+
 
 def rows_of(name):
     with open(os.path.join(HERE, name), newline="") as f:

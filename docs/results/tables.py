@@ -13,8 +13,9 @@ import yaml
 import equivalence_table
 from compdiffuser_table import compdiffuser_calibration
 from grounding_table import eqnet_grounding
+from replanning_table import replanning
 from robustness_table import fourier_robustness
-from table_helpers import (GROUNDED_COMPLETION, HERE, by_trial, fmt, interval_text, mean_interval,
+from table_helpers import (HERE, OUTCOME_VALUES, by_trial, fmt, interval_text, mean_interval,
                            network, rows_of, verdict, verdict_line)
 
 
@@ -114,13 +115,6 @@ def demo_runs(prefix="demo", show_wall=True):
                  f"{held} of {len(present)} runs{timing}.")
     return "\n".join(lines)
 
-
-# The rows of a sample job's outcomes that the held-out and replanning tables share.
-OUTCOME_VALUES = [("sample", "success_rate", "success", True),
-                  ("sample", "completion_rate", "completion", True),
-                  ("sample", "novelty_rate", "novelty", True),
-                  ("sample", "novel_and_complete_rate", "novel and complete", True),
-                  ("sample", "unique_novel_and_complete", "distinct novel complete paths", "count")]
 
 HELDOUT_VALUES = OUTCOME_VALUES + [
     ("analyze", "equivariance_error", "shift-equivariance error", False),
@@ -327,78 +321,6 @@ def maze_gc_per_pair():
     for key, title, rate in GC_VALUES:
         values = [float(per_seed[t][key]) for t in seeds]
         lines.append(f"| {title} | {interval_text(values, rate)} | {paper.get(key, '')} |")
-    return "\n".join(lines)
-
-
-REPLANNING_VALUES = OUTCOME_VALUES + [
-    ("sample", "plans_per_rollout", "plans per executed rollout", "count"),
-    ("analyze", "rf_first_window", "receptive-field window, first step (states)", "count"),
-    ("analyze", "equivariance_error", "shift-equivariance error", False)]
-
-
-def replanning():
-    """Per planner: mean ± 95 % over training seeds, the runs in brackets; then the comparison
-    the paper's Figure "replanning" makes, read from the numbers."""
-    if not os.path.exists(os.path.join(HERE, "replanning.csv")):
-        return "No run `docs/results/replanning.csv` is committed yet."
-    data = {}  # planner -> value -> [runs in training-seed order]
-    spans = {}  # planner -> control steps one plan spans
-    for _, stages in sorted(by_trial(rows_of("replanning.csv")).items()):
-        if not all(stage in stages for stage in ("train", "sample", "analyze")):
-            continue
-        sample = stages["sample"]
-        net = network(stages["train"]["train.model"])
-        ta = int(float(sample.get("sample.execution_horizon") or 0))
-        chunks = int(float(sample.get("sample.chunks") or 0))
-        horizon = int(sample["train.train.horizon"])
-        skip = int(sample.get("train.train.skip") or 8)
-        if ta > 0:
-            net = f"Diffusion Policy ({net}, Ta {ta})"
-            spans[net] = ta * skip
-        elif chunks > 0:
-            overlap = int(re.search(r"neighbour_overlap: (\d+)", sample["train.model"]).group(1))
-            net = f"CompDiffuser ({net}, {chunks} × {horizon})"
-            spans[net] = (chunks * horizon - (chunks - 1) * overlap - 1) * skip
-        else:
-            spans[net] = (horizon - 1) * skip
-        for stage, key, _, _ in REPLANNING_VALUES:
-            raw = stages[stage].get(key, "")
-            value = float(raw) if raw != "" else 1.0  # open loop: one plan per rollout
-            data.setdefault(net, {}).setdefault(key, []).append(value)
-    nets = list(data)
-    lines = ["| | " + " | ".join(f"{n} (n = {len(data[n]['completion_rate'])})" for n in nets) +
-             " |", "|---" * (len(nets) + 1) + "|"]
-    for _, key, title, rate in REPLANNING_VALUES:
-        lines.append(f"| {title} | " +
-                     " | ".join(interval_text(data[net][key], rate) for net in nets) + " |")
-    lines.append("| control steps one plan spans | " +
-                 " | ".join(str(spans[n]) for n in nets) + " |")
-    lines.append("")
-    both = {n: mean_interval(data[n]["novel_and_complete_rate"]) for n in nets}
-    ranked = sorted(nets, key=lambda n: -both[n][0])
-    lines.append("Ranked by novel and complete: " + ", ".join(
-        f"{n} {fmt(both[n][0], True)}" for n in ranked) + ".")
-    for net in nets:
-        lines.append(verdict_line(net, [verdict(c, v, b) for c, v, b in zip(
-            data[net]["completion_rate"], data[net]["novelty_rate"],
-            data[net]["novel_and_complete_rate"])]))
-    eqnet = [n for n in nets if n.startswith("Eq-Net")]
-    chunked = [n for n in nets if n.startswith(("Diffusion Policy", "CompDiffuser"))]
-    lines.append("")
-    for net in chunked:
-        completion = statistics.mean(data[net]["completion_rate"])
-        if completion < GROUNDED_COMPLETION:
-            lines.append(
-                f"- {net} completes {fmt(completion, True)} of its plans on average, below the "
-                f"{fmt(GROUNDED_COMPLETION, True)} at which a planner counts as grounded: at this "
-                "budget its novelty does not measure composition.")
-        elif eqnet:
-            (pm, ph), (em, eh) = both[net], both[eqnet[0]]
-            apart = ph is not None and eh is not None and (pm - ph > em + eh or em - eh > pm + ph)
-            lines.append(
-                f"- {net}'s novel-and-complete rate is {100 * abs(pm - em):.1f} points "
-                f"{'above' if pm > em else 'below'} the Eq-Net's; their 95 % intervals "
-                f"{'do not overlap' if apart else 'overlap'}.")
     return "\n".join(lines)
 
 

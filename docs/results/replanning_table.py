@@ -1,0 +1,115 @@
+"""The generated block of docs/replanning.md's comparison: the planners of replanning.csv
+(docs/sweeps/replanning.yaml), each as mean ± 95 % over training seeds, and the comparison the
+paper's Figure "replanning" makes, read from the numbers. Once replanning-compdiffuser.csv is
+committed, the CompDiffuser columns are its trials (the same parallel CompDiffuser rerun on the
+fixed loss, and the released code's interleaved form) in place of replanning.csv's."""
+import os
+import re
+import statistics
+
+import yaml
+
+from table_helpers import (GROUNDED_COMPLETION, HERE, OUTCOME_VALUES, by_trial, fmt, interval_text,
+                           mean_interval, network, rows_of, verdict, verdict_line)
+
+REPLANNING_VALUES = OUTCOME_VALUES + [
+    ("sample", "plans_per_rollout", "plans per executed rollout", "count"),
+    ("analyze", "rf_first_window", "receptive-field window, first step (states)", "count"),
+    ("analyze", "equivariance_error", "shift-equivariance error", False)]
+
+COMPDIFFUSER_RERUN = "replanning-compdiffuser.csv"
+
+
+def fixed_train_settings(name):
+    """The train stage's model and train fields of a stored spec NAME.sweep.yaml."""
+    with open(os.path.join(HERE, name.replace(".csv", ".sweep.yaml"))) as f:
+        train = yaml.safe_load(f)["stages"]["train"]
+    return yaml.safe_dump(train["model"], default_flow_style=True).strip(), train["train"]
+
+
+def planner(stages, model, train):
+    """(label, control steps one plan spans) of a trial; `model` and `train` are the file's fixed
+    settings where the CSV has no column for them."""
+    sample = stages["sample"]
+    model = sample.get("train.model") or model
+    net = network(model)
+    ta = int(float(sample.get("sample.execution_horizon") or 0))
+    chunks = int(float(sample.get("sample.chunks") or sample.get("chunks") or 0))
+    horizon = int(sample.get("train.train.horizon") or train["horizon"])
+    skip = int(sample.get("train.train.skip") or train.get("skip") or 8)
+    if ta > 0:
+        return f"Diffusion Policy ({net}, Ta {ta})", ta * skip
+    if chunks > 0:
+        overlap = int(re.search(r"neighbour_overlap: (\d+)", model).group(1))
+        label = f"CompDiffuser ({net}, {chunks} × {horizon}"
+        if sample.get("sample.chunk_schedule") == "interleaved":
+            inpainted = sample.get("train.train.inpaint_endpoint_conditions") == "true"
+            label += ", interleaved" + (", inpainted ends" if inpainted else "")
+        return label + ")", (chunks * horizon - (chunks - 1) * overlap - 1) * skip
+    return net, (horizon - 1) * skip
+
+
+def trials():
+    """(label, span, stages) of every finished trial, CompDiffuser's from the rerun if present."""
+    rerun = os.path.exists(os.path.join(HERE, COMPDIFFUSER_RERUN))
+    out = []
+    for name in ["replanning.csv"] + ([COMPDIFFUSER_RERUN] if rerun else []):
+        model, train = fixed_train_settings(name)
+        for _, stages in sorted(by_trial(rows_of(name)).items()):
+            if not all(stage in stages for stage in ("train", "sample", "analyze")):
+                continue
+            label, span = planner(stages, model, train)
+            if rerun and name == "replanning.csv" and label.startswith("CompDiffuser"):
+                continue
+            out.append((label, span, stages))
+    return out
+
+
+def replanning():
+    """Per planner: mean ± 95 % over training seeds, the runs in brackets; then the ranking, the
+    verdicts and the comparison with the Eq-Net."""
+    if not os.path.exists(os.path.join(HERE, "replanning.csv")):
+        return "No run `docs/results/replanning.csv` is committed yet."
+    data = {}  # planner -> value -> [runs in training-seed order]
+    spans = {}  # planner -> control steps one plan spans
+    for net, span, stages in trials():
+        spans[net] = span
+        for stage, key, _, _ in REPLANNING_VALUES:
+            raw = stages[stage].get(key, "")
+            value = float(raw) if raw != "" else 1.0  # open loop: one plan per rollout
+            data.setdefault(net, {}).setdefault(key, []).append(value)
+    nets = list(data)
+    lines = ["| | " + " | ".join(f"{n} (n = {len(data[n]['completion_rate'])})" for n in nets) +
+             " |", "|---" * (len(nets) + 1) + "|"]
+    for _, key, title, rate in REPLANNING_VALUES:
+        lines.append(f"| {title} | " +
+                     " | ".join(interval_text(data[net][key], rate) for net in nets) + " |")
+    lines.append("| control steps one plan spans | " +
+                 " | ".join(str(spans[n]) for n in nets) + " |")
+    lines.append("")
+    both = {n: mean_interval(data[n]["novel_and_complete_rate"]) for n in nets}
+    ranked = sorted(nets, key=lambda n: -both[n][0])
+    lines.append("Ranked by novel and complete: " + ", ".join(
+        f"{n} {fmt(both[n][0], True)}" for n in ranked) + ".")
+    for net in nets:
+        lines.append(verdict_line(net, [verdict(c, v, b) for c, v, b in zip(
+            data[net]["completion_rate"], data[net]["novelty_rate"],
+            data[net]["novel_and_complete_rate"])]))
+    eqnet = [n for n in nets if n.startswith("Eq-Net")]
+    chunked = [n for n in nets if n.startswith(("Diffusion Policy", "CompDiffuser"))]
+    lines.append("")
+    for net in chunked:
+        completion = statistics.mean(data[net]["completion_rate"])
+        if completion < GROUNDED_COMPLETION:
+            lines.append(
+                f"- {net} completes {fmt(completion, True)} of its plans on average, below the "
+                f"{fmt(GROUNDED_COMPLETION, True)} at which a planner counts as grounded: at this "
+                "budget its novelty does not measure composition.")
+        elif eqnet:
+            (pm, ph), (em, eh) = both[net], both[eqnet[0]]
+            apart = ph is not None and eh is not None and (pm - ph > em + eh or em - eh > pm + ph)
+            lines.append(
+                f"- {net}'s novel-and-complete rate is {100 * abs(pm - em):.1f} points "
+                f"{'above' if pm > em else 'below'} the Eq-Net's; their 95 % intervals "
+                f"{'do not overlap' if apart else 'overlap'}.")
+    return "\n".join(lines)
