@@ -118,6 +118,9 @@ void CheckTrain(const v1::TrainSpec& s, Checker& k) {
   k.Real(t.endpoint_conditions(), 0, 1, "train.endpoint_conditions");
   k.Require(t.endpoint_conditions() == 0 || s.model().neighbour_overlap() > 0,
             "train.endpoint_conditions", "needs a chunk network (model.neighbour_overlap)");
+  k.Require(!t.inpaint_endpoint_conditions() || t.endpoint_conditions() > 0,
+            "train.inpaint_endpoint_conditions",
+            "inpaints the endpoint-conditioned sides; it needs train.endpoint_conditions > 0");
   // A CompDiffuser chunk network's architecture runs on the window and both overlaps.
   const int overlap = s.model().neighbour_overlap();
   const int network_horizon = (t.horizon() > 0 ? t.horizon() : 64) + 2 * overlap;
@@ -167,6 +170,8 @@ void CheckSample(const v1::SampleConfig& s, Checker& k) {
             "chunked plans are executed open loop; drop execution_horizon or chunks");
   k.Require(s.chunks() > 0 || s.chunk_endpoints() == v1::CHUNK_ENDPOINTS_UNSPECIFIED,
             "chunk_endpoints", "sets how a chunked plan meets its ends; it needs chunks");
+  k.Require(s.chunks() > 0 || s.chunk_schedule() == v1::CHUNK_SCHEDULE_UNSPECIFIED,
+            "chunk_schedule", "orders a chunked plan's chunks; it needs chunks");
   k.Require(s.execution_horizon() == 0 || !s.goal_conditioned(), "execution_horizon",
             "closed-loop execution of goal-conditioned tasks is not offered (a plan window "
             "shorter than the episode cannot inpaint the goal)");

@@ -51,11 +51,12 @@ absl::Status RunLocally(const v1::SweepSpec& spec, const std::string& out) {
 constexpr char kChunkUNet[] =
     "{architecture: unet, time_embedding_dim: 16, unet: {model_dim: 8}, neighbour_overlap: 4}";
 
+constexpr char kChunkTraining[] = "horizon: 16, free_start: true, endpoint_conditions: 0.25";
+
 // Runs the 4-chunk study of kChunkUNet with `sample` settings into `out`; its sample set.
 v1::SampleSet RunChunkedStudy(const testing::TempDir& dir, const std::string& sample,
-                              const std::string& out) {
-  absl::StatusOr<v1::SweepSpec> spec =
-      Study(dir, kChunkUNet, "horizon: 16, free_start: true, endpoint_conditions: 0.25", sample);
+                              const std::string& out, const std::string& train = kChunkTraining) {
+  absl::StatusOr<v1::SweepSpec> spec = Study(dir, kChunkUNet, train, sample);
   EXPECT_TRUE(spec.ok()) << spec.status();
   v1::SampleSet samples;
   if (!spec.ok()) return samples;
@@ -119,6 +120,26 @@ TEST(ChunkedPlanTest, EndpointsGivenOnlyAsConditionsLeaveEveryStateDenoised) {
                                       plan.states(2 * 51 + 1) - maze.Goal().second);
     EXPECT_GT(to_goal, 1e-3) << "the goal was inpainted";
     EXPECT_NEAR(samples.rollouts(i).states(0), plan.states(0), 1e-5);
+  }
+}
+
+// The interleaved schedule (chunks stepped first to last), from a network trained with its
+// endpoint-conditioned sides inpainted: the same stitched plan from the start to the goal.
+TEST(ChunkedPlanTest, InterleavedChunksFromInpaintedTrainingMeetTheStartAndTheGoal) {
+  testing::TempDir dir;
+  const v1::SampleSet samples =
+      RunChunkedStudy(dir, "chunks: 4, chunk_schedule: interleaved", dir.File("out"),
+                      absl::StrCat(kChunkTraining, ", inpaint_endpoint_conditions: true"));
+  const sim::Maze maze = sim::Maze::Create({}).value();
+  ASSERT_EQ(samples.plans_size(), 3);
+  for (int i = 0; i < 3; ++i) {
+    const v1::TrajectoryRecord& plan = samples.plans(i);
+    ASSERT_EQ(plan.length(), 52);
+    EXPECT_NEAR(plan.states(0), maze.IntersectionX(0), 1e-5);
+    EXPECT_NEAR(plan.states(1), maze.IntersectionY(0), 1e-5);
+    EXPECT_NEAR(plan.states(2 * 51), maze.Goal().first, 1e-5);
+    EXPECT_NEAR(plan.states(2 * 51 + 1), maze.Goal().second, 1e-5);
+    EXPECT_THAT(samples.rollouts(i).overlap_steps(), ElementsAre(14 * 8, 26 * 8, 38 * 8));
   }
 }
 
@@ -190,6 +211,16 @@ TEST(ChunkedPlanTest, WhatAChunkNetworkCannotRunIsRefusedNamingTheField) {
   EXPECT_THAT(
       refusal(kChunkUNet, "horizon: 16, free_start: true", "chunks: 4, chunk_endpoints: nowhere"),
       HasSubstr("chunk_endpoints"));
+  EXPECT_THAT(refusal(plain, "horizon: 16", "chunk_schedule: interleaved"),
+              HasSubstr("sample.chunk_schedule: orders a chunked plan's chunks; it needs chunks"));
+  EXPECT_THAT(
+      refusal(kChunkUNet, "horizon: 16, free_start: true", "chunks: 4, chunk_schedule: serial"),
+      HasSubstr("chunk_schedule"));
+  EXPECT_THAT(
+      refusal(kChunkUNet, "horizon: 16, free_start: true, inpaint_endpoint_conditions: true",
+              "chunks: 4"),
+      HasSubstr("train.inpaint_endpoint_conditions: inpaints the endpoint-conditioned "
+                "sides; it needs train.endpoint_conditions > 0"));
   EXPECT_THAT(refusal(kChunkUNet, "horizon: 16, free_start: true",
                       "chunks: 4, goal_conditioned: true", "maze_gc"),
               HasSubstr("model.neighbour_overlap: chunk networks of goal-conditioned tasks"));

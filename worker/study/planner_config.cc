@@ -115,6 +115,7 @@ planner::TrainOptions TrainOptionsFrom(const v1::TrainConfig& train, bool goal_c
   options.fixed_last_states = goal_conditioned ? Or(train.goal_states(), 3) : 0;
   options.seed = train.seed();
   options.endpoint_conditions = train.endpoint_conditions();
+  options.inpaint_endpoint_conditions = train.inpaint_endpoint_conditions();
   options.bf16 = train.bf16();
   return options;
 }

@@ -60,7 +60,8 @@ planner::Inpainting MakeInpainting(const TaskRuntime& task, const TrainedModel& 
 
 // CompDiffuser's plans for a batch (planner/diffusion/chunked.h), stitched: [batch, chunks ·
 // horizon − (chunks − 1) · N, D], normalised; the start and, where the task has one, the goal
-// condition the outer chunks, inpainted or not as config.chunk_endpoints says.
+// condition the outer chunks, inpainted or not as config.chunk_endpoints says; the chunks step
+// in config.chunk_schedule's order.
 absl::StatusOr<torch::Tensor> SampleChunkedPlans(const TaskRuntime& task,
                                                  const TrainedModel& trained,
                                                  const planner::Sampler& sampler,
@@ -72,6 +73,9 @@ absl::StatusOr<torch::Tensor> SampleChunkedPlans(const TaskRuntime& task,
   planner::ChunkedPlan plan;
   plan.chunks = config.chunks();
   plan.inpaint_endpoints = config.chunk_endpoints() != v1::CHUNK_ENDPOINTS_CONDITION;
+  plan.schedule = config.chunk_schedule() == v1::CHUNK_SCHEDULE_INTERLEAVED
+                      ? planner::ChunkSchedule::kInterleaved
+                      : planner::ChunkSchedule::kParallel;
   torch::Tensor start = torch::empty({batch, dim}), goal = torch::empty({batch, dim});
   bool goals = true;
   for (int64_t k = 0; k < batch; ++k) {

@@ -345,14 +345,14 @@ TEST(BlendChunksTest, OverlapsAreBlendedExponentiallyAndTheRestIsCopied) {
 TEST(NeighbourConditionsTest, SidesAreTheWindowsOwnEndsOrItsEndpointsRepeated) {
   const torch::Tensor x0 = torch::randn({200, 10, 2});
   torch::Generator generator = MakeGenerator(3);
-  const torch::Tensor own = NeighbourConditions(x0, 3, 0.0, generator);
+  const torch::Tensor own = NeighbourConditions(x0, 3, DrawEndpointSides(200, 0.0, generator));
   ASSERT_EQ(own.sizes(), (std::vector<int64_t>{200, 6, 2}));
   EXPECT_TRUE(torch::equal(own.slice(1, 0, 3), x0.slice(1, 0, 3)));
   EXPECT_TRUE(torch::equal(own.slice(1, 3), x0.slice(1, 7)));
-  const torch::Tensor ends = NeighbourConditions(x0, 3, 1.0, generator);
+  const torch::Tensor ends = NeighbourConditions(x0, 3, DrawEndpointSides(200, 1.0, generator));
   EXPECT_TRUE(torch::equal(ends.slice(1, 0, 3), x0.slice(1, 0, 1).expand({200, 3, 2})));
   EXPECT_TRUE(torch::equal(ends.slice(1, 3), x0.slice(1, 9).expand({200, 3, 2})));
-  const torch::Tensor half = NeighbourConditions(x0, 3, 0.5, generator);
+  const torch::Tensor half = NeighbourConditions(x0, 3, DrawEndpointSides(200, 0.5, generator));
   int repeated_first = 0, repeated_last = 0;
   for (int64_t b = 0; b < 200; ++b) {
     const bool first = torch::equal(half[b].slice(0, 0, 3), ends[b].slice(0, 0, 3));
@@ -368,31 +368,33 @@ TEST(NeighbourConditionsTest, SidesAreTheWindowsOwnEndsOrItsEndpointsRepeated) {
   EXPECT_NE(repeated_first, repeated_last);  // the sides are drawn apart (seeded: 3)
 }
 
+// A chunk network of overlap 3 that records what it is given and predicts zeros.
+struct Probe : DenoiserImpl {
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor&) override {
+    ADD_FAILURE() << "a chunk network is trained through ConditionedForward";
+    return torch::zeros_like(x);
+  }
+  torch::Tensor ConditionedForward(const torch::Tensor& x, const torch::Tensor& t,
+                                   const torch::Tensor& neighbours) override {
+    seen_x = x;
+    seen_t = t;
+    seen_neighbours = neighbours;
+    return torch::zeros_like(x);
+  }
+  int64_t neighbour_overlap() const override { return 3; }
+  torch::Tensor seen_x, seen_t, seen_neighbours;
+};
+
 // Training a chunk network: its neighbours' overlaps are the window's ends (or its endpoints
 // repeated) at x_t's level with noise of their own, never x_t's own noisy ends, which the
 // sampler's neighbours (other chunks) never equal.
 TEST_F(DiffusionTest, AChunkNetworkTrainsOnNeighboursNoisedApart) {
-  struct Probe : DenoiserImpl {
-    torch::Tensor forward(const torch::Tensor& x, const torch::Tensor&) override {
-      ADD_FAILURE() << "a chunk network is trained through ConditionedForward";
-      return torch::zeros_like(x);
-    }
-    torch::Tensor ConditionedForward(const torch::Tensor& x, const torch::Tensor& t,
-                                     const torch::Tensor& neighbours) override {
-      seen_x = x;
-      seen_t = t;
-      seen_neighbours = neighbours;
-      return torch::zeros_like(x);
-    }
-    int64_t neighbour_overlap() const override { return 3; }
-    torch::Tensor seen_x, seen_t, seen_neighbours;
-  };
   Diffusion diffusion = *Diffusion::Create({.form = TimeForm::kDiscrete, .train_steps = 100});
   const torch::Tensor x0 = torch::randn({4000, 10, 2});
   for (double endpoints : {0.0, 1.0}) {
     Probe probe;
     torch::Generator generator = MakeGenerator(11);
-    diffusion.Loss(probe, x0, {}, generator, {}, endpoints);
+    diffusion.Loss(probe, x0, {}, generator, {}, {.probability = endpoints});
     ASSERT_EQ(probe.seen_neighbours.sizes(), (std::vector<int64_t>{4000, 6, 2}));
     std::vector<double> alpha, sigma;
     for (int64_t b = 0; b < 4000; ++b) {
@@ -403,7 +405,8 @@ TEST_F(DiffusionTest, AChunkNetworkTrainsOnNeighboursNoisedApart) {
     const torch::Tensor a = torch::tensor(alpha, torch::kFloat32).view({4000, 1, 1});
     const torch::Tensor s = torch::tensor(sigma, torch::kFloat32).view({4000, 1, 1});
     torch::Generator unused = MakeGenerator(0);
-    const torch::Tensor clean = NeighbourConditions(x0, 3, endpoints, unused);
+    const torch::Tensor clean =
+        NeighbourConditions(x0, 3, DrawEndpointSides(4000, endpoints > 0 ? 1.0 : 0.0, unused));
     const torch::Tensor own_noise = (probe.seen_x - a * x0) / s;
     const torch::Tensor neighbour_noise = (probe.seen_neighbours - a * clean) / s;
     // Unit-variance noise, uncorrelated with the chunk's own noise at the same states.
@@ -411,6 +414,49 @@ TEST_F(DiffusionTest, AChunkNetworkTrainsOnNeighboursNoisedApart) {
     const torch::Tensor own_ends = torch::cat({own_noise.slice(1, 0, 3), own_noise.slice(1, 7)}, 1);
     EXPECT_LT(std::abs((neighbour_noise * own_ends).mean().item<double>()), 0.03) << endpoints;
   }
+}
+
+// train.inpaint_endpoint_conditions: a side drawn endpoint-conditioned also has its endpoint
+// state given clean in x_t and left out of the loss; slices of the batch (data-parallel shares)
+// still sum to the batch's loss though each window keeps a different number of states.
+TEST_F(DiffusionTest, InpaintedEndpointConditionsAreGivenCleanAndLeftOutOfTheLoss) {
+  Diffusion diffusion =
+      *Diffusion::Create({.form = TimeForm::kContinuous, .prediction = Prediction::kClean});
+  // Zero predictions of a clean target: the loss is the mean of x0² over the kept entries, 1
+  // inside the windows and 10,000 at their ends.
+  torch::Tensor x0 = torch::ones({64, 10, 2});
+  x0.select(1, 0).fill_(100);
+  x0.select(1, 9).fill_(-100);
+  Probe probe;
+  torch::Generator generator = MakeGenerator(5);
+  const torch::Tensor all =
+      diffusion.Loss(probe, x0, {}, generator, {}, {.probability = 1.0, .inpaint = true});
+  EXPECT_FLOAT_EQ(all.item<float>(), 1.0f);
+  EXPECT_TRUE(torch::equal(probe.seen_x.select(1, 0), x0.select(1, 0)));
+  EXPECT_TRUE(torch::equal(probe.seen_x.select(1, 9), x0.select(1, 9)));
+  EXPECT_FALSE(torch::equal(probe.seen_x.select(1, 4), x0.select(1, 4)));
+  // Without inpainting every state is noised and counted.
+  const torch::Tensor noised = diffusion.Loss(probe, x0, {}, generator, {}, {.probability = 1.0});
+  EXPECT_NEAR(noised.item<double>(), (8 + 2 * 10000.0) / 10, 1e-2);
+  // Half the sides inpainted: each window's ends count where they were noised.
+  const LossTerms half =
+      diffusion.DrawLossTerms(x0, {}, generator, {}, {.probability = 0.5, .inpaint = true}, 3);
+  const torch::Tensor clean_first = half.mask.select(1, 0).select(1, 0);
+  const torch::Tensor clean_last = half.mask.select(1, 9).select(1, 0);
+  EXPECT_GT(clean_first.sum().item<int64_t>(), 10);
+  EXPECT_LT(clean_first.sum().item<int64_t>(), 54);
+  const double kept = 64 * 20 - 2 * (clean_first.sum() + clean_last.sum()).item<double>();
+  const double expected =
+      (64 * 8 * 2 + 2 * 10000.0 * (128 - (clean_first.sum() + clean_last.sum()).item<double>())) /
+      kept;
+  const double whole = Diffusion::LossOf(probe, half).item<double>();
+  EXPECT_NEAR(whole, expected, 1e-3 * expected);
+  double shares = 0;
+  for (int64_t begin : {0, 16, 40}) {
+    const int64_t end = begin == 0 ? 16 : begin == 16 ? 40 : 64;
+    shares += Diffusion::LossOf(probe, half.Slice(begin, end)).item<double>() * (end - begin) / 64;
+  }
+  EXPECT_NEAR(shares, whole, 1e-5 * whole);
 }
 
 }  // namespace

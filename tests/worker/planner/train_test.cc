@@ -249,9 +249,12 @@ TEST_F(TrainTest, WarmUpRisesLinearlyThenTheCosineSpansTheRemainingSteps) {
 TEST_F(TrainTest, EndpointConditionsAreStoredInCheckpointsAndRangeChecked) {
   TrainOptions options = SmallOptions(2);
   options.endpoint_conditions = 0.25;
+  options.inpaint_endpoint_conditions = true;
   auto trainer = *Trainer::Create(std::make_shared<TinyMlp>(), "tiny", Walks(4), {}, options);
   RunSteps(*trainer);
-  EXPECT_EQ(DecodeCheckpoint(*trainer->SaveCheckpoint())->train.endpoint_conditions, 0.25);
+  const Checkpoint stored = *DecodeCheckpoint(*trainer->SaveCheckpoint());
+  EXPECT_EQ(stored.train.endpoint_conditions, 0.25);
+  EXPECT_TRUE(stored.train.inpaint_endpoint_conditions);
   options.endpoint_conditions = 1.5;
   absl::StatusOr<std::unique_ptr<Trainer>> refused =
       Trainer::Create(std::make_shared<TinyMlp>(), "tiny", Walks(4), {}, options);

@@ -6,6 +6,66 @@
 #include "absl/strings/str_cat.h"
 
 namespace stitchlab::planner {
+namespace {
+
+// `state` [batch, D] repeated as [batch, N, D], noised to `level` with noise of its own.
+torch::Tensor NoisedRepeat(const torch::Tensor& state, int64_t n, const NoiseLevel& level,
+                           torch::Generator& generator) {
+  const torch::Tensor repeated = state.unsqueeze(1).expand({state.size(0), n, state.size(1)});
+  return level.alpha * repeated +
+         level.sigma * torch::randn(repeated.sizes(), generator, torch::kFloat32);
+}
+
+// The interleaved schedule (ChunkedPlan::schedule): `inpainting` holds the plan's masks as
+// [batch, K, H, D].
+absl::StatusOr<torch::Tensor> SampleInterleaved(const Sampler& sampler, DenoiserImpl& model,
+                                                int64_t batch, int64_t horizon, int64_t state_dim,
+                                                const ChunkedPlan& plan,
+                                                const Inpainting& inpainting,
+                                                torch::Generator& generator) {
+  const int64_t n = model.neighbour_overlap(), k = plan.chunks;
+  const std::vector<NoiseLevel>& levels = sampler.levels();
+  const bool was_training = model.is_training();
+  model.eval();
+  torch::NoGradGuard no_grad;
+  absl::Status status;
+  std::vector<torch::Tensor> chunks;
+  try {
+    std::vector<Inpainting> own(k);
+    if (inpainting.mask.defined()) {
+      for (int64_t c = 0; c < k; ++c) {
+        own[c].mask = inpainting.mask.select(1, c);
+        own[c].prior = inpainting.prior.select(1, c);
+      }
+    }
+    const torch::Tensor x0 = sampler.InitialNoise(batch * k, horizon, state_dim, {}, generator)
+                                 .view({batch, k, horizon, state_dim});
+    for (int64_t c = 0; c < k; ++c) {
+      chunks.push_back(ApplyMask(x0.select(1, c), own[c].mask, own[c].prior).contiguous());
+    }
+    for (int64_t level = sampler.steps(); level >= 1; --level) {
+      for (int64_t c = 0; c < k; ++c) {
+        const torch::Tensor previous = c > 0
+                                           ? chunks[c - 1].slice(1, horizon - n)
+                                           : NoisedRepeat(plan.start, n, levels[level], generator);
+        const torch::Tensor next = c + 1 < k ? chunks[c + 1].slice(1, 0, n)
+                                   : plan.goal.defined()
+                                       ? NoisedRepeat(plan.goal, n, levels[level], generator)
+                                       : chunks[c].slice(1, horizon - n);
+        Inpainting step = own[c];
+        step.observations = torch::cat({previous, next}, 1);
+        chunks[c] = sampler.Step(model, chunks[c], level, step, generator);
+      }
+    }
+  } catch (const c10::Error& error) {
+    status = absl::InternalError(absl::StrCat("sampling failed: ", error.what_without_backtrace()));
+  }
+  model.train(was_training);
+  if (!status.ok()) return status;
+  return torch::stack(chunks, 1);
+}
+
+}  // namespace
 
 absl::StatusOr<torch::Tensor> SampleChunks(const Sampler& sampler, DenoiserImpl& model,
                                            int64_t batch, int64_t horizon, int64_t state_dim,
@@ -19,8 +79,7 @@ absl::StatusOr<torch::Tensor> SampleChunks(const Sampler& sampler, DenoiserImpl&
   if (k < 2) {
     return absl::InvalidArgumentError(absl::StrCat("sample.chunks: must be >= 2, got ", k));
   }
-  // Chunk c of plan b is row b·K + c of the batch.
-  Inpainting inpainting;
+  Inpainting inpainting;  // [batch, K, H, D]; in parallel, row b·K + c is chunk c of plan b.
   if (plan.inpaint_endpoints) {
     inpainting.mask = torch::zeros({batch, k, horizon, state_dim}, torch::kBool);
     torch::Tensor prior = torch::zeros({batch, k, horizon, state_dim});
@@ -30,18 +89,27 @@ absl::StatusOr<torch::Tensor> SampleChunks(const Sampler& sampler, DenoiserImpl&
       inpainting.mask.select(1, k - 1).select(1, horizon - 1).fill_(true);
       prior.select(1, k - 1).select(1, horizon - 1).copy_(plan.goal);
     }
+    inpainting.prior = prior;
+  }
+  if (plan.schedule == ChunkSchedule::kInterleaved) {
+    if (extra.on_step || extra.condition_of || extra.gradients) {
+      return absl::InvalidArgumentError(
+          "sample.chunk_schedule: the interleaved schedule takes no sampler hooks (the "
+          "receptive-field analysis samples in parallel)");
+    }
+    return SampleInterleaved(sampler, model, batch, horizon, state_dim, plan, inpainting,
+                             generator);
+  }
+  if (inpainting.mask.defined()) {
     inpainting.mask = inpainting.mask.view({batch * k, horizon, state_dim});
-    inpainting.prior = prior.view({batch * k, horizon, state_dim});
+    inpainting.prior = inpainting.prior.view({batch * k, horizon, state_dim});
   }
   const std::vector<NoiseLevel>& levels = sampler.levels();
   SampleHooks hooks = extra;
   hooks.condition_of = [&](const torch::Tensor& x_t, int64_t level) {
     const torch::Tensor x = x_t.view({batch, k, horizon, state_dim});
     const auto noised = [&](const torch::Tensor& state) {  // [batch, D] → [batch, 1, N, D]
-      const torch::Tensor repeated =
-          state.view({batch, 1, 1, state_dim}).expand({batch, 1, n, state_dim});
-      return levels[level].alpha * repeated +
-             levels[level].sigma * torch::randn(repeated.sizes(), generator, torch::kFloat32);
+      return NoisedRepeat(state, n, levels[level], generator).unsqueeze(1);
     };
     const torch::Tensor last = x.slice(2, horizon - n);  // [batch, K, N, D]
     const torch::Tensor first = x.slice(2, 0, n);

@@ -18,13 +18,19 @@ namespace stitchlab::planner {
 // goal. With inpaint_endpoints the start is also inpainted as the first chunk's first state, and
 // the goal, when given, as the last chunk's last state; without, every state is denoised.
 // Returns the chunks [batch, K, horizon, D], normalised.
-// `hooks` may add on_step and gradients (the chunks are the batch: row b·K + c is chunk c of
-// plan b); the neighbours are SampleChunks' own condition_of.
+// kParallel: every chunk of every plan in one batch per step, each given its neighbours'
+// overlaps at the step's level. `hooks` may add on_step and gradients (the chunks are the
+// batch: row b·K + c is chunk c of plan b); the neighbours are SampleChunks' own condition_of.
+// kInterleaved: per step the chunks go first to last, one network call of the batch each;
+// chunk c reads chunk c − 1's overlap already taken to the next level and chunk c + 1's not yet
+// (CompDiffuser's released 'interleave' sampler). No hooks.
+enum class ChunkSchedule { kParallel, kInterleaved };
 struct ChunkedPlan {
   int64_t chunks = 5;
   torch::Tensor start;  // [batch, D], normalised.
   torch::Tensor goal;   // [batch, D], normalised; undefined: none.
   bool inpaint_endpoints = true;
+  ChunkSchedule schedule = ChunkSchedule::kParallel;
 };
 absl::StatusOr<torch::Tensor> SampleChunks(const Sampler& sampler, DenoiserImpl& model,
                                            int64_t batch, int64_t horizon, int64_t state_dim,

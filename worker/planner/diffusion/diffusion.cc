@@ -2,6 +2,7 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
@@ -79,23 +80,41 @@ NoisedBatch Diffusion::AddNoise(const torch::Tensor& x0, const torch::Tensor& ma
 
 torch::Tensor Diffusion::Loss(DenoiserImpl& model, const torch::Tensor& x0,
                               const torch::Tensor& mask, torch::Generator& generator,
-                              const torch::Tensor& observations, double endpoint_conditions) const {
-  return LossOf(model, DrawLossTerms(x0, mask, generator, observations, endpoint_conditions,
+                              const torch::Tensor& observations,
+                              const EndpointConditions& endpoints) const {
+  return LossOf(model, DrawLossTerms(x0, mask, generator, observations, endpoints,
                                      model.neighbour_overlap()));
 }
 
 LossTerms Diffusion::DrawLossTerms(const torch::Tensor& x0, const torch::Tensor& mask,
                                    torch::Generator& generator, const torch::Tensor& observations,
-                                   double endpoint_conditions, int64_t neighbour_overlap) const {
-  LossTerms terms{AddNoise(x0, mask, generator), observations, mask};
-  if (neighbour_overlap > 0 && !terms.conditions.defined()) {
+                                   const EndpointConditions& endpoints,
+                                   int64_t neighbour_overlap) const {
+  const int64_t b = x0.size(0), h = x0.size(1), d = x0.size(2);
+  const bool neighbours = neighbour_overlap > 0 && !observations.defined();
+  // Inpainted sides are drawn before the noise, which they mask; otherwise after it, the order
+  // of the runs before inpainting existed.
+  const bool inpaint = neighbours && endpoints.inpaint && endpoints.probability > 0;
+  EndpointSides sides;
+  torch::Tensor loss_mask = mask;
+  if (inpaint) {
+    sides = DrawEndpointSides(b, endpoints.probability, generator);
+    loss_mask = EndpointMask(mask, sides, h, d);
+  }
+  LossTerms terms{AddNoise(x0, loss_mask, generator), observations, loss_mask};
+  if (neighbours) {
     // The neighbours' overlaps are drawn at x_t's level with noise of their own, as the chunks
     // beside a chunk are when a plan is sampled (SampleChunks).
-    const torch::Tensor clean =
-        NeighbourConditions(x0, neighbour_overlap, endpoint_conditions, generator);
+    if (!inpaint) sides = DrawEndpointSides(b, endpoints.probability, generator);
+    const torch::Tensor clean = NeighbourConditions(x0, neighbour_overlap, sides);
     terms.conditions = terms.noised.alpha * clean +
                        terms.noised.sigma * torch::randn(clean.sizes(), generator, clean.options());
   }
+  double kept = static_cast<double>(h * d);
+  if (loss_mask.defined()) {
+    kept = torch::logical_not(loss_mask).expand({b, h, d}).sum().item<double>() / b;
+  }
+  terms.kept_per_sample = kept;
   return terms;
 }
 
@@ -106,7 +125,8 @@ torch::Tensor Diffusion::LossOf(DenoiserImpl& model, const LossTerms& terms) {
   if (!terms.mask.defined()) return error.mean();
   const torch::Tensor keep =
       torch::logical_not(terms.mask).expand_as(error).to(error.scalar_type());
-  return (error * keep).sum() / keep.sum().clamp_min(1.0);
+  const double kept = std::max(1.0, terms.kept_per_sample * static_cast<double>(terms.batch()));
+  return (error * keep).sum() / kept;
 }
 
 LossTerms LossTerms::Slice(int64_t begin, int64_t end) const {
@@ -118,7 +138,8 @@ LossTerms LossTerms::Slice(int64_t begin, int64_t end) const {
   return LossTerms{{rows(noised.x_t), rows(noised.network_time), rows(noised.target),
                     rows(noised.alpha), rows(noised.sigma)},
                    rows(conditions),
-                   sliced_mask};
+                   sliced_mask,
+                   kept_per_sample};
 }
 
 torch::Tensor Diffusion::CleanFromNoise(const torch::Tensor& x_t, const torch::Tensor& alpha,
@@ -144,18 +165,32 @@ torch::Generator MakeGenerator(uint64_t seed) {
   return at::make_generator<at::CPUGeneratorImpl>(seed);
 }
 
-torch::Tensor NeighbourConditions(const torch::Tensor& x0, int64_t n, double endpoints,
-                                  torch::Generator& generator) {
+EndpointSides DrawEndpointSides(int64_t batch, double p, torch::Generator& generator) {
+  if (!(p > 0)) return {};
+  const auto options = torch::TensorOptions().dtype(torch::kFloat32);
+  EndpointSides sides;
+  sides.first = torch::rand({batch, 1, 1}, generator, options) < p;
+  sides.last = torch::rand({batch, 1, 1}, generator, options) < p;
+  return sides;
+}
+
+torch::Tensor NeighbourConditions(const torch::Tensor& x0, int64_t n, const EndpointSides& sides) {
   const int64_t b = x0.size(0), h = x0.size(1), d = x0.size(2);
   torch::Tensor previous = x0.slice(1, 0, n), next = x0.slice(1, h - n);
-  if (endpoints > 0) {
-    const auto options = x0.options().dtype(torch::kFloat32);
-    const torch::Tensor repeat_first = torch::rand({b, 1, 1}, generator, options) < endpoints;
-    const torch::Tensor repeat_last = torch::rand({b, 1, 1}, generator, options) < endpoints;
-    previous = torch::where(repeat_first, x0.slice(1, 0, 1).expand({b, n, d}), previous);
-    next = torch::where(repeat_last, x0.slice(1, h - 1).expand({b, n, d}), next);
+  if (sides.first.defined()) {
+    previous = torch::where(sides.first, x0.slice(1, 0, 1).expand({b, n, d}), previous);
+    next = torch::where(sides.last, x0.slice(1, h - 1).expand({b, n, d}), next);
   }
   return torch::cat({previous, next}, 1);
+}
+
+torch::Tensor EndpointMask(const torch::Tensor& mask, const EndpointSides& sides, int64_t horizon,
+                           int64_t state_dim) {
+  const int64_t b = sides.first.size(0);
+  torch::Tensor out = torch::zeros({b, horizon, state_dim}, torch::kBool);
+  out.slice(1, 0, 1).copy_(sides.first.expand({b, 1, state_dim}));
+  out.slice(1, horizon - 1).copy_(sides.last.expand({b, 1, state_dim}));
+  return mask.defined() ? torch::logical_or(out, mask) : out;
 }
 
 torch::Tensor ApplyMask(const torch::Tensor& x, const torch::Tensor& mask,

@@ -47,6 +47,16 @@ struct NoisedBatch {
   torch::Tensor alpha, sigma;  // [B, 1, 1]: the level each sample was noised to.
 };
 
+// How a chunk network's training windows read their outer neighbours (train.endpoint_conditions,
+// train.inpaint_endpoint_conditions): with `probability` per window and side, the window's
+// endpoint state repeated instead of its own overlap; with `inpaint`, that endpoint is also given
+// clean in x_t and left out of the loss, as a plan's start and goal are when sampled with
+// inpainting.
+struct EndpointConditions {
+  double probability = 0;
+  bool inpaint = false;
+};
+
 // Everything random in one training loss, drawn by Diffusion::DrawLossTerms: the noised batch,
 // the network's conditions (history or neighbours' overlaps; undefined when none) and the mask.
 // Slice(begin, end) is the same terms for samples [begin, end). With a mask that broadcasts over
@@ -56,6 +66,10 @@ struct LossTerms {
   NoisedBatch noised;
   torch::Tensor conditions;
   torch::Tensor mask;
+  // The whole batch's mean count of unmasked entries per sample, which LossOf divides by: a
+  // per-sample mask (inpainted endpoints) leaves the slices' weighted losses summing to the
+  // batch's. Kept by Slice.
+  double kept_per_sample = 0;
   int64_t batch() const { return noised.x_t.size(0); }
   LossTerms Slice(int64_t begin, int64_t end) const;
 };
@@ -90,17 +104,18 @@ class Diffusion {
   // tensor that carries the graph); `observations`, when defined, is the history a conditioned
   // network reads (DenoiserImpl::ConditionedForward). A network that reads its neighbours'
   // overlaps (neighbour_overlap() = N > 0, CompDiffuser) is given noisy copies of the window's
-  // own first and last N states, or with probability `endpoint_conditions` per side its
-  // endpoint state repeated (NeighbourConditions): the same level as x_t, noise of their own
-  // (the paper's appendix "baseline"). Throws c10::Error on shape errors.
+  // own first and last N states, or as `endpoints` draws per side its endpoint state repeated
+  // (NeighbourConditions), that endpoint then inpainted where endpoints.inpaint says: the same
+  // level as x_t, noise of their own (the paper's appendix "baseline"). Throws c10::Error on
+  // shape errors.
   torch::Tensor Loss(DenoiserImpl& model, const torch::Tensor& x0, const torch::Tensor& mask,
                      torch::Generator& generator, const torch::Tensor& observations = {},
-                     double endpoint_conditions = 0) const;
+                     const EndpointConditions& endpoints = {}) const;
   // Loss in two halves: the draws (for a network reading `neighbour_overlap` states of each
   // neighbour), then the network's error on them. Loss(...) = LossOf(model, DrawLossTerms(...)).
   LossTerms DrawLossTerms(const torch::Tensor& x0, const torch::Tensor& mask,
                           torch::Generator& generator, const torch::Tensor& observations,
-                          double endpoint_conditions, int64_t neighbour_overlap) const;
+                          const EndpointConditions& endpoints, int64_t neighbour_overlap) const;
   static torch::Tensor LossOf(DenoiserImpl& model, const LossTerms& terms);
 
   // x_0 = (x_t − σ ε) / α and ε = (x_t − α x_0) / σ. α and σ broadcast against x_t (0-dim
@@ -126,13 +141,25 @@ class Diffusion {
 // in, never from the global one.
 torch::Generator MakeGenerator(uint64_t seed);
 
+// Which sides of each training window [B, H, D] read an endpoint state repeated rather than
+// their neighbours' overlap: bool [B, 1, 1] each, true with probability p per window and side,
+// drawn from `generator` (first side, then last) only when p > 0; undefined when p = 0.
+struct EndpointSides {
+  torch::Tensor first, last;
+};
+EndpointSides DrawEndpointSides(int64_t batch, double p, torch::Generator& generator);
+
 // The clean neighbour conditions of training windows x0 [B, H, D] for a chunk network of overlap
-// n: [B, 2n, D], the window's first n states then its last n; with probability `endpoints` per
-// window and side (drawn from `generator` only when endpoints > 0), that side is instead the
-// window's first (last) state repeated n times, as the start and the goal are for a plan's outer
-// chunks.
-torch::Tensor NeighbourConditions(const torch::Tensor& x0, int64_t n, double endpoints,
-                                  torch::Generator& generator);
+// n: [B, 2n, D], the window's first n states then its last n; on the sides `sides` marks, the
+// window's first (last) state repeated n times instead, as the start and the goal are for a
+// plan's outer chunks.
+torch::Tensor NeighbourConditions(const torch::Tensor& x0, int64_t n, const EndpointSides& sides);
+
+// The mask [B, H, D] of windows whose endpoint-conditioned sides also have their endpoint state
+// given clean (EndpointConditions::inpaint), or'ed with `mask` (broadcastable, may be
+// undefined).
+torch::Tensor EndpointMask(const torch::Tensor& mask, const EndpointSides& sides, int64_t horizon,
+                           int64_t state_dim);
 
 // Replaces the masked entries of `x` with those of `prior` (bitwise). `mask` undefined: `x`.
 torch::Tensor ApplyMask(const torch::Tensor& x, const torch::Tensor& mask,

@@ -113,6 +113,7 @@ void WriteOptions(const Checkpoint& c, OutputArchive& archive) {
   put("train_fixed_last_states", t.fixed_last_states);
   put("train_seed", static_cast<int64_t>(t.seed));
   put("train_endpoint_conditions", t.endpoint_conditions);
+  put("train_inpaint_endpoint_conditions", t.inpaint_endpoint_conditions);
 }
 
 void ReadOptions(InputArchive& archive, Checkpoint& c) {
@@ -143,6 +144,9 @@ void ReadOptions(InputArchive& archive, Checkpoint& c) {
   c10::IValue endpoints;
   t.endpoint_conditions =
       archive.try_read("train_endpoint_conditions", endpoints) ? endpoints.toDouble() : 0.0;
+  c10::IValue inpaint;
+  t.inpaint_endpoint_conditions =
+      archive.try_read("train_inpaint_endpoint_conditions", inpaint) && inpaint.toBool();
   t.fixed_last_states = ReadInt(archive, "train_fixed_last_states");
   t.seed = static_cast<uint64_t>(ReadInt(archive, "train_seed"));
 }

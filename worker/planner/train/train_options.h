@@ -29,6 +29,8 @@ struct TrainOptions {
   // conditions are their endpoint states repeated (NeighbourConditions in
   // planner/diffusion/diffusion.h). 0 = their own first and last N states.
   double endpoint_conditions = 0;
+  // ... and those endpoints also given clean and left out of the loss (EndpointConditions).
+  bool inpaint_endpoint_conditions = false;
   // BF16 compute for the forward pass (planner/precision.h); weights, gradients, optimiser state
   // and the loss stay float32. A compute choice taken from the job, not stored in checkpoints.
   bool bf16 = false;

@@ -182,9 +182,10 @@ absl::StatusOr<double> Trainer::Step() {
       batch = batch.slice(1, history);
     }
     model_->train();
-    const LossTerms terms =
-        diffusion_.DrawLossTerms(batch, mask_, generator_, observations,
-                                 options_.endpoint_conditions, model_->neighbour_overlap());
+    const LossTerms terms = diffusion_.DrawLossTerms(
+        batch, mask_, generator_, observations,
+        {options_.endpoint_conditions, options_.inpaint_endpoint_conditions},
+        model_->neighbour_overlap());
     absl::StatusOr<double> value = LossAndGradients(terms);
     if (!value.ok()) return value.status();
     if (options_.grad_clip > 0) torch::nn::utils::clip_grad_norm_(parameters_, options_.grad_clip);
