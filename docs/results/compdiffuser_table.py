@@ -3,7 +3,7 @@ docs/sweeps/compdiffuser-calibration.yaml (endpoint-conditioned windows × endpo
 10,000 steps) and of compdiffuser-budget.yaml (snapshots of a longer training), collect seed 0."""
 import os
 
-from table_helpers import HERE, by_trial, fmt, rows_of
+from table_helpers import GROUNDED_COMPLETION, HERE, by_trial, fmt, rows_of
 
 VALUES = [("success_rate", "success", True), ("completion_rate", "completion", True),
           ("novelty_rate", "novelty", True),
@@ -59,4 +59,43 @@ def compdiffuser_calibration():
         lines.append(f"The best completion, {fmt(completion, True)}, is `{name}`'s at "
                      f"{conditions:g} endpoint-conditioned windows, `{endpoints}`, {steps:,} "
                      "steps.")
+    return "\n".join(lines)
+
+
+SCHEDULE_VALUES = VALUES + [("plans_per_second", "plans/s (one thread)", "count")]
+
+
+def compdiffuser_schedule():
+    """compdiffuser-schedule.csv: one line per sampled trial (training with or without the
+    endpoint inpainted × schedule), then the best completion and whether any trial grounds."""
+    name = "compdiffuser-schedule.csv"
+    if not os.path.exists(os.path.join(HERE, name)):
+        return "No run of `compdiffuser-schedule.yaml` is committed yet."
+    lines = ["| endpoints inpainted in training | chunk schedule | " +
+             " | ".join(title for _, title, _ in SCHEDULE_VALUES) + " |",
+             "|---" * (2 + len(SCHEDULE_VALUES)) + "|"]
+    found = []
+    for _, stages in sorted(by_trial(rows_of(name)).items()):
+        sample = stages.get("sample")
+        if sample is None:
+            continue
+        inpainted = sample["train.train.inpaint_endpoint_conditions"] == "true"
+        schedule = sample["sample.chunk_schedule"]
+        found.append((float(sample["completion_rate"]), inpainted, schedule))
+        cells = [fmt(float(sample[key]), rate if key != "plans_per_second" else False)
+                 for key, _, rate in SCHEDULE_VALUES]
+        lines.append(f"| {'yes' if inpainted else 'no'} | `{schedule}` | " + " | ".join(cells) +
+                     " |")
+    lines.append("")
+    completion, inpainted, schedule = max(found)
+    grounded = [f for f in found if f[0] >= GROUNDED_COMPLETION]
+    where = (f"the `{schedule}` schedule from the network trained "
+             f"{'with' if inpainted else 'without'} its endpoints inpainted")
+    if completion == 0:
+        lines.append("No trial completes a plan: neither the released schedule nor inpainted "
+                     "endpoints in training ground the chunk network on this dataset.")
+    else:
+        lines.append(f"The best completion, {fmt(completion, True)}, is {where}; "
+                     f"{len(grounded)} of {len(found)} trials reach the "
+                     f"{fmt(GROUNDED_COMPLETION, True)} at which a planner counts as grounded.")
     return "\n".join(lines)

@@ -11,7 +11,8 @@ from contextlib import redirect_stdout
 import yaml
 
 import equivalence_table
-from compdiffuser_table import compdiffuser_calibration
+from compdiffuser_table import compdiffuser_calibration, compdiffuser_schedule
+from conventions_table import conventions
 from grounding_table import eqnet_grounding
 from replanning_table import replanning
 from robustness_table import fourier_robustness
@@ -344,6 +345,8 @@ def fast_path_bf16():
 
 GENERATORS = {
     "compdiffuser-calibration": compdiffuser_calibration,
+    "compdiffuser-schedule": compdiffuser_schedule,
+    "conventions": conventions,
     "demo-calibration": demo_calibration,
     "demo-calibration-seeds": demo_calibration_seeds,
     "demo-runs": demo_runs,

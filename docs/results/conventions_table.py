@@ -1,0 +1,83 @@
+"""The generated block of docs/reproduction.md's "Conventions": docs/sweeps/conventions.yaml,
+each convention the Maze 5×5 tables use beside its alternative, on the same trained networks
+(held-out collect seed 1, training seeds 0-2): per network, mean ± 95 % over seeds, then for each
+alternative whether its interval overlaps the tables' convention."""
+import os
+
+from table_helpers import HERE, by_trial, interval_text, mean_interval, network, rows_of
+
+# (stage, key, what the row measures, rate) with each alternative stage; the first stage of each
+# group is the tables' convention.
+GROUPS = [
+    ("completion", "completion_rate", True,
+     [("sample", "x̂0 clipped (the tables')"), ("sample_unclipped", "unclipped")]),
+    ("novelty", "novelty_rate", True,
+     [("sample", "x̂0 clipped (the tables')"), ("sample_unclipped", "unclipped")]),
+    ("novel and complete", "novel_and_complete_rate", True,
+     [("sample", "x̂0 clipped (the tables')"), ("sample_unclipped", "unclipped")]),
+    ("receptive-field window, first step (states)", "rf_first_window", "count",
+     [("analyze", "∂x̂0/∂x_t, 16 samples (the tables')"),
+      ("analyze_sampler_step", "∂x_(t−1)/∂x_t, 16 samples"),
+      ("analyze_50", "∂x̂0/∂x_t, 50 samples")]),
+    ("receptive-field window, last step (states)", "rf_last_window", "count",
+     [("analyze", "∂x̂0/∂x_t, 16 samples (the tables')"),
+      ("analyze_sampler_step", "∂x_(t−1)/∂x_t, 16 samples"),
+      ("analyze_50", "∂x̂0/∂x_t, 50 samples")]),
+    ("`locality_integral`", "locality_integral", False,
+     [("analyze", "∂x̂0/∂x_t, 16 samples (the tables')"),
+      ("analyze_sampler_step", "∂x_(t−1)/∂x_t, 16 samples"),
+      ("analyze_50", "∂x̂0/∂x_t, 50 samples")]),
+]
+
+
+def collect(name):
+    """network -> (stage, key) -> [values in training-seed order]."""
+    data = {}
+    for _, stages in sorted(by_trial(rows_of(name)).items()):
+        if "train" not in stages:
+            continue
+        net = network(stages["train"]["train.model"])
+        for _, key, _, alternatives in GROUPS:
+            for stage, _ in alternatives:
+                if stages.get(stage, {}).get(key, "") != "":
+                    data.setdefault(net, {}).setdefault((stage, key), []).append(
+                        float(stages[stage][key]))
+    return data
+
+
+def overlaps(a, b):
+    (am, ah), (bm, bh) = mean_interval(a), mean_interval(b)
+    if ah is None or bh is None:
+        return None
+    return not (am - ah > bm + bh or bm - bh > am + ah)
+
+
+def conventions():
+    name = "conventions.csv"
+    if not os.path.exists(os.path.join(HERE, name)):
+        return "No run of `conventions.yaml` is committed yet."
+    data = collect(name)
+    nets = list(data)
+    n = {net: max(len(v) for v in data[net].values()) for net in nets}
+    lines = ["| | convention | " + " | ".join(f"{net} (n = {n[net]})" for net in nets) + " |",
+             "|---" * (len(nets) + 2) + "|"]
+    notes = []
+    for title, key, rate, alternatives in GROUPS:
+        for i, (stage, label) in enumerate(alternatives):
+            cells = [interval_text(data[net].get((stage, key), []), rate)
+                     if data[net].get((stage, key)) else "—" for net in nets]
+            lines.append(f"| {title if i == 0 else ''} | {label} | " + " | ".join(cells) + " |")
+            if i == 0:
+                continue
+            for net in nets:
+                base, alt = data[net].get((alternatives[0][0], key)), data[net].get((stage, key))
+                if not base or not alt:
+                    continue
+                apart = overlaps(base, alt)
+                if apart is False:
+                    notes.append(f"- {net}, {title}: {label} differs from the tables' convention "
+                                 "(95 % intervals apart).")
+    lines.append("")
+    lines.extend(notes or ["- Every alternative's 95 % interval overlaps the tables' convention "
+                           "for both networks."])
+    return "\n".join(lines)
