@@ -66,36 +66,40 @@ SCHEDULE_VALUES = VALUES + [("plans_per_second", "plans/s (one thread)", "count"
 
 
 def compdiffuser_schedule():
-    """compdiffuser-schedule.csv: one line per sampled trial (training with or without the
-    endpoint inpainted × schedule), then the best completion and whether any trial grounds."""
+    """compdiffuser-schedule.csv: one line per sampled trial (prediction target × training with
+    or without the endpoints inpainted × schedule), then the best completion and how many
+    trials ground."""
     name = "compdiffuser-schedule.csv"
     if not os.path.exists(os.path.join(HERE, name)):
         return "No run of `compdiffuser-schedule.yaml` is committed yet."
-    lines = ["| endpoints inpainted in training | chunk schedule | " +
+    lines = ["| prediction | endpoints inpainted in training | chunk schedule | " +
              " | ".join(title for _, title, _ in SCHEDULE_VALUES) + " |",
-             "|---" * (2 + len(SCHEDULE_VALUES)) + "|"]
+             "|---" * (3 + len(SCHEDULE_VALUES)) + "|"]
     found = []
     for _, stages in sorted(by_trial(rows_of(name)).items()):
         sample = stages.get("sample")
         if sample is None:
             continue
+        target = sample["train.diffusion.prediction"]
         inpainted = sample["train.train.inpaint_endpoint_conditions"] == "true"
         schedule = sample["sample.chunk_schedule"]
-        found.append((float(sample["completion_rate"]), inpainted, schedule))
+        found.append((float(sample["completion_rate"]), target, inpainted, schedule))
         cells = [fmt(float(sample[key]), rate if key != "plans_per_second" else False)
                  for key, _, rate in SCHEDULE_VALUES]
-        lines.append(f"| {'yes' if inpainted else 'no'} | `{schedule}` | " + " | ".join(cells) +
-                     " |")
+        lines.append(f"| {target} | {'yes' if inpainted else 'no'} | `{schedule}` | " +
+                     " | ".join(cells) + " |")
     lines.append("")
-    completion, inpainted, schedule = max(found)
-    grounded = [f for f in found if f[0] >= GROUNDED_COMPLETION]
-    where = (f"the `{schedule}` schedule from the network trained "
-             f"{'with' if inpainted else 'without'} its endpoints inpainted")
-    if completion == 0:
-        lines.append("No trial completes a plan: neither the released schedule nor inpainted "
-                     "endpoints in training ground the chunk network on this dataset.")
-    else:
-        lines.append(f"The best completion, {fmt(completion, True)}, is {where}; "
-                     f"{len(grounded)} of {len(found)} trials reach the "
-                     f"{fmt(GROUNDED_COMPLETION, True)} at which a planner counts as grounded.")
+    for target in sorted({f[1] for f in found}):
+        mine = [f for f in found if f[1] == target]
+        completion, _, inpainted, schedule = max(mine)
+        grounded = sum(f[0] >= GROUNDED_COMPLETION for f in mine)
+        if completion == 0:
+            lines.append(f"- {target.capitalize()} prediction: no trial completes a plan.")
+        else:
+            lines.append(
+                f"- {target.capitalize()} prediction: the best completion, {fmt(completion, True)}, "
+                f"is the `{schedule}` schedule's from the network trained "
+                f"{'with' if inpainted else 'without'} its endpoints inpainted; {grounded} of "
+                f"{len(mine)} trials reach the {fmt(GROUNDED_COMPLETION, True)} at which a "
+                "planner counts as grounded.")
     return "\n".join(lines)

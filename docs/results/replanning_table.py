@@ -15,7 +15,9 @@ from table_helpers import (GROUNDED_COMPLETION, HERE, OUTCOME_VALUES, by_trial, 
 REPLANNING_VALUES = OUTCOME_VALUES + [
     ("sample", "plans_per_rollout", "plans per executed rollout", "count"),
     ("analyze", "rf_first_window", "receptive-field window, first step (states)", "count"),
-    ("analyze", "equivariance_error", "shift-equivariance error", False)]
+    ("analyze", "equivariance_error", "shift-equivariance error", False),
+    ("analyze_stitched", "rf_first_window",
+     "receptive-field window over the stitched plan, first step (states)", "count")]
 
 COMPDIFFUSER_RERUN = "replanning-compdiffuser.csv"
 
@@ -75,31 +77,37 @@ def replanning():
     for net, span, stages in trials():
         spans[net] = span
         for stage, key, _, _ in REPLANNING_VALUES:
+            values = data.setdefault(net, {}).setdefault((stage, key), [])
+            if stage not in stages:
+                continue  # an analysis only chunked planners have
             raw = stages[stage].get(key, "")
-            value = float(raw) if raw != "" else 1.0  # open loop: one plan per rollout
-            data.setdefault(net, {}).setdefault(key, []).append(value)
+            values.append(float(raw) if raw != "" else 1.0)  # open loop: one plan per rollout
     nets = list(data)
-    lines = ["| | " + " | ".join(f"{n} (n = {len(data[n]['completion_rate'])})" for n in nets) +
-             " |", "|---" * (len(nets) + 1) + "|"]
-    for _, key, title, rate in REPLANNING_VALUES:
-        lines.append(f"| {title} | " +
-                     " | ".join(interval_text(data[net][key], rate) for net in nets) + " |")
+    runs = {n: data[n][("sample", "completion_rate")] for n in nets}
+    lines = ["| | " + " | ".join(f"{n} (n = {len(runs[n])})" for n in nets) + " |",
+             "|---" * (len(nets) + 1) + "|"]
+    for stage, key, title, rate in REPLANNING_VALUES:
+        if not any(data[net][(stage, key)] for net in nets):
+            continue
+        lines.append(f"| {title} | " + " | ".join(
+            interval_text(data[net][(stage, key)], rate) if data[net][(stage, key)] else "—"
+            for net in nets) + " |")
     lines.append("| control steps one plan spans | " +
                  " | ".join(str(spans[n]) for n in nets) + " |")
     lines.append("")
-    both = {n: mean_interval(data[n]["novel_and_complete_rate"]) for n in nets}
+    both = {n: mean_interval(data[n][("sample", "novel_and_complete_rate")]) for n in nets}
     ranked = sorted(nets, key=lambda n: -both[n][0])
     lines.append("Ranked by novel and complete: " + ", ".join(
         f"{n} {fmt(both[n][0], True)}" for n in ranked) + ".")
     for net in nets:
         lines.append(verdict_line(net, [verdict(c, v, b) for c, v, b in zip(
-            data[net]["completion_rate"], data[net]["novelty_rate"],
-            data[net]["novel_and_complete_rate"])]))
+            runs[net], data[net][("sample", "novelty_rate")],
+            data[net][("sample", "novel_and_complete_rate")])]))
     eqnet = [n for n in nets if n.startswith("Eq-Net")]
     chunked = [n for n in nets if n.startswith(("Diffusion Policy", "CompDiffuser"))]
     lines.append("")
     for net in chunked:
-        completion = statistics.mean(data[net]["completion_rate"])
+        completion = statistics.mean(runs[net])
         if completion < GROUNDED_COMPLETION:
             lines.append(
                 f"- {net} completes {fmt(completion, True)} of its plans on average, below the "

@@ -7,7 +7,10 @@
 # train.endpoint_conditions gives the endpoint repeated). 2 networks × 2 schedules, the start and
 # the goal inpainted and repeated as the outer neighbours. Everything else is
 # compdiffuser-calibration.yaml's: the Fourier U-Net in 5 chunks of 32 states overlapping by 8,
-# skip 4, clean prediction, 10,000 steps, 100 sampler steps.
+# skip 4, 10,000 steps, 100 sampler steps. The paper's CompDiffuser predicts the clean sample
+# (its Table "compdiffuser_params"), though its text finds that clean prediction never
+# completed the maze with its other planners; each network is also trained on the noise target
+# (train.diffusion.prediction), that of the paper's navigation planners.
 # Cost: a train job about 8 minutes of one core; a sample job one to two minutes.
 name: compdiffuser-schedule
 stages:
@@ -40,5 +43,6 @@ stages:
     samples: 16
     steps: 50
 parameters:
+  train.diffusion.prediction: {values: [clean, noise]}
   train.train.inpaint_endpoint_conditions: {values: [false, true]}
   sample.chunk_schedule: {values: [parallel, interleaved]}
