@@ -65,6 +65,18 @@ v1::SampleSet RunChunkedStudy(const testing::TempDir& dir, const std::string& sa
   return samples;
 }
 
+// A stitched plan of the 4-chunk study: 52 states (408 control steps at skip 8) from the
+// maze's start; with `at_goal`, its last state is the maze's goal.
+void ExpectStitchedFromTheStart(const v1::TrajectoryRecord& plan, const sim::Maze& maze,
+                                bool at_goal) {
+  ASSERT_EQ(plan.length(), 4 * 16 - 3 * 4);
+  EXPECT_NEAR(plan.states(0), maze.IntersectionX(0), 1e-5);
+  EXPECT_NEAR(plan.states(1), maze.IntersectionY(0), 1e-5);
+  if (!at_goal) return;
+  EXPECT_NEAR(plan.states(2 * 51), maze.Goal().first, 1e-5);
+  EXPECT_NEAR(plan.states(2 * 51 + 1), maze.Goal().second, 1e-5);
+}
+
 TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
   testing::TempDir dir;
   const std::string out = dir.File("out");
@@ -73,12 +85,8 @@ TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
   ASSERT_EQ(samples.plans_size(), 3);
   for (int i = 0; i < 3; ++i) {
     const v1::TrajectoryRecord& plan = samples.plans(i);
-    ASSERT_EQ(plan.length(), 4 * 16 - 3 * 4);  // 52 states, 408 control steps at skip 8.
     // The start inpainted in the first chunk, the maze's goal in the last.
-    EXPECT_NEAR(plan.states(0), maze.IntersectionX(0), 1e-5);
-    EXPECT_NEAR(plan.states(1), maze.IntersectionY(0), 1e-5);
-    EXPECT_NEAR(plan.states(2 * 51), maze.Goal().first, 1e-5);
-    EXPECT_NEAR(plan.states(2 * 51 + 1), maze.Goal().second, 1e-5);
+    ExpectStitchedFromTheStart(plan, maze, /*at_goal=*/true);
     // The centres of the overlaps: states 14, 26, 38.
     const v1::TrajectoryRecord& rollout = samples.rollouts(i);
     EXPECT_THAT(rollout.overlap_steps(), ElementsAre(14 * 8, 26 * 8, 38 * 8));
@@ -113,9 +121,7 @@ TEST(ChunkedPlanTest, EndpointsGivenOnlyAsConditionsLeaveEveryStateDenoised) {
   ASSERT_EQ(samples.plans_size(), 3);
   for (int i = 0; i < 3; ++i) {
     const v1::TrajectoryRecord& plan = samples.plans(i);
-    ASSERT_EQ(plan.length(), 52);
-    EXPECT_NEAR(plan.states(0), maze.IntersectionX(0), 1e-5);
-    EXPECT_NEAR(plan.states(1), maze.IntersectionY(0), 1e-5);
+    ExpectStitchedFromTheStart(plan, maze, /*at_goal=*/false);
     const double to_goal = std::hypot(plan.states(2 * 51) - maze.Goal().first,
                                       plan.states(2 * 51 + 1) - maze.Goal().second);
     EXPECT_GT(to_goal, 1e-3) << "the goal was inpainted";
@@ -133,12 +139,7 @@ TEST(ChunkedPlanTest, InterleavedChunksFromInpaintedTrainingMeetTheStartAndTheGo
   const sim::Maze maze = sim::Maze::Create({}).value();
   ASSERT_EQ(samples.plans_size(), 3);
   for (int i = 0; i < 3; ++i) {
-    const v1::TrajectoryRecord& plan = samples.plans(i);
-    ASSERT_EQ(plan.length(), 52);
-    EXPECT_NEAR(plan.states(0), maze.IntersectionX(0), 1e-5);
-    EXPECT_NEAR(plan.states(1), maze.IntersectionY(0), 1e-5);
-    EXPECT_NEAR(plan.states(2 * 51), maze.Goal().first, 1e-5);
-    EXPECT_NEAR(plan.states(2 * 51 + 1), maze.Goal().second, 1e-5);
+    ExpectStitchedFromTheStart(samples.plans(i), maze, /*at_goal=*/true);
     EXPECT_THAT(samples.rollouts(i).overlap_steps(), ElementsAre(14 * 8, 26 * 8, 38 * 8));
   }
 }
