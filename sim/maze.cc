@@ -30,18 +30,27 @@ void Step(double& x, double& y, double dx, double dy, double cap) {
 }
 
 // Tracks the kill rule over an episode: dead after `limit` consecutive steps inside a block.
+// Observe is called once per recorded state, so the k-th call is control step k.
 class KillRule {
  public:
   explicit KillRule(int limit) : limit_(std::max(1, limit)) {}
   void Observe(bool inside) {
     inside_run_ = inside ? inside_run_ + 1 : 0;
-    if (inside_run_ >= limit_) dead_ = true;
+    if (inside_run_ >= limit_ && !dead_) {
+      dead_ = true;
+      fatal_entry_ = observed_ - inside_run_ + 1;
+    }
+    ++observed_;
   }
   bool dead() const { return dead_; }
+  // The step at which the fatal run inside a block began; -1 while alive.
+  int fatal_entry() const { return fatal_entry_; }
 
  private:
   int limit_;
   int inside_run_ = 0;
+  int observed_ = 0;
+  int fatal_entry_ = -1;
   bool dead_ = false;
 };
 
@@ -166,6 +175,7 @@ class MazeEpisode final : public Episode {
   Rollout Finish() override {
     Rollout rollout;
     rollout.survived = !kill_.dead() && !unusable_plan_;
+    rollout.fatal_entry_step = kill_.fatal_entry();
     rollout.succeeded =
         rollout.survived && std::hypot(x_ - goal_.first, y_ - goal_.second) <= kGoalDistance;
     rollout.primitives = maze_.Primitives(executed());
@@ -245,6 +255,7 @@ Rollout Maze::Walk(int row, int col, const std::vector<Move>& moves, uint64_t se
   KillRule kill(options_.strict_collision ? 1 : options_.kill_after_steps);
   size_t next = 0;
   float state[2] = {static_cast<float>(x), static_cast<float>(y)};
+  kill.Observe(world.MoveAgent(x, y));  // the start, state 0, as an episode observes it.
   walk.executed.Append(state);
   for (int t = 0; t < episode_steps_; ++t) {
     if (next + 1 < waypoints.size() &&
@@ -261,6 +272,7 @@ Rollout Maze::Walk(int row, int col, const std::vector<Move>& moves, uint64_t se
     walk.executed.Append(state);
   }
   walk.survived = !kill.dead();
+  walk.fatal_entry_step = kill.fatal_entry();
   walk.succeeded = walk.survived && std::hypot(x - waypoints.back().first,
                                                y - waypoints.back().second) <= kGoalDistance;
   walk.primitives = Primitives(walk.executed);

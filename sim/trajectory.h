@@ -20,6 +20,9 @@ struct Rollout {
   Trajectory executed;
   bool survived = true;    // false: the agent was killed (e.g. stayed inside a maze block).
   bool succeeded = false;  // the task's goal was reached alive.
+  // Maze tasks: the control step at which the agent entered the block it was killed in (the
+  // first of the run of steps inside that killed it); -1 when it was not killed.
+  int32_t fatal_entry_step = -1;
   std::vector<int32_t> primitives;  // sorted, unique primitive ids (see the task's docs).
   // Control steps that figures mark with a ring on the executed path: where a closed-loop
   // planner planned anew (0 first, not drawn), or where a chunked plan's chunks overlap.

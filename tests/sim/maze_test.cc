@@ -100,6 +100,16 @@ TEST(MazeTest, PlanCuttingTheCornerKillsTheAgent) {
   // Frozen where it died: inside the first block it crossed.
   const float* last = rollout.executed.state(rollout.executed.length() - 1);
   EXPECT_TRUE(maze.InsideBlock(last[0], last[1]));
+  // Killed on the 10th step of the run inside that began at fatal_entry_step: it moved up to
+  // that step and not after.
+  const int entry = rollout.fatal_entry_step, died = entry + 10 - 1;
+  ASSERT_GT(entry, 0);
+  ASSERT_LT(died, rollout.executed.length());
+  const auto moved = [&](int k) {
+    return rollout.executed.state(k)[0] != rollout.executed.state(k - 1)[0];
+  };
+  EXPECT_TRUE(moved(died));
+  for (int k = died + 1; k < rollout.executed.length(); ++k) ASSERT_FALSE(moved(k)) << k;
 }
 
 TEST(MazeTest, BriefClippingIsToleratedUnlessStrict) {
@@ -120,7 +130,12 @@ TEST(MazeTest, BriefClippingIsToleratedUnlessStrict) {
   options.strict_collision = true;
   Maze strict = *Maze::Create(options);
   EXPECT_TRUE(lenient.Execute(plan_with_dip(5)).survived);
-  EXPECT_FALSE(lenient.Execute(plan_with_dip(40)).survived);
+  EXPECT_EQ(lenient.Execute(plan_with_dip(5)).fatal_entry_step, -1);
+  const Rollout dipped = lenient.Execute(plan_with_dip(40));
+  EXPECT_FALSE(dipped.survived);
+  // The dip starts at plan step 30; the agent, capped at max_step, enters a little later.
+  EXPECT_GE(dipped.fatal_entry_step, 30);
+  EXPECT_LE(dipped.fatal_entry_step, 40);
   EXPECT_FALSE(strict.Execute(plan_with_dip(5)).survived);
 }
 

@@ -2,6 +2,7 @@
 // run`'s local path, on real Bullet mazes and real LibTorch models: the stitched plan's length
 // and ends, where the figure marks the overlaps, that what is scored is the executed stitched
 // plan, and the refusals of what cannot run.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -83,6 +84,7 @@ TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
   const v1::SampleSet samples = RunChunkedStudy(dir, "chunks: 4", out);
   const sim::Maze maze = sim::Maze::Create({}).value();
   ASSERT_EQ(samples.plans_size(), 3);
+  int killed = 0, killed_in_overlap = 0;
   for (int i = 0; i < 3; ++i) {
     const v1::TrajectoryRecord& plan = samples.plans(i);
     // The start inpainted in the first chunk, the maze's goal in the last.
@@ -103,10 +105,20 @@ TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
     }
     EXPECT_EQ(std::vector<int32_t>(rollout.primitives().begin(), rollout.primitives().end()),
               executed.primitives);
+    // Overlaps span plan states [12c, 12c + 4), control steps [96c, 96c + 24], c = 1, 2, 3.
+    if (executed.fatal_entry_step >= 0) {
+      ++killed;
+      const int step = executed.fatal_entry_step, c = std::max(1, std::min(3, step / 96));
+      killed_in_overlap += step >= 96 * c && step <= 96 * c + 24;
+    }
   }
   const std::string result = testing::ReadFile(out + "/sample/result.json");
   EXPECT_EQ(ResultValue(result, "chunks"), 4);
   EXPECT_EQ(ResultValue(result, "neighbour_overlap"), 4);
+  EXPECT_NEAR(ResultValue(result, "overlap_share"), 3 * 25 / 409.0, 1e-9);
+  EXPECT_NEAR(ResultValue(result, "killed_rate"), killed / 3.0, 1e-9);
+  EXPECT_NEAR(ResultValue(result, "killed_in_overlap_rate"),
+              killed > 0 ? static_cast<double>(killed_in_overlap) / killed : 0.0, 1e-9);
   EXPECT_EQ(testing::ReadFile(out + "/sample/rollouts_png.png").substr(1, 3), "PNG");
 }
 

@@ -3,6 +3,7 @@
 # torch header of their own, since this target's flags differ from the planner's.
 add_library(stitchlab_study
   analyze_runner.cc
+  chunk_overlaps.cc
   default_registry.cc
   closed_loop.cc
   parent_checkpoint.cc

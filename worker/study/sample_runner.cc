@@ -10,6 +10,7 @@
 #include "proto/dataset_check.h"
 #include "worker/planner/diffusion/chunked.h"
 #include "worker/planner/train/windows.h"
+#include "worker/study/chunk_overlaps.h"
 #include "worker/study/closed_loop.h"
 #include "worker/study/parent_checkpoint.h"
 #include "worker/study/planner_config.h"
@@ -155,6 +156,8 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
   samples.set_state_dim(task->state_dim());
   samples.set_skip(static_cast<int32_t>(skip));
   std::vector<sim::Rollout> rollouts(count);
+  // Chunked plans' overlaps; none (chunks 0) for whole plans.
+  const ChunkOverlaps overlaps{config.chunks(), horizon, trained.model->neighbour_overlap(), skip};
   std::vector<PlanTarget> all_targets(count);
   for (int64_t i = 0; i < count; ++i) {
     if (task->goal_conditioned()) {
@@ -207,13 +210,7 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
         record->set_start(targets[k].start);
         record->set_goal(targets[k].goal);
       }
-      // Chunked plans: the control step at the centre of each overlap.
-      std::vector<int32_t> overlap_steps;
-      const int64_t overlap = trained.model->neighbour_overlap();
-      for (int64_t c = 1; c < config.chunks(); ++c) {
-        overlap_steps.push_back(
-            static_cast<int32_t>((c * (horizon - overlap) + overlap / 2) * skip));
-      }
+      const std::vector<int32_t> overlap_steps = overlaps.CentreSteps();
       std::vector<std::thread> pool;
       for (int w = 0; w < threads; ++w) {
         pool.emplace_back([&, w] {
@@ -320,6 +317,12 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
   if (config.chunks() > 0) {
     values["chunks"] = config.chunks();
     values["neighbour_overlap"] = static_cast<double>(trained.model->neighbour_overlap());
+    if (dataset.task().kind() == v1::TASK_KIND_MAZE) {  // the only task with a kill rule
+      const OverlapKills kills = CountOverlapKills(rollouts, overlaps);
+      values["killed_rate"] = kills.killed_rate;
+      values["killed_in_overlap_rate"] = kills.killed_in_overlap_rate;
+      values["overlap_share"] = kills.overlap_share;
+    }
   }
   return outcome;
 }
