@@ -1,12 +1,13 @@
 # CompDiffuser's chunking on a backbone that grounds on its own: the Eq-Net with Fourier
 # features (64 channels, 6 hidden blocks, KER 4, K = 8), which as a whole-plan planner completes
-# most of its Maze 5×5 plans at 10,000 steps (fourier-features.yaml), as the chunk network in
-# place of the U-Net control, on the calibration dataset (collect seed 0, training seed 0).
-# Everything else is compdiffuser-schedule.yaml's noise-target network trained with its
-# endpoint-conditioned sides inpainted (5 chunks of 32 states overlapping by 8, skip 4, 10,000
-# steps, 100 sampler steps), sampled in both schedules, so the two files' rows differ in the
-# backbone alone (docs/replanning.md, "CompDiffuser's backbone").
-# Cost: the train job about 10 minutes of one core; a sample job one to two minutes.
+# most of its Maze 5×5 plans at 10,000 steps (fourier-features.yaml), as the chunk network
+# beside the U-Net control, on the calibration dataset (collect seed 0, training seed 0). Both
+# are compdiffuser-schedule.yaml's noise-target network trained with its endpoint-conditioned
+# sides inpainted (5 chunks of 32 states overlapping by 8, skip 4, 10,000 steps, 100 sampler
+# steps; the U-Net's train job is that file's), sampled in both schedules with sample seed 1, a
+# new draw of 200 plans whose results also say where along the plan the agent was killed
+# (killed_in_overlap_rate against overlap_share; docs/replanning.md, "CompDiffuser's backbone").
+# Cost: the Eq-Net's train job about 13 minutes of one core; a sample job one to two minutes.
 name: compdiffuser-backbone
 stages:
   collect:
@@ -18,8 +19,7 @@ stages:
     kind: train
     after: collect
     priority: 30
-    model: {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4,
-                                         fourier_features: 8}, neighbour_overlap: 8}
+    model: {architecture: unet, unet: {model_dim: 16, fourier_features: 8}, neighbour_overlap: 8}
     diffusion: {form: continuous, prediction: noise}
     train: {steps: 10000, batch_size: 64, learning_rate: 1.0e-3, ema_rate: 0.995,
             horizon: 32, skip: 4, free_start: true, endpoint_conditions: 0.5,
@@ -32,6 +32,7 @@ stages:
     steps: 100
     temperature: 0.5
     chunks: 5
+    seed: 1
   analyze:
     kind: analyze
     after: train
@@ -39,5 +40,10 @@ stages:
     shift_equivariance: true
     samples: 16
     steps: 50
+zip:
+  - train.model:
+      - {architecture: unet, unet: {model_dim: 16, fourier_features: 8}, neighbour_overlap: 8}
+      - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4,
+                                      fourier_features: 8}, neighbour_overlap: 8}
 parameters:
   sample.chunk_schedule: {values: [parallel, interleaved]}
