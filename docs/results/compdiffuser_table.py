@@ -1,9 +1,12 @@
-"""The generated block of docs/replanning.md's "CompDiffuser's calibration": the trials of
-docs/sweeps/compdiffuser-calibration.yaml (endpoint-conditioned windows × endpoint handling,
-10,000 steps) and of compdiffuser-budget.yaml (snapshots of a longer training), collect seed 0."""
+"""The generated blocks of docs/replanning.md's CompDiffuser sections, all on collect seed 0:
+compdiffuser-calibration.yaml (endpoint-conditioned windows × endpoint handling, 10,000 steps)
+with compdiffuser-budget.yaml (snapshots of a longer training); compdiffuser-schedule.yaml (the
+released code's schedule and training × prediction target); compdiffuser-backbone.yaml (the
+U-Net and the Eq-Net as chunk networks, and where their agents were killed)."""
+import math
 import os
 
-from table_helpers import GROUNDED_COMPLETION, HERE, by_trial, fmt, rows_of
+from table_helpers import GROUNDED_COMPLETION, HERE, by_trial, fmt, network, rows_of
 
 VALUES = [("success_rate", "success", True), ("completion_rate", "completion", True),
           ("novelty_rate", "novelty", True),
@@ -103,3 +106,50 @@ def compdiffuser_schedule():
                 f"{len(mine)} trials reach the {fmt(GROUNDED_COMPLETION, True)} at which a "
                 "planner counts as grounded.")
     return "\n".join(lines)
+
+
+def wilson(successes, n, z=1.96):
+    """The 95 % Wilson score interval of a binomial proportion."""
+    if n == 0:
+        return 0.0, 1.0
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return centre - half, centre + half
+
+
+def compdiffuser_backbone():
+    """compdiffuser-backbone.csv: per backbone and schedule the outcomes and where the agent was
+    killed; then, per trial, whether kills fall within the overlaps more often than the
+    overlaps' share of the plan (a 95 % Wilson interval of the in-overlap fraction)."""
+    name = "compdiffuser-backbone.csv"
+    if not os.path.exists(os.path.join(HERE, name)):
+        return "No run of `compdiffuser-backbone.yaml` is committed yet."
+    keys = [("success_rate", "success"), ("completion_rate", "completion"),
+            ("novelty_rate", "novelty"), ("novel_and_complete_rate", "novel and complete"),
+            ("killed_rate", "killed")]
+    lines = ["| chunk network | chunk schedule | " + " | ".join(t for _, t in keys) +
+             " | kills within overlaps (95 % interval) | overlaps' share of the plan |",
+             "|---" * (4 + len(keys)) + "|"]
+    notes = []
+    for _, stages in sorted(by_trial(rows_of(name)).items()):
+        sample = stages.get("sample")
+        if sample is None:
+            continue
+        net = network(sample["train.model"])
+        schedule = sample["sample.chunk_schedule"]
+        killed = round(float(sample["killed_rate"]) * float(sample["samples"]))
+        inside = round(float(sample["killed_in_overlap_rate"]) * killed)
+        share = float(sample["overlap_share"])
+        low, high = wilson(inside, killed)
+        lines.append(f"| {net} | `{schedule}` | " +
+                     " | ".join(fmt(float(sample[k]), True) for k, _ in keys) +
+                     f" | {fmt(inside / killed if killed else 0, True)} ({inside} of {killed}; "
+                     f"{fmt(low, True)}–{fmt(high, True)}) | {fmt(share, True)} |")
+        where = ("more often than" if low > share else "less often than" if high < share
+                 else "about as often as")
+        notes.append(f"- {net}, `{schedule}`: {fmt(float(sample['completion_rate']), True)} "
+                     f"complete; of the {killed} plans whose agent was killed, the fatal entry "
+                     f"into a block lies within an overlap {where} the overlaps' share of the "
+                     "plan would give.")
+    return "\n".join(lines + [""] + notes)

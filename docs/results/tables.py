@@ -11,7 +11,8 @@ from contextlib import redirect_stdout
 import yaml
 
 import equivalence_table
-from compdiffuser_table import compdiffuser_calibration, compdiffuser_schedule
+from compdiffuser_table import (compdiffuser_backbone, compdiffuser_calibration,
+                                compdiffuser_schedule)
 from conventions_table import conventions
 from grounding_table import eqnet_grounding
 from replanning_table import replanning
@@ -344,6 +345,7 @@ def fast_path_bf16():
 
 
 GENERATORS = {
+    "compdiffuser-backbone": compdiffuser_backbone,
     "compdiffuser-calibration": compdiffuser_calibration,
     "compdiffuser-schedule": compdiffuser_schedule,
     "conventions": conventions,
