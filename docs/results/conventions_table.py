@@ -4,7 +4,7 @@ each convention the Maze 5×5 tables use beside its alternative, on the same tra
 alternative whether its interval overlaps the tables' convention."""
 import os
 
-from table_helpers import HERE, by_trial, interval_text, mean_interval, network, rows_of
+from table_helpers import HERE, by_trial, fmt, interval_text, mean_interval, network, rows_of
 
 # (stage, key, what the row measures, rate) with each alternative stage; the first stage of each
 # group is the tables' convention.
@@ -45,6 +45,29 @@ def collect(name):
     return data
 
 
+def rerun_differences(name):
+    """The largest difference, in rate points, between the tables' convention rows and the same
+    jobs' values in fourier-features-heldout.csv (collect seed 1), over completion, novelty and
+    novel and complete; None when that file is absent."""
+    held = os.path.join(HERE, "fourier-features-heldout.csv")
+    if not os.path.exists(held):
+        return None
+    before = {}
+    for _, stages in by_trial(rows_of("fourier-features-heldout.csv")).items():
+        sample = stages.get("sample")
+        if sample and sample["collect.seed"] == "1":
+            before[sample["job"]] = sample
+    largest, compared = 0.0, 0
+    for _, stages in by_trial(rows_of(name)).items():
+        sample = stages.get("sample")
+        if sample is None or sample["job"] not in before:
+            continue
+        compared += 1
+        for key in ("completion_rate", "novelty_rate", "novel_and_complete_rate"):
+            largest = max(largest, abs(float(sample[key]) - float(before[sample["job"]][key])))
+    return largest, compared
+
+
 def overlaps(a, b):
     (am, ah), (bm, bh) = mean_interval(a), mean_interval(b)
     if ah is None or bh is None:
@@ -75,9 +98,19 @@ def conventions():
                     continue
                 apart = overlaps(base, alt)
                 if apart is False:
-                    notes.append(f"- {net}, {title}: {label} differs from the tables' convention "
-                                 "(95 % intervals apart).")
+                    notes.append(
+                        f"- {net}, {title}: {label} gives {fmt(mean_interval(alt)[0], rate)} "
+                        f"against the convention's {fmt(mean_interval(base)[0], rate)}; their "
+                        "95 % intervals do not overlap.")
     lines.append("")
     lines.extend(notes or ["- Every alternative's 95 % interval overlaps the tables' convention "
                            "for both networks."])
+    rerun = rerun_differences(name)
+    if rerun and rerun[1]:
+        largest, compared = rerun
+        lines.append(
+            f"- The convention's sample jobs are {compared} of `fourier-features-heldout.yaml`'s, "
+            "rerun by a later build: " +
+            ("their rates repeat that file's exactly." if largest == 0 else
+             f"their rates differ from that file's by at most {100 * largest:.1f} points."))
     return "\n".join(lines)
