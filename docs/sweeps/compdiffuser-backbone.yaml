@@ -36,6 +36,7 @@ stages:
   analyze:
     kind: analyze
     after: train
+    priority: 30
     receptive_field: true
     shift_equivariance: true
     samples: 16

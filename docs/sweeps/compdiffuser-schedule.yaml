@@ -38,6 +38,7 @@ stages:
   analyze:
     kind: analyze
     after: train
+    priority: 20
     receptive_field: true
     shift_equivariance: true
     samples: 16

@@ -25,6 +25,7 @@ stages:
   sample:
     kind: sample
     after: train
+    priority: 20
     count: 200
     steps: 100
     temperature: 0.5
@@ -32,6 +33,7 @@ stages:
   analyze:
     kind: analyze
     after: train
+    priority: 20
     receptive_field: true
     shift_equivariance: true
     samples: 16
@@ -39,6 +41,7 @@ stages:
   analyze_stitched:
     kind: analyze
     after: train
+    priority: 20
     receptive_field: true
     samples: 16
     steps: 50
