@@ -84,7 +84,7 @@ TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
   const v1::SampleSet samples = RunChunkedStudy(dir, "chunks: 4", out);
   const sim::Maze maze = sim::Maze::Create({}).value();
   ASSERT_EQ(samples.plans_size(), 3);
-  int killed = 0, killed_in_overlap = 0;
+  int killed = 0, killed_in_overlap = 0, killed_in_first_chunk = 0;
   for (int i = 0; i < 3; ++i) {
     const v1::TrajectoryRecord& plan = samples.plans(i);
     // The start inpainted in the first chunk, the maze's goal in the last.
@@ -110,6 +110,7 @@ TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
       ++killed;
       const int step = executed.fatal_entry_step, c = std::max(1, std::min(3, step / 96));
       killed_in_overlap += step >= 96 * c && step <= 96 * c + 24;
+      killed_in_first_chunk += step < 96;
     }
   }
   const std::string result = testing::ReadFile(out + "/sample/result.json");
@@ -119,6 +120,9 @@ TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
   EXPECT_NEAR(ResultValue(result, "killed_rate"), killed / 3.0, 1e-9);
   EXPECT_NEAR(ResultValue(result, "killed_in_overlap_rate"),
               killed > 0 ? static_cast<double>(killed_in_overlap) / killed : 0.0, 1e-9);
+  EXPECT_NEAR(ResultValue(result, "first_chunk_share"), 96 / 409.0, 1e-9);
+  EXPECT_NEAR(ResultValue(result, "killed_in_first_chunk_rate"),
+              killed > 0 ? static_cast<double>(killed_in_first_chunk) / killed : 0.0, 1e-9);
   EXPECT_EQ(testing::ReadFile(out + "/sample/rollouts_png.png").substr(1, 3), "PNG");
 }
 

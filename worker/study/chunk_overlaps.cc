@@ -24,18 +24,28 @@ double ChunkOverlaps::Share() const {
   return static_cast<double>((chunks - 1) * ((overlap - 1) * skip + 1)) / steps;
 }
 
+double ChunkOverlaps::FirstChunkShare() const {
+  const int64_t states = chunks * horizon - (chunks - 1) * overlap;
+  return static_cast<double>(FirstOverlapStep()) / ((states - 1) * skip + 1);
+}
+
 OverlapKills CountOverlapKills(const std::vector<sim::Rollout>& rollouts,
                                const ChunkOverlaps& overlaps) {
   OverlapKills kills;
   kills.overlap_share = overlaps.Share();
-  int64_t killed = 0, in_overlap = 0;
+  kills.first_chunk_share = overlaps.FirstChunkShare();
+  int64_t killed = 0, in_overlap = 0, in_first = 0;
   for (const sim::Rollout& rollout : rollouts) {
     if (rollout.fatal_entry_step < 0) continue;
     ++killed;
     in_overlap += overlaps.Contains(rollout.fatal_entry_step);
+    in_first += rollout.fatal_entry_step < overlaps.FirstOverlapStep();
   }
   if (!rollouts.empty()) kills.killed_rate = static_cast<double>(killed) / rollouts.size();
-  if (killed > 0) kills.killed_in_overlap_rate = static_cast<double>(in_overlap) / killed;
+  if (killed > 0) {
+    kills.killed_in_overlap_rate = static_cast<double>(in_overlap) / killed;
+    kills.killed_in_first_chunk_rate = static_cast<double>(in_first) / killed;
+  }
   return kills;
 }
 

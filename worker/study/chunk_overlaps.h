@@ -19,17 +19,24 @@ struct ChunkOverlaps {
   bool Contains(int64_t step) const;
   // The share of the plan's control steps, (states − 1)·skip + 1, that lie within overlaps.
   double Share() const;
+  // The first overlap's first control step: before it lie the first chunk's own states.
+  int64_t FirstOverlapStep() const { return (horizon - overlap) * skip; }
+  // The share of the plan's control steps before the first overlap.
+  double FirstChunkShare() const;
 };
 
 // How the executions of chunked plans were killed relative to the overlaps (the paper finds
 // that CompDiffuser's overlap points steer the point agent into blocks): the fraction of
-// rollouts killed, the fraction of those whose fatal run inside a block began within an
-// overlap, and the share of the plan within overlaps, which that fraction would be if kills
-// fell evenly along the plan.
+// rollouts killed; of those, the fraction whose fatal run inside a block began within an
+// overlap, and the fraction whose run began before the first overlap (in the first chunk's own
+// states); and the shares of the plan that those parts cover, which the fractions would be if
+// kills fell evenly along the plan.
 struct OverlapKills {
   double killed_rate = 0;
-  double killed_in_overlap_rate = 0;  // 0 when none was killed.
+  double killed_in_overlap_rate = 0;  // 0 when none was killed, as the next.
+  double killed_in_first_chunk_rate = 0;
   double overlap_share = 0;
+  double first_chunk_share = 0;
 };
 OverlapKills CountOverlapKills(const std::vector<sim::Rollout>& rollouts,
                                const ChunkOverlaps& overlaps);

@@ -322,6 +322,8 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
       values["killed_rate"] = kills.killed_rate;
       values["killed_in_overlap_rate"] = kills.killed_in_overlap_rate;
       values["overlap_share"] = kills.overlap_share;
+      values["killed_in_first_chunk_rate"] = kills.killed_in_first_chunk_rate;
+      values["first_chunk_share"] = kills.first_chunk_share;
     }
   }
   return outcome;
