@@ -40,6 +40,7 @@ stages:
   analyze:
     kind: analyze
     after: train
+    priority: 20
     receptive_field: true
     shift_equivariance: true
     samples: 16

@@ -118,38 +118,54 @@ def wilson(successes, n, z=1.96):
     return centre - half, centre + half
 
 
+def kill_cell(sample, rate_key, share_key):
+    """'17.2 % (29 of 169; 12.2–23.6 %)' for the kills a rate key counts, and where the Wilson
+    interval lies against the share the part covers: 'more', 'less' or 'as'."""
+    killed = round(float(sample["killed_rate"]) * float(sample["samples"]))
+    inside = round(float(sample[rate_key]) * killed)
+    low, high = wilson(inside, killed)
+    share = float(sample[share_key])
+    where = "more" if low > share else "less" if high < share else "as"
+    text = (f"{fmt(inside / killed if killed else 0, True)} ({inside} of {killed}; "
+            f"{fmt(low, True)}–{fmt(high, True)})")
+    return text, where
+
+
 def compdiffuser_backbone():
     """compdiffuser-backbone.csv: per backbone and schedule the outcomes and where the agent was
-    killed; then, per trial, whether kills fall within the overlaps more often than the
-    overlaps' share of the plan (a 95 % Wilson interval of the in-overlap fraction)."""
+    killed; then, per trial, whether kills fall within the overlaps, and before the first
+    overlap, more or less often than those parts' share of the plan (95 % Wilson intervals)."""
     name = "compdiffuser-backbone.csv"
     if not os.path.exists(os.path.join(HERE, name)):
         return "No run of `compdiffuser-backbone.yaml` is committed yet."
     keys = [("success_rate", "success"), ("completion_rate", "completion"),
             ("novelty_rate", "novelty"), ("novel_and_complete_rate", "novel and complete"),
             ("killed_rate", "killed")]
+    parts = [("killed_in_overlap_rate", "overlap_share", "within an overlap"),
+             ("killed_in_first_chunk_rate", "first_chunk_share", "before the first overlap")]
     lines = ["| chunk network | chunk schedule | " + " | ".join(t for _, t in keys) +
-             " | kills within overlaps (95 % interval) | overlaps' share of the plan |",
-             "|---" * (4 + len(keys)) + "|"]
+             " | kills within overlaps (95 % interval) | overlaps' share of the plan "
+             "| kills before the first overlap | first chunk's share |",
+             "|---" * (6 + len(keys)) + "|"]
     notes = []
+    phrase = {"more": "more often than", "less": "less often than", "as": "about as often as"}
     for _, stages in sorted(by_trial(rows_of(name)).items()):
         sample = stages.get("sample")
         if sample is None:
             continue
         net = network(sample["train.model"])
         schedule = sample["sample.chunk_schedule"]
-        killed = round(float(sample["killed_rate"]) * float(sample["samples"]))
-        inside = round(float(sample["killed_in_overlap_rate"]) * killed)
-        share = float(sample["overlap_share"])
-        low, high = wilson(inside, killed)
+        cells, wheres = [], []
+        for rate_key, share_key, _ in parts:
+            text, where = kill_cell(sample, rate_key, share_key)
+            cells += [text, fmt(float(sample[share_key]), True)]
+            wheres.append(where)
         lines.append(f"| {net} | `{schedule}` | " +
-                     " | ".join(fmt(float(sample[k]), True) for k, _ in keys) +
-                     f" | {fmt(inside / killed if killed else 0, True)} ({inside} of {killed}; "
-                     f"{fmt(low, True)}–{fmt(high, True)}) | {fmt(share, True)} |")
-        where = ("more often than" if low > share else "less often than" if high < share
-                 else "about as often as")
+                     " | ".join(fmt(float(sample[k]), True) for k, _ in keys) + " | " +
+                     " | ".join(cells) + " |")
         notes.append(f"- {net}, `{schedule}`: {fmt(float(sample['completion_rate']), True)} "
-                     f"complete; of the {killed} plans whose agent was killed, the fatal entry "
-                     f"into a block lies within an overlap {where} the overlaps' share of the "
-                     "plan would give.")
+                     f"complete, {fmt(float(sample['killed_rate']), True)} killed; the fatal "
+                     "entries into blocks lie " + " and ".join(
+                         f"{label} {phrase[where]} that part's share of the plan would give"
+                         for (_, _, label), where in zip(parts, wheres)) + ".")
     return "\n".join(lines + [""] + notes)

@@ -4,9 +4,10 @@
 # beside the U-Net control, on the calibration dataset (collect seed 0, training seed 0). Both
 # are compdiffuser-schedule.yaml's noise-target network trained with its endpoint-conditioned
 # sides inpainted (5 chunks of 32 states overlapping by 8, skip 4, 10,000 steps, 100 sampler
-# steps; the U-Net's train job is that file's), sampled in both schedules with sample seed 1, a
+# steps; the U-Net's train job is that file's), sampled in both schedules with sample seed 2, a
 # new draw of 200 plans whose results also say where along the plan the agent was killed
-# (killed_in_overlap_rate against overlap_share; docs/replanning.md, "CompDiffuser's backbone").
+# (killed_in_overlap_rate against overlap_share, killed_in_first_chunk_rate against
+# first_chunk_share; docs/replanning.md, "CompDiffuser's backbone").
 # Cost: the Eq-Net's train job about 13 minutes of one core; a sample job one to two minutes.
 name: compdiffuser-backbone
 stages:
@@ -32,7 +33,7 @@ stages:
     steps: 100
     temperature: 0.5
     chunks: 5
-    seed: 1
+    seed: 2
   analyze:
     kind: analyze
     after: train
