@@ -17,7 +17,12 @@ REPLANNING_VALUES = OUTCOME_VALUES + [
     ("analyze", "rf_first_window", "receptive-field window, first step (states)", "count"),
     ("analyze", "equivariance_error", "shift-equivariance error", False),
     ("analyze_stitched", "rf_first_window",
-     "receptive-field window over the stitched plan, first step (states)", "count")]
+     "receptive-field window over the stitched plan, first step (states)", "count"),
+    ("sample", "killed_rate", "killed", True),
+    ("sample", "killed_in_first_chunk_rate", "kills before the first overlap", True),
+    ("sample", "first_chunk_share", "the first chunk's share of the plan", True),
+    ("sample", "killed_in_overlap_rate", "kills within an overlap", True),
+    ("sample", "overlap_share", "the overlaps' share of the plan", True)]
 
 COMPDIFFUSER_RERUN = "replanning-compdiffuser.csv"
 
@@ -78,10 +83,11 @@ def replanning():
         spans[net] = span
         for stage, key, _, _ in REPLANNING_VALUES:
             values = data.setdefault(net, {}).setdefault((stage, key), [])
-            if stage not in stages:
-                continue  # an analysis only chunked planners have
-            raw = stages[stage].get(key, "")
-            values.append(float(raw) if raw != "" else 1.0)  # open loop: one plan per rollout
+            raw = stages.get(stage, {}).get(key, "")
+            if raw == "" and key == "plans_per_rollout":
+                raw = "1"  # open loop: one plan per rollout
+            if raw != "":  # else a value only some planners have
+                values.append(float(raw))
     nets = list(data)
     runs = {n: data[n][("sample", "completion_rate")] for n in nets}
     lines = ["| | " + " | ".join(f"{n} (n = {len(runs[n])})" for n in nets) + " |",
