@@ -116,6 +116,7 @@ void CheckTrain(const v1::TrainSpec& s, Checker& k) {
   k.Int(t.threads(), 0, 256, "train.threads");
   k.Int(t.goal_states(), 0, 100'000, "train.goal_states");
   k.Real(t.endpoint_conditions(), 0, 1, "train.endpoint_conditions");
+  k.Real(t.start_windows(), 0, 1, "train.start_windows");
   k.Require(t.endpoint_conditions() == 0 || s.model().neighbour_overlap() > 0,
             "train.endpoint_conditions", "needs a chunk network (model.neighbour_overlap)");
   k.Require(!t.inpaint_endpoint_conditions() || t.endpoint_conditions() > 0,

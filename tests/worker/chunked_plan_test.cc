@@ -238,6 +238,8 @@ TEST(ChunkedPlanTest, WhatAChunkNetworkCannotRunIsRefusedNamingTheField) {
               "chunks: 4"),
       HasSubstr("train.inpaint_endpoint_conditions: inpaints the endpoint-conditioned "
                 "sides; it needs train.endpoint_conditions > 0"));
+  EXPECT_THAT(refusal(kChunkUNet, "horizon: 16, free_start: true, start_windows: 1.5", "chunks: 4"),
+              HasSubstr("train.start_windows"));
   EXPECT_THAT(refusal(kChunkUNet, "horizon: 16, free_start: true",
                       "chunks: 4, goal_conditioned: true", "maze_gc"),
               HasSubstr("model.neighbour_overlap: chunk networks of goal-conditioned tasks"));

@@ -116,6 +116,7 @@ planner::TrainOptions TrainOptionsFrom(const v1::TrainConfig& train, bool goal_c
   options.seed = train.seed();
   options.endpoint_conditions = train.endpoint_conditions();
   options.inpaint_endpoint_conditions = train.inpaint_endpoint_conditions();
+  options.start_windows = train.start_windows();
   options.bf16 = train.bf16();
   return options;
 }

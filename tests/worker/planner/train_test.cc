@@ -246,19 +246,25 @@ TEST_F(TrainTest, WarmUpRisesLinearlyThenTheCosineSpansTheRemainingSteps) {
   EXPECT_THAT(refused.status().message(), HasSubstr("train.warmup_steps"));
 }
 
-TEST_F(TrainTest, EndpointConditionsAreStoredInCheckpointsAndRangeChecked) {
+TEST_F(TrainTest, WindowAndEndpointOptionsAreStoredInCheckpointsAndRangeChecked) {
   TrainOptions options = SmallOptions(2);
   options.endpoint_conditions = 0.25;
   options.inpaint_endpoint_conditions = true;
+  options.start_windows = 0.5;
   auto trainer = *Trainer::Create(std::make_shared<TinyMlp>(), "tiny", Walks(4), {}, options);
   RunSteps(*trainer);
   const Checkpoint stored = *DecodeCheckpoint(*trainer->SaveCheckpoint());
   EXPECT_EQ(stored.train.endpoint_conditions, 0.25);
   EXPECT_TRUE(stored.train.inpaint_endpoint_conditions);
+  EXPECT_EQ(stored.train.start_windows, 0.5);
   options.endpoint_conditions = 1.5;
   absl::StatusOr<std::unique_ptr<Trainer>> refused =
       Trainer::Create(std::make_shared<TinyMlp>(), "tiny", Walks(4), {}, options);
   EXPECT_THAT(refused.status().message(), HasSubstr("train.endpoint_conditions"));
+  options.endpoint_conditions = 0.25;
+  options.start_windows = -0.1;
+  refused = Trainer::Create(std::make_shared<TinyMlp>(), "tiny", Walks(4), {}, options);
+  EXPECT_THAT(refused.status().message(), HasSubstr("train.start_windows"));
 }
 
 TEST_F(TrainTest, EncodeDecodeKeepsBinaryConfig) {

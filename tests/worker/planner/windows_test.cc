@@ -68,6 +68,34 @@ TEST_F(WindowsTest, SkipPlanningWindows) {
   EXPECT_THAT(WindowDataset::Create({long_one}, 4, 0).status().message(), HasSubstr("train.skip"));
 }
 
+// train.start_windows: a share of the draws are windows that begin where a trajectory begins.
+TEST_F(WindowsTest, StartWindowsBeginWhereATrajectoryBegins) {
+  // Three trajectories of 20 states whose first coordinate is 100·i + t: 17 windows each.
+  std::vector<torch::Tensor> trajectories;
+  for (int i = 0; i < 3; ++i) {
+    trajectories.push_back(
+        torch::stack({torch::arange(20, torch::kFloat32) + 100 * i, torch::zeros({20})}, 1));
+  }
+  const WindowDataset data = *WindowDataset::Create(trajectories, 4, 1);
+  const auto starts_at_a_beginning = [](const torch::Tensor& windows) {
+    const torch::Tensor first = windows.select(2, 0).select(1, 0);
+    return torch::fmod(first, 100).eq(0).sum().item<int64_t>();
+  };
+  torch::Generator generator = MakeGenerator(4);
+  EXPECT_EQ(starts_at_a_beginning(data.Sample(500, 1.0, generator)), 500);
+  // Half replaced, and 3 of the 51 windows are first windows anyway: about 0.5 + 0.5 · 3/51.
+  const int64_t half = starts_at_a_beginning(data.Sample(2000, 0.5, generator));
+  EXPECT_NEAR(half / 2000.0, 0.5 + 0.5 * 3 / 51.0, 0.05);
+  // Every trajectory's beginning is drawn.
+  const torch::Tensor firsts = data.Sample(300, 1.0, generator).select(2, 0).select(1, 0);
+  for (float begin : {0.0f, 100.0f, 200.0f}) {
+    EXPECT_GT(firsts.eq(begin).sum().item<int64_t>(), 50) << begin;
+  }
+  // 0: the uniform draws exactly.
+  torch::Generator a = MakeGenerator(9), b = MakeGenerator(9);
+  EXPECT_TRUE(torch::equal(data.Sample(64, 0.0, a), data.Sample(64, b)));
+}
+
 TEST_F(WindowsTest, UpsamplingReproducesLinearTrajectories) {
   // Exactly representable: integer states, skip 8 (weights r/8).
   const torch::Tensor plan = (torch::arange(6, torch::kFloat32) * 8).unsqueeze(1);

@@ -114,6 +114,7 @@ void WriteOptions(const Checkpoint& c, OutputArchive& archive) {
   put("train_seed", static_cast<int64_t>(t.seed));
   put("train_endpoint_conditions", t.endpoint_conditions);
   put("train_inpaint_endpoint_conditions", t.inpaint_endpoint_conditions);
+  put("train_start_windows", t.start_windows);
 }
 
 void ReadOptions(InputArchive& archive, Checkpoint& c) {
@@ -144,6 +145,9 @@ void ReadOptions(InputArchive& archive, Checkpoint& c) {
   c10::IValue endpoints;
   t.endpoint_conditions =
       archive.try_read("train_endpoint_conditions", endpoints) ? endpoints.toDouble() : 0.0;
+  c10::IValue start_windows;
+  t.start_windows =
+      archive.try_read("train_start_windows", start_windows) ? start_windows.toDouble() : 0.0;
   c10::IValue inpaint;
   t.inpaint_endpoint_conditions =
       archive.try_read("train_inpaint_endpoint_conditions", inpaint) && inpaint.toBool();

@@ -31,6 +31,9 @@ struct TrainOptions {
   double endpoint_conditions = 0;
   // ... and those endpoints also given clean and left out of the loss (EndpointConditions).
   bool inpaint_endpoint_conditions = false;
+  // The fraction of training windows drawn to begin where a demonstration begins
+  // (WindowDataset::Sample). 0: uniform windows.
+  double start_windows = 0;
   // BF16 compute for the forward pass (planner/precision.h); weights, gradients, optimiser state
   // and the loss stay float32. A compute choice taken from the job, not stored in checkpoints.
   bool bf16 = false;

@@ -28,6 +28,9 @@ absl::Status ValidateOptions(const TrainOptions& options) {
   if (!(options.ema_rate >= 0 && options.ema_rate <= 1)) {
     return bad("ema_rate", options.ema_rate, "in [0, 1]");
   }
+  if (!(options.start_windows >= 0 && options.start_windows <= 1)) {
+    return bad("start_windows", options.start_windows, "in [0, 1]");
+  }
   if (!(options.endpoint_conditions >= 0 && options.endpoint_conditions <= 1)) {
     return bad("endpoint_conditions", options.endpoint_conditions, "in [0, 1]");
   }
@@ -172,7 +175,7 @@ absl::StatusOr<double> Trainer::Step() {
     for (torch::optim::OptimizerParamGroup& group : optimizer_->param_groups()) {
       static_cast<torch::optim::AdamWOptions&>(group.options()).lr(learning_rate);
     }
-    torch::Tensor batch = windows_.Sample(options_.batch_size, generator_);
+    torch::Tensor batch = windows_.Sample(options_.batch_size, options_.start_windows, generator_);
     if (options_.shift_augmentation) batch = ShiftAugment(batch, generator_);
     // A conditioned network reads the window's first states and denoises the rest.
     const int64_t history = model_->condition_states();

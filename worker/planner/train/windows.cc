@@ -21,7 +21,7 @@ absl::StatusOr<WindowDataset> WindowDataset::Create(const std::vector<torch::Ten
   const int64_t span = data.span();
   const int64_t dim = trajectories[0].dim() == 2 ? trajectories[0].size(1) : 0;
   std::vector<torch::Tensor> parts;
-  std::vector<int64_t> starts, lasts;
+  std::vector<int64_t> starts, lasts, firsts;
   int64_t offset = 0;
   for (size_t i = 0; i < trajectories.size(); ++i) {
     const torch::Tensor& trajectory = trajectories[i];
@@ -31,6 +31,7 @@ absl::StatusOr<WindowDataset> WindowDataset::Create(const std::vector<torch::Ten
     }
     const int64_t length = trajectory.size(0);
     const int64_t windows = std::max<int64_t>(1, length - span + 1);
+    firsts.push_back(static_cast<int64_t>(starts.size()));
     for (int64_t s = 0; s < windows; ++s) {
       starts.push_back(offset + s);
       lasts.push_back(offset + length - 1);
@@ -41,6 +42,7 @@ absl::StatusOr<WindowDataset> WindowDataset::Create(const std::vector<torch::Ten
   data.states_ = torch::cat(parts, 0).contiguous();
   data.window_start_ = torch::tensor(starts, torch::kLong);
   data.window_last_ = torch::tensor(lasts, torch::kLong);
+  data.first_window_ = torch::tensor(firsts, torch::kLong);
   return data;
 }
 
@@ -58,6 +60,17 @@ torch::Tensor WindowDataset::Window(int64_t index) const {
 
 torch::Tensor WindowDataset::Sample(int64_t batch, torch::Generator& generator) const {
   return Gather(torch::randint(size(), {batch}, generator, torch::kLong));
+}
+
+torch::Tensor WindowDataset::Sample(int64_t batch, double starts,
+                                    torch::Generator& generator) const {
+  if (!(starts > 0)) return Sample(batch, generator);
+  torch::Tensor indices = torch::randint(size(), {batch}, generator, torch::kLong);
+  const torch::Tensor replace = torch::rand({batch}, generator) < starts;
+  const torch::Tensor first = first_window_.index_select(
+      0, torch::randint(first_window_.size(0), {batch}, generator, torch::kLong));
+  indices = torch::where(replace, first, indices);
+  return Gather(indices);
 }
 
 torch::Tensor SkipWindow(const torch::Tensor& trajectory, int64_t start, int64_t horizon,

@@ -32,6 +32,10 @@ class WindowDataset {
   torch::Tensor Window(int64_t index) const;  // [horizon, D]
   // `batch` windows drawn uniformly with replacement.
   torch::Tensor Sample(int64_t batch, torch::Generator& generator) const;
+  // The same, then each draw replaced with probability `starts` by the first window of a
+  // trajectory drawn uniformly (the windows that begin where a demonstration begins). starts 0:
+  // Sample's draws exactly.
+  torch::Tensor Sample(int64_t batch, double starts, torch::Generator& generator) const;
 
  private:
   WindowDataset() = default;
@@ -40,6 +44,7 @@ class WindowDataset {
   torch::Tensor states_;        // [Σ L_i, D], trajectories back to back.
   torch::Tensor window_start_;  // [N] int64: row of a window's first state in states_.
   torch::Tensor window_last_;   // [N] int64: row of its trajectory's last state.
+  torch::Tensor first_window_;  // [trajectories] int64: index of each one's first window.
 };
 
 // States start, start + skip, … of `trajectory` [L, D] for `horizon` states, repeating the last
