@@ -171,4 +171,10 @@ def compdiffuser_backbone():
                      "entries into blocks lie " + " and ".join(
                          f"{label} {phrase[where]} that part's share of the plan would give"
                          for (_, _, label), where in zip(parts, wheres)) + ".")
+    completions = [float(stages["sample"]["completion_rate"])
+                   for _, stages in by_trial(rows_of(name)).items() if "sample" in stages]
+    grounded = sum(c >= GROUNDED_COMPLETION for c in completions)
+    notes.append(f"- {grounded} of {len(completions)} trials reach the "
+                 f"{fmt(GROUNDED_COMPLETION, True)} completion at which a planner counts as "
+                 f"grounded; the best completes {fmt(max(completions), True)}.")
     return "\n".join(lines + [""] + notes)

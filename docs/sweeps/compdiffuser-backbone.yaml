@@ -7,8 +7,10 @@
 # steps; the U-Net's train job is that file's), sampled in both schedules with sample seed 2, a
 # new draw of 200 plans whose results also say where along the plan the agent was killed
 # (killed_in_overlap_rate against overlap_share, killed_in_first_chunk_rate against
-# first_chunk_share; docs/replanning.md, "CompDiffuser's backbone").
-# Cost: the Eq-Net's train job about 13 minutes of one core; a sample job one to two minutes.
+# first_chunk_share; docs/replanning.md, "CompDiffuser's backbone"). Each network is also
+# trained with 30 % of its windows drawn to begin where a demonstration begins
+# (train.start_windows), where every first chunk begins and uniform windows rarely do.
+# Cost: a train job 8 (U-Net) to 13 (Eq-Net) minutes of one core; a sample job under a minute.
 name: compdiffuser-backbone
 stages:
   collect:
@@ -48,4 +50,5 @@ zip:
       - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4,
                                       fourier_features: 8}, neighbour_overlap: 8}
 parameters:
+  train.train.start_windows: {values: [0, 0.3]}
   sample.chunk_schedule: {values: [parallel, interleaved]}
