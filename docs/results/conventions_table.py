@@ -105,6 +105,17 @@ def conventions():
     lines.append("")
     lines.extend(notes or ["- Every alternative's 95 % interval overlaps the tables' convention "
                            "for both networks."])
+    eq = [n for n in nets if n.startswith("Eq-Net")]
+    un = [n for n in nets if n.startswith("U-Net")]
+    if eq and un:
+        ratios = []
+        for stage, label in GROUPS[-1][3]:
+            a, b = data[eq[0]].get((stage, "locality_integral")), data[un[0]].get(
+                (stage, "locality_integral"))
+            if a and b:
+                ratios.append(f"{mean_interval(b)[0] / mean_interval(a)[0]:.2f} ({label})")
+        lines.append(f"- The {un[0]}'s `locality_integral` over the {eq[0]}'s: " +
+                     ", ".join(ratios) + ".")
     rerun = rerun_differences(name)
     if rerun and rerun[1]:
         largest, compared = rerun
