@@ -143,11 +143,11 @@ def compdiffuser_backbone():
             ("killed_rate", "killed")]
     parts = [("killed_in_overlap_rate", "overlap_share", "within an overlap"),
              ("killed_in_first_chunk_rate", "first_chunk_share", "before the first overlap")]
-    lines = ["| chunk network | windows at a start | chunk schedule | " +
+    lines = ["| chunk network | chunks × overlap | windows at a start | chunk schedule | " +
              " | ".join(t for _, t in keys) +
              " | kills within overlaps (95 % interval) | overlaps' share of the plan "
              "| kills before the first overlap | first chunk's share |",
-             "|---" * (7 + len(keys)) + "|"]
+             "|---" * (8 + len(keys)) + "|"]
     notes = []
     phrase = {"more": "more often than", "less": "less often than", "as": "about as often as"}
     for _, stages in sorted(by_trial(rows_of(name)).items()):
@@ -157,15 +157,16 @@ def compdiffuser_backbone():
         net = network(sample["train.model"])
         schedule = sample["sample.chunk_schedule"]
         starts = float(sample.get("train.train.start_windows") or 0)
+        shape = f"{int(float(sample['chunks']))} × {int(float(sample['neighbour_overlap']))}"
         cells, wheres = [], []
         for rate_key, share_key, _ in parts:
             text, where = kill_cell(sample, rate_key, share_key)
             cells += [text, fmt(float(sample[share_key]), True)]
             wheres.append(where)
-        lines.append(f"| {net} | {starts:g} | `{schedule}` | " +
+        lines.append(f"| {net} | {shape} | {starts:g} | `{schedule}` | " +
                      " | ".join(fmt(float(sample[k]), True) for k, _ in keys) + " | " +
                      " | ".join(cells) + " |")
-        notes.append(f"- {net}, {starts:g} of the windows at a start, `{schedule}`: "
+        notes.append(f"- {net}, {shape}, {starts:g} of the windows at a start, `{schedule}`: "
                      f"{fmt(float(sample['completion_rate']), True)} "
                      f"complete, {fmt(float(sample['killed_rate']), True)} killed; the fatal "
                      "entries into blocks lie " + " and ".join(

@@ -7,7 +7,9 @@
 # steps; the U-Net's train job is that file's), sampled in both schedules with sample seed 2, a
 # new draw of 200 plans whose results also say where along the plan the agent was killed
 # (killed_in_overlap_rate against overlap_share, killed_in_first_chunk_rate against
-# first_chunk_share; docs/replanning.md, "CompDiffuser's backbone"). Each network is also
+# first_chunk_share; docs/replanning.md, "CompDiffuser's backbone"). The U-Net also runs with
+# half its window overlapping each neighbour (16 of 32 states, nearer the released 56 of 160
+# than 8 of 32), in 7 chunks for the same 128-state plan. Each network is also
 # trained with 30 % of its windows drawn to begin where a demonstration begins
 # (train.start_windows), where every first chunk begins and uniform windows rarely do.
 # Cost: a train job 8 (U-Net) to 13 (Eq-Net) minutes of one core; a sample job under a minute.
@@ -49,6 +51,8 @@ zip:
       - {architecture: unet, unet: {model_dim: 16, fourier_features: 8}, neighbour_overlap: 8}
       - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4,
                                       fourier_features: 8}, neighbour_overlap: 8}
+      - {architecture: unet, unet: {model_dim: 16, fourier_features: 8}, neighbour_overlap: 16}
+    sample.chunks: [5, 5, 7]
 parameters:
   train.train.start_windows: {values: [0, 0.3]}
   sample.chunk_schedule: {values: [parallel, interleaved]}
