@@ -110,11 +110,15 @@ LossTerms Diffusion::DrawLossTerms(const torch::Tensor& x0, const torch::Tensor&
     terms.conditions = terms.noised.alpha * clean +
                        terms.noised.sigma * torch::randn(clean.sizes(), generator, clean.options());
   }
-  double kept = static_cast<double>(h * d);
+  // A mask broadcasts over the batch (the trainer's) or has one row per sample (inpainted
+  // sides): count the kept entries of its own rows only.
+  terms.kept_per_sample = static_cast<double>(h * d);
   if (loss_mask.defined()) {
-    kept = torch::logical_not(loss_mask).expand({b, h, d}).sum().item<double>() / b;
+    const int64_t rows = loss_mask.dim() == 3 ? loss_mask.size(0) : 1;
+    terms.kept_per_sample =
+        torch::logical_not(loss_mask).expand({b, h, d}).slice(0, 0, rows).sum().item<double>() /
+        rows;
   }
-  terms.kept_per_sample = kept;
   return terms;
 }
 
