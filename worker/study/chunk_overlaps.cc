@@ -19,14 +19,11 @@ bool ChunkOverlaps::Contains(int64_t step) const {
 }
 
 double ChunkOverlaps::Share() const {
-  const int64_t states = chunks * horizon - (chunks - 1) * overlap;
-  const int64_t steps = (states - 1) * skip + 1;
-  return static_cast<double>((chunks - 1) * ((overlap - 1) * skip + 1)) / steps;
+  return static_cast<double>((chunks - 1) * ((overlap - 1) * skip + 1)) / Steps();
 }
 
 double ChunkOverlaps::FirstChunkShare() const {
-  const int64_t states = chunks * horizon - (chunks - 1) * overlap;
-  return static_cast<double>(FirstOverlapStep()) / ((states - 1) * skip + 1);
+  return static_cast<double>(FirstOverlapStep()) / Steps();
 }
 
 OverlapKills CountOverlapKills(const std::vector<sim::Rollout>& rollouts,

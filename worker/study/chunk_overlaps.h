@@ -13,11 +13,14 @@ namespace stitchlab::worker {
 struct ChunkOverlaps {
   int64_t chunks = 0, horizon = 0, overlap = 0, skip = 1;
 
+  // The stitched plan's control steps: (states − 1)·skip + 1 for its
+  // chunks·horizon − (chunks − 1)·overlap states.
+  int64_t Steps() const { return (chunks * horizon - (chunks - 1) * overlap - 1) * skip + 1; }
   // The control step at the centre of each overlap (what rollout figures ring).
   std::vector<int32_t> CentreSteps() const;
   // Whether control step `step` lies within an overlap (from its first state to its last).
   bool Contains(int64_t step) const;
-  // The share of the plan's control steps, (states − 1)·skip + 1, that lie within overlaps.
+  // The share of the plan's Steps() that lie within overlaps.
   double Share() const;
   // The first overlap's first control step: before it lie the first chunk's own states.
   int64_t FirstOverlapStep() const { return (horizon - overlap) * skip; }

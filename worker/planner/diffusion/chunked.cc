@@ -38,10 +38,10 @@ absl::StatusOr<torch::Tensor> SampleInterleaved(const Sampler& sampler, Denoiser
         own[c].prior = inpainting.prior.select(1, c);
       }
     }
-    const torch::Tensor x0 = sampler.InitialNoise(batch * k, horizon, state_dim, {}, generator)
-                                 .view({batch, k, horizon, state_dim});
+    const torch::Tensor initial = sampler.InitialNoise(batch * k, horizon, state_dim, {}, generator)
+                                      .view({batch, k, horizon, state_dim});
     for (int64_t c = 0; c < k; ++c) {
-      chunks.push_back(ApplyMask(x0.select(1, c), own[c].mask, own[c].prior).contiguous());
+      chunks.push_back(ApplyMask(initial.select(1, c), own[c].mask, own[c].prior).contiguous());
     }
     for (int64_t level = sampler.steps(); level >= 1; --level) {
       for (int64_t c = 0; c < k; ++c) {
