@@ -245,6 +245,52 @@ TEST_P(FastUNetTest, MatchesTheReferenceInFloat32AndStaysCloseUnderBf16) {
 
 INSTANTIATE_TEST_SUITE_P(Fourier, FastUNetTest, ::testing::Values(0, 2));
 
+TEST_P(FastUNetTest, TwoThreadsComputeWhatOneThreadComputes) {
+  auto fast = Build(UNetOptionsFor(GetParam(), Kernels::kFast));
+  const Pass one = ForwardBackward(*fast, false);
+  torch::set_num_threads(2);
+  const Pass two = ForwardBackward(*fast, false);
+  torch::set_num_threads(1);
+  EXPECT_LT(RelativeError(two.output, one.output), 2e-5);
+  for (size_t i = 0; i < one.grads.size(); ++i) {
+    EXPECT_LT(RelativeError(two.grads[i], one.grads[i]), 5e-5);
+  }
+}
+
+// Without grad mode the fast U-Net keeps the weights it derives from its parameters (the
+// upsampling phases, the joint time projection) and the packed convolution weights: each must
+// follow a change of the parameters, as sampling with EMA weights loaded in place makes.
+TEST_P(FastUNetTest, InferenceFollowsParametersChangedInPlace) {
+  auto fast = Build(UNetOptionsFor(GetParam(), Kernels::kFast));
+  auto reference = Build(UNetOptionsFor(GetParam(), Kernels::kReference));
+  torch::manual_seed(5);
+  const torch::Tensor x = torch::randn({kBatch, kHorizon, kStateDim});
+  const torch::Tensor t = torch::tensor({3.0f, 250.0f, 999.0f});
+  for (int change = 0; change < 3; ++change) {
+    if (change > 0) {
+      torch::NoGradGuard no_grad;
+      const auto a = fast->parameters(), b = reference->parameters();
+      for (size_t i = 0; i < a.size(); ++i) {
+        const torch::Tensor delta = 0.1 * torch::randn_like(a[i]);
+        a[i].add_(delta);
+        b[i].add_(delta);
+      }
+    }
+    torch::Tensor expected, no_grad, inference;
+    {
+      torch::NoGradGuard guard;
+      expected = reference->forward(x, t);
+      no_grad = fast->forward(x, t);
+    }
+    {
+      torch::InferenceMode guard;
+      inference = fast->forward(x, t);
+    }
+    EXPECT_LT(RelativeError(no_grad, expected), 2e-5) << "after change " << change;
+    EXPECT_LT(RelativeError(inference, expected), 2e-5) << "after change " << change;
+  }
+}
+
 TEST(FastPathTest, TheEqNetAndTheUNetHaveOne) {
   ModelOptions options;
   EXPECT_TRUE(HasFastPath(options, 2));

@@ -1,9 +1,8 @@
 #include "worker/planner/fast/fast_eqnet.h"
 
-#include <ATen/autocast_mode.h>
-
 #include <string>
 
+#include "worker/planner/fast/buffers.h"
 #include "worker/planner/fast/fused_ops.h"
 #include "worker/planner/fast/onednn_conv.h"
 #include "worker/planner/models/layers.h"
@@ -14,6 +13,8 @@ using fast::Addend;
 using fast::Bf16;
 using fast::Conv1dPrimitives;
 using fast::ConvShape;
+using fast::Data;
+using fast::Empty;
 using fast::PackedWeights;
 using fast::Rows;
 
@@ -44,16 +45,6 @@ struct BlockCall {
   bool bf16;
   const float* addend_after;  // [length, out] added after the block (the encoding), or null.
 };
-
-template <typename T>
-T* Data(const torch::Tensor& t) {
-  return reinterpret_cast<T*>(t.data_ptr());
-}
-
-torch::Tensor Empty(std::initializer_list<int64_t> sizes, bool bf16 = false) {
-  return torch::empty(sizes,
-                      torch::TensorOptions().dtype(bf16 ? torch::kBFloat16 : torch::kFloat32));
-}
 
 // Every buffer of one block's forward that its backward reads.
 struct BlockBuffers {
@@ -287,8 +278,7 @@ FastEqNetImpl::FastEqNetImpl(const EqNetOptions& options, int64_t state_dim)
 FastEqNetImpl::~FastEqNetImpl() = default;
 
 torch::Tensor FastEqNetImpl::forward(const torch::Tensor& x, const torch::Tensor& t) {
-  const bool bf16 =
-      at::autocast::is_cpu_enabled() && at::autocast::get_autocast_cpu_dtype() == at::kBFloat16;
+  const bool bf16 = fast::Bf16Compute();
   const int64_t batch = x.size(0), length = x.size(1);
   const torch::Tensor emb = Mish(time_mlp_(t));
   const torch::Tensor features = StateFourierFeatures(Float32(x), options_.fourier_features);

@@ -1,33 +1,69 @@
 #include "worker/planner/fast/fast_unet.h"
 
+#include <functional>
+#include <mutex>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "worker/planner/fast/buffers.h"
 #include "worker/planner/fast/fused_ops.h"
+#include "worker/planner/fast/time_major_conv.h"
 #include "worker/planner/models/layers.h"
 #include "worker/planner/models/time_embedding.h"
 
 namespace stitchlab::planner {
 namespace {
 
-using ConvBlockParams = FastUNetImpl::ConvBlockParams;
-using ResidualParams = FastUNetImpl::ResidualParams;
+using fast::ConvGeometry;
+using fast::Data;
+using fast::Empty;
+using fast::TimeMajorConv;
 
 constexpr float kGroupNormEps = 1e-5f;  // torch::nn::GroupNorm's default.
 
-// GroupNorm → Mish (→ + e[b, c]) on y [B, C, L] float32, as one autograd node. Without a time
-// term `e` is empty (numel 0): autograd's apply cannot take an undefined tensor.
+// A weight made from parameters: remade on every call under grad mode, where autograd must see
+// it, and without grad mode kept until a source parameter's storage or version changes.
+class DerivedWeight {
+ public:
+  torch::Tensor Get(const std::vector<torch::Tensor>& sources,
+                    const std::function<torch::Tensor()>& make) {
+    if (torch::GradMode::is_enabled()) return make();
+    std::vector<std::pair<const void*, uint32_t>> key;
+    key.reserve(sources.size());
+    for (const torch::Tensor& source : sources)
+      key.emplace_back(source.data_ptr(), source._version());
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!value_.defined() || key != key_) {
+      // Made as an ordinary tensor even in inference mode: the packed weights read its version.
+      c10::InferenceMode ordinary(false);
+      torch::NoGradGuard no_grad;
+      value_ = make();
+      key_ = std::move(key);
+    }
+    return value_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::pair<const void*, uint32_t>> key_;
+  torch::Tensor value_;  // guarded by mutex_
+};
+
+// GroupNorm → Mish (→ + e[b, c]) on y [B, L, C] float32 contiguous, as one autograd node.
+// Without a time term `e` is empty (numel 0): autograd's apply cannot take an undefined tensor.
 class GroupNormMishFunction : public torch::autograd::Function<GroupNormMishFunction> {
  public:
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& y,
                                const torch::Tensor& gain, const torch::Tensor& beta,
                                const torch::Tensor& e, int64_t groups) {
-    const int64_t b = y.size(0), c = y.size(1), l = y.size(2);
-    torch::Tensor out = torch::empty_like(y);
-    torch::Tensor mean = torch::empty({b * groups}), rstd = torch::empty({b * groups});
-    fast::GroupNormMishForward(y.data_ptr<float>(), b, c, l, groups, gain.data_ptr<float>(),
-                               beta.data_ptr<float>(), kGroupNormEps,
-                               e.numel() > 0 ? e.data_ptr<float>() : nullptr, out.data_ptr<float>(),
-                               mean.data_ptr<float>(), rstd.data_ptr<float>());
+    const int64_t b = y.size(0), l = y.size(1), c = y.size(2);
+    torch::Tensor out = torch::empty_like(y), mean = Empty({b * groups}),
+                  rstd = Empty({b * groups});
+    fast::GroupNormMishForward(Data<float>(y), b, l, c, groups, Data<float>(gain),
+                               Data<float>(beta), kGroupNormEps,
+                               e.numel() > 0 ? Data<float>(e) : nullptr, Data<float>(out),
+                               Data<float>(mean), Data<float>(rstd));
     ctx->save_for_backward({y, gain, beta});
     ctx->saved_data["mean"] = mean;
     ctx->saved_data["rstd"] = rstd;
@@ -40,74 +76,115 @@ class GroupNormMishFunction : public torch::autograd::Function<GroupNormMishFunc
                                                  torch::autograd::variable_list grads) {
     const auto saved = ctx->get_saved_variables();
     const torch::Tensor &y = saved[0], &gain = saved[1], &beta = saved[2];
-    const torch::Tensor grad_out = grads[0].contiguous();
-    const int64_t b = y.size(0), c = y.size(1), l = y.size(2);
+    const torch::Tensor grad_out = Float32(grads[0]).contiguous();
+    const int64_t b = y.size(0), l = y.size(1), c = y.size(2);
     const int64_t groups = ctx->saved_data["groups"].toInt();
     torch::Tensor grad_y = torch::empty_like(y), grad_gain = torch::empty_like(gain),
                   grad_beta = torch::empty_like(beta), grad_e;
-    if (ctx->saved_data["has_e"].toBool()) grad_e = torch::empty({b, c});
-    fast::GroupNormMishBackward(
-        grad_out.data_ptr<float>(), y.data_ptr<float>(), b, c, l, groups,
-        ctx->saved_data["mean"].toTensor().data_ptr<float>(),
-        ctx->saved_data["rstd"].toTensor().data_ptr<float>(), gain.data_ptr<float>(),
-        beta.data_ptr<float>(), grad_y.data_ptr<float>(), grad_gain.data_ptr<float>(),
-        grad_beta.data_ptr<float>(), grad_e.defined() ? grad_e.data_ptr<float>() : nullptr);
+    if (ctx->saved_data["has_e"].toBool()) grad_e = Empty({b, c});
+    fast::GroupNormMishBackward(Data<float>(grad_out), Data<float>(y), b, l, c, groups,
+                                Data<float>(ctx->saved_data["mean"].toTensor()),
+                                Data<float>(ctx->saved_data["rstd"].toTensor()), Data<float>(gain),
+                                Data<float>(beta), Data<float>(grad_y), Data<float>(grad_gain),
+                                Data<float>(grad_beta),
+                                grad_e.defined() ? Data<float>(grad_e) : nullptr);
     return {grad_y, grad_gain, grad_beta, grad_e, torch::Tensor()};
   }
 };
 
-// conv (zero padding k/2) → GroupNorm → Mish (→ + e): CleanDiffuser's conv block.
-torch::Tensor ConvBlock(const ConvBlockParams& p, const torch::Tensor& x,
-                        const torch::Tensor& e = torch::empty({0})) {
-  const int64_t k = p.weight.size(2);
-  const torch::Tensor y = Float32(torch::conv1d(x, p.weight, p.bias, 1, k / 2)).contiguous();
-  return GroupNormMishFunction::apply(y, p.gain, p.beta, e, p.groups);
+// `e` undefined: no time term.
+torch::Tensor GroupNormMish(const torch::Tensor& y, const torch::Tensor& gain,
+                            const torch::Tensor& beta, const torch::Tensor& e, int64_t groups) {
+  if (torch::GradMode::is_enabled() &&
+      (y.requires_grad() || gain.requires_grad() || (e.defined() && e.requires_grad()))) {
+    return GroupNormMishFunction::apply(y, gain, beta, e.defined() ? e : torch::empty({0}), groups);
+  }
+  const int64_t b = y.size(0), l = y.size(1), c = y.size(2);
+  torch::Tensor out = torch::empty_like(y), mean = Empty({b * groups}), rstd = Empty({b * groups});
+  fast::GroupNormMishForward(Data<float>(y), b, l, c, groups, Data<float>(gain), Data<float>(beta),
+                             kGroupNormEps, e.defined() ? Data<float>(e) : nullptr,
+                             Data<float>(out), Data<float>(mean), Data<float>(rstd));
+  return out;
 }
 
-// `projections` [B, ΣC]: every block's time-embedding projection, from one matrix product.
-torch::Tensor Residual(const ResidualParams& p, const torch::Tensor& x,
-                       const torch::Tensor& projections) {
-  const int64_t c = p.emb_weight.size(0);
-  const torch::Tensor e = projections.slice(1, p.emb_offset, p.emb_offset + c).contiguous();
-  torch::Tensor out = ConvBlock(p.block2, ConvBlock(p.block1, x, e));
-  return out + (p.residual_weight.defined()
-                    ? Float32(torch::conv1d(x, p.residual_weight, p.residual_bias))
-                    : x);
-}
+// conv (zero padding k/2) → GroupNorm → Mish (→ + e): CleanDiffuser's conv block.
+struct ConvBlock {
+  torch::Tensor weight, bias, gain, beta;
+  int64_t groups = 1;
+  TimeMajorConv conv;
+
+  torch::Tensor operator()(const torch::Tensor& x, const torch::Tensor& e = {}) {
+    return GroupNormMish(conv(x, weight, bias), gain, beta, e, groups);
+  }
+};
+
+struct Residual {
+  ConvBlock block1, block2;
+  torch::Tensor emb_weight, emb_bias, residual_weight, residual_bias;  // residual: if in ≠ out
+  int64_t emb_offset = 0;  // its projection's first column in the joint projection
+
+  // `projections` [B, ΣC]: every block's time-embedding projection, from one matrix product.
+  torch::Tensor operator()(const torch::Tensor& x, const torch::Tensor& projections) {
+    const torch::Tensor e = projections.narrow(1, emb_offset, emb_weight.size(0)).contiguous();
+    const torch::Tensor out = block2(block1(x, e));
+    if (!residual_weight.defined()) return out + x;
+    return out + Float32(torch::linear(x, residual_weight.squeeze(2), residual_bias));
+  }
+};
+
+// Conv1d(C, C, 3, stride 2, padding 1), as the U-Net builds it.
+struct Downsample {
+  torch::Tensor weight, bias;
+  TimeMajorConv conv{ConvGeometry{3, 2, 1, 1}};
+};
 
 // ConvTranspose1d(kernel 4, stride 2, padding 1) with weight w [in, out, 4] as one stride-1
 // kernel-3 convolution to 2·out channels, the even and the odd output positions:
-// y[2m] = w₁·x[m] + w₃·x[m − 1] and y[2m + 1] = w₂·x[m] + w₀·x[m + 1]. LibTorch runs it on
-// oneDNN, where its transposed convolution takes the slow path (slow_conv_transpose2d).
-torch::Tensor UpsampleByPhases(const torch::Tensor& x, const torch::Tensor& w,
-                               const torch::Tensor& b) {
-  const torch::Tensor taps = w.permute({1, 0, 2});  // [out, in, 4]
-  const torch::Tensor none = torch::zeros_like(taps.select(2, 0));
-  const torch::Tensor even = torch::stack({taps.select(2, 3), taps.select(2, 1), none}, 2);
-  const torch::Tensor odd = torch::stack({none, taps.select(2, 2), taps.select(2, 0)}, 2);
-  const torch::Tensor y =
-      torch::conv1d(x, torch::cat({even, odd}), torch::cat({b, b}), 1, 1);  // [B, 2·out, L]
-  const int64_t batch = x.size(0), out = w.size(1), length = x.size(2);
-  return y.view({batch, 2, out, length}).permute({0, 2, 3, 1}).reshape({batch, out, 2 * length});
+// y[2m] = w₁·x[m] + w₃·x[m − 1] and y[2m + 1] = w₂·x[m] + w₀·x[m + 1]. Time-major, row m of
+// its output is y[2m] then y[2m + 1]: the doubled horizon is a view.
+struct Upsample {
+  torch::Tensor weight, bias;
+  TimeMajorConv conv{ConvGeometry{3, 1, 1, 1}};
+  DerivedWeight phase_weight, phase_bias;
+
+  torch::Tensor operator()(const torch::Tensor& x) {
+    const torch::Tensor w = phase_weight.Get({weight}, [this] {
+      const torch::Tensor taps = weight.permute({1, 0, 2});  // [out, in, 4]
+      const torch::Tensor none = torch::zeros_like(taps.select(2, 0));
+      const torch::Tensor even = torch::stack({taps.select(2, 3), taps.select(2, 1), none}, 2);
+      const torch::Tensor odd = torch::stack({none, taps.select(2, 2), taps.select(2, 0)}, 2);
+      return torch::cat({even, odd});
+    });
+    const torch::Tensor b = phase_bias.Get({bias}, [this] { return torch::cat({bias, bias}); });
+    return conv(x, w, b).view({x.size(0), 2 * x.size(1), weight.size(1)});
+  }
+};
+
+// The Sequential{Conv1d, GroupNorm, Mish} whose parameter names begin with `prefix`.
+ConvBlock BlockOf(torch::OrderedDict<std::string, torch::Tensor>& named,
+                  const std::string& prefix) {
+  const torch::Tensor weight = named[prefix + "0.weight"];
+  const int64_t k = weight.size(2);
+  return ConvBlock{weight,
+                   named[prefix + "0.bias"],
+                   named[prefix + "1.weight"],
+                   named[prefix + "1.bias"],
+                   UNetGroups(weight.size(0)),
+                   TimeMajorConv(ConvGeometry{k, 1, k / 2, k / 2})};
 }
 
-ConvBlockParams BlockParams(torch::OrderedDict<std::string, torch::Tensor>& named,
-                            const std::string& prefix, int64_t channels) {
-  return {named[prefix + ".0.weight"], named[prefix + ".0.bias"], named[prefix + ".1.weight"],
-          named[prefix + ".1.bias"], UNetGroups(channels)};
-}
-
-std::vector<ResidualParams> ResidualsOf(const std::vector<UNetResidualBlock>& blocks,
-                                        int64_t& emb_offset) {
-  std::vector<ResidualParams> out;
+std::vector<Residual> ResidualsOf(const std::vector<UNetResidualBlock>& blocks,
+                                  int64_t& emb_offset) {
+  std::vector<Residual> out;
   for (const UNetResidualBlock& block : blocks) {
     auto named = block->named_parameters(true);
-    ResidualParams p;
-    p.block1 = BlockParams(named, "block1", named["block1.0.weight"].size(0));
-    p.block2 = BlockParams(named, "block2", named["block2.0.weight"].size(0));
-    p.emb_weight = named["emb_linear.weight"];
-    p.emb_bias = named["emb_linear.bias"];
-    p.emb_offset = emb_offset;
+    Residual p{BlockOf(named, "block1."),
+               BlockOf(named, "block2."),
+               named["emb_linear.weight"],
+               named["emb_linear.bias"],
+               torch::Tensor(),
+               torch::Tensor(),
+               emb_offset};
     emb_offset += p.emb_weight.size(0);
     if (named.contains("residual.weight")) {
       p.residual_weight = named["residual.weight"];
@@ -120,50 +197,77 @@ std::vector<ResidualParams> ResidualsOf(const std::vector<UNetResidualBlock>& bl
 
 }  // namespace
 
+// Built once with the module; autograd nodes keep pointers to its convolution layers.
+struct FastUNetImpl::Layers {
+  std::vector<Residual> down, mid, up;  // pairs per level, as UNetImpl's blocks
+  std::vector<Downsample> downsamples;
+  std::vector<std::unique_ptr<Upsample>> upsamples;
+  std::unique_ptr<ConvBlock> final_block;
+  torch::Tensor final_weight, final_bias;              // the closing 1×1 convolution
+  std::vector<torch::Tensor> emb_weights, emb_biases;  // every block's, in emb_offset order
+  DerivedWeight joint_emb_weight, joint_emb_bias;
+};
+
 FastUNetImpl::FastUNetImpl(const UNetOptions& options, int64_t state_dim)
-    : UNetImpl(options, state_dim) {
+    : UNetImpl(options, state_dim), layers_(std::make_unique<Layers>()) {
+  Layers& l = *layers_;
   int64_t emb_offset = 0;
-  down_ = ResidualsOf(down_blocks_, emb_offset);
-  mid_ = ResidualsOf(mid_blocks_, emb_offset);
-  up_ = ResidualsOf(up_blocks_, emb_offset);
-  for (const std::vector<ResidualParams>* blocks : {&down_, &mid_, &up_}) {
-    for (const ResidualParams& p : *blocks) {
-      emb_weights_.push_back(p.emb_weight);
-      emb_biases_.push_back(p.emb_bias);
+  l.down = ResidualsOf(down_blocks_, emb_offset);
+  l.mid = ResidualsOf(mid_blocks_, emb_offset);
+  l.up = ResidualsOf(up_blocks_, emb_offset);
+  for (const std::vector<Residual>* blocks : {&l.down, &l.mid, &l.up}) {
+    for (const Residual& p : *blocks) {
+      l.emb_weights.push_back(p.emb_weight);
+      l.emb_biases.push_back(p.emb_bias);
     }
   }
+  for (const torch::nn::Conv1d& conv : downsamples_) {
+    TORCH_CHECK(conv->weight.size(2) == 3, "the U-Net's downsampling has kernel 3");
+    l.downsamples.push_back(Downsample{conv->weight, conv->bias});
+  }
+  for (const torch::nn::ConvTranspose1d& conv : upsamples_) {
+    l.upsamples.push_back(std::make_unique<Upsample>());
+    l.upsamples.back()->weight = conv->weight;
+    l.upsamples.back()->bias = conv->bias;
+  }
   auto named = final_->named_parameters(true);
-  final_block_ = {named["0.weight"], named["0.bias"], named["1.weight"], named["1.bias"],
-                  UNetGroups(options.model_dim)};
-  final_weight_ = named["3.weight"];
-  final_bias_ = named["3.bias"];
+  l.final_block = std::make_unique<ConvBlock>(BlockOf(named, ""));
+  l.final_weight = named["3.weight"];
+  l.final_bias = named["3.bias"];
 }
 
+FastUNetImpl::~FastUNetImpl() = default;
+
 torch::Tensor FastUNetImpl::forward(const torch::Tensor& x, const torch::Tensor& t) {
+  Layers& l = *layers_;
   torch::Tensor emb =
       SinusoidalEmbedding(t, options_.time_embedding_dim, options_.integer_time_embedding);
   emb = Float32(time_second_(Mish(time_first_(emb))));
   // Every block's Linear(Mish(emb)) at once: the same products as block by block.
-  const torch::Tensor projections =
-      Float32(torch::linear(Mish(emb), torch::cat(emb_weights_), torch::cat(emb_biases_)));
-  torch::Tensor h = StateFourierFeatures(x, options_.fourier_features).permute({0, 2, 1});
+  const torch::Tensor projections = Float32(torch::linear(
+      Mish(emb), l.joint_emb_weight.Get(l.emb_weights, [&] { return torch::cat(l.emb_weights); }),
+      l.joint_emb_bias.Get(l.emb_biases, [&] { return torch::cat(l.emb_biases); })));
+  torch::Tensor h = Float32(StateFourierFeatures(x, options_.fourier_features));  // [B, H, D]
   std::vector<torch::Tensor> skips;
   for (size_t level = 0; level < options_.dim_mults.size(); ++level) {
-    h = Residual(down_[2 * level], h, projections);
-    h = Residual(down_[2 * level + 1], h, projections);
+    h = l.down[2 * level](h, projections);
+    h = l.down[2 * level + 1](h, projections);
     skips.push_back(h);
-    if (level < downsamples_.size()) h = downsamples_[level](h);
+    if (level < l.downsamples.size()) {
+      Downsample& down = l.downsamples[level];
+      h = down.conv(h, down.weight, down.bias);
+    }
   }
-  h = Residual(mid_[1], Residual(mid_[0], h, projections), projections);
-  for (size_t i = 0; i < upsamples_.size(); ++i) {
-    h = torch::cat({Float32(h), skips.back()}, 1);
+  h = l.mid[1](l.mid[0](h, projections), projections);
+  for (size_t i = 0; i < l.upsamples.size(); ++i) {
+    h = torch::cat({h, skips.back()}, 2);
     skips.pop_back();
-    h = Residual(up_[2 * i], h, projections);
-    h = Residual(up_[2 * i + 1], h, projections);
-    h = UpsampleByPhases(h, upsamples_[i]->weight, upsamples_[i]->bias);
+    h = l.up[2 * i](h, projections);
+    h = l.up[2 * i + 1](h, projections);
+    h = (*l.upsamples[i])(h);
   }
-  h = ConvBlock(final_block_, Float32(h));
-  return Float32(torch::conv1d(h, final_weight_, final_bias_)).permute({0, 2, 1});
+  h = (*l.final_block)(h);
+  return Float32(torch::linear(h, l.final_weight.squeeze(2), l.final_bias));
 }
 
 }  // namespace stitchlab::planner

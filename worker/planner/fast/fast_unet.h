@@ -1,7 +1,7 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
+#include <memory>
 
 #include "worker/planner/models/unet.h"
 #include "worker/planner/torch.h"
@@ -9,35 +9,30 @@
 namespace stitchlab::planner {
 
 // Janner's U-Net on the fast path: the same module tree, parameters and initialisation as
-// UNetImpl (checkpoints and seeds carry over), with each conv block's GroupNorm, Mish and
-// time-embedding bias fused into one pass forward and one backward (fast/fused_ops.h), where the
-// reference runs three LibTorch ops and LibTorch's Mish (two transcendental functions per
-// element) takes a third of a train step. The blocks' time-embedding projections are one matrix
-// product, and the transposed-convolution upsampling runs as one ordinary convolution over its
-// two output phases (LibTorch's transposed convolution takes its slow path). The other
-// convolutions, the skips, the downsampling and the time MLP are LibTorch's, as in the
-// reference. Autograd works as for UNetImpl.
+// UNetImpl (checkpoints and seeds carry over), computed time-major [batch, horizon, channels]
+// from input to output:
+// - every convolution runs as oneDNN primitives (fast/time_major_conv.h) with weights packed
+//   once per change, where LibTorch's reorders its activations and weights on every call; the
+//   stride-2 downsampling directly, the transposed-convolution upsampling as one ordinary
+//   convolution to its two output phases, which interleave into the doubled horizon as a view;
+// - each conv block's GroupNorm, Mish and time-embedding bias are one pass forward and one
+//   backward (fast/fused_ops.h), where the reference runs three LibTorch ops;
+// - the blocks' time-embedding projections are one matrix product, the 1×1 convolutions
+//   matrix products over rows;
+// - without grad mode, the weights derived from parameters (the phases, the joint projection)
+//   are made once per change of the parameters, as the convolutions' packed weights are.
+// Under BF16 compute the convolutions read bfloat16 and write float32. Autograd works as for
+// UNetImpl; threads may run forward and backward side by side.
 class FastUNetImpl : public UNetImpl {
  public:
   FastUNetImpl(const UNetOptions& options, int64_t state_dim);
+  ~FastUNetImpl() override;
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& t) override;
 
-  // A conv block's tensors: Conv1d weight and bias, GroupNorm gain and bias, and its groups.
-  struct ConvBlockParams {
-    torch::Tensor weight, bias, gain, beta;
-    int64_t groups = 1;
-  };
-  struct ResidualParams {
-    ConvBlockParams block1, block2;
-    torch::Tensor emb_weight, emb_bias, residual_weight, residual_bias;  // residual: if in ≠ out
-    int64_t emb_offset = 0;  // its projection's first column in the joint projection
-  };
+  struct Layers;  // fast_unet.cc: the parameters, convolution layers and derived weights.
 
  private:
-  std::vector<ResidualParams> down_, mid_, up_;
-  ConvBlockParams final_block_;
-  torch::Tensor final_weight_, final_bias_;              // the closing 1×1 convolution
-  std::vector<torch::Tensor> emb_weights_, emb_biases_;  // every block's, in emb_offset order
+  std::unique_ptr<Layers> layers_;
 };
 TORCH_MODULE(FastUNet);
 

@@ -82,17 +82,18 @@ void ScaleBiasBackward(const float* grad, const float* y, float scale, float* gr
 void ScaleBiasBackward(const float* grad, const float* y, float scale, Bf16* grad_y, int64_t n,
                        double* grad_scale, double* grad_bias);
 
-// GroupNorm over `groups` groups of channels, then Mish, then (when addend is not null) + a
-// per-(sequence, channel) addend [B, C]: the U-Net's conv block and time-embedding bias, on
-// x [B, C, L] channel-major (LibTorch's Conv1d layout), contiguous. mean and rstd are
-// [B·groups] (biased variance, eps inside the square root, as torch::nn::GroupNorm).
-void GroupNormMishForward(const float* x, int64_t batch, int64_t channels, int64_t length,
+// GroupNorm over `groups` groups of consecutive channels, then Mish, then (when addend is not
+// null) + a per-(sequence, channel) addend [B, C]: the U-Net's conv block and time-embedding
+// bias, on x [B, L, C] time-major, contiguous. mean and rstd are [B·groups] (biased variance,
+// eps inside the square root, as torch::nn::GroupNorm).
+void GroupNormMishForward(const float* x, int64_t batch, int64_t length, int64_t channels,
                           int64_t groups, const float* gain, const float* beta, float eps,
                           const float* addend, float* out, float* mean, float* rstd);
-// Its backward: grad_x [B, C, L], grad_gain and grad_beta [C], and when grad_addend is not
-// null Σ_l grad_out [B, C]; all overwritten.
-void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch, int64_t channels,
-                           int64_t length, int64_t groups, const float* mean, const float* rstd,
+// Its backward: grad_x [B, L, C], grad_gain and grad_beta [C], and when grad_addend is not
+// null Σ_l grad_out [B, C]; all overwritten. The parameter sums are added in sequence order,
+// whatever the thread count.
+void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch, int64_t length,
+                           int64_t channels, int64_t groups, const float* mean, const float* rstd,
                            const float* gain, const float* beta, float* grad_x, float* grad_gain,
                            float* grad_beta, float* grad_addend);
 

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <vector>
 
 #include "worker/planner/fast/fused_ops.h"
@@ -12,151 +11,173 @@
 namespace stitchlab::planner::fast {
 namespace {
 
-// Σ x and Σ (x − mean)² over n values.
-STITCHLAB_ROW_KERNEL float SumRow(const float* x, int64_t n) {
-  float sum = 0;
-#pragma omp simd reduction(+ : sum)
-  for (int64_t i = 0; i < n; ++i) sum += x[i];
-  return sum;
-}
-STITCHLAB_ROW_KERNEL float SquaredDeviationRow(const float* x, float mean, int64_t n) {
-  float sum = 0;
-#pragma omp simd reduction(+ : sum)
-  for (int64_t i = 0; i < n; ++i) sum += (x[i] - mean) * (x[i] - mean);
-  return sum;
-}
+// The buffers are time-major: a sequence is `length` rows of `channels` values, and a group is
+// the same `per_group` consecutive channels of every row. Each kernel below runs along one row
+// (channels wide), with per-channel vectors for what the groups fix: their mean and 1/std, and
+// the gain and beta, so the loops vectorise over channels at every row.
 
-// The U-Net's GroupNorm works on channel-major blocks: a group of `per_group` channels of a
-// sequence is one contiguous block of n = per_group · length values, channel after channel.
-// Its kernels run over the whole block, with the per-channel gain and beta given expanded to
-// one value per element (`gain_at`, `beta_at`), so that a channel of 8 time steps is not a
-// vector loop too short to run vectorised.
-
-// out = Mish((x − mean)·rstd·gain + beta) over a group's block.
-STITCHLAB_ROW_KERNEL void GroupNormMishBlock(const float* x, float mean, float rstd,
-                                             const float* gain_at, const float* beta_at, float* out,
-                                             int64_t n) {
+// acc[c] += x[c].
+STITCHLAB_ROW_KERNEL void AccumulateRow(const float* x, float* acc, int64_t c) {
 #pragma omp simd
-  for (int64_t i = 0; i < n; ++i) {
-    const float z = (x[i] - mean) * rstd * gain_at[i] + beta_at[i];
-    out[i] = z * Mish(z).ratio;
+  for (int64_t i = 0; i < c; ++i) acc[i] += x[i];
+}
+// acc[c] += (x[c] − mean_at[c])².
+STITCHLAB_ROW_KERNEL void AccumulateSquaredDeviationRow(const float* x, const float* mean_at,
+                                                        float* acc, int64_t c) {
+#pragma omp simd
+  for (int64_t i = 0; i < c; ++i) acc[i] += (x[i] - mean_at[i]) * (x[i] - mean_at[i]);
+}
+
+// out = Mish((x − mean)·rstd·gain + beta) + add.
+STITCHLAB_ROW_KERNEL void GroupNormMishRow(const float* x, const float* mean_at,
+                                           const float* rstd_at, const float* gain,
+                                           const float* beta, const float* add, float* out,
+                                           int64_t c) {
+#pragma omp simd
+  for (int64_t i = 0; i < c; ++i) {
+    const float z = (x[i] - mean_at[i]) * rstd_at[i] * gain[i] + beta[i];
+    out[i] = z * Mish(z).ratio + add[i];
   }
 }
 
-// A group's backward, first pass: grad_xhat (into grad_x), grad_z and grad_z·xhat per element
-// (for the channels' parameter sums), and the group's Σ grad_xhat and Σ grad_xhat·xhat.
-struct GroupSums {
-  float grad_xhat = 0, grad_xhat_xhat = 0;
+// The backward's first pass along a row: grad_xhat (into grad_x), and the per-channel sums of
+// grad_z·xhat, grad_z (the parameters' gradients), grad_out (the addend's), grad_xhat and
+// grad_xhat·xhat (the groups' means that the second pass subtracts).
+struct ChannelSums {
+  float *gain, *beta, *addend, *grad_xhat, *grad_xhat_xhat;
 };
-STITCHLAB_ROW_KERNEL GroupSums GroupNormMishBackwardBlock(
-    const float* grad_out, const float* x, float mean, float rstd, const float* gain_at,
-    const float* beta_at, float* grad_x, float* grad_z, float* grad_z_xhat, int64_t n) {
-  float gx = 0, gxx = 0;
-#pragma omp simd reduction(+ : gx, gxx)
-  for (int64_t i = 0; i < n; ++i) {
-    const float xhat = (x[i] - mean) * rstd;
-    const float gz = grad_out[i] * Mish(xhat * gain_at[i] + beta_at[i]).slope;
-    grad_z[i] = gz;
-    grad_z_xhat[i] = gz * xhat;
-    const float grad_xhat = gz * gain_at[i];
-    grad_x[i] = grad_xhat;
-    gx += grad_xhat;
-    gxx += grad_xhat * xhat;
-  }
-  return {gx, gxx};
-}
-
-// Second pass: grad_x = rstd·(grad_xhat − m1 − xhat·m2) with the group's means m1, m2.
-STITCHLAB_ROW_KERNEL void GroupNormFinishBlock(const float* x, float mean, float rstd, float m1,
-                                               float m2, float* grad_x, int64_t n) {
+STITCHLAB_ROW_KERNEL void GroupNormMishBackwardRow(const float* grad_out, const float* x,
+                                                   const float* mean_at, const float* rstd_at,
+                                                   const float* gain, const float* beta,
+                                                   float* grad_x, ChannelSums sums, int64_t c) {
 #pragma omp simd
-  for (int64_t i = 0; i < n; ++i) {
-    const float xhat = (x[i] - mean) * rstd;
-    grad_x[i] = rstd * (grad_x[i] - m1 - xhat * m2);
+  for (int64_t i = 0; i < c; ++i) {
+    const float xhat = (x[i] - mean_at[i]) * rstd_at[i];
+    const float gz = grad_out[i] * Mish(xhat * gain[i] + beta[i]).slope;
+    const float grad_xhat = gz * gain[i];
+    grad_x[i] = grad_xhat;
+    sums.gain[i] += gz * xhat;
+    sums.beta[i] += gz;
+    sums.addend[i] += grad_out[i];
+    sums.grad_xhat[i] += grad_xhat;
+    sums.grad_xhat_xhat[i] += grad_xhat * xhat;
   }
 }
 
-// values [channels] repeated `length` times each: [channels · length].
-std::vector<float> Expanded(const float* values, int64_t channels, int64_t length) {
-  std::vector<float> out(static_cast<size_t>(channels * length));
-  for (int64_t c = 0; c < channels; ++c) {
-    std::fill_n(out.begin() + c * length, length, values[c]);
+// Second pass: grad_x = rstd·(grad_xhat − m1 − xhat·m2), with the groups' means m1 and m2.
+STITCHLAB_ROW_KERNEL void GroupNormFinishRow(const float* x, const float* mean_at,
+                                             const float* rstd_at, const float* m1_at,
+                                             const float* m2_at, float* grad_x, int64_t c) {
+#pragma omp simd
+  for (int64_t i = 0; i < c; ++i) {
+    const float xhat = (x[i] - mean_at[i]) * rstd_at[i];
+    grad_x[i] = rstd_at[i] * (grad_x[i] - m1_at[i] - xhat * m2_at[i]);
   }
-  return out;
+}
+
+// For each group, the mean of `per_channel` over its channels divided by `count`, written
+// back to each of the group's channels of `at`.
+void GroupMeans(const float* per_channel, int64_t channels, int64_t groups, float count,
+                float* at) {
+  const int64_t per_group = channels / groups;
+  for (int64_t g = 0; g < groups; ++g) {
+    float sum = 0;
+    for (int64_t c = g * per_group; c < (g + 1) * per_group; ++c) sum += per_channel[c];
+    for (int64_t c = g * per_group; c < (g + 1) * per_group; ++c) at[c] = sum / count;
+  }
+}
+
+// One sequence's group statistics, as per-channel vectors.
+struct SequenceStats {
+  std::vector<float> mean_at, rstd_at;
+};
+
+SequenceStats Statistics(const float* seq, int64_t length, int64_t channels, int64_t groups,
+                         float eps) {
+  const float count = static_cast<float>(length * (channels / groups));
+  SequenceStats s{std::vector<float>(channels), std::vector<float>(channels)};
+  std::vector<float> acc(channels, 0.0f);
+  for (int64_t h = 0; h < length; ++h) AccumulateRow(seq + h * channels, acc.data(), channels);
+  GroupMeans(acc.data(), channels, groups, count, s.mean_at.data());
+  std::fill(acc.begin(), acc.end(), 0.0f);
+  for (int64_t h = 0; h < length; ++h) {
+    AccumulateSquaredDeviationRow(seq + h * channels, s.mean_at.data(), acc.data(), channels);
+  }
+  GroupMeans(acc.data(), channels, groups, count, s.rstd_at.data());  // the variances, then
+  for (float& v : s.rstd_at) v = 1.0f / std::sqrt(v + eps);
+  return s;
 }
 
 }  // namespace
 
-void GroupNormMishForward(const float* x, int64_t batch, int64_t channels, int64_t length,
+void GroupNormMishForward(const float* x, int64_t batch, int64_t length, int64_t channels,
                           int64_t groups, const float* gain, const float* beta, float eps,
                           const float* addend, float* out, float* mean, float* rstd) {
-  const int64_t per_group = channels / groups, l = length, n = per_group * l;
-  const std::vector<float> gain_at = Expanded(gain, channels, l),
-                           beta_at = Expanded(beta, channels, l);
-  at::parallel_for(0, batch * groups, 1, [&](int64_t begin, int64_t end) {
-    for (int64_t bg = begin; bg < end; ++bg) {
-      const int64_t b = bg / groups, c0 = (bg % groups) * per_group;
-      const int64_t offset = (b * channels + c0) * l;
-      const float m = SumRow(x + offset, n) / static_cast<float>(n);
-      const float r = 1.0f / std::sqrt(SquaredDeviationRow(x + offset, m, n) / n + eps);
-      GroupNormMishBlock(x + offset, m, r, gain_at.data() + c0 * l, beta_at.data() + c0 * l,
-                         out + offset, n);
-      if (addend != nullptr) {
-        for (int64_t c = c0; c < c0 + per_group; ++c) {
-          float* row = out + (b * channels + c) * l;
-          const float add = addend[b * channels + c];
-          for (int64_t h = 0; h < l; ++h) row[h] += add;
-        }
+  const int64_t per_group = channels / groups, n = length * channels;
+  const std::vector<float> no_addend(channels, 0.0f);
+  at::parallel_for(0, batch, 1, [&](int64_t begin, int64_t end) {
+    for (int64_t b = begin; b < end; ++b) {
+      const SequenceStats s = Statistics(x + b * n, length, channels, groups, eps);
+      const float* add = addend != nullptr ? addend + b * channels : no_addend.data();
+      for (int64_t h = 0; h < length; ++h) {
+        const int64_t row = b * n + h * channels;
+        GroupNormMishRow(x + row, s.mean_at.data(), s.rstd_at.data(), gain, beta, add, out + row,
+                         channels);
       }
-      mean[bg] = m;
-      rstd[bg] = r;
+      for (int64_t g = 0; g < groups; ++g) {
+        mean[b * groups + g] = s.mean_at[g * per_group];
+        rstd[b * groups + g] = s.rstd_at[g * per_group];
+      }
     }
   });
 }
 
-void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch, int64_t channels,
-                           int64_t length, int64_t groups, const float* mean, const float* rstd,
+void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch, int64_t length,
+                           int64_t channels, int64_t groups, const float* mean, const float* rstd,
                            const float* gain, const float* beta, float* grad_x, float* grad_gain,
                            float* grad_beta, float* grad_addend) {
-  const int64_t per_group = channels / groups, l = length, n = per_group * l;
-  const std::vector<float> gain_at = Expanded(gain, channels, l),
-                           beta_at = Expanded(beta, channels, l);
-  const int threads = at::get_num_threads();
-  // Per-thread partial sums of the parameter gradients, added in thread order (deterministic
-  // for a given thread count).
-  std::vector<float> partial(static_cast<size_t>(threads) * 2 * channels, 0.0f);
-  at::parallel_for(0, batch * groups, 1, [&](int64_t begin, int64_t end) {
-    float* gain_sum = partial.data() + at::get_thread_num() * 2 * channels;
-    float* beta_sum = gain_sum + channels;
-    std::vector<float> grad_z(n), grad_z_xhat(n);
-    for (int64_t bg = begin; bg < end; ++bg) {
-      const int64_t b = bg / groups, c0 = (bg % groups) * per_group;
-      const int64_t offset = (b * channels + c0) * l;
-      const GroupSums sums = GroupNormMishBackwardBlock(
-          grad_out + offset, x + offset, mean[bg], rstd[bg], gain_at.data() + c0 * l,
-          beta_at.data() + c0 * l, grad_x + offset, grad_z.data(), grad_z_xhat.data(), n);
-      for (int64_t c = c0; c < c0 + per_group; ++c) {
-        const int64_t k = (c - c0) * l;
-        float gg = 0, gb = 0, go = 0;
-        for (int64_t h = 0; h < l; ++h) {
-          gg += grad_z_xhat[k + h];
-          gb += grad_z[k + h];
-          go += grad_out[offset + k + h];
-        }
-        gain_sum[c] += gg;
-        beta_sum[c] += gb;
-        if (grad_addend) grad_addend[b * channels + c] = go;
+  const int64_t per_group = channels / groups, n = length * channels;
+  const float count = static_cast<float>(length * per_group);
+  // Each sequence's parameter-gradient sums, added in sequence order afterwards: the result
+  // does not depend on how the sequences were split over threads.
+  std::vector<float> partial(static_cast<size_t>(batch) * 2 * channels, 0.0f);
+  at::parallel_for(0, batch, 1, [&](int64_t begin, int64_t end) {
+    std::vector<float> mean_at(channels), rstd_at(channels), addend_sum(channels),
+        grad_xhat(channels), grad_xhat_xhat(channels), m1_at(channels), m2_at(channels);
+    for (int64_t b = begin; b < end; ++b) {
+      for (int64_t c = 0; c < channels; ++c) {
+        mean_at[c] = mean[b * groups + c / per_group];
+        rstd_at[c] = rstd[b * groups + c / per_group];
       }
-      GroupNormFinishBlock(x + offset, mean[bg], rstd[bg], sums.grad_xhat / n,
-                           sums.grad_xhat_xhat / n, grad_x + offset, n);
+      std::fill(addend_sum.begin(), addend_sum.end(), 0.0f);
+      std::fill(grad_xhat.begin(), grad_xhat.end(), 0.0f);
+      std::fill(grad_xhat_xhat.begin(), grad_xhat_xhat.end(), 0.0f);
+      const ChannelSums sums{partial.data() + b * 2 * channels,
+                             partial.data() + b * 2 * channels + channels, addend_sum.data(),
+                             grad_xhat.data(), grad_xhat_xhat.data()};
+      for (int64_t h = 0; h < length; ++h) {
+        const int64_t row = b * n + h * channels;
+        GroupNormMishBackwardRow(grad_out + row, x + row, mean_at.data(), rstd_at.data(), gain,
+                                 beta, grad_x + row, sums, channels);
+      }
+      GroupMeans(grad_xhat.data(), channels, groups, count, m1_at.data());
+      GroupMeans(grad_xhat_xhat.data(), channels, groups, count, m2_at.data());
+      for (int64_t h = 0; h < length; ++h) {
+        const int64_t row = b * n + h * channels;
+        GroupNormFinishRow(x + row, mean_at.data(), rstd_at.data(), m1_at.data(), m2_at.data(),
+                           grad_x + row, channels);
+      }
+      if (grad_addend != nullptr) {
+        std::copy(addend_sum.begin(), addend_sum.end(), grad_addend + b * channels);
+      }
     }
   });
-  std::memset(grad_gain, 0, channels * sizeof(float));
-  std::memset(grad_beta, 0, channels * sizeof(float));
-  for (int t = 0; t < threads; ++t) {
+  std::fill_n(grad_gain, channels, 0.0f);
+  std::fill_n(grad_beta, channels, 0.0f);
+  for (int64_t b = 0; b < batch; ++b) {
     for (int64_t c = 0; c < channels; ++c) {
-      grad_gain[c] += partial[t * 2 * channels + c];
-      grad_beta[c] += partial[t * 2 * channels + channels + c];
+      grad_gain[c] += partial[b * 2 * channels + c];
+      grad_beta[c] += partial[b * 2 * channels + channels + c];
     }
   }
 }

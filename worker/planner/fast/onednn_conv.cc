@@ -96,7 +96,7 @@ Conv1dPrimitives::Conv1dPrimitives(const ConvShape& shape)
   const memory::dims input = Dims(shape.batch, shape.in, shape.padded_length());
   const memory::dims output = Dims(shape.batch, shape.out, shape.length);
   const memory::dims weights = Dims(shape.out, shape.in, shape.kernel);
-  const memory::dims strides = {1}, no_padding = {0};
+  const memory::dims strides = {shape.stride}, no_padding = {0};
   Impl& p = *impl_;
   p.src = memory::desc(input, low, Tag::nwc);
   p.dst = memory::desc(output, Type::f32, Tag::nwc);
@@ -137,13 +137,13 @@ Conv1dPrimitives::~Conv1dPrimitives() = default;
 const Conv1dPrimitives& Conv1dPrimitives::Get(const ConvShape& shape) {
   // oneDNN fixes a primitive's split of the work over threads when it creates it, so the thread
   // count is part of the key: a primitive made for one thread runs on one thread only.
-  using Key = std::tuple<int64_t, int64_t, int64_t, int64_t, int64_t, bool, int>;
+  using Key = std::tuple<int64_t, int64_t, int64_t, int64_t, int64_t, bool, int64_t, int>;
   // One cache per thread: a primitive executes with its own scratchpad, which two threads
   // running it at once would share (two same-shaped models trained side by side in one worker,
   // `--slots`, corrupted each other's steps). Never shrinks: few shapes per thread.
   thread_local std::map<Key, std::unique_ptr<Conv1dPrimitives>> cache;
-  const Key key{shape.batch,          shape.in, shape.out, shape.kernel, shape.length, shape.bf16,
-                at::get_num_threads()};
+  const Key key{shape.batch,  shape.in,   shape.out,    shape.kernel,
+                shape.length, shape.bf16, shape.stride, at::get_num_threads()};
   std::unique_ptr<Conv1dPrimitives>& entry = cache[key];
   if (!entry) {
     try {
@@ -151,7 +151,8 @@ const Conv1dPrimitives& Conv1dPrimitives::Get(const ConvShape& shape) {
     } catch (const dnnl::error& error) {
       // As a LibTorch error, which the trainer and runners report as a failed step.
       TORCH_CHECK(false, "oneDNN has no convolution for ", shape.in, "->", shape.out, " kernel ",
-                  shape.kernel, shape.bf16 ? " in bfloat16" : " in float32", ": ", error.what());
+                  shape.kernel, " stride ", shape.stride,
+                  shape.bf16 ? " in bfloat16" : " in float32", ": ", error.what());
     }
   }
   return *entry;

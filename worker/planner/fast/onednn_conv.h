@@ -7,13 +7,14 @@
 
 namespace stitchlab::planner::fast {
 
-// The shape of one stride-1 "valid" 1D convolution in time-major (oneDNN nwc) layout: input
-// [batch, padded_length, in] with padded_length = length + kernel − 1, output [batch, length,
+// The shape of one "valid" 1D convolution in time-major (oneDNN nwc) layout: input [batch,
+// padded_length, in] with padded_length = (length − 1)·stride + kernel, output [batch, length,
 // out]. The padding itself is the caller's: it writes the edges of the input buffer.
 struct ConvShape {
   int64_t batch = 0, in = 0, out = 0, kernel = 0, length = 0;
   bool bf16 = false;  // bfloat16 input, weights and output gradient; f32 output and gradients.
-  int64_t padded_length() const { return length + kernel - 1; }
+  int64_t stride = 1;
+  int64_t padded_length() const { return (length - 1) * stride + kernel; }
 };
 
 // A torch Conv1d weight [out, in, kernel] (f32) reordered into the layouts the convolution
