@@ -52,25 +52,42 @@ int64_t ValidInputLength(const CountedOp& op) {
   return (op.out_length - 1) * op.stride + op.kernel;
 }
 
-// oneDNN's convolution primitives on layouts of its choice (format any): forward, or the
-// backward passes the op computed. Non-transposed, ungrouped ops only.
-double OneDnnConvSeconds(const CountedOp& op, bool bf16) {
+// oneDNN's primitives of one kind of convolution: direct, or transposed (deconvolution).
+struct DirectConvolution {
+  using Forward = dnnl::convolution_forward;
+  using BackwardData = dnnl::convolution_backward_data;
+  using BackwardWeights = dnnl::convolution_backward_weights;
+  static constexpr dnnl::algorithm kAlgorithm = dnnl::algorithm::convolution_direct;
+};
+struct TransposedConvolution {
+  using Forward = dnnl::deconvolution_forward;
+  using BackwardData = dnnl::deconvolution_backward_data;
+  using BackwardWeights = dnnl::deconvolution_backward_weights;
+  static constexpr dnnl::algorithm kAlgorithm = dnnl::algorithm::deconvolution_direct;
+};
+
+// oneDNN's primitives of kind P on layouts of its choice (format any): forward, or the backward
+// passes the op computed, on an input of `in_length` with zero padding (pad_left, pad_right).
+// Ungrouped ops only.
+template <typename P>
+double OneDnnConvSeconds(const CountedOp& op, bool bf16, int64_t in_length, int64_t pad_left,
+                         int64_t pad_right) {
   const auto low = bf16 ? memory::data_type::bf16 : memory::data_type::f32;
   const auto f32 = memory::data_type::f32;
   const auto any = memory::format_tag::any;
-  const memory::dims src_dims = {op.batch, op.in, ValidInputLength(op)};
+  const memory::dims src_dims = {op.batch, op.in, in_length};
   const memory::dims dst_dims = {op.batch, op.out, op.out_length};
   const memory::dims wei_dims = {op.out, op.in, op.kernel};
-  const memory::dims strides = {op.stride}, pad = {0};
-  const auto algorithm = dnnl::algorithm::convolution_direct;
+  const memory::dims strides = {op.stride}, left = {pad_left}, right = {pad_right};
+  const auto algorithm = P::kAlgorithm;
   const memory::desc src(src_dims, low, any), wei(wei_dims, low, any), dst(dst_dims, f32, any);
   const memory::desc bias({op.out}, f32, memory::format_tag::x);
-  auto forward_pd = dnnl::convolution_forward::primitive_desc(
-      {dnnl::prop_kind::forward_training, algorithm, src, wei, bias, dst, strides, pad, pad},
+  auto forward_pd = typename P::Forward::primitive_desc(
+      {dnnl::prop_kind::forward_training, algorithm, src, wei, bias, dst, strides, left, right},
       Engine());
   dnnl::stream stream(Engine());
   if (op.kind == CountedOp::Kind::kConv) {
-    dnnl::convolution_forward primitive(forward_pd);
+    typename P::Forward primitive(forward_pd);
     memory s = Filled(forward_pd.src_desc()), w = Filled(forward_pd.weights_desc()),
            b = Filled(bias), d = Filled(forward_pd.dst_desc());
     return SecondsPerCall([&] {
@@ -83,9 +100,9 @@ double OneDnnConvSeconds(const CountedOp& op, bool bf16) {
   const memory::desc diff_dst(dst_dims, low, any), diff_src(src_dims, f32, any),
       diff_wei(wei_dims, f32, any);
   if (op.grad_input) {
-    auto pd = dnnl::convolution_backward_data::primitive_desc(
-        {algorithm, diff_src, wei, diff_dst, strides, pad, pad}, Engine(), forward_pd);
-    dnnl::convolution_backward_data primitive(pd);
+    auto pd = typename P::BackwardData::primitive_desc(
+        {algorithm, diff_src, wei, diff_dst, strides, left, right}, Engine(), forward_pd);
+    typename P::BackwardData primitive(pd);
     memory dd = Filled(pd.diff_dst_desc()), w = Filled(pd.weights_desc()),
            ds = Filled(pd.diff_src_desc());
     seconds += SecondsPerCall([&] {
@@ -94,9 +111,9 @@ double OneDnnConvSeconds(const CountedOp& op, bool bf16) {
     });
   }
   if (op.grad_weight) {
-    auto pd = dnnl::convolution_backward_weights::primitive_desc(
-        {algorithm, src, diff_wei, bias, diff_dst, strides, pad, pad}, Engine(), forward_pd);
-    dnnl::convolution_backward_weights primitive(pd);
+    auto pd = typename P::BackwardWeights::primitive_desc(
+        {algorithm, src, diff_wei, bias, diff_dst, strides, left, right}, Engine(), forward_pd);
+    typename P::BackwardWeights primitive(pd);
     memory s = Filled(pd.src_desc()), dd = Filled(pd.diff_dst_desc()),
            dw = Filled(pd.diff_weights_desc()), db = Filled(bias);
     seconds += SecondsPerCall([&] {
@@ -109,6 +126,19 @@ double OneDnnConvSeconds(const CountedOp& op, bool bf16) {
   return seconds;
 }
 
+// A transposed op's zero padding as torch gives it: `padding` on both sides of the full output,
+// less the output padding on the right.
+struct TransposedPadding {
+  int64_t pad = 0, output_padding = 0;
+};
+TransposedPadding PaddingOf(const CountedOp& op) {
+  const int64_t full = (op.in_length - 1) * op.stride + op.kernel;
+  TransposedPadding p;
+  p.pad = (full - op.out_length + 1) / 2;
+  p.output_padding = op.out_length - (full - 2 * p.pad);
+  return p;
+}
+
 // LibTorch's convolution (oneDNN inside, on its NCW tensors), any op.
 double TorchConvSeconds(const CountedOp& op, bool bf16) {
   const auto options = torch::TensorOptions().dtype(bf16 ? torch::kBFloat16 : torch::kFloat32);
@@ -116,9 +146,8 @@ double TorchConvSeconds(const CountedOp& op, bool bf16) {
   torch::Tensor weight;
   if (op.transposed) {
     in_length = op.in_length;
-    const int64_t full = (in_length - 1) * op.stride + op.kernel;
-    pad = (full - op.out_length + 1) / 2;
-    output_padding = op.out_length - (full - 2 * pad);
+    pad = PaddingOf(op).pad;
+    output_padding = PaddingOf(op).output_padding;
     weight = torch::full({op.in, op.out / op.groups, op.kernel}, 0.01, options);
   } else {
     weight = torch::full({op.out, op.in / op.groups, op.kernel}, 0.01, options);
@@ -195,12 +224,18 @@ KernelRate Roofline::Rate(const CountedOp& op, bool bf16) {
     if (!bf16) candidates.emplace_back("onednn-sgemm", OneDnnSgemmSeconds(op));
   } else {
     candidates.emplace_back("torch-conv", TorchConvSeconds(op, bf16));
-    if (!op.transposed && op.groups == 1) {
-      try {
-        candidates.emplace_back("onednn-conv", OneDnnConvSeconds(op, bf16));
-      } catch (const dnnl::error&) {
-        // No such primitive on this CPU (e.g. bfloat16 without AVX-512): LibTorch's alone.
+    try {
+      if (op.groups == 1 && !op.transposed) {
+        candidates.emplace_back("onednn-conv", OneDnnConvSeconds<DirectConvolution>(
+                                                   op, bf16, ValidInputLength(op), 0, 0));
+      } else if (op.groups == 1) {
+        const TransposedPadding p = PaddingOf(op);
+        candidates.emplace_back(
+            "onednn-deconv", OneDnnConvSeconds<TransposedConvolution>(op, bf16, op.in_length, p.pad,
+                                                                      p.pad - p.output_padding));
       }
+    } catch (const dnnl::error&) {
+      // No such primitive on this CPU (e.g. bfloat16 without AVX-512): LibTorch's alone.
     }
   }
   const auto best =

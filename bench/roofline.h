@@ -11,7 +11,8 @@ namespace stitchlab::bench {
 
 // The fastest kernel this machine offers for one convolution or matrix product, at the calling
 // thread's torch thread count: for convolutions oneDNN's primitives called directly (forward,
-// backward-data, backward-weights, layouts of oneDNN's choice) and LibTorch's own convolution;
+// backward-data, backward-weights, layouts of oneDNN's choice; deconvolution for a transposed
+// convolution) and LibTorch's own convolution;
 // for matrix products OpenBLAS (through at::mm) and oneDNN's GEMM. In bfloat16 the inputs are
 // bfloat16 and the accumulation float32.
 struct KernelRate {
