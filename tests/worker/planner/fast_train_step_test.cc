@@ -194,6 +194,40 @@ TEST(FusedUpdateTest, IsAdamWAndTheEmaInAdamWsState) {
   }
 }
 
+// With data-parallel steps the trainer sums the shares' gradients and runs the fused update on
+// its team, each parameter on one thread, while its caller runs on one thread for the step: the
+// weights and EMA are those of the op-by-op update of the same steps, and the caller's thread
+// count is as it was after every step.
+TEST(DataParallelTest, TheFusedUpdateOnTheTeamIsAdamWAndTheEma) {
+  for (const NamedCase& c : Cases()) {
+    for (int threads : {2, 3}) {
+      SCOPED_TRACE(c.name + ", " + std::to_string(threads) + " threads");
+      torch::set_num_threads(threads);
+      const auto trainer_for = [&](bool fused) {
+        TrainOptions options = Options(8, true);
+        options.learning_rate = 1e-3;
+        options.ema_rate = 0.9;
+        options.fused_update = fused;
+        auto network = *MakeSeededDenoiser(c.model, kStateDim, kHorizon, 5);
+        return *Trainer::Create(network, "config", Walks(), {}, options);
+      };
+      std::unique_ptr<Trainer> fused = trainer_for(true), ops = trainer_for(false);
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_TRUE(fused->Step().ok());
+        EXPECT_EQ(at::get_num_threads(), threads);
+        ASSERT_TRUE(ops->Step().ok());
+      }
+      const std::vector<torch::Tensor> a = fused->model()->parameters(),
+                                       b = ops->model()->parameters();
+      for (size_t i = 0; i < a.size(); ++i) {
+        EXPECT_LT(RelativeError(a[i], b[i]), 1e-5) << "parameter " << i;
+        EXPECT_LT(RelativeError(fused->ema()[i], ops->ema()[i]), 1e-5) << "EMA " << i;
+      }
+      torch::set_num_threads(1);
+    }
+  }
+}
+
 TEST(ThreadTeamTest, RunsEveryShareOnItsOwnThreadOfOneAndRethrows) {
   torch::set_num_threads(2);
   ThreadTeam team(3);

@@ -6,3 +6,6 @@ target_sources(stitchlab_planner PRIVATE
   trainer.cc
   thread_team.cc
 )
+# The trainer sets its calling thread's OpenMP team size (omp_set_num_threads): the same libgomp
+# that LibTorch runs on.
+target_link_libraries(stitchlab_planner PRIVATE gomp)

@@ -1,8 +1,11 @@
 #include "worker/planner/train/trainer.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "absl/strings/str_cat.h"
@@ -11,6 +14,25 @@
 
 namespace stitchlab::planner {
 namespace {
+
+// The calling thread's LibTorch intra-op thread count, set for a scope. A data-parallel step
+// runs its own work (window draws, gradient sums, the update) on the team and on one thread of
+// the caller: a two-thread region on the caller would leave OpenMP's pool thread spinning
+// (libgomp's default wait policy) on a core that a share needs. OpenMP's own setting, which is
+// per thread and what at::get_num_threads reads: at::set_num_threads would also rebuild
+// LibTorch's process-wide pthreadpool at every change.
+class ScopedIntraOpThreads {
+ public:
+  explicit ScopedIntraOpThreads(int threads) : previous_(at::get_num_threads()) {
+    omp_set_num_threads(threads);
+  }
+  ~ScopedIntraOpThreads() { omp_set_num_threads(previous_); }
+  ScopedIntraOpThreads(const ScopedIntraOpThreads&) = delete;
+  ScopedIntraOpThreads& operator=(const ScopedIntraOpThreads&) = delete;
+
+ private:
+  int previous_;
+};
 
 absl::Status ValidateOptions(const TrainOptions& options) {
   const auto bad = [](const char* field, const auto& value, const char* rule) {
@@ -171,6 +193,18 @@ double Trainer::LearningRate(int64_t step) const {
 
 absl::StatusOr<double> Trainer::Step() {
   try {
+    const int shares =
+        options_.data_parallel
+            ? static_cast<int>(std::min<int64_t>(at::get_num_threads(), options_.batch_size))
+            : 1;
+    std::optional<ScopedIntraOpThreads> one_thread;
+    if (shares > 1) {
+      if (team_ == nullptr || team_->size() != shares) {
+        team_ = std::make_unique<ThreadTeam>(shares);
+        team_ranges_.clear();
+      }
+      one_thread.emplace(1);
+    }
     const double learning_rate = LearningRate(step_);
     for (torch::optim::OptimizerParamGroup& group : optimizer_->param_groups()) {
       static_cast<torch::optim::AdamWOptions&>(group.options()).lr(learning_rate);
@@ -189,11 +223,11 @@ absl::StatusOr<double> Trainer::Step() {
         batch, mask_, generator_, observations,
         {options_.endpoint_conditions, options_.inpaint_endpoint_conditions},
         model_->neighbour_overlap());
-    absl::StatusOr<double> value = LossAndGradients(terms);
+    absl::StatusOr<double> value = LossAndGradients(terms, shares);
     if (!value.ok()) return value.status();
     if (options_.grad_clip > 0) torch::nn::utils::clip_grad_norm_(parameters_, options_.grad_clip);
     if (options_.fused_update) {
-      FusedUpdate();
+      FusedUpdate(shares > 1 ? team_.get() : nullptr);
     } else {
       optimizer_->step();
       torch::NoGradGuard no_grad;
@@ -209,10 +243,7 @@ absl::StatusOr<double> Trainer::Step() {
   }
 }
 
-absl::StatusOr<double> Trainer::LossAndGradients(const LossTerms& terms) {
-  const int threads = at::get_num_threads();
-  const int shares =
-      options_.data_parallel ? static_cast<int>(std::min<int64_t>(threads, terms.batch())) : 1;
+absl::StatusOr<double> Trainer::LossAndGradients(const LossTerms& terms, int shares) {
   double value = 0;
   if (shares > 1) {
     value = ShareLossesAndGradients(terms, shares);
@@ -234,7 +265,6 @@ absl::StatusOr<double> Trainer::LossAndGradients(const LossTerms& terms) {
 }
 
 double Trainer::ShareLossesAndGradients(const LossTerms& terms, int shares) {
-  if (team_ == nullptr || team_->size() != shares) team_ = std::make_unique<ThreadTeam>(shares);
   const int64_t batch = terms.batch();
   std::vector<double> losses(shares);
   std::vector<torch::autograd::variable_list> grads(shares);
@@ -255,32 +285,57 @@ double Trainer::ShareLossesAndGradients(const LossTerms& terms, int shares) {
   double value = 0;
   for (double loss : losses) value += loss;
   if (!std::isfinite(value)) return value;
-  torch::NoGradGuard no_grad;
-  for (size_t i = 0; i < parameters_.size(); ++i) {
+  // Each parameter's gradient is summed in share order, whichever thread sums it.
+  ForEachParameterOnTeam([&](size_t i) {
+    torch::NoGradGuard no_grad;
     torch::Tensor sum;
     for (const torch::autograd::variable_list& share : grads) {
       if (!share[i].defined()) continue;
       sum = sum.defined() ? sum + share[i] : share[i];
     }
     parameters_[i].mutable_grad() = sum;
-  }
+  });
   return value;
 }
 
-void Trainer::FusedUpdate() {
+void Trainer::ForEachParameterOnTeam(const std::function<void(size_t)>& work) {
+  const size_t threads = static_cast<size_t>(team_->size());
+  if (team_ranges_.size() != threads + 1) {
+    int64_t total = 0;
+    for (const torch::Tensor& p : parameters_) total += p.numel();
+    team_ranges_.assign(1, 0);
+    int64_t seen = 0;
+    for (size_t i = 0; i < parameters_.size(); ++i) {
+      seen += parameters_[i].numel();
+      // Close thread t's range once it holds its share of the elements.
+      while (team_ranges_.size() < threads &&
+             seen * static_cast<int64_t>(threads) >=
+                 total * static_cast<int64_t>(team_ranges_.size())) {
+        team_ranges_.push_back(i + 1);
+      }
+    }
+    while (team_ranges_.size() <= threads) team_ranges_.push_back(parameters_.size());
+  }
+  team_->Run([&](int t) {
+    for (size_t i = team_ranges_[t]; i < team_ranges_[t + 1]; ++i) work(i);
+  });
+}
+
+void Trainer::FusedUpdate(ThreadTeam* team) {
   torch::NoGradGuard no_grad;
   const auto& group = optimizer_->param_groups().at(0);
   const auto& options = static_cast<const torch::optim::AdamWOptions&>(group.options());
   const double beta1 = std::get<0>(options.betas()), beta2 = std::get<1>(options.betas());
   auto& states = optimizer_->state();
+  // AdamW's own state, under its own key, so that either update continues the other; found or
+  // made here, on this thread (the state map is not safe to change from several).
+  std::vector<torch::optim::AdamWParamState*> slots(parameters_.size(), nullptr);
   for (size_t i = 0; i < parameters_.size(); ++i) {
-    torch::Tensor& p = parameters_[i];
+    const torch::Tensor& p = parameters_[i];
     if (!p.grad().defined()) continue;
-    const torch::Tensor grad = p.grad().contiguous();
     TORCH_CHECK(p.is_contiguous() && p.scalar_type() == torch::kFloat32 &&
-                    grad.scalar_type() == torch::kFloat32,
+                    p.grad().scalar_type() == torch::kFloat32,
                 "fused update: parameter ", i, " is not contiguous float32");
-    // The state AdamW itself keeps, under its own key, so that either update continues the other.
     std::unique_ptr<torch::optim::OptimizerParamState>& slot =
         states[c10::guts::to_string(p.unsafeGetTensorImpl())];
     if (slot == nullptr) {
@@ -290,7 +345,13 @@ void Trainer::FusedUpdate() {
       fresh->exp_avg_sq(torch::zeros_like(p, torch::MemoryFormat::Preserve));
       slot = std::move(fresh);
     }
-    auto& state = static_cast<torch::optim::AdamWParamState&>(*slot);
+    slots[i] = static_cast<torch::optim::AdamWParamState*>(slot.get());
+  }
+  const auto update = [&](size_t i) {
+    if (slots[i] == nullptr) return;
+    torch::Tensor& p = parameters_[i];
+    torch::optim::AdamWParamState& state = *slots[i];
+    const torch::Tensor grad = p.grad().contiguous();
     state.step(state.step() + 1);
     const double bias_correction1 = 1 - std::pow(beta1, state.step());
     const double bias_correction2 = 1 - std::pow(beta2, state.step());
@@ -310,6 +371,11 @@ void Trainer::FusedUpdate() {
     // Written through pointers: the version counters tell the fast path's weight packs.
     p.unsafeGetTensorImpl()->bump_version();
     ema_[i].unsafeGetTensorImpl()->bump_version();
+  };
+  if (team != nullptr) {
+    ForEachParameterOnTeam(update);
+  } else {
+    for (size_t i = 0; i < parameters_.size(); ++i) update(i);
   }
 }
 

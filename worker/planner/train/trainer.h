@@ -105,12 +105,15 @@ class Trainer {
           const TrainOptions& options, Normalizer normalizer, WindowDataset windows);
 
   NamedTensors EmaState() const;
-  // The loss of `terms` and its gradient in the parameters' .grad: in one pass, or in shares
-  // side by side (TrainOptions::data_parallel). InternalError for a non-finite loss.
-  absl::StatusOr<double> LossAndGradients(const LossTerms& terms);
+  // The loss of `terms` and its gradient in the parameters' .grad: in one pass, or in `shares`
+  // side by side on team_ (TrainOptions::data_parallel). InternalError for a non-finite loss.
+  absl::StatusOr<double> LossAndGradients(const LossTerms& terms, int shares);
   double ShareLossesAndGradients(const LossTerms& terms, int shares);
-  // optimizer_->step() and the EMA update, in one pass per parameter (TrainOptions::fused_update).
-  void FusedUpdate();
+  // optimizer_->step() and the EMA update, in one pass per parameter (TrainOptions::fused_update);
+  // with `team`, the parameters are split between its threads.
+  void FusedUpdate(ThreadTeam* team);
+  // Runs work(i) for every parameter index, split between team_'s threads by size.
+  void ForEachParameterOnTeam(const std::function<void(size_t)>& work);
 
   std::shared_ptr<DenoiserImpl> model_;
   std::string model_config_;
@@ -124,6 +127,8 @@ class Trainer {
   std::unique_ptr<torch::optim::AdamW> optimizer_;
   torch::Generator generator_;
   std::unique_ptr<ThreadTeam> team_;  // data_parallel's threads, made on first use.
+  std::vector<size_t> team_ranges_;   // parameter i goes to thread t when it lies in
+                                      // [team_ranges_[t], team_ranges_[t + 1]).
   int64_t step_ = 0;
 };
 
