@@ -3,13 +3,17 @@
 docs/sweeps/fast-path-equivalence.yaml: per network and result value, each path's mean over its
 training seeds (± its standard deviation), and whether the fast path's mean lies within the
 reference path's seed-to-seed spread: |fast − reference| ≤ 2 standard deviations of the
-reference's seeds and, for rates, ≤ 10 points. Given a second table, of
-docs/sweeps/fast-path-bf16.yaml (the fast path under BF16 compute, same demonstrations, settings
-and seeds), the same comparison for it against the first table's reference path.
+reference's seeds and, for rates, ≤ 10 points. Given a second table of the fast path on the
+same demonstrations, settings and seeds, the same comparison for its networks against the first
+table's reference path: docs/sweeps/fast-path-bf16.yaml (under BF16 compute), or
+docs/sweeps/fast-path-unet.yaml (the time-major U-Net, in float32 and under BF16 compute: the
+third argument, `fast` or `bf16`, picks which rows by their train.train.bf16).
 
     python3 docs/results/equivalence_table.py docs/results/fast-path-equivalence.csv
     python3 docs/results/equivalence_table.py docs/results/fast-path-equivalence.csv \
         docs/results/fast-path-bf16.csv
+    python3 docs/results/equivalence_table.py docs/results/fast-path-equivalence.csv \
+        docs/results/fast-path-unet.csv fast
 """
 import csv
 import re
@@ -35,15 +39,22 @@ def network(model):
 
 def load(path, label=None):
     """{(network, path): {value: {seed: value}}}, with the train jobs' steps_per_second and
-    wall_seconds beside the result values; the path is the row's train.model.kernels, or
-    `label` for every row."""
+    wall_seconds beside the result values; the path is the row's train.model.kernels, or given
+    `label`, `bf16` or `fast` by the row's train.train.bf16 where the table varies it, `label`
+    for every row where it does not."""
     rows = {}
     extra = [("train", "steps_per_second", "", False), ("train", "wall_seconds", "", False)]
     with open(path, newline="") as f:
         for row in csv.DictReader(f):
             if row["state"] != "succeeded":
                 continue
-            key = (network(row["train.model"]), label or row["train.model.kernels"])
+            if label is None:
+                path_of_row = row["train.model.kernels"]
+            elif "train.train.bf16" in row:
+                path_of_row = "bf16" if row["train.train.bf16"] == "true" else "fast"
+            else:
+                path_of_row = label
+            key = (network(row["train.model"]), path_of_row)
             for stage, value, _, _ in VALUES + extra:
                 if row["stage"] == stage and row.get(value, "") != "":
                     seed = int(row["train.train.seed"])
@@ -66,15 +77,18 @@ def cell(values, rate):
 TITLES = {"fast": "fast", "bf16": "fast + BF16"}
 
 
-def main(path, bf16_path=None):
+def main(path, second_path=None, candidate=None):
     data = load(path)
-    candidate = "fast"
-    if bf16_path:
-        data.update(load(bf16_path, label="bf16"))
-        candidate = "bf16"
+    order = data
+    if second_path:
+        candidate = candidate or "bf16"
+        order = load(second_path, label=candidate)
+        data.update(order)
+    else:
+        candidate = "fast"
     name = TITLES[candidate]
-    networks = sorted({n for n, p in data if p == candidate},
-                      key=lambda n: list(data).index((n, candidate)))
+    networks = sorted({n for n, p in order if p == candidate},
+                      key=lambda n: list(order).index((n, candidate)))
     print(f"| network | value | reference: mean ± sd over seeds | {name}: mean ± sd | "
           f"{name} − reference | within the reference's spread |")
     print("|---|---|---|---|---|---|")
@@ -97,7 +111,7 @@ def main(path, bf16_path=None):
     # Per seed: do the two paths' runs from the same seed give the same table values (to the
     # CSV's four decimals)? And what did a train job cost on each path (one-thread workers,
     # side by side)? Not for a second table: it ran on another day, maybe another machine.
-    if candidate != "fast":
+    if second_path:
         return
     print(f"| network | seeds with equal values on both paths | train steps/s, reference → "
           f"{name} (median) | train job minutes, reference → {name} (median) |")
@@ -115,4 +129,4 @@ def main(path, bf16_path=None):
 
 
 if __name__ == "__main__":
-    main(*sys.argv[1:3])
+    main(*sys.argv[1:4])

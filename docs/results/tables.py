@@ -326,21 +326,16 @@ def maze_gc_per_pair():
     return "\n".join(lines)
 
 
-def fast_path_equivalence():
+def equivalence(*args):
+    """equivalence_table.py's output for `args`: CSV file names beside this script, then which
+    rows of the second (`fast` or `bf16`) where it holds both."""
+    for name in args:
+        if name.endswith(".csv") and not os.path.exists(os.path.join(HERE, name)):
+            return f"No run `docs/results/{name}` is committed yet."
     out = io.StringIO()
     with redirect_stdout(out):
-        equivalence_table.main(os.path.join(HERE, "fast-path-equivalence.csv"))
-    return out.getvalue().strip()
-
-
-def fast_path_bf16():
-    """BF16 compute (fast-path-bf16.csv) against fast-path-equivalence.csv's reference path."""
-    if not os.path.exists(os.path.join(HERE, "fast-path-bf16.csv")):
-        return "No run `docs/results/fast-path-bf16.csv` is committed yet."
-    out = io.StringIO()
-    with redirect_stdout(out):
-        equivalence_table.main(os.path.join(HERE, "fast-path-equivalence.csv"),
-                               os.path.join(HERE, "fast-path-bf16.csv"))
+        equivalence_table.main(
+            *[os.path.join(HERE, a) if a.endswith(".csv") else a for a in args])
     return out.getvalue().strip()
 
 
@@ -355,8 +350,14 @@ GENERATORS = {
     "demo-v1-runs": lambda: demo_runs("demo-v1", show_wall=False),
     "early-stopping": early_stopping,
     "eqnet-grounding": eqnet_grounding,
-    "fast-path-bf16": fast_path_bf16,
-    "fast-path-equivalence": fast_path_equivalence,
+    # BF16 compute (fast-path-bf16.csv), and the time-major U-Net in float32 and under BF16
+    # (fast-path-unet.csv), against fast-path-equivalence.csv's reference path.
+    "fast-path-bf16": lambda: equivalence("fast-path-equivalence.csv", "fast-path-bf16.csv"),
+    "fast-path-equivalence": lambda: equivalence("fast-path-equivalence.csv"),
+    "fast-path-unet": lambda: equivalence("fast-path-equivalence.csv", "fast-path-unet.csv",
+                                          "fast"),
+    "fast-path-unet-bf16": lambda: equivalence("fast-path-equivalence.csv",
+                                               "fast-path-unet.csv", "bf16"),
     "fourier-heldout": fourier_heldout,
     "fourier-robustness": fourier_robustness,
     "maze-gc-per-pair": maze_gc_per_pair,

@@ -96,7 +96,8 @@ class GroupNormMishFunction : public torch::autograd::Function<GroupNormMishFunc
 torch::Tensor GroupNormMish(const torch::Tensor& y, const torch::Tensor& gain,
                             const torch::Tensor& beta, const torch::Tensor& e, int64_t groups) {
   if (torch::GradMode::is_enabled() &&
-      (y.requires_grad() || gain.requires_grad() || (e.defined() && e.requires_grad()))) {
+      (y.requires_grad() || gain.requires_grad() || beta.requires_grad() ||
+       (e.defined() && e.requires_grad()))) {
     return GroupNormMishFunction::apply(y, gain, beta, e.defined() ? e : torch::empty({0}), groups);
   }
   const int64_t b = y.size(0), l = y.size(1), c = y.size(2);
