@@ -32,12 +32,17 @@ double Median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
-// Calls per second of `per_run` calls of `run`.
 template <typename F>
-double RateOfOneRun(int per_run, F&& run) {
-  const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < per_run; ++i) run();
-  return per_run / std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+double RatePerSecond(int repetitions, int per_run, F&& run) {
+  run();  // warm-up: allocator, oneDNN primitives, packed weights.
+  std::vector<double> rates;
+  for (int r = 0; r < repetitions; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 0; i < per_run; ++i) run();
+    rates.push_back(
+        per_run / std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return Median(rates);
 }
 
 struct ReferenceRate {
@@ -114,18 +119,10 @@ absl::StatusOr<std::unique_ptr<planner::Trainer>> BenchTrainer(const PlannerCase
   return trainer;
 }
 
-// One timed configuration's rates, one per repetition: steps/s and calls/s.
+// One timed configuration's figures.
 struct Figures {
-  std::vector<double> train, forward;
+  double train = 0, forward = 0;  // steps/s, calls/s
 };
-
-// The median of the repetitions' ratios a[r] / base[r]: repetition r of every row ran within
-// the same stretch of time.
-double PairedRatio(const std::vector<double>& a, const std::vector<double>& base) {
-  std::vector<double> ratios;
-  for (size_t r = 0; r < a.size() && r < base.size(); ++r) ratios.push_back(a[r] / base[r]);
-  return ratios.empty() ? 0 : Median(ratios);
-}
 
 struct Row {
   int threads;
@@ -145,10 +142,8 @@ class Bench {
   int Run();
 
  private:
-  // Times one case on every row: each row's model is built from seed 0, and the rows' timed
-  // runs alternate (repetition r of every row, then r + 1), so that a drift of the machine's
-  // speed (up to ±30 % within minutes on a shared host) reaches every row alike.
-  absl::StatusOr<std::vector<Figures>> Time(const PlannerCase& c, const std::vector<Row>& rows);
+  // Times one case on one row; the model is rebuilt from seed 0 for each kernels choice.
+  absl::StatusOr<Figures> Time(const PlannerCase& c, const Row& row);
   // Prints where one thread's train step spends its time, per LibTorch op (self time).
   absl::Status Profile(const PlannerCase& c, Kernels kernels);
   void Target(const std::string& key, double value) { targets_.emplace_back(key, value); }
@@ -158,49 +153,28 @@ class Bench {
   std::vector<std::pair<std::string, double>> targets_;
 };
 
-absl::StatusOr<std::vector<Figures>> Bench::Time(const PlannerCase& c,
-                                                 const std::vector<Row>& rows) {
-  std::vector<std::unique_ptr<planner::Trainer>> trainers;
-  for (const Row& row : rows) {
-    torch::set_num_threads(row.threads);
-    absl::StatusOr<std::unique_ptr<planner::Trainer>> trainer =
-        BenchTrainer(c, row.kernels, row.bf16, options_.data_parallel);
-    if (!trainer.ok()) return trainer.status();
-    trainers.push_back(*std::move(trainer));
-  }
+absl::StatusOr<Figures> Bench::Time(const PlannerCase& c, const Row& row) {
+  torch::set_num_threads(row.threads);
+  absl::StatusOr<std::unique_ptr<planner::Trainer>> trainer =
+      BenchTrainer(c, row.kernels, row.bf16, options_.data_parallel);
+  if (!trainer.ok()) return trainer.status();
+  planner::DenoiserImpl& model = *(*trainer)->model();
   absl::Status failed;
-  const auto train_run = [&](size_t i) {
-    torch::set_num_threads(rows[i].threads);
-    return RateOfOneRun(options_.train_steps, [&] {
-      if (absl::StatusOr<double> loss = trainers[i]->Step(); !loss.ok()) failed = loss.status();
-    });
-  };
+  Figures f;
+  f.train = RatePerSecond(options_.repetitions, options_.train_steps, [&] {
+    if (absl::StatusOr<double> loss = (*trainer)->Step(); !loss.ok()) failed = loss.status();
+  });
+  if (!failed.ok()) return failed;
   torch::manual_seed(2);
   const torch::Tensor noisy = torch::randn({c.forward_batch, c.horizon, c.state_dim});
   const torch::Tensor t = torch::full({c.forward_batch}, 500.0);
-  const auto forward_run = [&](size_t i) {
-    torch::set_num_threads(rows[i].threads);
+  model.eval();
+  f.forward = RatePerSecond(options_.repetitions, options_.forward_calls, [&] {
     torch::InferenceMode inference;
-    planner::ScopedBf16Compute compute(rows[i].bf16);
-    return RateOfOneRun(options_.forward_calls, [&] { trainers[i]->model()->forward(noisy, t); });
-  };
-  std::vector<Figures> figures(rows.size());
-  // A warm-up run first (allocator, oneDNN primitives, packed weights), then the repetitions.
-  for (int r = 0; r <= options_.repetitions; ++r) {
-    for (size_t i = 0; i < rows.size(); ++i) {
-      const double rate = train_run(i);
-      if (r > 0) figures[i].train.push_back(rate);
-    }
-    if (!failed.ok()) return failed;
-  }
-  for (size_t i = 0; i < rows.size(); ++i) trainers[i]->model()->eval();
-  for (int r = 0; r <= options_.repetitions; ++r) {
-    for (size_t i = 0; i < rows.size(); ++i) {
-      const double rate = forward_run(i);
-      if (r > 0) figures[i].forward.push_back(rate);
-    }
-  }
-  return figures;
+    planner::ScopedBf16Compute compute(row.bf16);
+    model.forward(noisy, t);
+  });
+  return f;
 }
 
 absl::Status Bench::Profile(const PlannerCase& c, Kernels kernels) {
@@ -266,9 +240,7 @@ int Bench::Run() {
     python = *std::move(read);
   }
   std::printf(
-      "planner benchmark: medians of %d runs, every row's runs alternating with the others'; x ref "
-      "= the median of the runs' ratios to the same thread count's float32 reference run beside "
-      "them; train = one Trainer::Step as a train job runs it "
+      "planner benchmark: medians of %d runs; train = one Trainer::Step as a train job runs it "
       "(window draw, forward, ε-loss, backward, AdamW, EMA) at the case's batch, forward = one "
       "call at batch 50 (inference mode); GFLOP counted from the "
       "convolutions and matrix products the reference path dispatches; roofline = those ops at "
@@ -306,57 +278,50 @@ int Bench::Run() {
         forward_gflop);
     std::printf("  %-13s %8s %8s %7s %7s %8s %8s %7s %7s %9s %9s\n", "", "train/s", "GFLOP/s",
                 "%roof", "x ref", "fwd/s", "GFLOP/s", "%roof", "x ref", "x py trn", "x py fwd");
-    std::vector<Row> rows;
+    std::map<std::tuple<int, bool, Kernels>, Figures> figures;
     for (int threads : {1, 2}) {
       for (bool bf16 : {false, true}) {
         if (bf16 && !options_.bf16) continue;
-        rows.push_back({threads, bf16, Kernels::kReference});
-        rows.push_back({threads, bf16, Kernels::kFast});
-      }
-    }
-    absl::StatusOr<std::vector<Figures>> timed = Time(c, rows);
-    if (!timed.ok()) {
-      std::fprintf(stderr, "bench: %s: %s\n", c.name.c_str(), timed.status().ToString().c_str());
-      return 1;
-    }
-    std::map<std::tuple<int, bool, Kernels>, const Figures*> figures;
-    for (size_t i = 0; i < rows.size(); ++i) {
-      figures[{rows[i].threads, rows[i].bf16, rows[i].kernels}] = &(*timed)[i];
-    }
-    for (size_t i = 0; i < rows.size(); ++i) {
-      const Row& row = rows[i];
-      const bool bf16 = row.bf16;
-      const Figures& f = (*timed)[i];
-      const Figures& base = *figures[{row.threads, false, Kernels::kReference}];
-      const double train = Median(f.train), forward = Median(f.forward);
-      const double train_ratio = PairedRatio(f.train, base.train),
-                   forward_ratio = PairedRatio(f.forward, base.forward);
-      torch::set_num_threads(row.threads);
-      const double roof_train = roofline_.ModelRate(train_ops, bf16);
-      const double roof_forward = roofline_.ModelRate(forward_ops, bf16);
-      const double train_rate = train * train_gflop, forward_rate = forward * forward_gflop;
-      std::printf("  %-13s %8.2f %8.1f %6.1f%% %6.2fx %8.2f %8.1f %6.1f%% %6.2fx",
-                  Label(row).c_str(), train, train_rate, 100 * train_rate / roof_train, train_ratio,
-                  forward, forward_rate, 100 * forward_rate / roof_forward, forward_ratio);
-      const std::string level = bf16 ? "bf16" : "f32";
-      const std::string prefix = absl::StrCat(c.key, "_", level, "_", row.threads, "t_");
-      if (const auto it = python.find({c.name, row.threads}); it != python.end()) {
-        std::printf(" %8.2fx %8.2fx", train / it->second.train, forward / it->second.forward);
-        if (row.kernels == Kernels::kFast) {
-          Target(prefix + "train_speedup_vs_python", train / it->second.train);
-          Target(prefix + "forward_speedup_vs_python", forward / it->second.forward);
+        torch::set_num_threads(threads);
+        const double roof_train = roofline_.ModelRate(train_ops, bf16);
+        const double roof_forward = roofline_.ModelRate(forward_ops, bf16);
+        for (Kernels kernels : {Kernels::kReference, Kernels::kFast}) {
+          const Row row{threads, bf16, kernels};
+          absl::StatusOr<Figures> f = Time(c, row);
+          if (!f.ok()) {
+            std::fprintf(stderr, "bench: %s: %s\n", c.name.c_str(), f.status().ToString().c_str());
+            return 1;
+          }
+          figures[{threads, bf16, kernels}] = *f;
+          const Figures& base = figures[{threads, false, Kernels::kReference}];
+          const double train_rate = f->train * train_gflop,
+                       forward_rate = f->forward * forward_gflop;
+          std::printf("  %-13s %8.2f %8.1f %6.1f%% %6.2fx %8.2f %8.1f %6.1f%% %6.2fx",
+                      Label(row).c_str(), f->train, train_rate, 100 * train_rate / roof_train,
+                      f->train / base.train, f->forward, forward_rate,
+                      100 * forward_rate / roof_forward, f->forward / base.forward);
+          const std::string level = bf16 ? "bf16" : "f32";
+          const std::string prefix = absl::StrCat(c.key, "_", level, "_", threads, "t_");
+          if (const auto it = python.find({c.name, threads}); it != python.end()) {
+            std::printf(" %8.2fx %8.2fx", f->train / it->second.train,
+                        f->forward / it->second.forward);
+            if (kernels == Kernels::kFast) {
+              Target(prefix + "train_speedup_vs_python", f->train / it->second.train);
+              Target(prefix + "forward_speedup_vs_python", f->forward / it->second.forward);
+            }
+          }
+          std::printf("\n");
+          std::fflush(stdout);
+          if (kernels == Kernels::kFast) {
+            Target(prefix + "train_pct_roofline", 100 * train_rate / roof_train);
+            Target(prefix + "forward_pct_roofline", 100 * forward_rate / roof_forward);
+            Target(prefix + "train_speedup_vs_reference", f->train / base.train);
+            Target(prefix + "forward_speedup_vs_reference", f->forward / base.forward);
+          }
         }
-      }
-      std::printf("\n");
-      if (row.kernels == Kernels::kFast) {
-        Target(prefix + "train_pct_roofline", 100 * train_rate / roof_train);
-        Target(prefix + "forward_pct_roofline", 100 * forward_rate / roof_forward);
-        Target(prefix + "train_speedup_vs_reference", train_ratio);
-        Target(prefix + "forward_speedup_vs_reference", forward_ratio);
         std::printf("  %-13s %8s %8.1f %7s %7s %8s %8.1f   (roofline, %dt %s)\n", "", "",
-                    roof_train, "", "", "", roof_forward, row.threads, level.c_str());
+                    roof_train, "", "", "", roof_forward, threads, bf16 ? "bf16" : "f32");
       }
-      std::fflush(stdout);
     }
     if (options_.profile) {
       for (Kernels kernels : {Kernels::kReference, Kernels::kFast}) {
@@ -368,8 +333,7 @@ int Bench::Run() {
     }
     Target(c.key + "_f32_2t_train_gflop_per_step", train_gflop);
     Target(c.key + "_f32_train_2t_over_1t",
-           PairedRatio(figures[{2, false, Kernels::kFast}]->train,
-                       figures[{1, false, Kernels::kFast}]->train));
+           figures[{2, false, Kernels::kFast}].train / figures[{1, false, Kernels::kFast}].train);
     std::printf(
         "  sample job: %lld denoiser calls per executed plan (%lld windows of %lld steps)\n",
         static_cast<long long>(c.plans_per_rollout * c.sample_steps),
@@ -379,9 +343,9 @@ int Bench::Run() {
       // A sample job of 200 executed plans on one core, in batches of 50, from the forward rate
       // (the sampler's own arithmetic per step is negligible beside the network): 500 DDPM
       // steps per plan, or a chunked or closed-loop case's windows per rollout × its steps.
-      Target(absl::StrCat(c.key, bf16 ? "_bf16" : "_f32", "_1t_sample_job_seconds"),
-             4.0 * c.plans_per_rollout * c.sample_steps /
-                 Median(figures[{1, bf16, Kernels::kFast}]->forward));
+      Target(
+          absl::StrCat(c.key, bf16 ? "_bf16" : "_f32", "_1t_sample_job_seconds"),
+          4.0 * c.plans_per_rollout * c.sample_steps / figures[{1, bf16, Kernels::kFast}].forward);
     }
   }
   std::printf("\n");
