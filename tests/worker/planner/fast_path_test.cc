@@ -155,18 +155,23 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{Padding::kReplicate, PositionalEncoding::kReleased, 0},
                       Case{Padding::kCircular, PositionalEncoding::kStandard, 1}));
 
-TEST(FastPathTest, TwoThreadsComputeWhatOneThreadComputes) {
-  auto fast =
-      Build(EqNetOptionsFor(Padding::kReplicate, PositionalEncoding::kNone, 2, Kernels::kFast));
+// One pass on one thread and one on two: the same output and parameter gradients, to the
+// summation order of the threads' shares.
+void ExpectTwoThreadsComputeWhatOneComputes(DenoiserImpl& model) {
   torch::set_num_threads(1);
-  const Pass one = ForwardBackward(*fast, false);
+  const Pass one = ForwardBackward(model, false);
   torch::set_num_threads(2);
-  const Pass two = ForwardBackward(*fast, false);
+  const Pass two = ForwardBackward(model, false);
   torch::set_num_threads(1);
   EXPECT_LT(RelativeError(two.output, one.output), 2e-5);
   for (size_t i = 0; i < one.grads.size(); ++i) {
     EXPECT_LT(RelativeError(two.grads[i], one.grads[i]), 5e-5);
   }
+}
+
+TEST(FastPathTest, TwoThreadsComputeWhatOneThreadComputes) {
+  ExpectTwoThreadsComputeWhatOneComputes(
+      *Build(EqNetOptionsFor(Padding::kReplicate, PositionalEncoding::kNone, 2, Kernels::kFast)));
 }
 
 // Two same-shaped fast Eq-Nets trained side by side in one process (`stitchlab-worker --slots`)
@@ -246,14 +251,25 @@ TEST_P(FastUNetTest, MatchesTheReferenceInFloat32AndStaysCloseUnderBf16) {
 INSTANTIATE_TEST_SUITE_P(Fourier, FastUNetTest, ::testing::Values(0, 2));
 
 TEST_P(FastUNetTest, TwoThreadsComputeWhatOneThreadComputes) {
+  ExpectTwoThreadsComputeWhatOneComputes(*Build(UNetOptionsFor(GetParam(), Kernels::kFast)));
+}
+
+// Training steps one after the other: each step's forward must read the weights the last step
+// left, the upsampling phases included (made anew at every forward under grad mode, where a
+// fresh tensor may take the storage of the last step's). The steps update the parameters in
+// place, as the trainer's fused update does, bumping their versions (torch::optim::SGD writes
+// through .data(), which the version counters that tell the packed weights do not see).
+TEST_P(FastUNetTest, StepsAfterStepsMatchTheReference) {
   auto fast = Build(UNetOptionsFor(GetParam(), Kernels::kFast));
-  const Pass one = ForwardBackward(*fast, false);
-  torch::set_num_threads(2);
-  const Pass two = ForwardBackward(*fast, false);
-  torch::set_num_threads(1);
-  EXPECT_LT(RelativeError(two.output, one.output), 2e-5);
-  for (size_t i = 0; i < one.grads.size(); ++i) {
-    EXPECT_LT(RelativeError(two.grads[i], one.grads[i]), 5e-5);
+  auto reference = Build(UNetOptionsFor(GetParam(), Kernels::kReference));
+  for (int step = 0; step < 4; ++step) {
+    const Pass f = ForwardBackward(*fast, false), r = ForwardBackward(*reference, false);
+    EXPECT_LT(RelativeError(f.output, r.output), 1e-4) << "step " << step;
+    EXPECT_LT(RelativeError(f.x_grad, r.x_grad), 1e-4) << "step " << step;
+    torch::NoGradGuard no_grad;
+    for (auto* model : {fast.get(), reference.get()}) {
+      for (torch::Tensor& p : model->parameters()) p.sub_(0.05 * p.grad());
+    }
   }
 }
 

@@ -75,9 +75,10 @@ struct Conv1dPrimitives::Impl {
 
   // The packed weights of `layout` for `desc`, reordered from `weight` when stale.
   const memory& Pack(PackedLayout& layout, const memory::desc& desc, const dnnl::reorder& pack,
-                     const torch::Tensor& weight) const {
+                     const torch::Tensor& weight, bool repack) const {
     const uint32_t version = weight._version();
-    if (layout.packed_once && layout.data == weight.data_ptr() && layout.version == version) {
+    if (!repack && layout.packed_once && layout.data == weight.data_ptr() &&
+        layout.version == version) {
       return layout.packed;
     }
     if (!layout.packed_once) layout.packed = memory(desc, Engine());
@@ -159,11 +160,11 @@ const Conv1dPrimitives& Conv1dPrimitives::Get(const ConvShape& shape) {
 }
 
 void Conv1dPrimitives::Forward(const void* input, const torch::Tensor& weight,
-                               const torch::Tensor& bias, PackedWeights& packed,
-                               float* output) const {
+                               const torch::Tensor& bias, PackedWeights& packed, float* output,
+                               bool repack) const {
   const Impl& p = *impl_;
   const memory& weights = p.Pack(packed.state_->For(*this).forward, p.forward_pd.weights_desc(),
-                                 p.pack_forward, weight);
+                                 p.pack_forward, weight, repack);
   memory src(p.src, Engine(), const_cast<void*>(input));
   memory b(p.bias, Engine(), bias.data_ptr());
   memory dst(p.dst, Engine(), output);
@@ -173,14 +174,14 @@ void Conv1dPrimitives::Forward(const void* input, const torch::Tensor& weight,
 }
 
 void Conv1dPrimitives::BackwardData(const void* grad_output, const torch::Tensor& weight,
-                                    PackedWeights& packed, float* grad_input) const {
+                                    PackedWeights& packed, float* grad_input, bool repack) const {
   const Impl& p = *impl_;
   PackedWeights::State::Layouts& layouts = packed.state_->For(*this);
   const memory& weights =
       p.backward_data_shares_layout
-          ? p.Pack(layouts.forward, p.forward_pd.weights_desc(), p.pack_forward, weight)
+          ? p.Pack(layouts.forward, p.forward_pd.weights_desc(), p.pack_forward, weight, repack)
           : p.Pack(layouts.backward_data, p.backward_data_pd.weights_desc(), p.pack_backward_data,
-                   weight);
+                   weight, repack);
   memory diff_dst(p.diff_dst, Engine(), const_cast<void*>(grad_output));
   memory diff_src(p.diff_src, Engine(), grad_input);
   p.backward_data.execute(

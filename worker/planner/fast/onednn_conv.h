@@ -45,12 +45,14 @@ class Conv1dPrimitives {
   static const Conv1dPrimitives& Get(const ConvShape& shape);
   ~Conv1dPrimitives();
 
-  // output [B, L, out] f32 = conv(input [B, Lp, in]) + bias.
+  // output [B, L, out] f32 = conv(input [B, Lp, in]) + bias. `repack`: pack the weights even if
+  // their storage and version are those packed last, for a weight tensor made anew per call (a
+  // fresh tensor may take a freed one's storage, at version 0 again).
   void Forward(const void* input, const torch::Tensor& weight, const torch::Tensor& bias,
-               PackedWeights& packed, float* output) const;
+               PackedWeights& packed, float* output, bool repack = false) const;
   // grad_input [B, Lp, in] f32 (overwritten) from grad_output [B, L, out].
   void BackwardData(const void* grad_output, const torch::Tensor& weight, PackedWeights& packed,
-                    float* grad_input) const;
+                    float* grad_input, bool repack = false) const;
   // grad_weight [out, in, kernel] and grad_bias [out], f32 contiguous, overwritten.
   void BackwardWeights(const void* input, const void* grad_output, torch::Tensor& grad_weight,
                        torch::Tensor& grad_bias) const;

@@ -231,6 +231,9 @@ absl::StatusOr<double> Trainer::Step() {
     } else {
       optimizer_->step();
       torch::NoGradGuard no_grad;
+      // LibTorch's optimisers may write through .data(), which leaves the version counters
+      // that tell the fast path's packed weights as they were.
+      for (torch::Tensor& p : parameters_) p.unsafeGetTensorImpl()->bump_version();
       for (size_t i = 0; i < ema_.size(); ++i) {
         ema_[i].mul_(options_.ema_rate).add_(parameters_[i].detach(), 1.0 - options_.ema_rate);
       }
