@@ -50,26 +50,36 @@ class DerivedWeight {
   torch::Tensor value_;  // guarded by mutex_
 };
 
-// GroupNorm → Mish (→ + e[b, c]) on y [B, L, C] float32 contiguous, as one autograd node.
-// Without a time term `e` is empty (numel 0): autograd's apply cannot take an undefined tensor.
+// The forward of GroupNorm → Mish (→ + e[b, c]) on y [B, L, C] float32 contiguous; `e` is
+// empty (numel 0) without a time term. mean and rstd are what the backward reads.
+struct GroupNormMishResult {
+  torch::Tensor out, mean, rstd;
+};
+GroupNormMishResult GroupNormMishForward(const torch::Tensor& y, const torch::Tensor& gain,
+                                         const torch::Tensor& beta, const torch::Tensor& e,
+                                         int64_t groups) {
+  const int64_t b = y.size(0), l = y.size(1), c = y.size(2);
+  GroupNormMishResult r{torch::empty_like(y), Empty({b * groups}), Empty({b * groups})};
+  fast::GroupNormMishForward(Data<float>(y), b, l, c, groups, Data<float>(gain), Data<float>(beta),
+                             kGroupNormEps, e.numel() > 0 ? Data<float>(e) : nullptr,
+                             Data<float>(r.out), Data<float>(r.mean), Data<float>(r.rstd));
+  return r;
+}
+
+// GroupNorm → Mish (→ + e) as one autograd node. Without a time term `e` is empty (numel 0):
+// autograd's apply cannot take an undefined tensor.
 class GroupNormMishFunction : public torch::autograd::Function<GroupNormMishFunction> {
  public:
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& y,
                                const torch::Tensor& gain, const torch::Tensor& beta,
                                const torch::Tensor& e, int64_t groups) {
-    const int64_t b = y.size(0), l = y.size(1), c = y.size(2);
-    torch::Tensor out = torch::empty_like(y), mean = Empty({b * groups}),
-                  rstd = Empty({b * groups});
-    fast::GroupNormMishForward(Data<float>(y), b, l, c, groups, Data<float>(gain),
-                               Data<float>(beta), kGroupNormEps,
-                               e.numel() > 0 ? Data<float>(e) : nullptr, Data<float>(out),
-                               Data<float>(mean), Data<float>(rstd));
+    GroupNormMishResult r = GroupNormMishForward(y, gain, beta, e, groups);
     ctx->save_for_backward({y, gain, beta});
-    ctx->saved_data["mean"] = mean;
-    ctx->saved_data["rstd"] = rstd;
+    ctx->saved_data["mean"] = r.mean;
+    ctx->saved_data["rstd"] = r.rstd;
     ctx->saved_data["groups"] = groups;
     ctx->saved_data["has_e"] = e.numel() > 0;
-    return out;
+    return r.out;
   }
 
   static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
@@ -95,17 +105,12 @@ class GroupNormMishFunction : public torch::autograd::Function<GroupNormMishFunc
 // `e` undefined: no time term.
 torch::Tensor GroupNormMish(const torch::Tensor& y, const torch::Tensor& gain,
                             const torch::Tensor& beta, const torch::Tensor& e, int64_t groups) {
-  if (torch::GradMode::is_enabled() &&
-      (y.requires_grad() || gain.requires_grad() || beta.requires_grad() ||
-       (e.defined() && e.requires_grad()))) {
-    return GroupNormMishFunction::apply(y, gain, beta, e.defined() ? e : torch::empty({0}), groups);
+  const torch::Tensor time_term = e.defined() ? e : torch::empty({0});
+  if (torch::GradMode::is_enabled() && (y.requires_grad() || gain.requires_grad() ||
+                                        beta.requires_grad() || time_term.requires_grad())) {
+    return GroupNormMishFunction::apply(y, gain, beta, time_term, groups);
   }
-  const int64_t b = y.size(0), l = y.size(1), c = y.size(2);
-  torch::Tensor out = torch::empty_like(y), mean = Empty({b * groups}), rstd = Empty({b * groups});
-  fast::GroupNormMishForward(Data<float>(y), b, l, c, groups, Data<float>(gain), Data<float>(beta),
-                             kGroupNormEps, e.defined() ? Data<float>(e) : nullptr,
-                             Data<float>(out), Data<float>(mean), Data<float>(rstd));
-  return out;
+  return GroupNormMishForward(y, gain, beta, time_term, groups).out;
 }
 
 // conv (zero padding k/2) → GroupNorm → Mish (→ + e): CleanDiffuser's conv block.
