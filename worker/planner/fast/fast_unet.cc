@@ -162,9 +162,7 @@ struct Upsample {
       return torch::cat({even, odd});
     });
     const torch::Tensor b = phase_bias.Get({bias}, [this] { return torch::cat({bias, bias}); });
-    // Under grad mode the phases are a new tensor at every call (DerivedWeight).
-    return conv(x, w, b, torch::GradMode::is_enabled())
-        .view({x.size(0), 2 * x.size(1), weight.size(1)});
+    return conv(x, w, b).view({x.size(0), 2 * x.size(1), weight.size(1)});
   }
 };
 

@@ -31,12 +31,14 @@ uint64_t NextId() {
 
 memory::dims Dims(int64_t a, int64_t b, int64_t c) { return {a, b, c}; }
 
-// One weight layout, packed from the torch tensor when its (storage, version) changed.
+// One weight layout, packed from the torch tensor when another tensor or a new version of it
+// comes. The tensor packed last is held, so that its TensorImpl stays its own: a weight made
+// anew per call (the U-Net's upsampling phases under grad mode) could otherwise take a freed
+// one's storage at version 0 and match it.
 struct PackedLayout {
   memory packed;
-  const void* data = nullptr;
+  torch::Tensor source;
   uint32_t version = 0;
-  bool packed_once = false;
 };
 
 }  // namespace
@@ -75,17 +77,17 @@ struct Conv1dPrimitives::Impl {
 
   // The packed weights of `layout` for `desc`, reordered from `weight` when stale.
   const memory& Pack(PackedLayout& layout, const memory::desc& desc, const dnnl::reorder& pack,
-                     const torch::Tensor& weight, bool repack) const {
+                     const torch::Tensor& weight) const {
     const uint32_t version = weight._version();
-    if (!repack && layout.packed_once && layout.data == weight.data_ptr() &&
+    if (layout.source.defined() &&
+        layout.source.unsafeGetTensorImpl() == weight.unsafeGetTensorImpl() &&
         layout.version == version) {
       return layout.packed;
     }
-    if (!layout.packed_once) layout.packed = memory(desc, Engine());
+    if (!layout.source.defined()) layout.packed = memory(desc, Engine());
     memory user(user_weights, Engine(), weight.data_ptr());
     pack.execute(Stream(), user, layout.packed);
-    layout.packed_once = true;
-    layout.data = weight.data_ptr();
+    layout.source = weight;
     layout.version = version;
     return layout.packed;
   }
@@ -160,11 +162,11 @@ const Conv1dPrimitives& Conv1dPrimitives::Get(const ConvShape& shape) {
 }
 
 void Conv1dPrimitives::Forward(const void* input, const torch::Tensor& weight,
-                               const torch::Tensor& bias, PackedWeights& packed, float* output,
-                               bool repack) const {
+                               const torch::Tensor& bias, PackedWeights& packed,
+                               float* output) const {
   const Impl& p = *impl_;
   const memory& weights = p.Pack(packed.state_->For(*this).forward, p.forward_pd.weights_desc(),
-                                 p.pack_forward, weight, repack);
+                                 p.pack_forward, weight);
   memory src(p.src, Engine(), const_cast<void*>(input));
   memory b(p.bias, Engine(), bias.data_ptr());
   memory dst(p.dst, Engine(), output);
@@ -174,14 +176,14 @@ void Conv1dPrimitives::Forward(const void* input, const torch::Tensor& weight,
 }
 
 void Conv1dPrimitives::BackwardData(const void* grad_output, const torch::Tensor& weight,
-                                    PackedWeights& packed, float* grad_input, bool repack) const {
+                                    PackedWeights& packed, float* grad_input) const {
   const Impl& p = *impl_;
   PackedWeights::State::Layouts& layouts = packed.state_->For(*this);
   const memory& weights =
       p.backward_data_shares_layout
-          ? p.Pack(layouts.forward, p.forward_pd.weights_desc(), p.pack_forward, weight, repack)
+          ? p.Pack(layouts.forward, p.forward_pd.weights_desc(), p.pack_forward, weight)
           : p.Pack(layouts.backward_data, p.backward_data_pd.weights_desc(), p.pack_backward_data,
-                   weight, repack);
+                   weight);
   memory diff_dst(p.diff_dst, Engine(), const_cast<void*>(grad_output));
   memory diff_src(p.diff_src, Engine(), grad_input);
   p.backward_data.execute(

@@ -45,14 +45,12 @@ class Conv1dPrimitives {
   static const Conv1dPrimitives& Get(const ConvShape& shape);
   ~Conv1dPrimitives();
 
-  // output [B, L, out] f32 = conv(input [B, Lp, in]) + bias. `repack`: pack the weights even if
-  // their storage and version are those packed last, for a weight tensor made anew per call (a
-  // fresh tensor may take a freed one's storage, at version 0 again).
+  // output [B, L, out] f32 = conv(input [B, Lp, in]) + bias.
   void Forward(const void* input, const torch::Tensor& weight, const torch::Tensor& bias,
-               PackedWeights& packed, float* output, bool repack = false) const;
+               PackedWeights& packed, float* output) const;
   // grad_input [B, Lp, in] f32 (overwritten) from grad_output [B, L, out].
   void BackwardData(const void* grad_output, const torch::Tensor& weight, PackedWeights& packed,
-                    float* grad_input, bool repack = false) const;
+                    float* grad_input) const;
   // grad_weight [out, in, kernel] and grad_bias [out], f32 contiguous, overwritten.
   void BackwardWeights(const void* input, const void* grad_output, torch::Tensor& grad_weight,
                        torch::Tensor& grad_bias) const;

@@ -42,13 +42,12 @@ struct ForwardResult {
 };
 
 ForwardResult Forward(TimeMajorConv& layer, const ConvCall& call, const torch::Tensor& x,
-                      const torch::Tensor& weight, const torch::Tensor& bias, bool fresh_weight) {
+                      const torch::Tensor& weight, const torch::Tensor& bias) {
   ForwardResult r;
   r.input = PaddedInput(x, call);
   r.output = Empty({call.shape.batch, call.shape.length, call.shape.out});
   Conv1dPrimitives::Get(call.shape)
-      .Forward(r.input.data_ptr(), weight, bias, layer.packed(), Data<float>(r.output),
-               fresh_weight);
+      .Forward(r.input.data_ptr(), weight, bias, layer.packed(), Data<float>(r.output));
   return r;
 }
 
@@ -61,15 +60,14 @@ class ConvFunction : public torch::autograd::Function<ConvFunction> {
  public:
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x,
                                const torch::Tensor& weight, const torch::Tensor& bias,
-                               TimeMajorConv* layer, bool bf16, bool fresh_weight) {
+                               TimeMajorConv* layer, bool bf16) {
     const ConvCall call = CallOf(*layer, x, weight, bf16);
-    ForwardResult r = Forward(*layer, call, x, weight, bias, fresh_weight);
+    ForwardResult r = Forward(*layer, call, x, weight, bias);
     ctx->save_for_backward({weight});
     ctx->saved_data["input"] = r.input;
     ctx->saved_data["layer"] = reinterpret_cast<int64_t>(layer);
     ctx->saved_data["length"] = x.size(1);
     ctx->saved_data["bf16"] = bf16;
-    ctx->saved_data["fresh_weight"] = fresh_weight;
     return r.output;
   }
 
@@ -85,23 +83,26 @@ class ConvFunction : public torch::autograd::Function<ConvFunction> {
     const torch::Tensor grad_out =
         grads[0].to(bf16 ? torch::kBFloat16 : torch::kFloat32).contiguous();
     const Conv1dPrimitives& primitives = Conv1dPrimitives::Get(call.shape);
-    torch::Tensor grad_weight = torch::empty_like(weight), grad_bias = Empty({call.shape.out});
-    primitives.BackwardWeights(input.data_ptr(), grad_out.data_ptr(), grad_weight, grad_bias);
+    torch::Tensor grad_weight, grad_bias;  // not wanted by an input's gradient alone (analysis)
+    if (ctx->needs_input_grad(1) || ctx->needs_input_grad(2)) {
+      grad_weight = torch::empty_like(weight);
+      grad_bias = Empty({call.shape.out});
+      primitives.BackwardWeights(input.data_ptr(), grad_out.data_ptr(), grad_weight, grad_bias);
+    }
     torch::Tensor grad_x;
     if (ctx->needs_input_grad(0)) {
       grad_x = Empty({call.shape.batch, call.shape.padded_length(), call.shape.in});
-      primitives.BackwardData(grad_out.data_ptr(), weight, layer->packed(), Data<float>(grad_x),
-                              ctx->saved_data["fresh_weight"].toBool());
+      primitives.BackwardData(grad_out.data_ptr(), weight, layer->packed(), Data<float>(grad_x));
       if (grad_x.size(1) != call.length) grad_x = grad_x.narrow(1, call.pad_left, call.length);
     }
-    return {grad_x, grad_weight, grad_bias, torch::Tensor(), torch::Tensor(), torch::Tensor()};
+    return {grad_x, grad_weight, grad_bias, torch::Tensor(), torch::Tensor()};
   }
 };
 
 }  // namespace
 
 torch::Tensor TimeMajorConv::operator()(const torch::Tensor& x, const torch::Tensor& weight,
-                                        const torch::Tensor& bias, bool fresh_weight) {
+                                        const torch::Tensor& bias) {
   TORCH_CHECK(x.dim() == 3 && weight.dim() == 3 && x.size(2) == weight.size(1) &&
                   weight.size(2) == geometry_.kernel && bias.defined() && weight.is_contiguous() &&
                   weight.scalar_type() == torch::kFloat32,
@@ -110,9 +111,9 @@ torch::Tensor TimeMajorConv::operator()(const torch::Tensor& x, const torch::Ten
   const bool bf16 = Bf16Compute();
   if (torch::GradMode::is_enabled() &&
       (x.requires_grad() || weight.requires_grad() || bias.requires_grad())) {
-    return ConvFunction::apply(x, weight, bias, this, bf16, fresh_weight);
+    return ConvFunction::apply(x, weight, bias, this, bf16);
   }
-  return Forward(*this, CallOf(*this, x, weight, bf16), x, weight, bias, fresh_weight).output;
+  return Forward(*this, CallOf(*this, x, weight, bf16), x, weight, bias).output;
 }
 
 }  // namespace stitchlab::planner::fast

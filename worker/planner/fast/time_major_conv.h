@@ -25,10 +25,8 @@ class TimeMajorConv {
   TimeMajorConv(TimeMajorConv&&) noexcept = default;
 
   // weight [out, in, kernel] and bias [out] float32; x float32 or bfloat16, any strides.
-  // `fresh_weight`: the weight is a tensor made anew for this call (e.g. derived from a
-  // parameter under grad mode), packed whatever its storage and version.
   torch::Tensor operator()(const torch::Tensor& x, const torch::Tensor& weight,
-                           const torch::Tensor& bias, bool fresh_weight = false);
+                           const torch::Tensor& bias);
 
   const ConvGeometry& geometry() const { return geometry_; }
   PackedWeights& packed() { return packed_; }
