@@ -146,8 +146,9 @@ double TorchConvSeconds(const CountedOp& op, bool bf16) {
   torch::Tensor weight;
   if (op.transposed) {
     in_length = op.in_length;
-    pad = PaddingOf(op).pad;
-    output_padding = PaddingOf(op).output_padding;
+    const TransposedPadding p = PaddingOf(op);
+    pad = p.pad;
+    output_padding = p.output_padding;
     weight = torch::full({op.in, op.out / op.groups, op.kernel}, 0.01, options);
   } else {
     weight = torch::full({op.out, op.in / op.groups, op.kernel}, 0.01, options);
