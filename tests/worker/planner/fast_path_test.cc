@@ -307,12 +307,14 @@ TEST_P(FastUNetTest, InferenceFollowsParametersChangedInPlace) {
   }
 }
 
-TEST(FastPathTest, TheEqNetAndTheUNetHaveOne) {
+TEST(FastPathTest, TheEqNetTheUNetAndTheDiTHaveOne) {
   ModelOptions options;
   EXPECT_TRUE(HasFastPath(options, 2));
   options.architecture = Architecture::kUNet;
   EXPECT_TRUE(HasFastPath(options, 2));
   options.architecture = Architecture::kDiT;
+  EXPECT_TRUE(HasFastPath(options, 2));
+  options.architecture = Architecture::kChiUNet;
   EXPECT_FALSE(HasFastPath(options, 2));
   // A first block as wide as the network would carry a residual: the reference handles it.
   options.architecture = Architecture::kEqNet;

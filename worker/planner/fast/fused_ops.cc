@@ -225,7 +225,76 @@ void ScaleBiasBackwardTo(const float* grad, const float* y, float scale, T* grad
   *grad_bias = sum_g;
 }
 
+constexpr float kGeluScale = 0.7978845608028654f;  // √(2/π)
+constexpr float kGeluCubic = 0.044715f;
+
+// tanh(√(2/π)·(x + 0.044715·x³)) as 1 − 2 / (1 + e^{2u}): one exp, exact at both saturations.
+STITCHLAB_INLINE float GeluTanhTerm(float x) {
+  const float u = kGeluScale * (x + kGeluCubic * x * x * x);
+  return 1.0f - 2.0f / (1.0f + Exp(2.0f * u));
+}
+
+STITCHLAB_ROW_KERNEL void GeluTanhForwardRow(const float* x, float* out, int64_t n) {
+#pragma omp simd
+  for (int64_t i = 0; i < n; ++i) out[i] = 0.5f * x[i] * (1.0f + GeluTanhTerm(x[i]));
+}
+
+STITCHLAB_ROW_KERNEL void GeluTanhBackwardRow(const float* grad, const float* x, float* grad_x,
+                                              int64_t n) {
+#pragma omp simd
+  for (int64_t i = 0; i < n; ++i) {
+    const float v = x[i], th = GeluTanhTerm(v);
+    const float du = kGeluScale * (1.0f + 3.0f * kGeluCubic * v * v);
+    grad_x[i] = grad[i] * (0.5f * (1.0f + th) + 0.5f * v * (1.0f - th * th) * du);
+  }
+}
+
+constexpr int64_t kElementGrain = 1 << 14;  // elements per parallel task
+
+STITCHLAB_ROW_KERNEL void SoftmaxRow(float* s, int64_t n) {
+  float top = s[0];
+#pragma omp simd reduction(max : top)
+  for (int64_t i = 0; i < n; ++i) top = Max(top, s[i]);
+  float sum = 0;
+#pragma omp simd reduction(+ : sum)
+  for (int64_t i = 0; i < n; ++i) {
+    s[i] = Exp(s[i] - top);
+    sum += s[i];
+  }
+  const float inv = 1.0f / sum;
+#pragma omp simd
+  for (int64_t i = 0; i < n; ++i) s[i] *= inv;
+}
+
+STITCHLAB_ROW_KERNEL void SoftmaxBackwardRow(const float* p, float* dp, int64_t n) {
+  float dot = 0;
+#pragma omp simd reduction(+ : dot)
+  for (int64_t i = 0; i < n; ++i) dot += dp[i] * p[i];
+#pragma omp simd
+  for (int64_t i = 0; i < n; ++i) dp[i] = p[i] * (dp[i] - dot);
+}
+
 }  // namespace
+
+void GeluTanhForward(const float* x, float* out, int64_t n) {
+  at::parallel_for(0, n, kElementGrain, [&](int64_t begin, int64_t end) {
+    GeluTanhForwardRow(x + begin, out + begin, end - begin);
+  });
+}
+
+void GeluTanhBackward(const float* grad, const float* x, float* grad_x, int64_t n) {
+  at::parallel_for(0, n, kElementGrain, [&](int64_t begin, int64_t end) {
+    GeluTanhBackwardRow(grad + begin, x + begin, grad_x + begin, end - begin);
+  });
+}
+
+void SoftmaxRows(float* s, int64_t rows, int64_t cols) {
+  for (int64_t r = 0; r < rows; ++r) SoftmaxRow(s + r * cols, cols);
+}
+
+void SoftmaxBackwardRows(const float* p, float* dp, int64_t rows, int64_t cols) {
+  for (int64_t r = 0; r < rows; ++r) SoftmaxBackwardRow(p + r * cols, dp + r * cols, cols);
+}
 
 void FillEdges(float* buffer, const Rows& rows, Padding mode) { FillEdgesOf(buffer, rows, mode); }
 void FillEdges(Bf16* buffer, const Rows& rows, Padding mode) { FillEdgesOf(buffer, rows, mode); }

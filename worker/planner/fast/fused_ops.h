@@ -82,6 +82,16 @@ void ScaleBiasBackward(const float* grad, const float* y, float scale, float* gr
 void ScaleBiasBackward(const float* grad, const float* y, float scale, Bf16* grad_y, int64_t n,
                        double* grad_scale, double* grad_bias);
 
+// GELU in its tanh form, 0.5·x·(1 + tanh(√(2/π)·(x + 0.044715·x³))), as torch::gelu(x, "tanh"),
+// over n contiguous elements; the backward writes grad_x = grad · GELU'(x).
+void GeluTanhForward(const float* x, float* out, int64_t n);
+void GeluTanhBackward(const float* grad, const float* x, float* grad_x, int64_t n);
+
+// Row softmax in place over a row-major [rows, cols] block (one thread: attention calls it per
+// head); the backward turns dp = dL/dp, in place, into dL/ds = p ⊙ (dp − Σ_cols dp ⊙ p).
+void SoftmaxRows(float* s, int64_t rows, int64_t cols);
+void SoftmaxBackwardRows(const float* p, float* dp, int64_t rows, int64_t cols);
+
 // GroupNorm over `groups` groups of consecutive channels, then Mish, then (when addend is not
 // null) + a per-(sequence, channel) addend [B, C]: the U-Net's conv block and time-embedding
 // bias, on x [B, L, C] time-major, contiguous. mean and rstd are [B·groups] (biased variance,

@@ -96,14 +96,17 @@ DiTImpl::DiTImpl(const DiTOptions& options, int64_t state_dim, int64_t horizon)
   ZeroInit(head_);
 }
 
+torch::Tensor DiTImpl::PositionFor(const torch::Tensor& x) const {
+  if (x.size(1) == position_.size(0)) return position_;
+  return PositionEmbedding(x.size(1), options_.d_model).to(x.device());
+}
+
 torch::Tensor DiTImpl::forward(const torch::Tensor& x, const torch::Tensor& t) {
   const int64_t d = options_.d_model;
   torch::Tensor c =
       SinusoidalEmbedding(t, options_.time_embedding_dim, options_.integer_time_embedding);
   c = Mish(time_second_(Mish(time_first_(c))));
-  torch::Tensor position =
-      x.size(1) == position_.size(0) ? position_ : PositionEmbedding(x.size(1), d).to(x.device());
-  torch::Tensor h = x_proj_(x) + position;  // [batch, horizon, d].
+  torch::Tensor h = x_proj_(x) + PositionFor(x);  // [batch, horizon, d].
   for (DiTBlock& block : blocks_) h = block(h, c);
   const std::vector<torch::Tensor> m = final_modulation_(torch::silu(c)).chunk(2, 1);
   return Float32(head_(Modulate(Normalize(h, d), m[0], m[1])));

@@ -30,6 +30,8 @@ class DiTBlockImpl : public torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& c);
 
  private:
+  friend class FastDiTImpl;  // fast/fast_dit.h computes the same block from these parameters.
+
   // Self-attention of h [batch, horizon, d] with attention_'s parameters.
   torch::Tensor Attend(const torch::Tensor& h);
 
@@ -54,7 +56,10 @@ class DiTImpl : public DenoiserImpl {
   DiTImpl(const DiTOptions& options, int64_t state_dim, int64_t horizon);
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& t) override;
 
- private:
+ protected:  // read by FastDiTImpl (fast/fast_dit.h), which computes the same network.
+  // The position embedding [horizon, d] of x's length (the buffer, or computed for another).
+  torch::Tensor PositionFor(const torch::Tensor& x) const;
+
   DiTOptions options_;
   torch::nn::Linear x_proj_{nullptr}, time_first_{nullptr}, time_second_{nullptr};
   torch::nn::Linear final_modulation_{nullptr}, head_{nullptr};

@@ -6,6 +6,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "worker/planner/fast/fast_dit.h"
 #include "worker/planner/fast/fast_eqnet.h"
 #include "worker/planner/fast/fast_unet.h"
 #include "worker/planner/models/neighbour_conditioned.h"
@@ -205,6 +206,10 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> BuildBackbone(const ModelOptions& 
       case Architecture::kDiT: {
         const DiTOptions o = WithTimeEmbedding(options.dit, options);
         if (absl::Status s = CheckDiT(o); !s.ok()) return s;
+        if (options.kernels == Kernels::kFast && HasFastPath(options, state_dim)) {
+          return std::static_pointer_cast<DenoiserImpl>(
+              std::make_shared<FastDiTImpl>(o, state_dim, horizon));
+        }
         return std::static_pointer_cast<DenoiserImpl>(
             std::make_shared<DiTImpl>(o, state_dim, horizon));
       }
@@ -219,7 +224,9 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> BuildBackbone(const ModelOptions& 
 }  // namespace
 
 bool HasFastPath(const ModelOptions& options, int64_t state_dim) {
-  if (options.architecture == Architecture::kUNet) return true;
+  if (options.architecture == Architecture::kUNet || options.architecture == Architecture::kDiT) {
+    return true;
+  }
   if (options.architecture != Architecture::kEqNet) return false;
   // A block whose input and output widths agree adds its input back. The fast path assumes that
   // of the hidden blocks only: the first block must widen (else it would carry both the residual

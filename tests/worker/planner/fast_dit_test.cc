@@ -1,0 +1,210 @@
+// The fast DiT (worker/planner/fast/fast_dit.h) against the reference DiTImpl: the same
+// parameters from the same seed; with every parameter set away from the zero initialisation
+// (which makes a fresh DiT output zeros), outputs, input and parameter gradients and one AdamW
+// step within stated tolerances, in float32, under BF16 compute, without autograd and on two
+// threads; checkpoints of either path load in the other.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "worker/planner/fast/fast_dit.h"
+#include "worker/planner/fast/fused_ops.h"
+#include "worker/planner/models/model_factory.h"
+#include "worker/planner/precision.h"
+#include "worker/planner/torch.h"
+#include "worker/planner/train/trainer.h"
+
+namespace stitchlab::planner {
+namespace {
+
+constexpr int64_t kStateDim = 3, kHorizon = 12, kBatch = 3;
+
+ModelOptions DiTOptionsFor(Kernels kernels) {
+  ModelOptions options;
+  options.architecture = Architecture::kDiT;
+  options.dit.d_model = 32;
+  options.dit.depth = 2;
+  options.dit.heads = 4;
+  options.time_embedding_dim = 16;
+  options.kernels = kernels;
+  return options;
+}
+
+// A model of `kernels` whose parameters are all drawn from one seed, N(0, 0.2²): the same
+// values on either path, none of them zero.
+std::shared_ptr<DenoiserImpl> Build(Kernels kernels) {
+  absl::StatusOr<std::shared_ptr<DenoiserImpl>> model =
+      MakeSeededDenoiser(DiTOptionsFor(kernels), kStateDim, kHorizon, 7);
+  EXPECT_TRUE(model.ok()) << model.status();
+  torch::manual_seed(13);
+  torch::NoGradGuard no_grad;
+  for (torch::Tensor& p : (*model)->parameters()) p.normal_(0.0, 0.2);
+  return *model;
+}
+
+double MaxAbs(const torch::Tensor& t) { return t.abs().max().item<double>(); }
+
+double RelativeError(const torch::Tensor& a, const torch::Tensor& b) {
+  return MaxAbs(a - b) / std::max(MaxAbs(b), 1e-3);
+}
+
+struct Pass {
+  torch::Tensor output, x_grad;
+  std::vector<torch::Tensor> grads;
+};
+
+Pass ForwardBackward(DenoiserImpl& model, bool bf16) {
+  torch::manual_seed(11);
+  torch::Tensor x = torch::randn({kBatch, kHorizon, kStateDim}).requires_grad_(true);
+  const torch::Tensor t = torch::tensor({3.0f, 250.0f, 999.0f});
+  const torch::Tensor r = torch::randn({kBatch, kHorizon, kStateDim});
+  model.zero_grad();
+  Pass pass;
+  {
+    ScopedBf16Compute compute(bf16);
+    pass.output = model.forward(x, t);
+  }
+  (pass.output * r).sum().backward();
+  pass.x_grad = x.grad().clone();
+  for (const torch::Tensor& p : model.parameters()) pass.grads.push_back(p.grad().clone());
+  pass.output = pass.output.detach();
+  return pass;
+}
+
+class FastDiTTest : public ::testing::Test {
+ protected:
+  void SetUp() override { torch::set_num_threads(1); }
+};
+
+TEST_F(FastDiTTest, BuildsTheReferencesParameters) {
+  auto fast = MakeSeededDenoiser(DiTOptionsFor(Kernels::kFast), kStateDim, kHorizon, 7);
+  auto reference = MakeSeededDenoiser(DiTOptionsFor(Kernels::kReference), kStateDim, kHorizon, 7);
+  ASSERT_TRUE(fast.ok() && reference.ok());
+  ASSERT_NE(dynamic_cast<FastDiTImpl*>(fast->get()), nullptr);
+  ASSERT_EQ(dynamic_cast<FastDiTImpl*>(reference->get()), nullptr);
+  const auto a = (*fast)->named_parameters(true), b = (*reference)->named_parameters(true);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].key(), b[i].key());
+    EXPECT_TRUE(torch::equal(a[i].value(), b[i].value())) << a[i].key();
+  }
+}
+
+TEST_F(FastDiTTest, Float32OutputsAndGradientsMatchTheReference) {
+  auto fast = Build(Kernels::kFast);
+  auto reference = Build(Kernels::kReference);
+  const Pass f = ForwardBackward(*fast, false), r = ForwardBackward(*reference, false);
+  ASSERT_GT(MaxAbs(r.output), 0.1);  // the test's parameters make a non-trivial network
+  EXPECT_LT(RelativeError(f.output, r.output), 2e-5);
+  EXPECT_LT(RelativeError(f.x_grad, r.x_grad), 2e-5);
+  const auto names = reference->named_parameters(true);
+  for (size_t i = 0; i < r.grads.size(); ++i) {
+    ASSERT_GT(MaxAbs(r.grads[i]), 0.0) << names[i].key();
+    EXPECT_LT(RelativeError(f.grads[i], r.grads[i]), 5e-5) << names[i].key();
+  }
+  torch::manual_seed(11);
+  const torch::Tensor x = torch::randn({kBatch, kHorizon, kStateDim});
+  const torch::Tensor t = torch::tensor({3.0f, 250.0f, 999.0f});
+  torch::InferenceMode inference;
+  EXPECT_TRUE(torch::equal(fast->forward(x, t), f.output));
+}
+
+TEST_F(FastDiTTest, OneAdamWStepMatchesTheReference) {
+  constexpr double kLearningRate = 1e-3;
+  auto fast = Build(Kernels::kFast);
+  auto reference = Build(Kernels::kReference);
+  const Pass r = ForwardBackward(*reference, false);
+  for (auto* model : {fast.get(), reference.get()}) {
+    if (model == fast.get()) ForwardBackward(*model, false);
+    torch::optim::AdamW(model->parameters(),
+                        torch::optim::AdamWOptions(kLearningRate).weight_decay(1e-5))
+        .step();
+  }
+  const auto a = fast->named_parameters(true), b = reference->named_parameters(true);
+  for (size_t i = 0; i < a.size(); ++i) {
+    // Adam's first step moves each weight by ≈ lr·sign(grad). Where the gradient is rounding
+    // noise (the keys' bias: softmax ignores a constant added to every score) the sign is the
+    // noise's, so there the paths agree to one step; elsewhere to far less.
+    const torch::Tensor g = r.grads[i].abs();
+    const torch::Tensor real = g > 1e-3 * g.max();
+    const torch::Tensor difference = (a[i].value() - b[i].value()).abs();
+    EXPECT_LT(MaxAbs(difference.masked_select(real)), 1e-5) << a[i].key();
+    EXPECT_LE(MaxAbs(difference), 2.01 * kLearningRate) << a[i].key();
+  }
+}
+
+TEST_F(FastDiTTest, Bf16ComputeStaysCloseToTheReferenceFloat32) {
+  auto fast = Build(Kernels::kFast);
+  auto reference = Build(Kernels::kReference);
+  const Pass f = ForwardBackward(*fast, true), r = ForwardBackward(*reference, false);
+  EXPECT_LT(RelativeError(f.output, r.output), 0.05);
+  EXPECT_LT(RelativeError(f.x_grad, r.x_grad), 0.08);
+}
+
+TEST_F(FastDiTTest, TwoThreadsComputeWhatOneThreadComputes) {
+  auto fast = Build(Kernels::kFast);
+  const Pass one = ForwardBackward(*fast, false);
+  torch::set_num_threads(2);
+  const Pass two = ForwardBackward(*fast, false);
+  torch::set_num_threads(1);
+  EXPECT_LT(RelativeError(two.output, one.output), 2e-5);
+  for (size_t i = 0; i < one.grads.size(); ++i) {
+    EXPECT_LT(RelativeError(two.grads[i], one.grads[i]), 5e-5);
+  }
+}
+
+// The GELU kernels against LibTorch's tanh-form GELU and its autograd gradient, across both
+// saturations (tanh = ±1 in float beyond |x| ≈ 5) and around zero.
+TEST_F(FastDiTTest, TheGeluKernelsMatchLibTorch) {
+  torch::Tensor x = torch::linspace(-30, 30, 60001).requires_grad_(true);
+  const torch::Tensor grad = torch::linspace(-1, 1, 60001);
+  torch::Tensor expected = torch::gelu(x, "tanh");
+  expected.backward(grad);
+  const torch::Tensor input = x.detach();
+  torch::Tensor out = torch::empty_like(input), grad_x = torch::empty_like(input);
+  fast::GeluTanhForward(input.data_ptr<float>(), out.data_ptr<float>(), input.numel());
+  fast::GeluTanhBackward(grad.data_ptr<float>(), input.data_ptr<float>(),
+                         grad_x.data_ptr<float>(), input.numel());
+  // A few float32 ulps of each value's own scale (and of 1e-6 near zero).
+  const auto within = [](const torch::Tensor& a, const torch::Tensor& b) {
+    return ((a - b).abs() <= 4e-6 * b.abs() + 1e-6).all().item<bool>();
+  };
+  EXPECT_TRUE(within(out, expected.detach()));
+  EXPECT_TRUE(within(grad_x, x.grad()));
+  EXPECT_EQ(out[0].item<float>(), 0.0f);        // GELU(−30) underflows to −0 or 0
+  EXPECT_EQ(out[-1].item<float>(), 30.0f);      // and is x at the other end
+}
+
+TEST_F(FastDiTTest, CheckpointsOfEitherPathLoadInTheOther) {
+  torch::manual_seed(3);
+  std::vector<torch::Tensor> data;
+  for (int i = 0; i < 4; ++i) data.push_back(torch::randn({30, kStateDim}).cumsum(0));
+  TrainOptions train;
+  train.steps = 4;
+  train.batch_size = 4;
+  train.horizon = kHorizon;
+  for (Kernels writer : {Kernels::kFast, Kernels::kReference}) {
+    const Kernels reader = writer == Kernels::kFast ? Kernels::kReference : Kernels::kFast;
+    auto trainer = Trainer::Create(Build(writer), "config", data, {}, train);
+    ASSERT_TRUE(trainer.ok()) << trainer.status();
+    for (int i = 0; i < 2; ++i) ASSERT_TRUE((*trainer)->Step().ok());
+    absl::StatusOr<std::string> bytes = (*trainer)->SaveCheckpoint();
+    ASSERT_TRUE(bytes.ok()) << bytes.status();
+    auto resumed = Trainer::Resume(
+        *bytes,
+        [&](const Checkpoint&) { return MakeDenoiser(DiTOptionsFor(reader), kStateDim, kHorizon); },
+        data);
+    ASSERT_TRUE(resumed.ok()) << resumed.status();
+    torch::manual_seed(5);
+    const torch::Tensor x = torch::randn({2, kHorizon, kStateDim});
+    const torch::Tensor t = torch::tensor({10.0f, 500.0f});
+    torch::NoGradGuard no_grad;
+    const torch::Tensor expected = (*trainer)->model()->forward(x, t);
+    ASSERT_GT(MaxAbs(expected), 0.1);
+    EXPECT_LT(RelativeError((*resumed)->model()->forward(x, t), expected), 2e-5);
+  }
+}
+
+}  // namespace
+}  // namespace stitchlab::planner
