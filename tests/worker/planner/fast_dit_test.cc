@@ -3,12 +3,13 @@
 // (which makes a fresh DiT output zeros), outputs, input and parameter gradients and one AdamW
 // step within stated tolerances, in float32, under BF16 compute, without autograd and on two
 // threads; checkpoints of either path load in the other.
+#include "worker/planner/fast/fast_dit.h"
+
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "gtest/gtest.h"
-#include "worker/planner/fast/fast_dit.h"
 #include "worker/planner/fast/fused_ops.h"
 #include "worker/planner/models/model_factory.h"
 #include "worker/planner/precision.h"
@@ -138,8 +139,15 @@ TEST_F(FastDiTTest, Bf16ComputeStaysCloseToTheReferenceFloat32) {
   auto fast = Build(Kernels::kFast);
   auto reference = Build(Kernels::kReference);
   const Pass f = ForwardBackward(*fast, true), r = ForwardBackward(*reference, false);
+  // bfloat16 keeps 8 bits of mantissa: a few percent of float32, and not float32 itself.
+  EXPECT_GT(RelativeError(f.output, r.output), 1e-4);
   EXPECT_LT(RelativeError(f.output, r.output), 0.05);
   EXPECT_LT(RelativeError(f.x_grad, r.x_grad), 0.08);
+  const auto names = reference->named_parameters(true);
+  for (size_t i = 0; i < r.grads.size(); ++i) {
+    EXPECT_EQ(f.grads[i].scalar_type(), torch::kFloat32) << names[i].key();
+    EXPECT_LT(RelativeError(f.grads[i], r.grads[i]), 0.08) << names[i].key();
+  }
 }
 
 TEST_F(FastDiTTest, TwoThreadsComputeWhatOneThreadComputes) {
@@ -164,16 +172,16 @@ TEST_F(FastDiTTest, TheGeluKernelsMatchLibTorch) {
   const torch::Tensor input = x.detach();
   torch::Tensor out = torch::empty_like(input), grad_x = torch::empty_like(input);
   fast::GeluTanhForward(input.data_ptr<float>(), out.data_ptr<float>(), input.numel());
-  fast::GeluTanhBackward(grad.data_ptr<float>(), input.data_ptr<float>(),
-                         grad_x.data_ptr<float>(), input.numel());
+  fast::GeluTanhBackward(grad.data_ptr<float>(), input.data_ptr<float>(), grad_x.data_ptr<float>(),
+                         input.numel());
   // A few float32 ulps of each value's own scale (and of 1e-6 near zero).
   const auto within = [](const torch::Tensor& a, const torch::Tensor& b) {
     return ((a - b).abs() <= 4e-6 * b.abs() + 1e-6).all().item<bool>();
   };
   EXPECT_TRUE(within(out, expected.detach()));
   EXPECT_TRUE(within(grad_x, x.grad()));
-  EXPECT_EQ(out[0].item<float>(), 0.0f);        // GELU(−30) underflows to −0 or 0
-  EXPECT_EQ(out[-1].item<float>(), 30.0f);      // and is x at the other end
+  EXPECT_EQ(out[0].item<float>(), 0.0f);    // GELU(−30) underflows to −0 or 0
+  EXPECT_EQ(out[-1].item<float>(), 30.0f);  // and is x at the other end
 }
 
 TEST_F(FastDiTTest, CheckpointsOfEitherPathLoadInTheOther) {

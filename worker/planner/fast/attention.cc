@@ -60,7 +60,7 @@ void Backward(const Heads& g, const float* qkv, const float* probabilities, cons
       float* gq = grad_qkv + g.query(i);
       Sgemm(true, false, l, hd, l, 1.0f, p, l, go, g.d, 0.0f, gq + 2 * g.d, ld_qkv);  // dv = pᵀ·do
       Sgemm(false, true, l, l, hd, 1.0f, go, g.d, q + 2 * g.d, ld_qkv, 0.0f, ds.data(), l);  // dp
-      SoftmaxBackwardRows(p, ds.data(), l, l);                                          // → ds
+      SoftmaxBackwardRows(p, ds.data(), l, l);  // → ds
       Sgemm(false, false, l, hd, l, g.scale, ds.data(), l, q + g.d, ld_qkv, 0.0f, gq, ld_qkv);
       Sgemm(true, false, l, hd, l, g.scale, ds.data(), l, q, ld_qkv, 0.0f, gq + g.d, ld_qkv);
     }
@@ -109,7 +109,7 @@ torch::Tensor LibTorchAttention(const torch::Tensor& qkv, int64_t heads) {
 torch::Tensor SelfAttention(const torch::Tensor& qkv, int64_t heads) {
   TORCH_CHECK(qkv.dim() == 3 && qkv.size(2) % (3 * heads) == 0,
               "attention: qkv must be [batch, L, 3·d] with d a multiple of ", heads, " heads");
-  if (Bf16Compute() || qkv.scalar_type() != torch::kFloat32) return LibTorchAttention(qkv, heads);
+  if (qkv.scalar_type() != torch::kFloat32) return LibTorchAttention(qkv, heads);
   const torch::Tensor input = qkv.contiguous();
   if (torch::GradMode::is_enabled()) return AttentionFunction::apply(input, heads);
   const Heads g(input, heads);

@@ -15,8 +15,8 @@ namespace stitchlab::planner {
 //   strides and its softmax in cache, the pairs over the torch threads;
 // - the adaLN modulation and the gated residuals as single multiply-adds, the MLP's GELU as
 //   one vectorised pass each way (fast/fused_ops.h).
-// Under BF16 compute the products are LibTorch's (bfloat16 on oneDNN already). Autograd works
-// as for DiTImpl.
+// Under BF16 compute the linear layers' products read bfloat16 and write float32 (oneDNN's
+// matmul), and everything else stays float32. Autograd works as for DiTImpl.
 class FastDiTImpl : public DiTImpl {
  public:
   FastDiTImpl(const DiTOptions& options, int64_t state_dim, int64_t horizon);
