@@ -10,14 +10,20 @@
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "testing/path_comparison.h"
 #include "worker/planner/fast/fused_ops.h"
 #include "worker/planner/models/model_factory.h"
-#include "worker/planner/precision.h"
 #include "worker/planner/torch.h"
 #include "worker/planner/train/trainer.h"
 
 namespace stitchlab::planner {
 namespace {
+
+using testing::ExpectTwoThreadsComputeWhatOneComputes;
+using testing::ForwardBackward;
+using testing::MaxAbs;
+using testing::Pass;
+using testing::RelativeError;
 
 constexpr int64_t kStateDim = 3, kHorizon = 12, kBatch = 3;
 
@@ -44,33 +50,8 @@ std::shared_ptr<DenoiserImpl> Build(Kernels kernels) {
   return *model;
 }
 
-double MaxAbs(const torch::Tensor& t) { return t.abs().max().item<double>(); }
-
-double RelativeError(const torch::Tensor& a, const torch::Tensor& b) {
-  return MaxAbs(a - b) / std::max(MaxAbs(b), 1e-3);
-}
-
-struct Pass {
-  torch::Tensor output, x_grad;
-  std::vector<torch::Tensor> grads;
-};
-
 Pass ForwardBackward(DenoiserImpl& model, bool bf16) {
-  torch::manual_seed(11);
-  torch::Tensor x = torch::randn({kBatch, kHorizon, kStateDim}).requires_grad_(true);
-  const torch::Tensor t = torch::tensor({3.0f, 250.0f, 999.0f});
-  const torch::Tensor r = torch::randn({kBatch, kHorizon, kStateDim});
-  model.zero_grad();
-  Pass pass;
-  {
-    ScopedBf16Compute compute(bf16);
-    pass.output = model.forward(x, t);
-  }
-  (pass.output * r).sum().backward();
-  pass.x_grad = x.grad().clone();
-  for (const torch::Tensor& p : model.parameters()) pass.grads.push_back(p.grad().clone());
-  pass.output = pass.output.detach();
-  return pass;
+  return ForwardBackward(model, bf16, kHorizon, kStateDim);
 }
 
 class FastDiTTest : public ::testing::Test {
@@ -151,15 +132,7 @@ TEST_F(FastDiTTest, Bf16ComputeStaysCloseToTheReferenceFloat32) {
 }
 
 TEST_F(FastDiTTest, TwoThreadsComputeWhatOneThreadComputes) {
-  auto fast = Build(Kernels::kFast);
-  const Pass one = ForwardBackward(*fast, false);
-  torch::set_num_threads(2);
-  const Pass two = ForwardBackward(*fast, false);
-  torch::set_num_threads(1);
-  EXPECT_LT(RelativeError(two.output, one.output), 2e-5);
-  for (size_t i = 0; i < one.grads.size(); ++i) {
-    EXPECT_LT(RelativeError(two.grads[i], one.grads[i]), 5e-5);
-  }
+  ExpectTwoThreadsComputeWhatOneComputes(*Build(Kernels::kFast), kHorizon, kStateDim);
 }
 
 // The GELU kernels against LibTorch's tanh-form GELU and its autograd gradient, across both

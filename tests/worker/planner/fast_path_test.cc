@@ -10,16 +10,22 @@
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "testing/path_comparison.h"
 #include "worker/planner/diffusion/diffusion.h"
 #include "worker/planner/fast/fast_eqnet.h"
 #include "worker/planner/fast/fast_unet.h"
 #include "worker/planner/models/model_factory.h"
-#include "worker/planner/precision.h"
 #include "worker/planner/torch.h"
 #include "worker/planner/train/trainer.h"
 
 namespace stitchlab::planner {
 namespace {
+
+using testing::ExpectTwoThreadsComputeWhatOneComputes;
+using testing::ForwardBackward;
+using testing::MaxAbs;
+using testing::Pass;
+using testing::RelativeError;
 
 constexpr int64_t kStateDim = 2, kHorizon = 24, kBatch = 3;
 
@@ -44,35 +50,9 @@ std::shared_ptr<DenoiserImpl> Build(const ModelOptions& options) {
   return model.ok() ? *model : nullptr;
 }
 
-double MaxAbs(const torch::Tensor& t) { return t.abs().max().item<double>(); }
-
-// max |a − b| / max(max |b|, floor): a relative error against the reference's scale.
-double RelativeError(const torch::Tensor& a, const torch::Tensor& b, double floor = 1e-3) {
-  return MaxAbs(a - b) / std::max(MaxAbs(b), floor);
-}
-
-struct Pass {
-  torch::Tensor output, x_grad;
-  std::vector<torch::Tensor> grads;
-};
-
-// Forward on fixed inputs, then backward of Σ output·r: the output, dL/dx and every dL/dθ.
+// The fixed-input pass of path_comparison.h at this file's sizes.
 Pass ForwardBackward(DenoiserImpl& model, bool bf16) {
-  torch::manual_seed(11);
-  torch::Tensor x = torch::randn({kBatch, kHorizon, kStateDim}).requires_grad_(true);
-  const torch::Tensor t = torch::tensor({3.0f, 250.0f, 999.0f});
-  const torch::Tensor r = torch::randn({kBatch, kHorizon, kStateDim});
-  model.zero_grad();
-  Pass pass;
-  {
-    ScopedBf16Compute compute(bf16);
-    pass.output = model.forward(x, t);
-  }
-  (pass.output * r).sum().backward();
-  pass.x_grad = x.grad().clone();
-  for (const torch::Tensor& p : model.parameters()) pass.grads.push_back(p.grad().clone());
-  pass.output = pass.output.detach();
-  return pass;
+  return ForwardBackward(model, bf16, kHorizon, kStateDim);
 }
 
 using Case = std::tuple<Padding, PositionalEncoding, int64_t>;
@@ -155,23 +135,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{Padding::kReplicate, PositionalEncoding::kReleased, 0},
                       Case{Padding::kCircular, PositionalEncoding::kStandard, 1}));
 
-// One pass on one thread and one on two: the same output and parameter gradients, to the
-// summation order of the threads' shares.
-void ExpectTwoThreadsComputeWhatOneComputes(DenoiserImpl& model) {
-  torch::set_num_threads(1);
-  const Pass one = ForwardBackward(model, false);
-  torch::set_num_threads(2);
-  const Pass two = ForwardBackward(model, false);
-  torch::set_num_threads(1);
-  EXPECT_LT(RelativeError(two.output, one.output), 2e-5);
-  for (size_t i = 0; i < one.grads.size(); ++i) {
-    EXPECT_LT(RelativeError(two.grads[i], one.grads[i]), 5e-5);
-  }
-}
-
 TEST(FastPathTest, TwoThreadsComputeWhatOneThreadComputes) {
   ExpectTwoThreadsComputeWhatOneComputes(
-      *Build(EqNetOptionsFor(Padding::kReplicate, PositionalEncoding::kNone, 2, Kernels::kFast)));
+      *Build(EqNetOptionsFor(Padding::kReplicate, PositionalEncoding::kNone, 2, Kernels::kFast)),
+      kHorizon, kStateDim);
 }
 
 // Two same-shaped fast Eq-Nets trained side by side in one process (`stitchlab-worker --slots`)
@@ -251,7 +218,8 @@ TEST_P(FastUNetTest, MatchesTheReferenceInFloat32AndStaysCloseUnderBf16) {
 INSTANTIATE_TEST_SUITE_P(Fourier, FastUNetTest, ::testing::Values(0, 2));
 
 TEST_P(FastUNetTest, TwoThreadsComputeWhatOneThreadComputes) {
-  ExpectTwoThreadsComputeWhatOneComputes(*Build(UNetOptionsFor(GetParam(), Kernels::kFast)));
+  ExpectTwoThreadsComputeWhatOneComputes(*Build(UNetOptionsFor(GetParam(), Kernels::kFast)),
+                                         kHorizon, kStateDim);
 }
 
 // Training steps one after the other: each step's forward must read the weights the last step

@@ -19,7 +19,8 @@ void Sgemm(bool transpose_a, bool transpose_b, int64_t m, int64_t n, int64_t k, 
 // (docs/operations.md, "The DiT on the fast path"). Under BF16 compute (precision.h) the
 // products read bfloat16 (x and the weight converted per call) and accumulate and write float32
 // (oneDNN's matmul), where LibTorch's autocast returns bfloat16; the gradients are float32.
-// One autograd node when grad mode is on; threads may call it side by side.
+// One autograd node when grad mode is on; threads may call it side by side. `bias` must be
+// defined (every linear layer of the DiT has one).
 torch::Tensor Linear(const torch::Tensor& x, const torch::Tensor& weight,
                      const torch::Tensor& bias);
 

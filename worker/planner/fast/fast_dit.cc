@@ -12,11 +12,11 @@
 namespace stitchlab::planner {
 namespace {
 
+using fast::Data;
+
 torch::Tensor Linear(const torch::Tensor& x, const torch::nn::Linear& layer) {
   return fast::Linear(x, layer->weight, layer->bias);
 }
-
-using fast::Data;
 
 class GeluFunction : public torch::autograd::Function<GeluFunction> {
  public:
@@ -36,8 +36,8 @@ class GeluFunction : public torch::autograd::Function<GeluFunction> {
   }
 };
 
-// torch::gelu(x, "tanh") in one vectorised pass each way (float32; under BF16 compute, where
-// the linear layers return bfloat16, LibTorch's).
+// torch::gelu(x, "tanh") in one vectorised pass each way on float32 (which fast::Linear returns
+// also under BF16 compute); another dtype goes to LibTorch's.
 torch::Tensor Gelu(const torch::Tensor& x) {
   if (x.scalar_type() != torch::kFloat32) return torch::gelu(x, "tanh");
   const torch::Tensor input = x.contiguous();
