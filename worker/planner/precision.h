@@ -34,4 +34,10 @@ class ScopedBf16Compute {
   at::ScalarType previous_dtype_ = at::kBFloat16;
 };
 
+// Whether the calling thread computes under BF16 (a ScopedBf16Compute is open on it): the fast
+// path's kernels ask, where LibTorch's ops follow autocast themselves.
+inline bool Bf16Compute() {
+  return at::autocast::is_cpu_enabled() && at::autocast::get_autocast_cpu_dtype() == at::kBFloat16;
+}
+
 }  // namespace stitchlab::planner

@@ -1,7 +1,5 @@
 #pragma once
 
-#include <ATen/autocast_mode.h>
-
 #include <initializer_list>
 
 #include "worker/planner/torch.h"
@@ -20,11 +18,6 @@ T* Data(const torch::Tensor& t) {
 inline torch::Tensor Empty(std::initializer_list<int64_t> sizes, bool bf16 = false) {
   return torch::empty(sizes,
                       torch::TensorOptions().dtype(bf16 ? torch::kBFloat16 : torch::kFloat32));
-}
-
-// Whether the calling thread computes under BF16 (planner/precision.h's ScopedBf16Compute).
-inline bool Bf16Compute() {
-  return at::autocast::is_cpu_enabled() && at::autocast::get_autocast_cpu_dtype() == at::kBFloat16;
 }
 
 }  // namespace stitchlab::planner::fast

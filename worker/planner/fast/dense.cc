@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "worker/planner/fast/buffers.h"
+#include "worker/planner/precision.h"
 
 namespace stitchlab::planner::fast {
 namespace {

@@ -6,6 +6,7 @@
 #include "worker/planner/fast/fused_ops.h"
 #include "worker/planner/fast/onednn_conv.h"
 #include "worker/planner/models/layers.h"
+#include "worker/planner/precision.h"
 
 namespace stitchlab::planner {
 
@@ -278,7 +279,7 @@ FastEqNetImpl::FastEqNetImpl(const EqNetOptions& options, int64_t state_dim)
 FastEqNetImpl::~FastEqNetImpl() = default;
 
 torch::Tensor FastEqNetImpl::forward(const torch::Tensor& x, const torch::Tensor& t) {
-  const bool bf16 = fast::Bf16Compute();
+  const bool bf16 = Bf16Compute();
   const int64_t batch = x.size(0), length = x.size(1);
   const torch::Tensor emb = Mish(time_mlp_(t));
   const torch::Tensor features = StateFourierFeatures(Float32(x), options_.fourier_features);

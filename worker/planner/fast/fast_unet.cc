@@ -1,6 +1,5 @@
 #include "worker/planner/fast/fast_unet.h"
 
-#include <functional>
 #include <mutex>
 #include <string>
 #include <utility>
@@ -26,28 +25,39 @@ constexpr float kGroupNormEps = 1e-5f;  // torch::nn::GroupNorm's default.
 // it, and without grad mode kept until a source parameter's storage or version changes.
 class DerivedWeight {
  public:
-  torch::Tensor Get(const std::vector<torch::Tensor>& sources,
-                    const std::function<torch::Tensor()>& make) {
+  // `make` () → the weight, from `sources`.
+  template <typename Make>
+  torch::Tensor Get(const std::vector<torch::Tensor>& sources, const Make& make) {
     if (torch::GradMode::is_enabled()) return make();
-    std::vector<std::pair<const void*, uint32_t>> key;
-    key.reserve(sources.size());
-    for (const torch::Tensor& source : sources)
-      key.emplace_back(source.data_ptr(), source._version());
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!value_.defined() || key != key_) {
+    if (!value_.defined() || !MadeFrom(sources)) {
       // Made as an ordinary tensor even in inference mode: the packed weights read its version.
       c10::InferenceMode ordinary(false);
       torch::NoGradGuard no_grad;
       value_ = make();
-      key_ = std::move(key);
+      key_.clear();
+      for (const torch::Tensor& source : sources) {
+        key_.emplace_back(source.data_ptr(), source._version());
+      }
     }
     return value_;
   }
 
  private:
+  bool MadeFrom(const std::vector<torch::Tensor>& sources) const {
+    if (sources.size() != key_.size()) return false;
+    for (size_t i = 0; i < sources.size(); ++i) {
+      if (key_[i] !=
+          std::make_pair<const void*, uint32_t>(sources[i].data_ptr(), sources[i]._version())) {
+        return false;
+      }
+    }
+    return true;
+  }
+
   std::mutex mutex_;
-  std::vector<std::pair<const void*, uint32_t>> key_;
-  torch::Tensor value_;  // guarded by mutex_
+  std::vector<std::pair<const void*, uint32_t>> key_;  // guarded by mutex_
+  torch::Tensor value_;                                // guarded by mutex_
 };
 
 // The forward of GroupNorm → Mish (→ + e[b, c]) on y [B, L, C] float32 contiguous; `e` is

@@ -1,6 +1,7 @@
 #include "worker/planner/fast/time_major_conv.h"
 
 #include "worker/planner/fast/buffers.h"
+#include "worker/planner/precision.h"
 
 namespace stitchlab::planner::fast {
 namespace {
