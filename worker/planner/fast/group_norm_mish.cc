@@ -87,26 +87,26 @@ void GroupMeans(const float* per_channel, int64_t channels, int64_t groups, floa
   }
 }
 
-// One sequence's group statistics, as per-channel vectors.
+// One sequence's group statistics as per-channel vectors, into buffers of `channels` floats
+// that a parallel task reuses for all its sequences (acc: scratch).
 struct SequenceStats {
-  std::vector<float> mean_at, rstd_at;
-};
+  explicit SequenceStats(int64_t channels) : mean_at(channels), rstd_at(channels), acc(channels) {}
+  std::vector<float> mean_at, rstd_at, acc;
 
-SequenceStats Statistics(const float* seq, int64_t length, int64_t channels, int64_t groups,
-                         float eps) {
-  const float count = static_cast<float>(length * (channels / groups));
-  SequenceStats s{std::vector<float>(channels), std::vector<float>(channels)};
-  std::vector<float> acc(channels, 0.0f);
-  for (int64_t h = 0; h < length; ++h) AccumulateRow(seq + h * channels, acc.data(), channels);
-  GroupMeans(acc.data(), channels, groups, count, s.mean_at.data());
-  std::fill(acc.begin(), acc.end(), 0.0f);
-  for (int64_t h = 0; h < length; ++h) {
-    AccumulateSquaredDeviationRow(seq + h * channels, s.mean_at.data(), acc.data(), channels);
+  void Compute(const float* seq, int64_t length, int64_t groups, float eps) {
+    const int64_t channels = static_cast<int64_t>(acc.size());
+    const float count = static_cast<float>(length * (channels / groups));
+    std::fill(acc.begin(), acc.end(), 0.0f);
+    for (int64_t h = 0; h < length; ++h) AccumulateRow(seq + h * channels, acc.data(), channels);
+    GroupMeans(acc.data(), channels, groups, count, mean_at.data());
+    std::fill(acc.begin(), acc.end(), 0.0f);
+    for (int64_t h = 0; h < length; ++h) {
+      AccumulateSquaredDeviationRow(seq + h * channels, mean_at.data(), acc.data(), channels);
+    }
+    GroupMeans(acc.data(), channels, groups, count, rstd_at.data());  // the variances, then
+    for (float& v : rstd_at) v = 1.0f / std::sqrt(v + eps);
   }
-  GroupMeans(acc.data(), channels, groups, count, s.rstd_at.data());  // the variances, then
-  for (float& v : s.rstd_at) v = 1.0f / std::sqrt(v + eps);
-  return s;
-}
+};
 
 }  // namespace
 
@@ -116,8 +116,9 @@ void GroupNormMishForward(const float* x, int64_t batch, int64_t length, int64_t
   const int64_t per_group = channels / groups, n = length * channels;
   const std::vector<float> no_addend(channels, 0.0f);
   at::parallel_for(0, batch, 1, [&](int64_t begin, int64_t end) {
+    SequenceStats s(channels);
     for (int64_t b = begin; b < end; ++b) {
-      const SequenceStats s = Statistics(x + b * n, length, channels, groups, eps);
+      s.Compute(x + b * n, length, groups, eps);
       const float* add = addend != nullptr ? addend + b * channels : no_addend.data();
       for (int64_t h = 0; h < length; ++h) {
         const int64_t row = b * n + h * channels;
