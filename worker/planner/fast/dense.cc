@@ -1,5 +1,6 @@
 #include "worker/planner/fast/dense.h"
 
+#include <ATen/Parallel.h>
 #include <oneapi/dnnl/dnnl.h>
 
 #include <map>
@@ -28,11 +29,12 @@ struct Operand {
 
 // C [m, n] f32 (row-major, contiguous) = A · B (+ bias [n]) with bfloat16 A and B, accumulated
 // in float32: oneDNN's matmul on plain strided layouts, which runs as fast at these shapes as
-// its own blocked ones (docs/operations.md). The primitives are made once per shape and
-// thread.
+// its own blocked ones (docs/operations.md). The primitives are made once per shape, thread
+// and torch thread count (oneDNN partitions a primitive's work for the thread count it is made
+// under).
 void Bf16Product(const Operand& a, const Operand& b, const float* bias, float* c) {
   using dnnl::memory;
-  using Key = std::tuple<int64_t, int64_t, int64_t, int64_t, int64_t, bool, bool, bool>;
+  using Key = std::tuple<int64_t, int64_t, int64_t, int64_t, int64_t, bool, bool, bool, int>;
   struct Cached {
     dnnl::matmul::primitive_desc pd;
     dnnl::matmul primitive;
@@ -40,7 +42,8 @@ void Bf16Product(const Operand& a, const Operand& b, const float* bias, float* c
   static const dnnl::engine engine(dnnl::engine::kind::cpu, 0);
   thread_local dnnl::stream stream(engine);
   thread_local std::map<Key, Cached> cache;
-  const Key key{a.rows, a.cols, b.cols, a.ld, b.ld, a.transposed, b.transposed, bias != nullptr};
+  const Key key = std::make_tuple(a.rows, a.cols, b.cols, a.ld, b.ld, a.transposed, b.transposed,
+                                  bias != nullptr, at::get_num_threads());
   auto it = cache.find(key);
   if (it == cache.end()) {
     const memory::desc dst({a.rows, b.cols}, memory::data_type::f32, memory::format_tag::ab);
