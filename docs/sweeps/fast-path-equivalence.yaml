@@ -8,7 +8,7 @@
 #     model_dim 16 ×(1, 2, 4, 8); 2,500 steps at lr 4e-4, 100 DDPM steps at temperature 1;
 #   - the Fourier Eq-Net of fourier-features.yaml (K = 8): 10,000 steps at lr 1e-3, 500 DDPM
 #     steps at temperature 0.5.
-# The DiT has no fast path (model.kernels changes nothing for it), so it is not repeated here.
+# The DiT had no fast path when this file ran; fast-path-dit.yaml compares the one it has since.
 # Trials: 3 models × 2 paths × 3 training seeds = 18 (1 collect, 18 train, 18 sample, 18
 # analyze jobs); two one-thread workers ran the file in 76 minutes on 2026-12-22.
 name: fast-path-equivalence
