@@ -84,6 +84,25 @@ absl::StatusOr<WindowDataset> MakeWindows(const std::vector<torch::Tensor>& traj
   return WindowDataset::Create(normalised, history + options.horizon, options.skip);
 }
 
+// Splits parameters [0, n) into `threads` consecutive ranges of about equal element counts:
+// thread t takes [ranges[t], ranges[t + 1]).
+std::vector<size_t> RangesBySize(const std::vector<torch::Tensor>& parameters, size_t threads) {
+  int64_t total = 0;
+  for (const torch::Tensor& p : parameters) total += p.numel();
+  std::vector<size_t> ranges(1, 0);
+  int64_t seen = 0;
+  for (size_t i = 0; i < parameters.size(); ++i) {
+    seen += parameters[i].numel();
+    // Close thread t's range once it holds its share of the elements.
+    while (ranges.size() < threads &&
+           seen * static_cast<int64_t>(threads) >= total * static_cast<int64_t>(ranges.size())) {
+      ranges.push_back(i + 1);
+    }
+  }
+  while (ranges.size() <= threads) ranges.push_back(parameters.size());
+  return ranges;
+}
+
 }  // namespace
 
 Trainer::Trainer(std::shared_ptr<DenoiserImpl> model, std::string model_config, Diffusion diffusion,
@@ -201,7 +220,7 @@ absl::StatusOr<double> Trainer::Step() {
     if (shares > 1) {
       if (team_ == nullptr || team_->size() != shares) {
         team_ = std::make_unique<ThreadTeam>(shares);
-        team_ranges_.clear();
+        team_ranges_ = RangesBySize(parameters_, static_cast<size_t>(shares));
       }
       one_thread.emplace(1);
     }
@@ -227,7 +246,7 @@ absl::StatusOr<double> Trainer::Step() {
     if (!value.ok()) return value.status();
     if (options_.grad_clip > 0) torch::nn::utils::clip_grad_norm_(parameters_, options_.grad_clip);
     if (options_.fused_update) {
-      FusedUpdate(shares > 1 ? team_.get() : nullptr);
+      FusedUpdate(/*on_team=*/shares > 1);
     } else {
       optimizer_->step();
       torch::NoGradGuard no_grad;
@@ -302,29 +321,12 @@ double Trainer::ShareLossesAndGradients(const LossTerms& terms, int shares) {
 }
 
 void Trainer::ForEachParameterOnTeam(const std::function<void(size_t)>& work) {
-  const size_t threads = static_cast<size_t>(team_->size());
-  if (team_ranges_.size() != threads + 1) {
-    int64_t total = 0;
-    for (const torch::Tensor& p : parameters_) total += p.numel();
-    team_ranges_.assign(1, 0);
-    int64_t seen = 0;
-    for (size_t i = 0; i < parameters_.size(); ++i) {
-      seen += parameters_[i].numel();
-      // Close thread t's range once it holds its share of the elements.
-      while (team_ranges_.size() < threads &&
-             seen * static_cast<int64_t>(threads) >=
-                 total * static_cast<int64_t>(team_ranges_.size())) {
-        team_ranges_.push_back(i + 1);
-      }
-    }
-    while (team_ranges_.size() <= threads) team_ranges_.push_back(parameters_.size());
-  }
   team_->Run([&](int t) {
     for (size_t i = team_ranges_[t]; i < team_ranges_[t + 1]; ++i) work(i);
   });
 }
 
-void Trainer::FusedUpdate(ThreadTeam* team) {
+void Trainer::FusedUpdate(bool on_team) {
   torch::NoGradGuard no_grad;
   const auto& group = optimizer_->param_groups().at(0);
   const auto& options = static_cast<const torch::optim::AdamWOptions&>(group.options());
@@ -375,7 +377,7 @@ void Trainer::FusedUpdate(ThreadTeam* team) {
     p.unsafeGetTensorImpl()->bump_version();
     ema_[i].unsafeGetTensorImpl()->bump_version();
   };
-  if (team != nullptr) {
+  if (on_team) {
     ForEachParameterOnTeam(update);
   } else {
     for (size_t i = 0; i < parameters_.size(); ++i) update(i);

@@ -110,9 +110,9 @@ class Trainer {
   absl::StatusOr<double> LossAndGradients(const LossTerms& terms, int shares);
   double ShareLossesAndGradients(const LossTerms& terms, int shares);
   // optimizer_->step() and the EMA update, in one pass per parameter (TrainOptions::fused_update);
-  // with `team`, the parameters are split between its threads.
-  void FusedUpdate(ThreadTeam* team);
-  // Runs work(i) for every parameter index, split between team_'s threads by size.
+  // on_team: the parameters split between team_'s threads.
+  void FusedUpdate(bool on_team);
+  // Runs work(i) for every parameter index, split between team_'s threads by team_ranges_.
   void ForEachParameterOnTeam(const std::function<void(size_t)>& work);
 
   std::shared_ptr<DenoiserImpl> model_;
@@ -127,8 +127,8 @@ class Trainer {
   std::unique_ptr<torch::optim::AdamW> optimizer_;
   torch::Generator generator_;
   std::unique_ptr<ThreadTeam> team_;  // data_parallel's threads, made on first use.
-  std::vector<size_t> team_ranges_;   // parameter i goes to thread t when it lies in
-                                      // [team_ranges_[t], team_ranges_[t + 1]).
+  std::vector<size_t> team_ranges_;   // made with team_: parameter i goes to thread t when it
+                                      // lies in [team_ranges_[t], team_ranges_[t + 1]).
   int64_t step_ = 0;
 };
 
