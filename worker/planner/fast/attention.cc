@@ -93,23 +93,12 @@ class AttentionFunction : public torch::autograd::Function<AttentionFunction> {
   }
 };
 
-// LibTorch's ops on the same layout (the reference's Attend after its in-projection).
-torch::Tensor LibTorchAttention(const torch::Tensor& qkv, int64_t heads) {
-  const Heads g(qkv, heads);
-  const torch::Tensor parts = qkv.view({g.batch, g.length, 3, heads, g.head_dim})
-                                  .permute({2, 0, 3, 1, 4});  // [3, B, heads, L, head_dim]
-  const torch::Tensor scores = torch::matmul(parts[0], parts[1].transpose(-2, -1)) * g.scale;
-  return torch::matmul(torch::softmax(scores, -1), parts[2])
-      .transpose(1, 2)
-      .reshape({g.batch, g.length, g.d});
-}
-
 }  // namespace
 
 torch::Tensor SelfAttention(const torch::Tensor& qkv, int64_t heads) {
   TORCH_CHECK(qkv.dim() == 3 && qkv.size(2) % (3 * heads) == 0,
               "attention: qkv must be [batch, L, 3·d] with d a multiple of ", heads, " heads");
-  if (qkv.scalar_type() != torch::kFloat32) return LibTorchAttention(qkv, heads);
+  TORCH_CHECK(qkv.scalar_type() == torch::kFloat32, "attention: qkv must be float32");
   const torch::Tensor input = qkv.contiguous();
   if (torch::GradMode::is_enabled()) return AttentionFunction::apply(input, heads);
   const Heads g(input, heads);

@@ -13,9 +13,8 @@ namespace stitchlab::planner::fast {
 // reading q, k, v and writing its output columns in place through strides, with its scores'
 // softmax between them while they are in cache: no per-head copies, the score scale folded into
 // the product. One autograd node (it keeps the softmax for the backward) when grad mode is on;
-// the (sample, head) pairs spread over torch's threads. Float32 qkv is attended in float32, also
-// under BF16 compute (its products are a few percent of a DiT's); other dtypes with LibTorch's
-// matmul and softmax.
+// the (sample, head) pairs spread over torch's threads. qkv is float32 (fast/dense.h's Linear
+// returns float32 also under BF16 compute; attention's products are a few percent of a DiT's).
 torch::Tensor SelfAttention(const torch::Tensor& qkv, int64_t heads);
 
 }  // namespace stitchlab::planner::fast

@@ -36,10 +36,10 @@ class GeluFunction : public torch::autograd::Function<GeluFunction> {
   }
 };
 
-// torch::gelu(x, "tanh") in one vectorised pass each way on float32 (which fast::Linear returns
-// also under BF16 compute); another dtype goes to LibTorch's.
+// torch::gelu(x, "tanh") in one vectorised pass each way, on the float32 that fast::Linear
+// returns (also under BF16 compute).
 torch::Tensor Gelu(const torch::Tensor& x) {
-  if (x.scalar_type() != torch::kFloat32) return torch::gelu(x, "tanh");
+  TORCH_CHECK(x.scalar_type() == torch::kFloat32, "GELU: the fast kernels read float32");
   const torch::Tensor input = x.contiguous();
   if (torch::GradMode::is_enabled()) return GeluFunction::apply(input);
   torch::Tensor out = torch::empty_like(input);
