@@ -20,6 +20,19 @@ class PlannerModelTest : public ::testing::Test {
   }
 };
 
+// A DiT small enough for a test: width 32, 2 blocks of 4 heads, a 16-wide time embedding.
+inline planner::ModelOptions SmallDiTOptions(
+    planner::Kernels kernels = planner::ModelOptions().kernels) {
+  planner::ModelOptions options;
+  options.architecture = planner::Architecture::kDiT;
+  options.dit.d_model = 32;
+  options.dit.depth = 2;
+  options.dit.heads = 4;
+  options.time_embedding_dim = 16;
+  options.kernels = kernels;
+  return options;
+}
+
 // MakeDenoiser that records a failure (and returns null) when the options do not build.
 inline std::shared_ptr<planner::DenoiserImpl> Make(const planner::ModelOptions& options,
                                                    int64_t state_dim, int64_t horizon) {

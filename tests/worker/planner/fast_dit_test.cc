@@ -11,6 +11,7 @@
 
 #include "gtest/gtest.h"
 #include "testing/path_comparison.h"
+#include "testing/planner_models.h"
 #include "worker/planner/fast/fused_ops.h"
 #include "worker/planner/models/model_factory.h"
 #include "worker/planner/torch.h"
@@ -24,25 +25,15 @@ using testing::ForwardBackward;
 using testing::MaxAbs;
 using testing::Pass;
 using testing::RelativeError;
+using testing::SmallDiTOptions;
 
 constexpr int64_t kStateDim = 3, kHorizon = 12, kBatch = 3;
-
-ModelOptions DiTOptionsFor(Kernels kernels) {
-  ModelOptions options;
-  options.architecture = Architecture::kDiT;
-  options.dit.d_model = 32;
-  options.dit.depth = 2;
-  options.dit.heads = 4;
-  options.time_embedding_dim = 16;
-  options.kernels = kernels;
-  return options;
-}
 
 // A model of `kernels` whose parameters are all drawn from one seed, N(0, 0.2²): the same
 // values on either path, none of them zero.
 std::shared_ptr<DenoiserImpl> Build(Kernels kernels) {
   absl::StatusOr<std::shared_ptr<DenoiserImpl>> model =
-      MakeSeededDenoiser(DiTOptionsFor(kernels), kStateDim, kHorizon, 7);
+      MakeSeededDenoiser(SmallDiTOptions(kernels), kStateDim, kHorizon, 7);
   EXPECT_TRUE(model.ok()) << model.status();
   torch::manual_seed(13);
   torch::NoGradGuard no_grad;
@@ -60,8 +51,8 @@ class FastDiTTest : public ::testing::Test {
 };
 
 TEST_F(FastDiTTest, BuildsTheReferencesParameters) {
-  auto fast = MakeSeededDenoiser(DiTOptionsFor(Kernels::kFast), kStateDim, kHorizon, 7);
-  auto reference = MakeSeededDenoiser(DiTOptionsFor(Kernels::kReference), kStateDim, kHorizon, 7);
+  auto fast = MakeSeededDenoiser(SmallDiTOptions(Kernels::kFast), kStateDim, kHorizon, 7);
+  auto reference = MakeSeededDenoiser(SmallDiTOptions(Kernels::kReference), kStateDim, kHorizon, 7);
   ASSERT_TRUE(fast.ok() && reference.ok());
   ASSERT_NE(dynamic_cast<FastDiTImpl*>(fast->get()), nullptr);
   ASSERT_EQ(dynamic_cast<FastDiTImpl*>(reference->get()), nullptr);
@@ -174,7 +165,9 @@ TEST_F(FastDiTTest, CheckpointsOfEitherPathLoadInTheOther) {
     ASSERT_TRUE(bytes.ok()) << bytes.status();
     auto resumed = Trainer::Resume(
         *bytes,
-        [&](const Checkpoint&) { return MakeDenoiser(DiTOptionsFor(reader), kStateDim, kHorizon); },
+        [&](const Checkpoint&) {
+          return MakeDenoiser(SmallDiTOptions(reader), kStateDim, kHorizon);
+        },
         data);
     ASSERT_TRUE(resumed.ok()) << resumed.status();
     torch::manual_seed(5);

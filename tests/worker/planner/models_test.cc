@@ -19,6 +19,7 @@ namespace {
 using ::testing::HasSubstr;
 
 using testing::Make;
+using testing::SmallDiTOptions;
 using ModelsTest = testing::PlannerModelTest;
 
 ModelOptions SmallEqNet(Padding padding, PositionalEncoding encoding = PositionalEncoding::kNone) {
@@ -36,16 +37,6 @@ ModelOptions SmallUNet() {
   ModelOptions options;
   options.architecture = Architecture::kUNet;
   options.unet.model_dim = 16;
-  options.time_embedding_dim = 16;
-  return options;
-}
-
-ModelOptions SmallDiT() {
-  ModelOptions options;
-  options.architecture = Architecture::kDiT;
-  options.dit.d_model = 32;
-  options.dit.depth = 2;
-  options.dit.heads = 4;
   options.time_embedding_dim = 16;
   return options;
 }
@@ -210,7 +201,7 @@ TEST_F(ModelsTest, UNetIsNotShiftEquivariant) {
 }
 
 TEST_F(ModelsTest, DiTIsNotShiftEquivariant) {
-  std::shared_ptr<DenoiserImpl> dit = Make(SmallDiT(), 2, 64);
+  std::shared_ptr<DenoiserImpl> dit = Make(SmallDiTOptions(), 2, 64);
   {
     torch::NoGradGuard no_grad;
     // Zero-initialised output layer: a fresh DiT outputs zeros.
@@ -282,12 +273,12 @@ TEST_F(ModelsTest, OutputShapes) {
   unet3.unet.dim_mults = {1, 2, 4};
   for (const ModelOptions& options :
        {SmallEqNet(Padding::kReplicate), SmallEqNet(Padding::kCircular), SmallUNet(), unet3,
-        SmallDiT()}) {
+        SmallDiTOptions()}) {
     std::shared_ptr<DenoiserImpl> model = Make(options, 5, 32);
     EXPECT_EQ(model->forward(x, t).sizes(), x.sizes());
   }
   // The DiT accepts other horizons than the one it precomputed positions for.
-  std::shared_ptr<DenoiserImpl> dit = Make(SmallDiT(), 5, 64);
+  std::shared_ptr<DenoiserImpl> dit = Make(SmallDiTOptions(), 5, 64);
   EXPECT_EQ(dit->forward(x, t).sizes(), x.sizes());
   // Discrete step indices as floats work too.
   std::shared_ptr<DenoiserImpl> eqnet = Make(SmallEqNet(Padding::kZeros), 5, 32);
@@ -299,7 +290,8 @@ TEST_F(ModelsTest, OutputShapes) {
 TEST_F(ModelsTest, Bf16ComputeMatchesFloat32Closely) {
   const torch::Tensor x = torch::randn({4, 32, 2});
   const torch::Tensor t = torch::tensor({0.1f, 0.4f, 0.7f, 1.0f});
-  for (const ModelOptions& options : {SmallEqNet(Padding::kReplicate), SmallUNet(), SmallDiT()}) {
+  for (const ModelOptions& options :
+       {SmallEqNet(Padding::kReplicate), SmallUNet(), SmallDiTOptions()}) {
     std::shared_ptr<DenoiserImpl> model = Make(options, 2, 32);
     PerturbZeroInit(*model);
     torch::Tensor exact, low;
