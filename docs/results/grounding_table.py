@@ -1,5 +1,6 @@
-"""The generated block of docs/reproduction.md's "The paper's own Eq-Net, grounded?": the
-calibration run of docs/sweeps/eqnet-grounding.yaml per configuration and sampled snapshot."""
+"""The generated blocks of docs/reproduction.md's "The paper's own Eq-Net, grounded?": the
+calibration runs of docs/sweeps/eqnet-grounding.yaml and eqnet-grounding-long.yaml per
+configuration and sampled snapshot."""
 import csv
 import os
 import re
@@ -19,13 +20,12 @@ def grounding_config(model, horizon, skip):
             f"KER {field('kernel_expansion_rate', 4)}, horizon {horizon} at skip {skip}")
 
 
-def eqnet_grounding():
-    """Per configuration and sampled snapshot: the rates of the one calibration run (collect and
-    training seed 0); then which configurations meet the grounding target, and which have not
-    been sampled yet."""
-    name = "eqnet-grounding.csv"
+def eqnet_grounding(name="eqnet-grounding.csv"):
+    """Per configuration and sampled snapshot of the calibration run in `name` (collect and
+    training seed 0): its rates; then which configurations meet the grounding target, and which
+    have not been sampled yet."""
     if not os.path.exists(os.path.join(HERE, name)):
-        return "No run `docs/results/eqnet-grounding.csv` is committed yet."
+        return f"No run `docs/results/{name}` is committed yet."
     with open(os.path.join(HERE, name), newline="") as f:
         everything = list(csv.DictReader(f))
     configs = {}  # config -> {step: sample row}
@@ -57,7 +57,8 @@ def eqnet_grounding():
     lines.append("")
     for config, steps in configs.items():
         if not steps:
-            lines.append(f"- {config}: no snapshot sampled yet (its train job is still running).")
+            lines.append(f"- {config}: no snapshot sampled: its train job did not finish in this "
+                         "run (\"Not run yet at CPU scale\").")
             continue
         best = max(steps, key=lambda step: float(steps[step]["novel_and_complete_rate"]))
         completion = float(steps[best]["completion_rate"])

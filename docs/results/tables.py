@@ -350,6 +350,7 @@ GENERATORS = {
     "demo-v1-runs": lambda: demo_runs("demo-v1", show_wall=False),
     "early-stopping": early_stopping,
     "eqnet-grounding": eqnet_grounding,
+    "eqnet-grounding-long": lambda: eqnet_grounding("eqnet-grounding-long.csv"),
     # BF16 compute (fast-path-bf16.csv), and the time-major U-Net in float32 and under BF16
     # (fast-path-unet.csv), against fast-path-equivalence.csv's reference path.
     "fast-path-bf16": lambda: equivalence("fast-path-equivalence.csv", "fast-path-bf16.csv"),
