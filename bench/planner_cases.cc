@@ -79,6 +79,8 @@ absl::StatusOr<std::vector<PlannerCase>> PlannerCases(const std::string& sweeps_
          return m.architecture() == v1::ARCHITECTURE_EQNET && m.eqnet().fourier_features() == 8;
        },
        false},
+      {"grounding Eq-Net 128/6/4", "eqnet_grounding", "eqnet-grounding-long.yaml",
+       is(v1::ARCHITECTURE_EQNET), false},
       {"maze DiT 64x4", "dit_maze", "arch-compare-maze.yaml", is(v1::ARCHITECTURE_DIT), false},
       {"11x11 Eq-Net 64/6/2 H128", "eqnet_maze11", "arch-compare-maze.yaml",
        is(v1::ARCHITECTURE_EQNET), true},
