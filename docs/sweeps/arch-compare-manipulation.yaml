@@ -23,8 +23,8 @@
 #   completes 31.5 % of its Well-Plate plans, every one a demonstration's, while the Eq-Net's
 #   few complete plans (and the DiT's) are all novel; on Lights the Eq-Net is 9.2 % novel and
 #   complete against the U-Net's 2.2 %, but the DiT (BF16) 12.7 %. With
-#   train.model.eqnet.fourier_features: 8 the Lights Eq-Net reaches 15.3 % at 10000 steps
-#   (seeds 0-1) and 16.7 % at 20000 (seeds 0-2), the DiT at 20000 steps 26.5 % (seeds 0-1).
+#   train.model.eqnet.fourier_features: 8 the Lights Eq-Net reaches 13.0 % at 10000 steps
+#   (seeds 0-2) and 16.7 % at 20000 (seeds 0-2), the DiT at 20000 steps 26.5 % (seeds 0-1).
 #
 # Paper scale (edit the values below, or fix them under `parameters`, e.g.
 #   train.train.steps: {value: 500000}):
