@@ -5,7 +5,9 @@ import csv
 import os
 import re
 
-from table_helpers import HERE, by_trial, fmt, rows_of, verdict
+from table_helpers import HERE, by_trial, fmt, rows_of, verdict, with_stage_values
+
+CONFIG_KEYS = ("train.model", "train.train.horizon", "train.train.skip")
 
 GROUNDING_TARGET_COMPLETION = 0.90  # issue 25 §3
 GROUNDING_TARGET_NOVEL_AND_COMPLETE = 0.50
@@ -32,12 +34,13 @@ def eqnet_grounding(name="eqnet-grounding.csv"):
     for r in everything:
         if r["stage"] != "collect":
             continue
+        r = with_stage_values(name, r, CONFIG_KEYS)
         config = grounding_config(r["train.model"], r["train.train.horizon"], r["train.train.skip"])
         configs.setdefault(config, {})
     for _, stages in sorted(by_trial(rows_of(name)).items()):
         if "sample" not in stages:
             continue
-        sample = stages["sample"]
+        sample = with_stage_values(name, stages["sample"], CONFIG_KEYS)
         config = grounding_config(sample["train.model"], sample["train.train.horizon"],
                                   sample["train.train.skip"])
         step = int(sample["sample.checkpoint_step"])
@@ -65,11 +68,27 @@ def eqnet_grounding(name="eqnet-grounding.csv"):
         both = float(steps[best]["novel_and_complete_rate"])
         meets = (completion >= GROUNDING_TARGET_COMPLETION and
                  both >= GROUNDING_TARGET_NOVEL_AND_COMPLETE)
+        missed = [f"{100 * (target - value):.1f} points on {what}"
+                  for what, value, target in
+                  (("completion", completion, GROUNDING_TARGET_COMPLETION),
+                   ("novel and complete", both, GROUNDING_TARGET_NOVEL_AND_COMPLETE))
+                  if value < target]
+        if len(steps) > 1:
+            first, last = min(steps), max(steps)
+            novelty = [float(r["novelty_rate"]) for r in steps.values()]
+            lines.append(
+                f"- {config}: from {first:,} to {last:,} steps, completion "
+                f"{fmt(float(steps[first]['completion_rate']), True)} → "
+                f"{fmt(float(steps[last]['completion_rate']), True)}, novel and complete "
+                f"{fmt(float(steps[first]['novel_and_complete_rate']), True)} → "
+                f"{fmt(float(steps[last]['novel_and_complete_rate']), True)}, novelty within "
+                f"{fmt(min(novelty), True)}–{fmt(max(novelty), True)}.")
         lines.append(
             f"- {config}: best at {best:,} steps, {fmt(completion, True)} completion and "
             f"{fmt(both, True)} novel and complete: "
             f"{'meets' if meets else 'short of'} the target "
             f"(≥ {fmt(GROUNDING_TARGET_COMPLETION, True, 0)} and "
-            f"≥ {fmt(GROUNDING_TARGET_NOVEL_AND_COMPLETE, True, 0)}); verdict "
+            f"≥ {fmt(GROUNDING_TARGET_NOVEL_AND_COMPLETE, True, 0)})"
+            f"{' by ' + ' and '.join(missed) if missed else ''}; verdict "
             f"{verdict(completion, float(steps[best]['novelty_rate']), both)}.")
     return "\n".join(lines)

@@ -6,6 +6,8 @@ import os
 import re
 import statistics
 
+import yaml
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 # Student's t 0.975 quantiles for 1..10 degrees of freedom (metrics/confidence.h has the same).
@@ -28,6 +30,25 @@ OUTCOME_VALUES = [("sample", "success_rate", "success", True),
 def rows_of(name):
     with open(os.path.join(HERE, name), newline="") as f:
         return [r for r in csv.DictReader(f) if r["state"] == "succeeded"]
+
+
+def with_stage_values(name, row, keys):
+    """`row` with each of `keys` ('train.model', 'train.train.horizon': a stage path) that the CSV
+    lacks, because the sweep does not vary it, read from the stored spec beside the CSV (NAME.csv
+    -> NAME.sweep.yaml), in the CSV's flow form."""
+    missing = [k for k in keys if not row.get(k)]
+    if not missing:
+        return row
+    with open(os.path.join(HERE, name[:-len(".csv")] + ".sweep.yaml")) as f:
+        stages = yaml.safe_load(f)["stages"]
+    row = dict(row)
+    for key in missing:
+        node = stages
+        for part in key.split("."):
+            node = node[part]
+        row[key] = (yaml.safe_dump(node, default_flow_style=True, sort_keys=False).strip()
+                    if isinstance(node, dict) else str(node))
+    return row
 
 
 def network(model, steps=None):

@@ -4,11 +4,12 @@
 # both rates were still rising (67.5 % and 33.5 % at 20,000). This file doubles the budget to
 # 60,000 steps (the cosine decay spans the whole budget, so its 30,000-step snapshot is not the
 # 30,000-step network of eqnet-grounding.yaml), with a snapshot every 10,000 steps sampled from
-# 30,000 on. Collect seed 0 and training seed 0 only: the calibration dataset. The budget that
-# meets the target is then reported on held-out data:
-#   stitchlab sweep submit docs/sweeps/eqnet-grounding-long.yaml --set collect.seed=1 \
-#     --set 'parameters.train.train.seed={values: [0, 1, 2]}' \
-#     --set 'parameters.sample.checkpoint_step={values: [STEPS]}'
+# 30,000 on. Collect seed 0 and training seed 0 only: the calibration dataset. Run 2026-12-25:
+# the snapshot with the most novel-and-complete plans at >= 90 % completion is 50,000 steps
+# (97.5 % and 45.5 %, docs/reproduction.md). It is reported on held-out data:
+#   stitchlab sweep submit docs/sweeps/eqnet-grounding-long.yaml --set name=eqnet-grounding-heldout \
+#     --set collect.seed=1 --set 'parameters.train.train.seed={values: [0, 1, 2]}' \
+#     --set 'parameters.sample.checkpoint_step={values: [50000, 60000]}'
 # Cost (fast path, one thread): about 5 steps/s, so about 3.3 hours of one core for the train
 # job; a 200-plan, 500-step sample job about two minutes.
 name: eqnet-grounding-long
