@@ -191,6 +191,13 @@ void CheckAnalyze(const v1::AnalysisConfig& a, Checker& k) {
   k.Require(a.chunks() != 1, "chunks", "a chunked plan needs at least 2 chunks (0: none)");
   k.Require(a.chunks() == 0 || a.receptive_field(), "chunks",
             "chunks sets the receptive field's plan; it needs receptive_field");
+  k.Int(a.executed_states(), 0, 100'000, "executed_states");
+  k.Require(a.executed_states() == 0 || a.receptive_field(), "executed_states",
+            "executed_states reports the receptive field over the executed plan; it needs "
+            "receptive_field");
+  k.Require(a.executed_states() == 0 || a.chunks() == 0, "executed_states",
+            "a chunked plan's field is measured over its stitched plan (chunks); drop one of "
+            "executed_states and chunks");
 }
 
 void CheckProbe(const v1::ProbeConfig& p, Checker& k) {
@@ -311,6 +318,17 @@ absl::Status ValidateSweepSpec(const v1::SweepSpec& sweep) {
         }
         const v1::JobSpec& parent_spec = it->second->spec();
         parent_kinds.insert(KindOf(parent_spec));
+        if (stage.spec().has_analyze() && parent_spec.has_train()) {
+          const int64_t executed = stage.spec().analyze().analysis().executed_states();
+          const int64_t window = parent_spec.train().train().horizon() > 0
+                                     ? parent_spec.train().train().horizon()
+                                     : 64;  // TrainConfig's default
+          if (executed > 0 && executed < window) {
+            return absl::InvalidArgumentError(absl::StrCat(
+                at, ": executed_states: ", executed, " is shorter than one window of stage '",
+                parent, "' (train.horizon ", window, ")"));
+          }
+        }
         if (stage.spec().has_analyze() && parent_spec.has_train() &&
             stage.spec().analyze().analysis().chunks() > 0 &&
             parent_spec.train().model().neighbour_overlap() == 0) {

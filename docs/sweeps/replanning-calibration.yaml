@@ -35,6 +35,7 @@ stages:
     shift_equivariance: true
     samples: 16
     steps: 50
+    executed_states: 64  # the 500-step episode at skip 8: the field over the executed plan too
 parameters:
   train.model.chi_unet.model_dim: {values: [32, 64]}
   sample.checkpoint_step: {values: [10000, 20000, 30000]}

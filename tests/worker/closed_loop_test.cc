@@ -21,15 +21,19 @@ namespace {
 using ::testing::HasSubstr;
 using testing::ResultValue;
 
-// A tiny Maze 5×5 study whose train and sample stages are given as YAML.
+// A tiny Maze 5×5 study whose train and sample stages (and an analyze stage, if given) are
+// given as YAML.
 absl::StatusOr<v1::SweepSpec> Study(const testing::TempDir& dir, const std::string& train,
-                                    const std::string& sample) {
+                                    const std::string& sample, const std::string& analyze = "") {
   const std::string path = dir.File("sweep.yaml");
   std::ofstream(path) << "name: closed-loop\nstages:\n"
                       << "  collect: {kind: collect, count: 3, seed: 0, task: {kind: maze}}\n"
                       << "  train: {kind: train, after: collect, " << train << "}\n"
                       << "  sample: {kind: sample, after: train, count: 3, steps: 3, seed: 4"
-                      << (sample.empty() ? "" : ", ") << sample << "}\n";
+                      << (sample.empty() ? "" : ", ") << sample << "}\n"
+                      << (analyze.empty()
+                              ? ""
+                              : "  analyze: {kind: analyze, after: train, " + analyze + "}\n");
   return ParseSweepFile(path);
 }
 
@@ -129,6 +133,51 @@ TEST(ClosedLoopTest, AnObservationEncoderPlansTheWholeWindowAheadOfThePresent) {
   EXPECT_THAT(samples.rollouts(0).replan_steps(), ::testing::ElementsAre(0, 128, 256, 384));
   EXPECT_EQ(samples.plans(0).length(), 4 * 16);
   EXPECT_EQ(samples.rollouts(0).length(), 501);
+}
+
+// The field measured within one window, reported again over the executed episode's planned
+// states, beside the states one executed state is generated from.
+TEST(ClosedLoopTest, ADiffusionPolicysFieldIsAlsoReportedOverTheExecutedPlan) {
+  const char kAnalyze[] = "receptive_field: true, samples: 2, steps: 3, executed_states: 64";
+  for (const bool encoder : {false, true}) {
+    testing::TempDir dir;
+    const std::string train =
+        encoder ? absl::StrCat(kChiUNet,
+                               ", observation_states: 2}}, "
+                               "train: {steps: 3, batch_size: 8, horizon: 16, free_start: true}")
+                : absl::StrCat(kChiUNet, "}}, train: {steps: 3, batch_size: 8, horizon: 16}");
+    absl::StatusOr<v1::SweepSpec> spec =
+        Study(dir, train, encoder ? "execution_horizon: 16" : "execution_horizon: 15", kAnalyze);
+    ASSERT_TRUE(spec.ok()) << spec.status();
+    RunStudy(dir, *spec);
+    const std::string out = dir.File("out") + "/analyze/";
+    v1::ReceptiveFieldRecord field;
+    ASSERT_TRUE(field.ParseFromString(testing::ReadFile(out + "receptive_field.pb")));
+    ASSERT_EQ(field.horizon(), 16);  // measured within one window
+    ASSERT_EQ(field.window_size(), 3);
+    double over_executed = 0;
+    for (int32_t w : field.window()) over_executed += w / 64.0;
+    const std::string result = testing::ReadFile(out + "result.json");
+    EXPECT_EQ(ResultValue(result, "executed_states"), 64);
+    EXPECT_EQ(ResultValue(result, "executed_field_states"), encoder ? 18 : 16);
+    EXPECT_NEAR(ResultValue(result, "executed_locality_integral"), over_executed, 1e-9);
+    EXPECT_NEAR(ResultValue(result, "executed_locality_integral"),
+                ResultValue(result, "locality_integral") * 16 / 64, 1e-9);
+    EXPECT_NEAR(ResultValue(result, "executed_locality_fraction"), over_executed / 3, 1e-9);
+  }
+  testing::TempDir dir;
+  const std::string train = absl::StrCat(kChiUNet, "}}, train: {steps: 3, horizon: 16}");
+  EXPECT_THAT(std::string(Study(dir, train, "execution_horizon: 15",
+                                "receptive_field: true, executed_states: 8")
+                              .status()
+                              .message()),
+              HasSubstr("executed_states: 8 is shorter than one window of stage 'train' "
+                        "(train.horizon 16)"));
+  EXPECT_THAT(std::string(Study(dir, train, "execution_horizon: 15",
+                                "shift_equivariance: true, executed_states: 64")
+                              .status()
+                              .message()),
+              HasSubstr("executed_states: executed_states reports the receptive field"));
 }
 
 TEST(ClosedLoopTest, ExecutionHorizonsAPlanCannotServeAreRefusedNamingTheField) {

@@ -117,6 +117,19 @@ absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
       values["rf_first_window"] = static_cast<double>(map.window.front());
       values["rf_last_window"] = static_cast<double>(map.window.back());
     }
+    if (config.executed_states() > 0) {
+      // An executed state of a closed-loop planner is generated from one window: the plan's
+      // horizon, behind an observation encoder also the observed states before it.
+      const int64_t executed = config.executed_states();
+      const int64_t window_states = horizon + trained.spec.model().chi_unet().observation_states();
+      double integral = 0;
+      for (int64_t w : map.window) integral += static_cast<double>(w) / executed;
+      values["executed_states"] = static_cast<double>(executed);
+      values["executed_field_states"] = static_cast<double>(window_states);
+      values["executed_locality_integral"] = integral;
+      values["executed_locality_fraction"] =
+          map.window.empty() ? 0 : integral / static_cast<double>(map.window.size());
+    }
   }
   return outcome;
 }

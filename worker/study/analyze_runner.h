@@ -14,7 +14,10 @@ namespace stitchlab::worker {
 //   (width 50, σ² 10, shift 40, at horizon 128) is scaled to the trained horizon unless the config
 //   sets its fields.
 // Result values: locality_integral, locality_fraction, rf_first_window, rf_last_window,
-// equivariance_error.
+// equivariance_error; with executed_states (a closed-loop planner's executed episode, in planned
+// states) also executed_states, executed_field_states (the states one executed state is
+// generated from) and executed_locality_integral / _fraction (each step's window over the
+// executed plan).
 class AnalyzeRunner final : public Runner {
  public:
   absl::StatusOr<JobOutcome> Run(JobContext& context) override;
