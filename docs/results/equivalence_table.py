@@ -20,6 +20,8 @@ import re
 import statistics
 import sys
 
+from table_helpers import with_stage_values
+
 # (stage, result value, column title, a rate in percent)
 VALUES = [
     ("sample", "completion_rate", "completion", True),
@@ -48,6 +50,7 @@ def load(path, label=None):
         for row in csv.DictReader(f):
             if row["state"] != "succeeded":
                 continue
+            row = with_stage_values(path, row, ("train.model",))  # a sweep of one network
             if label is None:
                 path_of_row = row["train.model.kernels"]
             elif "train.train.bf16" in row:

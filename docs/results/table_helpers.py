@@ -35,7 +35,7 @@ def rows_of(name):
 def with_stage_values(name, row, keys):
     """`row` with each of `keys` ('train.model', 'train.train.horizon': a stage path) that the CSV
     lacks, because the sweep does not vary it, read from the stored spec beside the CSV (NAME.csv
-    -> NAME.sweep.yaml), in the CSV's flow form."""
+    -> NAME.sweep.yaml; `name` a file beside this script, or a path), in the CSV's flow form."""
     missing = [k for k in keys if not row.get(k)]
     if not missing:
         return row
