@@ -7,10 +7,9 @@ import os
 import re
 import statistics
 
-import yaml
-
 from table_helpers import (GROUNDED_COMPLETION, HERE, OUTCOME_VALUES, by_trial, fmt, interval_text,
-                           mean_interval, network, rows_of, verdict, verdict_line)
+                           mean_interval, network, rows_of, verdict, verdict_line,
+                           with_stage_values)
 
 REPLANNING_VALUES = OUTCOME_VALUES + [
     ("sample", "plans_per_rollout", "plans per executed rollout", "count"),
@@ -27,23 +26,19 @@ REPLANNING_VALUES = OUTCOME_VALUES + [
 COMPDIFFUSER_RERUN = "replanning-compdiffuser.csv"
 
 
-def fixed_train_settings(name):
-    """The train stage's model and train fields of a stored spec NAME.sweep.yaml."""
-    with open(os.path.join(HERE, name.replace(".csv", ".sweep.yaml"))) as f:
-        train = yaml.safe_load(f)["stages"]["train"]
-    return yaml.safe_dump(train["model"], default_flow_style=True).strip(), train["train"]
+# What planner() reads of a trial; a value the sweep does not vary comes from its stored spec.
+PLANNER_KEYS = ("train.model", "train.train.horizon", "train.train.skip")
 
 
-def planner(stages, model, train):
-    """(label, control steps one plan spans) of a trial; `model` and `train` are the file's fixed
-    settings where the CSV has no column for them."""
+def planner(stages):
+    """(label, control steps one plan spans) of a trial."""
     sample = stages["sample"]
-    model = sample.get("train.model") or model
+    model = sample["train.model"]
     net = network(model)
     ta = int(float(sample.get("sample.execution_horizon") or 0))
     chunks = int(float(sample.get("sample.chunks") or sample.get("chunks") or 0))
-    horizon = int(sample.get("train.train.horizon") or train["horizon"])
-    skip = int(sample.get("train.train.skip") or train.get("skip") or 8)
+    horizon = int(sample["train.train.horizon"])
+    skip = int(sample["train.train.skip"])
     if ta > 0:
         return f"Diffusion Policy ({net}, Ta {ta})", ta * skip
     if chunks > 0:
@@ -61,11 +56,11 @@ def trials():
     rerun = os.path.exists(os.path.join(HERE, COMPDIFFUSER_RERUN))
     out = []
     for name in ["replanning.csv"] + ([COMPDIFFUSER_RERUN] if rerun else []):
-        model, train = fixed_train_settings(name)
         for _, stages in sorted(by_trial(rows_of(name)).items()):
             if not all(stage in stages for stage in ("train", "sample", "analyze")):
                 continue
-            label, span = planner(stages, model, train)
+            stages["sample"] = with_stage_values(name, stages["sample"], PLANNER_KEYS)
+            label, span = planner(stages)
             if rerun and name == "replanning.csv" and label.startswith("CompDiffuser"):
                 continue
             out.append((label, span, stages))

@@ -1,6 +1,7 @@
 """What the generators of tables.py and its companion modules share: the committed CSVs'
 rows, labels, the 95 % interval cells and the demo's verdict thresholds."""
 import csv
+import functools
 import math
 import os
 import re
@@ -32,18 +33,24 @@ def rows_of(name):
         return [r for r in csv.DictReader(f) if r["state"] == "succeeded"]
 
 
+@functools.lru_cache(maxsize=None)
+def stored_stages(name):
+    """The `stages` of the stored spec beside a CSV (NAME.csv -> NAME.sweep.yaml; `name` a file
+    beside this script, or a path), read once."""
+    with open(os.path.join(HERE, name[:-len(".csv")] + ".sweep.yaml")) as f:
+        return yaml.safe_load(f)["stages"]
+
+
 def with_stage_values(name, row, keys):
     """`row` with each of `keys` ('train.model', 'train.train.horizon': a stage path) that the CSV
-    lacks, because the sweep does not vary it, read from the stored spec beside the CSV (NAME.csv
-    -> NAME.sweep.yaml; `name` a file beside this script, or a path), in the CSV's flow form."""
+    lacks, because the sweep does not vary it, read from its stored spec (stored_stages), in the
+    CSV's flow form."""
     missing = [k for k in keys if not row.get(k)]
     if not missing:
         return row
-    with open(os.path.join(HERE, name[:-len(".csv")] + ".sweep.yaml")) as f:
-        stages = yaml.safe_load(f)["stages"]
     row = dict(row)
     for key in missing:
-        node = stages
+        node = stored_stages(name)
         for part in key.split("."):
             node = node[part]
         row[key] = (yaml.safe_dump(node, default_flow_style=True, sort_keys=False).strip()

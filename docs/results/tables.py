@@ -2,13 +2,10 @@
 each computed from the result CSVs committed beside this file, texts that interpret results
 included. Shared helpers: table_helpers.py; some generators have modules of their own."""
 import io
-import json
 import os
 import re
 import statistics
 from contextlib import redirect_stdout
-
-import yaml
 
 import equivalence_table
 from compdiffuser_table import (compdiffuser_backbone, compdiffuser_calibration,
@@ -18,7 +15,7 @@ from grounding_table import eqnet_grounding
 from replanning_table import replanning
 from robustness_table import fourier_robustness
 from table_helpers import (HERE, OUTCOME_VALUES, by_trial, fmt, interval_text, mean_interval,
-                           network, rows_of, verdict, verdict_line)
+                           network, rows_of, verdict, verdict_line, with_stage_values)
 
 
 # ---- generators -------------------------------------------------------------------------------
@@ -135,15 +132,12 @@ def demo_calibration_seeds():
                 stages["sample"]["train.model.kernels"] == "fast":
             rows.append((network(train["train.model"], train["train.train.steps"]),
                          int(stages["sample"]["train.train.seed"]), train, stages["sample"]))
-    # Its model and steps are the file's, not swept: read them from its stored spec.
-    with open(os.path.join(HERE, "demo-calibration-seeds.sweep.yaml")) as f:
-        stage = yaml.safe_load(f)["stages"]["train"]
-    fixed = {"train.model": json.dumps(stage["model"]).replace('"', ""),
-             "train.train.steps": stage["train"]["steps"]}
     for _, stages in sorted(by_trial(rows_of("demo-calibration-seeds.csv")).items()):
         if "sample" not in stages:
             continue
-        train = {**fixed, **stages["train"]}
+        # Its model and steps are the file's, not swept: from its stored spec.
+        train = with_stage_values("demo-calibration-seeds.csv", stages["train"],
+                                  ("train.model", "train.train.steps"))
         rows.append((network(train["train.model"], train["train.train.steps"]),
                      int(stages["sample"]["train.train.seed"]), train, stages["sample"]))
     lines = ["| network, training steps | training seed | completion | novelty | "
