@@ -96,6 +96,9 @@ void CheckModel(const v1::ModelConfig& m, Checker& k) {
             absl::StrCat("must divide d_model ", d_model, ", got ", heads));
 }
 
+// A train stage's window in planned states: train.horizon, or TrainConfig's default.
+int64_t HorizonOf(const v1::TrainConfig& t) { return t.horizon() > 0 ? t.horizon() : 64; }
+
 void CheckTrain(const v1::TrainSpec& s, Checker& k) {
   CheckModel(s.model(), k);
   k.Int(s.diffusion().train_steps(), 0, 100'000, "diffusion.train_steps");
@@ -124,7 +127,7 @@ void CheckTrain(const v1::TrainSpec& s, Checker& k) {
             "inpaints the endpoint-conditioned sides; it needs train.endpoint_conditions > 0");
   // A CompDiffuser chunk network's architecture runs on the window and both overlaps.
   const int overlap = s.model().neighbour_overlap();
-  const int network_horizon = (t.horizon() > 0 ? t.horizon() : 64) + 2 * overlap;
+  const int network_horizon = static_cast<int>(HorizonOf(t)) + 2 * overlap;
   const std::string with_overlaps =
       overlap > 0 ? std::string(" (train.horizon + 2 · model.neighbour_overlap)") : std::string();
   if (s.model().architecture() == v1::ARCHITECTURE_UNET) {
@@ -215,7 +218,7 @@ bool ReadsObservations(const v1::TrainSpec& s) {
 // The planned states after the present one in a train stage's plans: the whole window behind an
 // observation encoder, else all but the inpainted first state.
 int64_t PlannedFutureStates(const v1::TrainSpec& s) {
-  const int64_t horizon = s.train().horizon() > 0 ? s.train().horizon() : 64;
+  const int64_t horizon = HorizonOf(s.train());
   return ReadsObservations(s) ? horizon : horizon - 1;
 }
 
@@ -319,22 +322,19 @@ absl::Status ValidateSweepSpec(const v1::SweepSpec& sweep) {
         const v1::JobSpec& parent_spec = it->second->spec();
         parent_kinds.insert(KindOf(parent_spec));
         if (stage.spec().has_analyze() && parent_spec.has_train()) {
-          const int64_t executed = stage.spec().analyze().analysis().executed_states();
-          const int64_t window = parent_spec.train().train().horizon() > 0
-                                     ? parent_spec.train().train().horizon()
-                                     : 64;  // TrainConfig's default
-          if (executed > 0 && executed < window) {
+          const v1::AnalysisConfig& analysis = stage.spec().analyze().analysis();
+          if (analysis.chunks() > 0 && parent_spec.train().model().neighbour_overlap() == 0) {
             return absl::InvalidArgumentError(absl::StrCat(
-                at, ": executed_states: ", executed, " is shorter than one window of stage '",
-                parent, "' (train.horizon ", window, ")"));
+                at, ": chunks: stage '", parent,
+                "' trains a whole-plan network; chunks needs model.neighbour_overlap"));
           }
-        }
-        if (stage.spec().has_analyze() && parent_spec.has_train() &&
-            stage.spec().analyze().analysis().chunks() > 0 &&
-            parent_spec.train().model().neighbour_overlap() == 0) {
-          return absl::InvalidArgumentError(
-              absl::StrCat(at, ": chunks: stage '", parent,
-                           "' trains a whole-plan network; chunks needs model.neighbour_overlap"));
+          const int64_t window = HorizonOf(parent_spec.train().train());
+          if (analysis.executed_states() > 0 && analysis.executed_states() < window) {
+            return absl::InvalidArgumentError(
+                absl::StrCat(at, ": executed_states: ", analysis.executed_states(),
+                             " is shorter than one window of stage '", parent, "' (train.horizon ",
+                             window, ")"));
+          }
         }
         if (stage.spec().has_sample() && parent_spec.has_train()) {
           const bool chunked = parent_spec.train().model().neighbour_overlap() > 0;
