@@ -30,7 +30,7 @@ struct PlannerBenchOptions {
 //   kernel, and the percentage of it reached;
 // - ratios: fast path against the reference path, and reference sizes against the Python peer
 //   (when `reference` or `python` gives its figures).
-// Ends with one `target KEY VALUE` line per figure the speed goals name (docs/operations.md).
+// Ends with one `target KEY VALUE` line per figure the speed goals name (docs/performance.md).
 // Returns the exit code.
 int RunPlannerBench(const PlannerBenchOptions& options);
 

@@ -1,4 +1,4 @@
-# BF16 compute against the reference path (docs/operations.md, "The fast path"): the networks
+# BF16 compute against the reference path (docs/performance.md, "The fast path"): the networks
 # of fast-path-equivalence.yaml, trained, sampled and analysed on the fast path with BF16
 # compute (train.train.bf16 and sample.bf16: bfloat16 convolution inputs, weights and gradients
 # with float32 accumulation; the weights, the optimiser and the sampler state stay float32),
