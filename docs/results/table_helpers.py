@@ -77,7 +77,10 @@ def mean_interval(values):
 
 
 def fmt(value, rate, digits=1):
-    """rate: True (a fraction, shown in percent), "count" (one decimal), or False (two)."""
+    """rate: True (a fraction, shown in percent), "count" (one decimal), "loss" (four), or
+    False (two)."""
+    if rate == "loss":
+        return f"{value:.4f}"
     if rate == "count":
         return f"{value:.1f}".replace(".0", "") if float(value).is_integer() else f"{value:.1f}"
     return f"{100 * value:.{digits}f} %" if rate else f"{value:.{max(digits, 2)}f}"

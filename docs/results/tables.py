@@ -14,8 +14,9 @@ from conventions_table import conventions
 from grounding_table import eqnet_grounding
 from replanning_table import replanning
 from robustness_table import fourier_robustness
-from table_helpers import (HERE, OUTCOME_VALUES, by_trial, fmt, interval_text, mean_interval,
-                           network, rows_of, verdict, verdict_line, with_stage_values)
+from seeds_table import ARCHITECTURE_VALUES, seeds_table
+from table_helpers import (HERE, by_trial, fmt, interval_text, mean_interval, network, rows_of,
+                           verdict, with_stage_values)
 
 
 # ---- generators -------------------------------------------------------------------------------
@@ -115,13 +116,6 @@ def demo_runs(prefix="demo", show_wall=True):
     return "\n".join(lines)
 
 
-HELDOUT_VALUES = OUTCOME_VALUES + [
-    ("analyze", "equivariance_error", "shift-equivariance error", False),
-    ("analyze", "locality_integral", "`locality_integral`", False),
-    # Rates, not wall times: a job resumed from a checkpoint ran only part of its steps.
-    ("train", "steps_per_second", "train steps/s (one thread, beside another job)", "count")]
-
-
 def demo_calibration_seeds():
     """Collect seed 0, training seeds 0-2: the U-Net of demo-calibration-seeds.csv and the fast
     path's Fourier Eq-Net of fast-path-equivalence.csv, 500 DDPM steps."""
@@ -149,54 +143,6 @@ def demo_calibration_seeds():
                   else "`demo-calibration-seeds.csv`")
         lines.append(f"| {net} | {seed} | {fmt(c, True)} | {fmt(n, True)} | {fmt(b, True)} | "
                      f"{verdict(c, n, b)} | {source} |")
-    return "\n".join(lines)
-
-
-def fourier_heldout():
-    """Per network and held-out dataset (collect seed): mean ± 95 % over training seeds, and
-    over all of that network's runs; then each network's verdict per run."""
-    if not os.path.exists(os.path.join(HERE, "fourier-features-heldout.csv")):
-        return "No run `docs/results/fourier-features-heldout.csv` is committed yet."
-    data = {}  # network -> collect seed -> value -> {train seed: value}
-    for _, stages in sorted(by_trial(rows_of("fourier-features-heldout.csv")).items()):
-        if not all(stage in stages for stage in ("train", "sample", "analyze")):
-            continue
-        train = stages["train"]
-        net = network(train["train.model"])
-        collect_seed = int(stages["sample"]["collect.seed"])
-        train_seed = int(stages["sample"]["train.train.seed"])
-        for stage, key, _, _ in HELDOUT_VALUES:
-            value = float(stages[stage][key])
-            data.setdefault(net, {}).setdefault(collect_seed, {}).setdefault(key, {})[
-                train_seed] = value / 60 if key == "wall_seconds" else value
-    columns = [(net, seed) for net in data for seed in sorted(data[net])] + \
-              [(net, None) for net in data]
-    header = []
-    for net, seed in columns:
-        if seed is None:
-            header.append(f"{net}: all runs")
-        else:
-            seeds = ", ".join(str(s) for s in sorted(data[net][seed]["completion_rate"]))
-            header.append(f"{net}: collect seed {seed} (training seeds {seeds})")
-    lines = ["| | " + " | ".join(header) + " |", "|---" * (len(columns) + 1) + "|"]
-    for _, key, title, rate in HELDOUT_VALUES:
-        cells = []
-        for net, seed in columns:
-            runs = [data[net][seed]] if seed is not None else \
-                [data[net][s] for s in sorted(data[net])]
-            values = [v for run in runs for _, v in sorted(run[key].items())]
-            cells.append(interval_text(values, rate) if seed is not None else
-                         interval_text(values, rate, runs=False) + f" (n = {len(values)})")
-        lines.append(f"| {title} | " + " | ".join(cells) + " |")
-    lines.append("")
-    for net in data:
-        verdicts = []
-        for seed in sorted(data[net]):
-            v = data[net][seed]
-            for t in sorted(v["completion_rate"]):
-                verdicts.append(verdict(v["completion_rate"][t], v["novelty_rate"][t],
-                                        v["novel_and_complete_rate"][t]))
-        lines.append(verdict_line(net, verdicts))
     return "\n".join(lines)
 
 
@@ -354,7 +300,11 @@ GENERATORS = {
                                           "fast"),
     "fast-path-unet-bf16": lambda: equivalence("fast-path-equivalence.csv",
                                                "fast-path-unet.csv", "bf16"),
-    "fourier-heldout": fourier_heldout,
+    "arch-compare-maze": lambda: seeds_table("arch-compare-maze.csv", ARCHITECTURE_VALUES),
+    "arch-compare-maze-heldout": lambda: seeds_table("arch-compare-maze-heldout.csv",
+                                                     ARCHITECTURE_VALUES),
+    "eqnet-grounding-heldout": lambda: seeds_table("eqnet-grounding-heldout.csv"),
+    "fourier-heldout": lambda: seeds_table("fourier-features-heldout.csv"),
     "fourier-robustness": fourier_robustness,
     "maze-gc-per-pair": maze_gc_per_pair,
     "replanning": replanning,

@@ -1,0 +1,79 @@
+"""A comparison over datasets and training seeds: per network (and checkpoint, where the sweep
+samples several) and collect seed, mean ± 95 % over training seeds with each run's value, a
+column over all runs of a network where it has several datasets, then each network's verdict
+per run. The held-out comparisons (fourier-features-heldout, arch-compare-maze-heldout,
+eqnet-grounding-heldout) and the calibration seed's architecture comparison share it."""
+import os
+
+from table_helpers import (HERE, OUTCOME_VALUES, by_trial, interval_text, network, rows_of,
+                           verdict, verdict_line, with_stage_values)
+
+# Rates, not wall times: a job resumed from a checkpoint ran only part of its steps.
+STEPS_PER_SECOND = ("train", "steps_per_second", "train steps/s (one thread, beside another job)",
+                    "count")
+FIELD_VALUES = [("analyze", "equivariance_error", "shift-equivariance error", False),
+                ("analyze", "locality_integral", "`locality_integral`", False)]
+HELDOUT_VALUES = OUTCOME_VALUES + FIELD_VALUES + [STEPS_PER_SECOND]
+ARCHITECTURE_VALUES = OUTCOME_VALUES + [
+    ("sample", "unique_outcomes", "distinct outcomes", "count"),
+    ("sample", "unique_successful_outcomes", "distinct successful paths", "count"),
+    ("sample", "unique_successful_novel_by_equality", "of them novel by equality", "count"),
+] + FIELD_VALUES + [("train", "final_loss", "final loss", "loss"), STEPS_PER_SECOND]
+
+
+def label(csv_name, stages):
+    """The network's name, with the checkpoint sampled when the sweep samples snapshots."""
+    train = with_stage_values(csv_name, stages["train"], ("train.model",))
+    step = stages["sample"].get("sample.checkpoint_step", "")
+    return network(train["train.model"], int(step) if step not in ("", "0") else None)
+
+
+def seeds_table(csv_name, values=HELDOUT_VALUES):
+    if not os.path.exists(os.path.join(HERE, csv_name)):
+        return f"No run `docs/results/{csv_name}` is committed yet."
+    data = {}  # network -> collect seed -> value -> {train seed: value}
+    trials = by_trial(rows_of(csv_name))
+    complete = {t: s for t, s in trials.items()
+                if all(stage in s for stage in ("train", "sample", "analyze"))}
+    if not complete:
+        return f"No trial of `docs/results/{csv_name}` has finished all its jobs yet."
+    for _, stages in sorted(complete.items()):
+        net = label(csv_name, stages)
+        sample = with_stage_values(csv_name, stages["sample"], ("collect.seed",))
+        collect_seed, train_seed = int(sample["collect.seed"]), int(sample["train.train.seed"])
+        for stage, key, _, _ in values:
+            data.setdefault(net, {}).setdefault(collect_seed, {}).setdefault(key, {})[
+                train_seed] = float(stages[stage][key])
+    several = any(len(seeds) > 1 for seeds in data.values())
+    columns = [(net, seed) for net in data for seed in sorted(data[net])] + \
+              ([(net, None) for net in data] if several else [])
+    header = []
+    for net, seed in columns:
+        if seed is None:
+            header.append(f"{net}: all runs")
+        else:
+            seeds = ", ".join(str(s) for s in sorted(data[net][seed]["completion_rate"]))
+            header.append(f"{net}: collect seed {seed} (training seeds {seeds})")
+    lines = ["| | " + " | ".join(header) + " |", "|---" * (len(columns) + 1) + "|"]
+    for _, key, title, rate in values:
+        cells = []
+        for net, seed in columns:
+            runs = [data[net][seed]] if seed is not None else \
+                [data[net][s] for s in sorted(data[net])]
+            found = [v for run in runs for _, v in sorted(run[key].items())]
+            cells.append(interval_text(found, rate) if seed is not None else
+                         interval_text(found, rate, runs=False) + f" (n = {len(found)})")
+        lines.append(f"| {title} | " + " | ".join(cells) + " |")
+    lines.append("")
+    for net in data:
+        verdicts = []
+        for seed in sorted(data[net]):
+            v = data[net][seed]
+            for t in sorted(v["completion_rate"]):
+                verdicts.append(verdict(v["completion_rate"][t], v["novelty_rate"][t],
+                                        v["novel_and_complete_rate"][t]))
+        lines.append(verdict_line(net, verdicts))
+    if len(complete) < len(trials):
+        lines.append(f"- {len(trials) - len(complete)} of the CSV's {len(trials)} trials have not "
+                     "finished all their jobs; the table holds the others.")
+    return "\n".join(lines)
