@@ -85,6 +85,8 @@ void CheckModel(const v1::ModelConfig& m, Checker& k) {
             absl::StrCat("must be odd, got ", c.kernel_size()));
   k.Int(c.observation_states(), 0, 64, "model.chi_unet.observation_states");
   k.Int(c.fourier_features(), 0, 256, "model.chi_unet.fourier_features");
+  k.Require(!c.goal_condition() || m.architecture() == v1::ARCHITECTURE_CHI_UNET,
+            "model.chi_unet.goal_condition", "is the Chi U-Net's (architecture: chi_unet)");
   k.Int(m.neighbour_overlap(), 0, 10'000, "model.neighbour_overlap");
   const v1::DiTConfig& d = m.dit();
   k.Int(d.d_model(), 0, 8192, "model.dit.d_model");
@@ -144,6 +146,9 @@ void CheckTrain(const v1::TrainSpec& s, Checker& k) {
     k.Require(s.model().chi_unet().observation_states() == 0, "model.neighbour_overlap",
               "a chunk network reads its neighbours, not an observation history; drop "
               "model.chi_unet.observation_states");
+    k.Require(!s.model().chi_unet().goal_condition(), "model.neighbour_overlap",
+              "a chunk network reads its neighbours, not a goal; drop "
+              "model.chi_unet.goal_condition");
   }
   if (s.model().architecture() == v1::ARCHITECTURE_CHI_UNET) {
     const int levels =
@@ -176,9 +181,6 @@ void CheckSample(const v1::SampleConfig& s, Checker& k) {
             "chunk_endpoints", "sets how a chunked plan meets its ends; it needs chunks");
   k.Require(s.chunks() > 0 || s.chunk_schedule() == v1::CHUNK_SCHEDULE_UNSPECIFIED,
             "chunk_schedule", "orders a chunked plan's chunks; it needs chunks");
-  k.Require(s.execution_horizon() == 0 || !s.goal_conditioned(), "execution_horizon",
-            "closed-loop execution of goal-conditioned tasks is not offered (a plan window "
-            "shorter than the episode cannot inpaint the goal)");
 }
 
 void CheckAnalyze(const v1::AnalysisConfig& a, Checker& k) {
@@ -213,6 +215,11 @@ void CheckProbe(const v1::ProbeConfig& p, Checker& k) {
 bool ReadsObservations(const v1::TrainSpec& s) {
   return s.model().architecture() == v1::ARCHITECTURE_CHI_UNET &&
          s.model().chi_unet().observation_states() > 0;
+}
+
+bool ReadsGoal(const v1::TrainSpec& s) {
+  return s.model().architecture() == v1::ARCHITECTURE_CHI_UNET &&
+         s.model().chi_unet().goal_condition();
 }
 
 // The planned states after the present one in a train stage's plans: the whole window behind an
@@ -350,6 +357,16 @@ absl::Status ValidateSweepSpec(const v1::SweepSpec& sweep) {
           }
           const int64_t ta = stage.spec().sample().sample().execution_horizon();
           const int64_t future = PlannedFutureStates(parent_spec.train());
+          if (ta > 0 && stage.spec().sample().sample().goal_conditioned() &&
+              !ReadsGoal(parent_spec.train())) {
+            return absl::InvalidArgumentError(absl::StrCat(
+                at,
+                ": execution_horizon: closed-loop execution of a goal-conditioned task needs "
+                "a planner that reads its goal; stage '",
+                parent,
+                "' does not (set model.chi_unet.goal_condition: a plan window shorter than the "
+                "episode cannot inpaint the goal)"));
+          }
           if (ta > 0 && parent_spec.train().train().free_start() &&
               !ReadsObservations(parent_spec.train())) {
             return absl::InvalidArgumentError(absl::StrCat(
@@ -375,16 +392,17 @@ absl::Status ValidateSweepSpec(const v1::SweepSpec& sweep) {
         }
       }
       const JobKind kind = KindOf(stage.spec());
-      if (kind == v1::JOB_KIND_TRAIN && stage.spec().train().model().neighbour_overlap() > 0) {
+      if (kind == v1::JOB_KIND_TRAIN && ReadsGoal(stage.spec().train())) {
         for (const std::string& parent : stage.depends_on()) {
           const v1::JobSpec& collect = earlier[parent]->spec();
           const v1::TaskKind task = collect.collect().collect().task().kind();
-          if (collect.has_collect() &&
-              (task == v1::TASK_KIND_MAZE_GC || task == v1::TASK_KIND_DIDACTIC)) {
+          if (collect.has_collect() && task != v1::TASK_KIND_MAZE_GC &&
+              task != v1::TASK_KIND_DIDACTIC) {
             return absl::InvalidArgumentError(
                 at +
-                ": model.neighbour_overlap: chunk networks of goal-conditioned tasks are "
-                "not offered (their training pins each window's end to the goal)");
+                ": model.chi_unet.goal_condition: needs a goal-conditioned task (maze_gc, "
+                "didactic); stage '" +
+                parent + "' collects one whose plans share one goal");
           }
         }
       }

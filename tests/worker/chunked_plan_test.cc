@@ -17,6 +17,8 @@
 #include "worker/local_run.h"
 #include "worker/planner/train/windows.h"
 #include "worker/study/default_registry.h"
+#include "worker/study/planner_config.h"
+#include "worker/task_runtime.h"
 
 namespace stitchlab::worker {
 namespace {
@@ -76,6 +78,39 @@ void ExpectStitchedFromTheStart(const v1::TrajectoryRecord& plan, const sim::Maz
   if (!at_goal) return;
   EXPECT_NEAR(plan.states(2 * 51), maze.Goal().first, 1e-5);
   EXPECT_NEAR(plan.states(2 * 51 + 1), maze.Goal().second, 1e-5);
+}
+
+// On Maze-GC the outer chunks read the evaluation pair's start and goal as their missing
+// neighbours (and inpaint them), and no training window's end is pinned to a goal.
+TEST(ChunkedPlanTest, AGoalConditionedTasksChunksRunFromThePairsStartToItsGoal) {
+  testing::TempDir dir;
+  const std::string out = dir.File("out");
+  absl::StatusOr<v1::SweepSpec> spec =
+      Study(dir, kChunkUNet, kChunkTraining, "chunks: 4, goal_conditioned: true", "maze_gc");
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  ASSERT_TRUE(RunLocally(*spec, out).ok());
+  v1::SampleSet samples;
+  ASSERT_TRUE(samples.ParseFromString(testing::ReadFile(out + "/sample/samples.pb")));
+  v1::Dataset dataset;
+  ASSERT_TRUE(dataset.ParseFromString(testing::ReadFile(out + "/collect/dataset.pb")));
+  absl::StatusOr<std::unique_ptr<TaskRuntime>> task = TaskRuntime::Create(dataset);
+  ASSERT_TRUE(task.ok()) << task.status();
+  ASSERT_EQ(samples.plans_size(), 3);
+  for (int i = 0; i < 3; ++i) {
+    const v1::TrajectoryRecord& plan = samples.plans(i);
+    const auto& [start, goal] = (*task)->evaluation_pairs()[i];
+    ASSERT_EQ(plan.length(), 52);
+    EXPECT_EQ(samples.rollouts(i).goal(), goal);
+    const std::vector<float> from = (*task)->EndpointState(start), to = (*task)->GoalState(goal);
+    for (int d = 0; d < 2; ++d) {
+      EXPECT_NEAR(plan.states(d), from[d], 1e-5) << "plan " << i;
+      EXPECT_NEAR(plan.states(2 * 51 + d), to[d], 1e-5) << "plan " << i;
+    }
+  }
+  absl::StatusOr<TrainedModel> trained =
+      LoadTrainedModel(testing::ReadFile(out + "/train/checkpoint.pb"));
+  ASSERT_TRUE(trained.ok()) << trained.status();
+  EXPECT_EQ(trained->checkpoint.train.fixed_last_states, 0);
 }
 
 TEST(ChunkedPlanTest, ChunksAreStitchedIntoOnePlanFromTheStartToTheGoal) {
@@ -240,9 +275,6 @@ TEST(ChunkedPlanTest, WhatAChunkNetworkCannotRunIsRefusedNamingTheField) {
                 "sides; it needs train.endpoint_conditions > 0"));
   EXPECT_THAT(refusal(kChunkUNet, "horizon: 16, free_start: true, start_windows: 1.5", "chunks: 4"),
               HasSubstr("train.start_windows"));
-  EXPECT_THAT(refusal(kChunkUNet, "horizon: 16, free_start: true",
-                      "chunks: 4, goal_conditioned: true", "maze_gc"),
-              HasSubstr("model.neighbour_overlap: chunk networks of goal-conditioned tasks"));
   const std::string whole_plan = dir.File("whole.yaml");
   std::ofstream(whole_plan) << "name: whole\nstages:\n"
                             << "  collect: {kind: collect, count: 3, seed: 0, task: {kind: maze}}\n"

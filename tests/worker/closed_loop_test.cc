@@ -1,6 +1,8 @@
 // Closed-loop execution (Diffusion Policy: sample.execution_horizon) through `stitchlab-worker
 // run`'s local path, on real Bullet mazes and real LibTorch models: when the planner replans,
 // what it plans from, and that what is scored is what was executed.
+#include "worker/study/closed_loop.h"
+
 #include <fstream>
 
 #include "absl/strings/str_cat.h"
@@ -12,8 +14,11 @@
 #include "testing/local_run_output.h"
 #include "testing/temp_dir.h"
 #include "worker/local_run.h"
+#include "worker/planner/diffusion/sampler.h"
 #include "worker/planner/train/windows.h"
 #include "worker/study/default_registry.h"
+#include "worker/study/planner_config.h"
+#include "worker/task_runtime.h"
 
 namespace stitchlab::worker {
 namespace {
@@ -180,6 +185,100 @@ TEST(ClosedLoopTest, ADiffusionPolicysFieldIsAlsoReportedOverTheExecutedPlan) {
               HasSubstr("executed_states: executed_states reports the receptive field"));
 }
 
+// Diffusion Policy on Maze-GC: the network reads the evaluation pair's goal through its encoder
+// at every replanning step, and the executed trajectory is scored against that pair's goal.
+TEST(ClosedLoopTest, AGoalReadingPolicyIsScoredAgainstItsPairsGoal) {
+  for (const int64_t horizon : {16, 64}) {
+    testing::TempDir dir;
+    const std::string path = dir.File("gc.yaml");
+    std::ofstream(path) << "name: closed-loop-gc\nstages:\n"
+                        << "  collect: {kind: collect, count: 3, seed: 0, task: {kind: maze_gc}}\n"
+                        << "  train: {kind: train, after: collect, " << kChiUNet
+                        << ", goal_condition: true}}, train: {steps: 3, batch_size: 8, horizon: "
+                        << horizon << "}}\n"
+                        << "  sample: {kind: sample, after: train, goal_conditioned: true, "
+                        << "rollouts_per_pair: 1, steps: 3, seed: 4, execution_horizon: "
+                        << horizon - 1 << "}\n";
+    absl::StatusOr<v1::SweepSpec> spec = ParseSweepFile(path);
+    ASSERT_TRUE(spec.ok()) << spec.status();
+    const v1::SampleSet samples = RunStudy(dir, *spec);
+    v1::Dataset dataset;
+    ASSERT_TRUE(
+        dataset.ParseFromString(testing::ReadFile(dir.File("out") + "/collect/dataset.pb")));
+    absl::StatusOr<std::unique_ptr<TaskRuntime>> task = TaskRuntime::Create(dataset);
+    ASSERT_TRUE(task.ok()) << task.status();
+    ASSERT_EQ(samples.rollouts_size(), static_cast<int>((*task)->evaluation_pairs().size()));
+    for (int i = 0; i < samples.rollouts_size(); ++i) {
+      const v1::TrajectoryRecord& rollout = samples.rollouts(i);
+      EXPECT_EQ(rollout.goal(), (*task)->evaluation_pairs()[i].second);
+      if (horizon == 16) {
+        // 15 planned states of 8 steps each: plans at 0, 120, …, 480.
+        EXPECT_THAT(rollout.replan_steps(), ::testing::ElementsAre(0, 120, 240, 360, 480));
+        continue;
+      }
+      // One plan covers the episode: executing it open loop toward the pair's goal gives the
+      // same rollout, success included (the task's own goal corner would score it otherwise).
+      ASSERT_EQ(rollout.replan_steps_size(), 1);
+      const v1::TrajectoryRecord& plan = samples.plans(i);
+      const torch::Tensor low =
+          torch::from_blob(const_cast<float*>(plan.states().data()), {1, 64, 2}, torch::kFloat32);
+      const torch::Tensor full = planner::Upsample(low, 8).contiguous();
+      sim::Trajectory open{2, {full.data_ptr<float>(), full.data_ptr<float>() + full.numel()}};
+      const sim::Rollout executed = (*task)->Execute(open, rollout.goal());
+      ASSERT_EQ(rollout.states_size(), static_cast<int>(executed.executed.states.size()));
+      for (int k = 0; k < rollout.states_size(); ++k) {
+        ASSERT_NEAR(rollout.states(k), executed.executed.states[k], 1e-5) << k;
+      }
+      EXPECT_EQ(std::vector<int32_t>(rollout.primitives().begin(), rollout.primitives().end()),
+                executed.primitives);
+      EXPECT_EQ(rollout.succeeded(), executed.succeeded);
+    }
+    if (horizon != 16) continue;
+    // What the network reads at every replanning step: its episode's goal state, normalised.
+    absl::StatusOr<TrainedModel> trained =
+        LoadTrainedModel(testing::ReadFile(dir.File("out") + "/train/checkpoint.pb"));
+    ASSERT_TRUE(trained.ok()) << trained.status();
+    struct GoalRecorder : planner::DenoiserImpl {
+      torch::Tensor forward(const torch::Tensor& x, const torch::Tensor&) override {
+        ADD_FAILURE() << "planned without the goal";
+        return torch::zeros_like(x);
+      }
+      torch::Tensor ConditionedForward(const torch::Tensor& x, const torch::Tensor&,
+                                       const torch::Tensor& condition) override {
+        seen.push_back(condition.clone());
+        return torch::zeros_like(x);
+      }
+      bool reads_goal() const override { return true; }
+      std::vector<torch::Tensor> seen;
+    };
+    auto recorder = std::make_shared<GoalRecorder>();
+    trained->model = recorder;
+    std::vector<std::vector<float>> starts;
+    std::vector<int> goals;
+    for (const auto& [start, goal] : (*task)->evaluation_pairs()) {
+      starts.push_back((*task)->EndpointState(start));
+      goals.push_back(goal);
+    }
+    const planner::Sampler sampler =
+        *planner::Sampler::Create(*planner::Diffusion::Create(trained->checkpoint.diffusion), {});
+    torch::Generator generator = planner::MakeGenerator(1);
+    absl::StatusOr<ClosedLoopRollouts> closed =
+        RunClosedLoop(**task, *trained, sampler, 15, starts, goals, generator, 1, nullptr);
+    ASSERT_TRUE(closed.ok()) << closed.status();
+    ASSERT_EQ(recorder->seen.size(), 5u * 100);  // 5 rounds of the default 100 sampler steps
+    for (const torch::Tensor& condition : recorder->seen) {
+      ASSERT_EQ(condition.size(1), 1);
+      for (size_t k = 0; k < goals.size(); ++k) {
+        const torch::Tensor goal =
+            trained->checkpoint.normalizer.Normalize(torch::tensor((*task)->GoalState(goals[k])));
+        ASSERT_TRUE(torch::allclose(condition[k][0], goal)) << "episode " << k;
+      }
+    }
+    // Episodes heading for different goals read different conditions.
+    EXPECT_FALSE(torch::equal(recorder->seen[0][0], recorder->seen[0][goals.size() - 1]));
+  }
+}
+
 TEST(ClosedLoopTest, ExecutionHorizonsAPlanCannotServeAreRefusedNamingTheField) {
   testing::TempDir dir;
   // Sweep files are validated as they are read; the error names the stage and the field.
@@ -197,7 +296,20 @@ TEST(ClosedLoopTest, ExecutionHorizonsAPlanCannotServeAreRefusedNamingTheField) 
   EXPECT_THAT(refusal(absl::StrCat(kChiUNet, ", observation_states: 2}}, train: {steps: 3}"), ""),
               HasSubstr("train.free_start: must be true with model.chi_unet.observation_states"));
   EXPECT_THAT(refusal(train, "execution_horizon: 8, goal_conditioned: true"),
-              HasSubstr("execution_horizon: closed-loop execution of goal-conditioned"));
+              HasSubstr("execution_horizon: closed-loop execution of a goal-conditioned task "
+                        "needs a planner that reads its goal; stage 'train' does not"));
+  // The goal is read on goal-conditioned tasks only, and never by a chunk network.
+  EXPECT_THAT(refusal(absl::StrCat(kChiUNet, ", goal_condition: true}}, train: {steps: 3}"), ""),
+              HasSubstr("model.chi_unet.goal_condition: needs a goal-conditioned task"));
+  EXPECT_THAT(
+      refusal("model: {architecture: unet, chi_unet: {goal_condition: true}}, train: {steps: 3}",
+              ""),
+      HasSubstr("model.chi_unet.goal_condition: is the Chi U-Net's"));
+  EXPECT_THAT(refusal(absl::StrCat(kChiUNet,
+                                   ", goal_condition: true}, neighbour_overlap: 4}, "
+                                   "train: {steps: 3, horizon: 16, free_start: true}"),
+                      "chunks: 3"),
+              HasSubstr("drop model.chi_unet.goal_condition"));
   EXPECT_THAT(refusal(absl::StrCat(kChiUNet, "}}, train: {steps: 3, horizon: 17}"), ""),
               HasSubstr("train.horizon: must be divisible by 2"));
 }

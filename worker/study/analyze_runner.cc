@@ -50,8 +50,17 @@ absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
 
   STITCHLAB_ASSIGN_OR_RETURN(planner::Diffusion diffusion,
                              planner::Diffusion::Create(trained.checkpoint.diffusion));
+  // A conditioned network (Diffusion Policy's history, its goal) is measured with a condition,
+  // as it was trained, never with the encoder's half of the embedding left empty: the normalised
+  // origin, the centre of the data's bounds, as every history state and the goal (the chunk
+  // analysis starts its plans there too).
+  const int64_t condition_rows =
+      trained.model->condition_states() + (trained.model->reads_goal() ? 1 : 0);
+  const torch::Tensor condition =
+      condition_rows > 0 ? torch::zeros({1, condition_rows, state_dim}) : torch::Tensor();
   if (config.shift_equivariance()) {
     planner::ShiftProbeOptions probe = ProbeOptions(config, horizon, state_dim);
+    probe.condition = condition;
     // Halfway through the trained noise levels, in the network's own time units.
     probe.network_time = (diffusion.MinNetworkTime() + diffusion.MaxNetworkTime()) / 2;
     STITCHLAB_ASSIGN_OR_RETURN(values["equivariance_error"],
@@ -71,6 +80,7 @@ absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
                      ? planner::GradientOf::kStep
                      : planner::GradientOf::kCleanEstimate;
     options.chunks = config.chunks();
+    options.condition = condition;
     v1::Progress progress;
     progress.set_message("receptive field");
     context.SetProgress(progress);

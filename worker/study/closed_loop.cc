@@ -20,12 +20,14 @@ torch::Tensor StateTensor(const float* state, int64_t dim) {
 absl::StatusOr<ClosedLoopRollouts> RunClosedLoop(
     const TaskRuntime& task, const TrainedModel& trained, const planner::Sampler& sampler,
     int64_t execution_horizon, const std::vector<std::vector<float>>& starts,
-    torch::Generator& generator, int threads, const std::function<bool()>& stop) {
+    const std::vector<int>& goals, torch::Generator& generator, int threads,
+    const std::function<bool()>& stop) {
   const planner::TrainOptions& train = trained.checkpoint.train;
   const planner::Normalizer& normalizer = trained.checkpoint.normalizer;
   const int64_t batch = static_cast<int64_t>(starts.size());
   const int64_t horizon = train.horizon, skip = train.skip, dim = task.state_dim();
   const int64_t history = trained.model->condition_states();
+  const int64_t goal_row = trained.model->reads_goal() ? 1 : 0;
   // Index of the present in the plan window: the inpainted first state, or (behind an encoder)
   // the observation just before the window.
   const int64_t inpainted = train.fixed_first_states;
@@ -40,24 +42,36 @@ absl::StatusOr<ClosedLoopRollouts> RunClosedLoop(
                                                    future, "] (the plan's future states), got ",
                                                    execution_horizon));
   }
-  if (train.fixed_last_states > 0) {
+  if (train.fixed_last_states > 0 || (task.goal_conditioned() && goal_row == 0)) {
     return absl::InvalidArgumentError(
-        "sample.execution_horizon: closed-loop execution of goal-conditioned planners is not "
-        "offered");
+        "sample.execution_horizon: closed-loop execution on a goal-conditioned task needs a "
+        "planner that reads its goal (model.chi_unet.goal_condition); a window shorter than the "
+        "episode cannot inpaint it");
+  }
+  if (goals.size() != starts.size()) {
+    return absl::InvalidArgumentError("closed loop: one goal per start");
+  }
+  std::vector<std::vector<float>> goal_states(batch);
+  for (int64_t k = 0; k < batch && goal_row > 0; ++k) {
+    goal_states[k] = task.GoalState(goals[k]);
+    if (static_cast<int64_t>(goal_states[k].size()) != dim) {
+      return absl::InvalidArgumentError(
+          "model.chi_unet.goal_condition: the task has no goal state to condition on");
+    }
   }
   std::vector<std::unique_ptr<sim::Episode>> episodes;
   ClosedLoopRollouts out;
   out.plans.resize(batch);
   std::vector<std::vector<int32_t>> replan_steps(batch);
   for (int64_t k = 0; k < batch; ++k) {
-    episodes.push_back(task.Begin(starts[k]));
+    episodes.push_back(task.Begin(starts[k], goals[k]));
     out.plans[k].state_dim = static_cast<int>(dim);
   }
   // The episodes share episode_steps and step in lockstep.
   while (episodes.front()->steps_left() > 0) {
     if (stop && stop()) return absl::AbortedError("sample: stopped");
     torch::Tensor present = torch::empty({batch, dim});
-    torch::Tensor observed = torch::empty({batch, std::max<int64_t>(history, 1), dim});
+    torch::Tensor observed = torch::empty({batch, std::max<int64_t>(history + goal_row, 1), dim});
     for (int64_t k = 0; k < batch; ++k) {
       const sim::Trajectory& executed = episodes[k]->executed();
       const int now = episodes[k]->steps_taken();
@@ -66,6 +80,7 @@ absl::StatusOr<ClosedLoopRollouts> RunClosedLoop(
         const int64_t at = std::max<int64_t>(0, now - (history - 1 - j) * skip);
         observed[k][j].copy_(StateTensor(executed.state(static_cast<int>(at)), dim));
       }
+      if (goal_row > 0) observed[k][history].copy_(torch::tensor(goal_states[k]));
       replan_steps[k].push_back(now);
     }
     planner::Inpainting inpainting;
@@ -74,7 +89,7 @@ absl::StatusOr<ClosedLoopRollouts> RunClosedLoop(
       inpainting.mask.slice(1, 0, inpainted).fill_(true);
       inpainting.prior = normalizer.Normalize(present.unsqueeze(1).expand({batch, horizon, dim}));
     }
-    if (history > 0) inpainting.observations = normalizer.Normalize(observed);
+    if (history + goal_row > 0) inpainting.observations = normalizer.Normalize(observed);
     STITCHLAB_ASSIGN_OR_RETURN(
         const torch::Tensor plans,
         sampler.Sample(*trained.model, batch, horizon, dim, inpainting, {}, generator));

@@ -23,15 +23,19 @@ struct ClosedLoopRollouts {
 // Diffusion Policy's execution (paper §"comp_methods", Chi et al. 2023): each of the batch's
 // episodes starts at its start state; all of them then repeatedly plan a window from the
 // simulated present (its first state inpainted, or the last observation_states states, `skip`
-// apart and the start repeated before it, read by the network's encoder), follow the plan's
+// apart and the start repeated before it, read by the network's encoder; a network that reads
+// its goal also reads the episode's goal state there), follow the plan's
 // next `execution_horizon` states (execution_horizon · skip control steps, up-sampled as
 // open-loop plans are), and plan again, until the episodes end. The batch's plans are drawn in
 // one sampler call per round; rollouts are followed on `threads` threads.
-// InvalidArgumentError naming sample.execution_horizon when the plans hold fewer future states;
+// `goals`: per episode, the endpoint it is scored against on a goal-conditioned task (-1: the
+// task's own goal). InvalidArgumentError naming sample.execution_horizon when the plans hold
+// fewer future states, or on a goal-conditioned task when the network does not read its goal;
 // AbortedError when `stop` returns true between rounds.
 absl::StatusOr<ClosedLoopRollouts> RunClosedLoop(
     const TaskRuntime& task, const TrainedModel& trained, const planner::Sampler& sampler,
     int64_t execution_horizon, const std::vector<std::vector<float>>& starts,
-    torch::Generator& generator, int threads, const std::function<bool()>& stop);
+    const std::vector<int>& goals, torch::Generator& generator, int threads,
+    const std::function<bool()>& stop);
 
 }  // namespace stitchlab::worker

@@ -78,6 +78,7 @@ planner::ModelOptions ModelOptionsFrom(const v1::ModelConfig& model,
     options.chi_unet.dim_mults.assign(c.dim_mults().begin(), c.dim_mults().end());
   options.chi_unet.kernel_size = Or<int64_t>(c.kernel_size(), options.chi_unet.kernel_size);
   options.chi_unet.observation_states = c.observation_states();
+  options.chi_unet.goal_condition = c.goal_condition();
   options.chi_unet.fourier_features = c.fourier_features();
   options.neighbour_overlap = model.neighbour_overlap();
   options.time_embedding_dim = model.time_embedding_dim();
@@ -99,7 +100,7 @@ planner::DiffusionOptions DiffusionOptionsFrom(const v1::DiffusionConfig& diffus
   return options;
 }
 
-planner::TrainOptions TrainOptionsFrom(const v1::TrainConfig& train, bool goal_conditioned) {
+planner::TrainOptions TrainOptionsFrom(const v1::TrainConfig& train, bool pin_goal) {
   planner::TrainOptions options;
   options.steps = train.steps();
   options.batch_size = Or<int64_t>(train.batch_size(), options.batch_size);
@@ -112,7 +113,7 @@ planner::TrainOptions TrainOptionsFrom(const v1::TrainConfig& train, bool goal_c
   options.skip = Or<int64_t>(train.skip(), options.skip);
   options.shift_augmentation = train.shift_augmentation();
   options.fixed_first_states = train.free_start() ? 0 : 1;
-  options.fixed_last_states = goal_conditioned ? Or(train.goal_states(), 3) : 0;
+  options.fixed_last_states = pin_goal ? Or(train.goal_states(), 3) : 0;
   options.seed = train.seed();
   options.endpoint_conditions = train.endpoint_conditions();
   options.inpaint_endpoint_conditions = train.inpaint_endpoint_conditions();

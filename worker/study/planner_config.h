@@ -20,9 +20,10 @@ namespace stitchlab::worker {
 planner::ModelOptions ModelOptionsFrom(const v1::ModelConfig& model,
                                        const v1::DiffusionConfig& diffusion);
 planner::DiffusionOptions DiffusionOptionsFrom(const v1::DiffusionConfig& diffusion);
-// `goal_conditioned`: the dataset's task inpaints its goal (Maze-GC), so the last goal_states
-// plan states are fixed in training as well as the first.
-planner::TrainOptions TrainOptionsFrom(const v1::TrainConfig& train, bool goal_conditioned);
+// `pin_goal`: plans reach their goal by inpainting (Maze-GC, Didactic, unless the network reads
+// its goal, model.chi_unet.goal_condition, or is a chunk network), so the last goal_states plan
+// states are fixed in training as well as the first.
+planner::TrainOptions TrainOptionsFrom(const v1::TrainConfig& train, bool pin_goal);
 planner::SamplerOptions SamplerOptionsFrom(const v1::SampleConfig& sample);
 
 // The trajectories of a dataset as float32 tensors [length, state_dim], raw units.

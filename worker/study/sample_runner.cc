@@ -27,7 +27,9 @@ struct PlanTarget {
 };
 
 // Known entries of a batch: the first fixed_first states at the start, the last fixed_last at
-// the goal; in the model's normalised space.
+// the goal, and a conditioned network's condition (its history the start repeated, as closed-loop
+// execution's first plan reads it, then the goal where it reads one); in the model's normalised
+// space.
 planner::Inpainting MakeInpainting(const TaskRuntime& task, const TrainedModel& trained,
                                    const std::vector<PlanTarget>& targets) {
   const planner::TrainOptions& train = trained.checkpoint.train;
@@ -35,6 +37,18 @@ planner::Inpainting MakeInpainting(const TaskRuntime& task, const TrainedModel& 
   const int64_t horizon = train.horizon;
   const int64_t dim = task.state_dim();
   planner::Inpainting inpainting;
+  const int64_t history = trained.model->condition_states();
+  const int64_t goal_row = trained.model->reads_goal() ? 1 : 0;
+  if (history + goal_row > 0) {
+    torch::Tensor condition = torch::zeros({batch, history + goal_row, dim});
+    for (int64_t b = 0; b < batch; ++b) {
+      condition[b]
+          .slice(0, 0, history)
+          .copy_(torch::tensor(task.EndpointState(targets[b].start)).expand({history, dim}));
+      if (goal_row > 0) condition[b][history].copy_(torch::tensor(task.GoalState(targets[b].goal)));
+    }
+    inpainting.observations = trained.checkpoint.normalizer.Normalize(condition);
+  }
   if (train.fixed_first_states + train.fixed_last_states == 0) return inpainting;
   inpainting.mask = torch::zeros({batch, horizon, dim}, torch::kBool);
   torch::Tensor prior = torch::zeros({batch, horizon, dim});
@@ -171,11 +185,15 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
     std::vector<PlanTarget> targets(all_targets.begin() + done, all_targets.begin() + done + b);
     if (config.execution_horizon() > 0) {
       std::vector<std::vector<float>> starts;
-      for (const PlanTarget& target : targets) starts.push_back(task->EndpointState(target.start));
+      std::vector<int> goals;
+      for (const PlanTarget& target : targets) {
+        starts.push_back(task->EndpointState(target.start));
+        goals.push_back(target.goal);
+      }
       STITCHLAB_ASSIGN_OR_RETURN(
           ClosedLoopRollouts closed,
-          RunClosedLoop(*task, trained, sampler, config.execution_horizon(), starts, generator,
-                        threads, [&] { return context.ShouldStop(); }));
+          RunClosedLoop(*task, trained, sampler, config.execution_horizon(), starts, goals,
+                        generator, threads, [&] { return context.ShouldStop(); }));
       for (int64_t k = 0; k < b; ++k) {
         rollouts[done + k] = std::move(closed.rollouts[k]);
         v1::TrajectoryRecord* record = samples.add_plans();

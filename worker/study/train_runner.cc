@@ -64,6 +64,14 @@ class LossSeries {
   std::vector<v1::MetricPoint> pending_;
 };
 
+// Whether a goal-conditioned task's plans reach their goal by inpainting, so training pins each
+// window's last states: not for a network that reads its goal, nor for a chunk network, whose
+// last chunk reads the goal as its neighbour (CompDiffuser).
+bool PinsGoal(const v1::ModelConfig& model, v1::TaskKind task) {
+  return IsGoalConditioned(task) && !model.chi_unet().goal_condition() &&
+         model.neighbour_overlap() == 0;
+}
+
 }  // namespace
 
 absl::StatusOr<JobOutcome> TrainRunner::Run(JobContext& context) {
@@ -74,6 +82,11 @@ absl::StatusOr<JobOutcome> TrainRunner::Run(JobContext& context) {
                              ParseDataset(dataset_bytes, "train: input 'dataset'"));
   if (dataset.trajectories_size() == 0) {
     return absl::FailedPreconditionError("train: the dataset has no trajectories");
+  }
+  if (spec.model().chi_unet().goal_condition() && !IsGoalConditioned(dataset.task().kind())) {
+    return absl::InvalidArgumentError(
+        "train: model.chi_unet.goal_condition: the dataset's task has no goal per plan (it "
+        "needs maze_gc or didactic)");
   }
   torch::set_num_threads(spec.train().threads() > 0 ? spec.train().threads() : context.threads());
   const std::vector<torch::Tensor> trajectories = TrajectoryTensors(dataset);
@@ -95,7 +108,7 @@ absl::StatusOr<JobOutcome> TrainRunner::Run(JobContext& context) {
     STITCHLAB_ASSIGN_OR_RETURN(trainer, planner::Trainer::Resume(bytes, factory, trajectories));
   } else {
     const planner::TrainOptions options =
-        TrainOptionsFrom(spec.train(), IsGoalConditioned(dataset.task().kind()));
+        TrainOptionsFrom(spec.train(), PinsGoal(spec.model(), dataset.task().kind()));
     STITCHLAB_ASSIGN_OR_RETURN(std::shared_ptr<planner::DenoiserImpl> model,
                                planner::MakeSeededDenoiser(model_options, dataset.state_dim(),
                                                            options.horizon, options.seed));

@@ -165,6 +165,42 @@ TEST(ShiftProbeTest, EqNetWithCircularPaddingIsEquivariantUNetIsNot) {
   EXPECT_FALSE(ShiftEquivarianceError(*eqnet, options).ok());
 }
 
+// A network read behind an encoder (Diffusion Policy) is measured with the condition it is
+// given, never through forward's empty condition.
+TEST(ShiftProbeTest, AConditionedNetworkIsMeasuredWithItsCondition) {
+  struct HistoryReader : DenoiserImpl {
+    torch::Tensor forward(const torch::Tensor& x, const torch::Tensor&) override {
+      ADD_FAILURE() << "measured without its condition";
+      return x;
+    }
+    torch::Tensor ConditionedForward(const torch::Tensor& x, const torch::Tensor&,
+                                     const torch::Tensor& condition) override {
+      seen.push_back(condition.detach().clone());
+      return 0.5 * x + condition.mean(1, /*keepdim=*/true);
+    }
+    int64_t condition_states() const override { return 2; }
+    std::vector<torch::Tensor> seen;
+  };
+  HistoryReader model;
+  const torch::Tensor condition = torch::tensor({0.25f, -0.5f, 0.25f, -0.5f}).view({1, 2, 2});
+  ReceptiveFieldOptions field;
+  field.samples = 3;
+  field.horizon = 8;
+  field.condition = condition;
+  absl::StatusOr<ReceptiveFieldMap> map = MeasureReceptiveField(model, FewStepSampler(), field);
+  ASSERT_TRUE(map.ok()) << map.status();
+  ASSERT_FALSE(model.seen.empty());
+  for (const torch::Tensor& c : model.seen) {
+    EXPECT_TRUE(torch::equal(c, condition.expand({3, 2, 2}))) << c;
+  }
+  model.seen.clear();
+  ShiftProbeOptions probe;
+  probe.condition = condition;
+  ASSERT_TRUE(ShiftEquivarianceError(model, probe).ok());
+  ASSERT_EQ(model.seen.size(), 1u);
+  EXPECT_TRUE(torch::equal(model.seen[0], condition.expand({2, 2, 2})));
+}
+
 TEST(HeatmapPngTest, WritesAnImageOfTheExpectedSize) {
   testing::TempDir dir;
   Heatmap h;

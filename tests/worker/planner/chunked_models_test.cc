@@ -94,6 +94,41 @@ TEST_F(ChunkedModelsTest, ChiUNetReadsItsObservationHistoryAndOnlyThat) {
   EXPECT_FALSE(torch::equal(plain->forward(x, t), plain->forward(x + 0.1, t)));
 }
 
+// The goal joins the encoder's input (CleanDiffuser's global_cond = cat(observation, goal)): D
+// more inputs to Linear(·, E), so the maze's To 1 network gains 2 · 256 weights; without a
+// history the goal alone is the encoder's input, of the To 1 network's size.
+TEST_F(ChunkedModelsTest, ChiUNetReadsItsGoalAfterItsHistory) {
+  for (const auto& [history, expected] : {std::pair<int64_t, int64_t>{1, 68880642 + 2 * 256},
+                                          std::pair<int64_t, int64_t>{0, 68880642}}) {
+    ModelOptions options;
+    options.architecture = Architecture::kChiUNet;
+    options.chi_unet.observation_states = history;
+    options.chi_unet.goal_condition = true;
+    std::shared_ptr<DenoiserImpl> model = Make(options, 2, 16);
+    ASSERT_NE(model, nullptr);
+    EXPECT_EQ(CountParameters(*model), expected) << "To " << history;
+    EXPECT_TRUE(model->reads_goal());
+    EXPECT_EQ(model->condition_states(), history);
+  }
+
+  torch::NoGradGuard no_grad;
+  const torch::Tensor x = torch::randn({3, 16, 2}), t = torch::full({3}, 500.0f);
+  ModelOptions options = SmallChiUNet(2);
+  options.chi_unet.goal_condition = true;
+  std::shared_ptr<DenoiserImpl> model = Make(options, 2, 16);
+  ASSERT_NE(model, nullptr);
+  const torch::Tensor condition = torch::randn({3, 3, 2});  // two observations, then the goal.
+  const torch::Tensor out = model->ConditionedForward(x, t, condition);
+  EXPECT_TRUE(torch::equal(out, model->ConditionedForward(x, t, condition.clone())));
+  // Another goal, the same history: another output in every sample, at every time step.
+  torch::Tensor moved = condition.clone();
+  moved.select(1, 2).add_(0.5);
+  EXPECT_GT((out - model->ConditionedForward(x, t, moved)).abs().sum(2).min().item<double>(), 0);
+  // A condition without its goal row is refused, not read as a shorter history.
+  EXPECT_THROW(model->ConditionedForward(x, t, condition.slice(1, 0, 2)), c10::Error);
+  EXPECT_FALSE(Make(SmallChiUNet(2), 2, 16)->reads_goal());
+}
+
 TEST_F(ChunkedModelsTest, ChiUNetOptionsOutOfRangeAreRefusedNamingTheField) {
   ModelOptions options = SmallChiUNet(0);
   absl::StatusOr<std::shared_ptr<DenoiserImpl>> model = MakeDenoiser(options, 2, 17);
@@ -107,6 +142,11 @@ TEST_F(ChunkedModelsTest, ChiUNetOptionsOutOfRangeAreRefusedNamingTheField) {
   options.integer_time_embedding = true;
   EXPECT_THAT(std::string(MakeDenoiser(options, 2, 16).status().message()),
               HasSubstr("chi_unet: integer_time_embedding"));
+  options = SmallChiUNet(0);
+  options.chi_unet.goal_condition = true;
+  options.neighbour_overlap = 4;
+  EXPECT_THAT(std::string(MakeDenoiser(options, 2, 16).status().message()),
+              HasSubstr("not an observation history or a goal"));
 }
 
 // CompDiffuser's chunk network: the backbone at horizon + 2N, the chunk's part of its output,

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,91 @@ class TrainTest : public ::testing::Test {
     torch::manual_seed(0);
   }
 };
+
+// A conditioned network (Diffusion Policy: a history of `history` states, and the goal on
+// Maze-GC) that records what it is given.
+class ConditionProbe : public DenoiserImpl {
+ public:
+  ConditionProbe(int64_t history, bool goal) : history_(history), goal_(goal) {
+    weight_ = register_parameter("weight", torch::ones({1}));
+  }
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor&) override {
+    ADD_FAILURE() << "a conditioned network is trained through ConditionedForward";
+    return x * weight_;
+  }
+  torch::Tensor ConditionedForward(const torch::Tensor& x, const torch::Tensor&,
+                                   const torch::Tensor& condition) override {
+    seen_x = x.detach().clone();
+    seen_condition = condition.clone();
+    return x * weight_;
+  }
+  int64_t condition_states() const override { return history_; }
+  bool reads_goal() const override { return goal_; }
+  torch::Tensor seen_x, seen_condition;
+
+ private:
+  int64_t history_;
+  bool goal_;
+  torch::Tensor weight_;
+};
+
+// Trajectory i: states (t, i), t < 20 + 5i, so each one has its own last state (19 + 5i, i).
+std::vector<torch::Tensor> NumberedTrajectories() {
+  std::vector<torch::Tensor> trajectories;
+  for (int i = 0; i < 4; ++i) {
+    const int64_t length = 20 + 5 * i;
+    trajectories.push_back(
+        torch::stack({torch::arange(length, torch::kFloat32), torch::full({length}, float(i))}, 1));
+  }
+  return trajectories;
+}
+
+// Each training window is conditioned on its own demonstration's last state, whichever window
+// of it was drawn, and shift augmentation moves the window, not the goal.
+TEST_F(TrainTest, AGoalReadingNetworkIsConditionedOnItsWindowsDemonstrationEnd) {
+  TrainOptions options = SmallOptions(1);
+  options.batch_size = 64;
+  options.normalize = false;
+  auto probe = std::make_shared<ConditionProbe>(0, true);
+  auto trainer = Trainer::Create(probe, "probe", NumberedTrajectories(), {}, options);
+  ASSERT_TRUE(trainer.ok()) << trainer.status();
+  ASSERT_TRUE((*trainer)->Step().ok());
+  ASSERT_EQ(probe->seen_condition.sizes(), (std::vector<int64_t>{64, 1, 2}));
+  std::set<int> seen;
+  for (int64_t b = 0; b < 64; ++b) {
+    // The window's first state is inpainted (given clean), so it names the trajectory.
+    const int i = static_cast<int>(probe->seen_x[b][0][1].item<float>());
+    seen.insert(i);
+    EXPECT_FLOAT_EQ(probe->seen_condition[b][0][0].item<float>(), 19.0f + 5 * i) << b;
+    EXPECT_FLOAT_EQ(probe->seen_condition[b][0][1].item<float>(), float(i)) << b;
+  }
+  EXPECT_EQ(seen.size(), 4u);
+}
+
+// At an episode's start closed-loop execution reads the start repeated as the history; the
+// windows that begin where a demonstration begins read the same, the goal after it.
+TEST_F(TrainTest, AHistoryReachingBeforeADemonstrationsStartRepeatsItsFirstState) {
+  TrainOptions options = SmallOptions(1);
+  options.batch_size = 64;
+  options.normalize = false;
+  options.fixed_first_states = 0;  // free_start, as behind an encoder
+  options.shift_augmentation = false;
+  options.start_windows = 1.0;  // every draw a first window
+  auto probe = std::make_shared<ConditionProbe>(3, true);
+  auto trainer = Trainer::Create(probe, "probe", NumberedTrajectories(), {}, options);
+  ASSERT_TRUE(trainer.ok()) << trainer.status();
+  ASSERT_TRUE((*trainer)->Step().ok());
+  ASSERT_EQ(probe->seen_condition.sizes(), (std::vector<int64_t>{64, 4, 2}));
+  for (int64_t b = 0; b < 64; ++b) {
+    const torch::Tensor c = probe->seen_condition[b];
+    const float i = c[0][1].item<float>();
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_FLOAT_EQ(c[j][0].item<float>(), 0.0f) << b << " history state " << j;
+      EXPECT_FLOAT_EQ(c[j][1].item<float>(), i) << b;
+    }
+    EXPECT_FLOAT_EQ(c[3][0].item<float>(), 19.0f + 5 * i) << b;  // the goal
+  }
+}
 
 TEST_F(TrainTest, TrainerValidatesOptions) {
   TrainOptions options = SmallOptions(10);

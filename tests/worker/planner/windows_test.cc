@@ -64,6 +64,9 @@ TEST_F(WindowsTest, SkipPlanningWindows) {
   EXPECT_TRUE(torch::equal(SkipWindow(long_one, 2, 4, 3), windows.Window(2)));
   torch::Generator generator = MakeGenerator(1);
   EXPECT_EQ(windows.Sample(5, generator).sizes(), (std::vector<int64_t>{5, 4, 1}));
+  // A window's goal is its trajectory's last state, whichever window of it was drawn.
+  EXPECT_TRUE(torch::equal(windows.Goals(torch::tensor({0, 10, 11}, torch::kLong)).squeeze(1),
+                           torch::tensor({19.0f, 19.0f, 104.0f})));
   EXPECT_FALSE(WindowDataset::Create({long_one}, 0, 3).ok());
   EXPECT_THAT(WindowDataset::Create({long_one}, 4, 0).status().message(), HasSubstr("train.skip"));
 }
@@ -94,6 +97,11 @@ TEST_F(WindowsTest, StartWindowsBeginWhereATrajectoryBegins) {
   // 0: the uniform draws exactly.
   torch::Generator a = MakeGenerator(9), b = MakeGenerator(9);
   EXPECT_TRUE(torch::equal(data.Sample(64, 0.0, a), data.Sample(64, b)));
+  // Draw gives the indices Sample gathers, from the same draws.
+  for (double share : {0.0, 0.5}) {
+    torch::Generator c = MakeGenerator(5), d = MakeGenerator(5);
+    EXPECT_TRUE(torch::equal(data.Gather(data.Draw(64, share, c)), data.Sample(64, share, d)));
+  }
 }
 
 TEST_F(WindowsTest, UpsamplingReproducesLinearTrajectories) {

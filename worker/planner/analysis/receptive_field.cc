@@ -84,7 +84,12 @@ absl::StatusOr<ReceptiveFieldMap> MeasureReceptiveField(DenoiserImpl& model, con
     plans =
         SampleChunks(sampler, model, options.samples, h, options.state_dim, plan, generator, hooks);
   } else {
-    plans = sampler.Sample(model, options.samples, h, options.state_dim, {}, hooks);
+    Inpainting conditioned;
+    if (options.condition.defined()) {
+      conditioned.observations = options.condition.expand(
+          {options.samples, options.condition.size(1), options.condition.size(2)});
+    }
+    plans = sampler.Sample(model, options.samples, h, options.state_dim, conditioned, hooks);
   }
   if (!plans.ok()) return plans.status();
   map.gradient = torch::stack(rows);
@@ -118,7 +123,11 @@ absl::StatusOr<double> ShiftEquivarianceError(DenoiserImpl& model,
     x[0].narrow(0, start, options.patch_width) = patch.unsqueeze(1);
     x[1].narrow(0, start + options.shift, options.patch_width) = patch.unsqueeze(1);
     torch::Tensor t = torch::full({2}, options.network_time);
-    torch::Tensor out = model.forward(x, t);
+    const torch::Tensor condition =
+        options.condition.defined()
+            ? options.condition.expand({2, options.condition.size(1), options.condition.size(2)})
+            : torch::Tensor();
+    torch::Tensor out = model.Predict(x, t, condition);
     model.train(was_training);
     torch::Tensor reference = out[0].narrow(0, start, options.patch_width);
     torch::Tensor shifted = out[1].narrow(0, start + options.shift, options.patch_width);

@@ -36,6 +36,9 @@ struct ReceptiveFieldOptions {
   // The gradient reaches other chunks through the neighbours' overlaps: the field through
   // neighbour conditioning. 0: a chunk network's chunk stands alone (its own ends as neighbours).
   int64_t chunks = 0;
+  // A conditioned network's condition (DenoiserImpl::condition_states, reads_goal), normalised,
+  // [1, rows, state_dim], given to every sample at every step; undefined: none.
+  torch::Tensor condition;
 };
 
 // The receptive field of a denoiser during generation (paper §4.4).
@@ -71,6 +74,7 @@ struct ShiftProbeOptions {
   int64_t horizon = 128;
   int64_t state_dim = 2;
   double network_time = 0.5;  // the time the denoiser is given (Diffusion::Level units).
+  torch::Tensor condition;    // as ReceptiveFieldOptions::condition.
 };
 
 // The appendix's shift-equivariance probe: a zero trajectory with a Gaussian patch, and the same

@@ -33,9 +33,11 @@ struct SamplerOptions {
 // `prior` (bitwise). The observation history of a conditioned network (Diffusion Policy's
 // encoder, DenoiserImpl::condition_states). All undefined: unconditional sampling.
 struct Inpainting {
-  torch::Tensor mask;          // bool, broadcastable to [B, H, D].
-  torch::Tensor prior;         // float32, broadcastable to [B, H, D]; only masked entries are read.
-  torch::Tensor observations;  // float32 [B, To, D], normalised, oldest first.
+  torch::Tensor mask;   // bool, broadcastable to [B, H, D].
+  torch::Tensor prior;  // float32, broadcastable to [B, H, D]; only masked entries are read.
+  // float32 [B, To (+ 1), D], normalised: the history oldest first, then the goal for networks
+  // that read one (DenoiserImpl::reads_goal).
+  torch::Tensor observations;
 };
 
 // What the per-step callback sees: the step x_t → x_next between two levels of the schedule.

@@ -46,9 +46,10 @@ ChiUNetImpl::ChiUNetImpl(const ChiUNetOptions& options, int64_t state_dim)
   time_first_ = register_module("time_first", nn::Linear(e, 4 * e));
   time_second_ = register_module("time_second", nn::Linear(4 * e, e));
   int64_t emb_dim = e;
-  if (options.observation_states > 0) {
-    observation_encoder_ = register_module("observation_encoder",
-                                           nn::Linear(options.observation_states * state_dim, e));
+  const int64_t condition_rows = options.observation_states + (options.goal_condition ? 1 : 0);
+  if (condition_rows > 0) {
+    observation_encoder_ =
+        register_module("observation_encoder", nn::Linear(condition_rows * state_dim, e));
     emb_dim = 2 * e;
   }
   std::vector<int64_t> dims = {state_dim * (1 + 2 * options.fourier_features)};
@@ -75,6 +76,10 @@ torch::Tensor ChiUNetImpl::forward(const torch::Tensor& x, const torch::Tensor& 
 torch::Tensor ChiUNetImpl::ConditionedForward(const torch::Tensor& x, const torch::Tensor& t,
                                               const torch::Tensor& observations) {
   if (!observation_encoder_) return forward(x, t);
+  TORCH_CHECK(
+      observations.dim() == 3 &&
+          observations.size(1) == options_.observation_states + (options_.goal_condition ? 1 : 0),
+      "ChiUNet: the condition must be [batch, observation_states + goal, state_dim]");
   return Run(
       x, torch::cat({TimeEmbedding(t), Float32(observation_encoder_(observations.flatten(1)))}, 1));
 }

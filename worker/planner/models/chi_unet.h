@@ -21,6 +21,9 @@ struct ChiUNetOptions {
   // block's FiLM reads (CleanDiffuser's obs_as_global_cond). 0: no condition (plans are
   // conditioned by inpainting only).
   int64_t observation_states = 0;
+  // The encoder also reads the plan's goal state, after the history: Linear((To + 1)·state_dim,
+  // E) over [batch, To + 1, state_dim] (CleanDiffuser's global condition of observation and goal).
+  bool goal_condition = false;
 };
 
 // Chi's conditional residual block on [batch, in, horizon] (CleanDiffuser's ChiResidualBlock
@@ -45,8 +48,8 @@ TORCH_MODULE(ChiResidualBlock);
 // but the first level with transposed-convolution (k4, stride 2) upsampling; a final conv (k)
 // → GroupNorm → Mish → 1×1 conv to state_dim. Time embedding: positional(E) → Linear(E, 4E) →
 // Mish → Linear(4E, E). Shapes: x [batch, horizon, state_dim], t [batch] (and the observation
-// history [batch, To, state_dim]) → [batch, horizon, state_dim]; horizon divisible by
-// 2^(levels − 1). forward keeps no state; one thread at a time.
+// condition [batch, To (+ 1 with the goal), state_dim]) → [batch, horizon, state_dim]; horizon
+// divisible by 2^(levels − 1). forward keeps no state; one thread at a time.
 class ChiUNetImpl : public DenoiserImpl {
  public:
   ChiUNetImpl(const ChiUNetOptions& options, int64_t state_dim);
@@ -56,6 +59,7 @@ class ChiUNetImpl : public DenoiserImpl {
   torch::Tensor ConditionedForward(const torch::Tensor& x, const torch::Tensor& t,
                                    const torch::Tensor& observations) override;
   int64_t condition_states() const override { return options_.observation_states; }
+  bool reads_goal() const override { return options_.goal_condition; }
 
  private:
   torch::Tensor TimeEmbedding(const torch::Tensor& t);

@@ -17,13 +17,16 @@ class DenoiserImpl : public torch::nn::Module {
   // Networks conditioned on an observation history (Diffusion Policy's encoder): the number of
   // states To it reads; 0 for the others.
   virtual int64_t condition_states() const { return 0; }
+  // Networks whose condition also carries the plan's goal state, one row after the history
+  // (Diffusion Policy on goal-conditioned tasks).
+  virtual bool reads_goal() const { return false; }
   // Networks that read their neighbours' overlapping states (CompDiffuser): the overlap N; 0
   // for the others.
   virtual int64_t neighbour_overlap() const { return 0; }
   // forward with the network's condition (normalised): the history [batch, condition_states(),
-  // state_dim], oldest first, or the neighbours' overlaps [batch, 2·neighbour_overlap(),
-  // state_dim], the previous chunk's last N states then the next chunk's first N. Networks
-  // without either ignore it.
+  // state_dim], oldest first, then the goal when reads_goal(), or the neighbours' overlaps [batch,
+  // 2·neighbour_overlap(), state_dim], the previous chunk's last N states then the next chunk's
+  // first N. Networks without either ignore it.
   virtual torch::Tensor ConditionedForward(const torch::Tensor& x, const torch::Tensor& t,
                                            const torch::Tensor& condition) {
     return forward(x, t);

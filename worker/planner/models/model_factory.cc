@@ -158,6 +158,12 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> BuildDenoiser(const ModelOptions& 
     return Invalid(absl::StrCat("model: neighbour_overlap ", n, " must be in [0, horizon / 2] (",
                                 horizon, " states)"));
   }
+  if (options.architecture == Architecture::kChiUNet &&
+      (options.chi_unet.observation_states > 0 || options.chi_unet.goal_condition)) {
+    return Invalid(
+        "chi_unet: a chunk network (neighbour_overlap) reads its neighbours, not an observation "
+        "history or a goal");
+  }
   absl::StatusOr<std::shared_ptr<DenoiserImpl>> backbone =
       BuildBackbone(options, state_dim, horizon + 2 * n);
   if (!backbone.ok()) return backbone.status();

@@ -68,7 +68,11 @@ absl::Status ValidateOptions(const TrainOptions& options) {
 }
 
 // Normalises the trajectories and windows them: `history` states that a conditioned network reads
-// (DenoiserImpl::condition_states), then the horizon it denoises.
+// (DenoiserImpl::condition_states), then the horizon it denoises. Closed-loop execution's first
+// plan reads the start repeated as its history (worker/study/closed_loop.cc), so each trajectory
+// is preceded by (history − 1)·skip copies of its first state: the windows whose history reaches
+// before a demonstration's start see the same (Chi et al.'s padding before the first
+// observation), and the demonstration's first planned states are trained on.
 absl::StatusOr<WindowDataset> MakeWindows(const std::vector<torch::Tensor>& trajectories,
                                           const Normalizer& normalizer, const TrainOptions& options,
                                           int64_t history) {
@@ -79,7 +83,12 @@ absl::StatusOr<WindowDataset> MakeWindows(const std::vector<torch::Tensor>& traj
       return absl::InvalidArgumentError(absl::StrCat("trainer: trajectory ", i, " must be [L, ",
                                                      normalizer.dim(), "] (the normaliser's D)"));
     }
-    normalised.push_back(normalizer.Normalize(trajectory.to(torch::kFloat32)));
+    torch::Tensor states = normalizer.Normalize(trajectory.to(torch::kFloat32));
+    if (history > 1) {
+      const int64_t pad = (history - 1) * options.skip;
+      states = torch::cat({states.slice(0, 0, 1).expand({pad, states.size(1)}), states}, 0);
+    }
+    normalised.push_back(states);
   }
   return WindowDataset::Create(normalised, history + options.horizon, options.skip);
 }
@@ -228,14 +237,21 @@ absl::StatusOr<double> Trainer::Step() {
     for (torch::optim::OptimizerParamGroup& group : optimizer_->param_groups()) {
       static_cast<torch::optim::AdamWOptions&>(group.options()).lr(learning_rate);
     }
-    torch::Tensor batch = windows_.Sample(options_.batch_size, options_.start_windows, generator_);
+    const torch::Tensor drawn =
+        windows_.Draw(options_.batch_size, options_.start_windows, generator_);
+    torch::Tensor batch = windows_.Gather(drawn);
     if (options_.shift_augmentation) batch = ShiftAugment(batch, generator_);
-    // A conditioned network reads the window's first states and denoises the rest.
+    // A conditioned network reads the window's first states and denoises the rest; a
+    // goal-reading one also reads its demonstration's last state.
     const int64_t history = model_->condition_states();
     torch::Tensor observations;
     if (history > 0) {
       observations = batch.slice(1, 0, history);
       batch = batch.slice(1, history);
+    }
+    if (model_->reads_goal()) {
+      const torch::Tensor goals = windows_.Goals(drawn).unsqueeze(1);
+      observations = observations.defined() ? torch::cat({observations, goals}, 1) : goals;
     }
     model_->train();
     const LossTerms terms = diffusion_.DrawLossTerms(

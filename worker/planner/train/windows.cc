@@ -64,13 +64,20 @@ torch::Tensor WindowDataset::Sample(int64_t batch, torch::Generator& generator) 
 
 torch::Tensor WindowDataset::Sample(int64_t batch, double starts,
                                     torch::Generator& generator) const {
-  if (!(starts > 0)) return Sample(batch, generator);
+  return Gather(Draw(batch, starts, generator));
+}
+
+torch::Tensor WindowDataset::Draw(int64_t batch, double starts, torch::Generator& generator) const {
   torch::Tensor indices = torch::randint(size(), {batch}, generator, torch::kLong);
+  if (!(starts > 0)) return indices;
   const torch::Tensor replace = torch::rand({batch}, generator) < starts;
   const torch::Tensor first = first_window_.index_select(
       0, torch::randint(first_window_.size(0), {batch}, generator, torch::kLong));
-  indices = torch::where(replace, first, indices);
-  return Gather(indices);
+  return torch::where(replace, first, indices);
+}
+
+torch::Tensor WindowDataset::Goals(const torch::Tensor& indices) const {
+  return states_.index_select(0, window_last_.index_select(0, indices));
 }
 
 torch::Tensor SkipWindow(const torch::Tensor& trajectory, int64_t start, int64_t horizon,

@@ -36,6 +36,11 @@ class WindowDataset {
   // trajectory drawn uniformly (the windows that begin where a demonstration begins). starts 0:
   // Sample's draws exactly.
   torch::Tensor Sample(int64_t batch, double starts, torch::Generator& generator) const;
+  // The window indices [batch] that Sample(batch, starts, generator) gathers, drawn the same way.
+  torch::Tensor Draw(int64_t batch, double starts, torch::Generator& generator) const;
+  // The last state of each window's trajectory (its goal, for goal-conditioned tasks) for window
+  // indices [B]: [B, D].
+  torch::Tensor Goals(const torch::Tensor& indices) const;
 
  private:
   WindowDataset() = default;
