@@ -22,6 +22,7 @@ int SweepStatus(const CliContext& cli, const std::string& sweep);
 int SweepSpecOf(const CliContext& cli, const std::string& sweep);
 int SweepWatch(const CliContext& cli, const std::string& sweep);
 int SweepCancel(const CliContext& cli, const std::string& sweep);
+int SweepPriority(const CliContext& cli, const std::string& sweep, int priority);
 
 int JobsList(const CliContext& cli, const std::string& sweep, const std::string& state, int limit);
 int JobsDescribe(const CliContext& cli, const std::string& job_id);

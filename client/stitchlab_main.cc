@@ -86,6 +86,15 @@ int main(int argc, char** argv) {
     });
   }
 
+  int priority = 0;
+  auto* prioritize = sweep_cmd->add_subcommand(
+      "priority",
+      "set the priority of a sweep's waiting jobs (higher leases first; running and finished jobs "
+      "keep theirs)");
+  prioritize->add_option("SWEEP", sweep, "id or name")->required();
+  prioritize->add_option("PRIORITY", priority, "in [-1000, 1000]")->required();
+  prioritize->callback([&] { code = SweepPriority(cli, sweep, priority); });
+
   auto* spec = sweep_cmd->add_subcommand(
       "spec", "the sweep as submitted: its file's text and --set overrides (id or name)");
   spec->add_option("SWEEP", sweep)->required();

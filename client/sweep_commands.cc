@@ -229,4 +229,17 @@ int SweepCancel(const CliContext& cli, const std::string& sweep) {
   return 0;
 }
 
+int SweepPriority(const CliContext& cli, const std::string& sweep, int priority) {
+  v1::SetSweepPriorityRequest request;
+  request.mutable_sweep()->set_ref(sweep);
+  request.set_priority(priority);
+  v1::SetSweepPriorityResponse response;
+  if (absl::Status s = cli.Call(&UserStub::SetSweepPriority, request, &response); !s.ok()) {
+    return ReportError(s);
+  }
+  std::printf("sweep %s: %d waiting jobs now at priority %d\n", sweep.c_str(),
+              response.jobs_updated(), priority);
+  return 0;
+}
+
 }  // namespace stitchlab::client

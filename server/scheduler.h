@@ -122,6 +122,9 @@ class Scheduler {
   // Cancels a job that has not finished, and its unfinished descendants.
   absl::StatusOr<int> CancelJob(const std::string& job_id);
   absl::StatusOr<int> CancelSweep(const std::string& sweep_ref);
+  // Sets the priority of the sweep's waiting jobs (SetSweepPriorityRequest); how many changed.
+  // INVALID_ARGUMENT naming `priority` out of [-1000, 1000].
+  absl::StatusOr<int> SetSweepPriority(const std::string& sweep_ref, int priority);
   struct RetryOutcome {
     v1::Job job;
     int descendants_reset = 0;

@@ -48,6 +48,31 @@ absl::StatusOr<int> Scheduler::CancelSweep(const std::string& sweep_ref) {
   return cancelled;
 }
 
+absl::StatusOr<int> Scheduler::SetSweepPriority(const std::string& sweep_ref, int priority) {
+  if (priority < -1000 || priority > 1000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("priority: must be in [-1000, 1000], got ", priority));
+  }
+  auto updated = db_->Transaction([&]() -> absl::StatusOr<int> {
+    storage::SweepStore sweeps(db_);
+    storage::JobStore jobs(db_);
+    STITCHLAB_ASSIGN_OR_RETURN(const int64_t sweep_id, sweeps.Resolve(sweep_ref));
+    STITCHLAB_ASSIGN_OR_RETURN(std::vector<std::string> ids, sweeps.JobIds(sweep_id));
+    int count = 0;
+    for (const std::string& id : ids) {
+      STITCHLAB_ASSIGN_OR_RETURN(v1::Job job, jobs.Get(id));
+      if (job.state() != v1::JOB_STATE_PENDING && job.state() != v1::JOB_STATE_READY) continue;
+      if (job.priority() == priority) continue;
+      job.set_priority(priority);
+      STITCHLAB_RETURN_IF_ERROR(jobs.Update(job));
+      ++count;
+    }
+    return count;
+  });
+  if (updated.ok()) NotifyChange();
+  return updated;
+}
+
 absl::StatusOr<Scheduler::RetryOutcome> Scheduler::Retry(const std::string& job_id) {
   auto outcome = db_->Transaction([&]() -> absl::StatusOr<RetryOutcome> {
     storage::JobStore jobs(db_);

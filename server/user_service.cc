@@ -102,6 +102,17 @@ grpc::Status UserService::CancelSweep(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
+grpc::Status UserService::SetSweepPriority(grpc::ServerContext* context,
+                                           const v1::SetSweepPriorityRequest* request,
+                                           v1::SetSweepPriorityResponse* response) {
+  STITCHLAB_ALLOW(context);
+  absl::StatusOr<int> updated =
+      scheduler_->SetSweepPriority(request->sweep().ref(), request->priority());
+  if (!updated.ok()) return ToGrpc(updated.status());
+  response->set_jobs_updated(*updated);
+  return grpc::Status::OK;
+}
+
 grpc::Status UserService::ListJobs(grpc::ServerContext* context, const v1::ListJobsRequest* request,
                                    v1::ListJobsResponse* response) {
   STITCHLAB_ALLOW(context);

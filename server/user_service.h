@@ -31,6 +31,9 @@ class UserService final : public v1::UserService::Service {
                           grpc::ServerWriter<v1::SweepStatus>* writer) override;
   grpc::Status CancelSweep(grpc::ServerContext* context, const v1::CancelSweepRequest* request,
                            v1::CancelSweepResponse* response) override;
+  grpc::Status SetSweepPriority(grpc::ServerContext* context,
+                                const v1::SetSweepPriorityRequest* request,
+                                v1::SetSweepPriorityResponse* response) override;
   grpc::Status ListJobs(grpc::ServerContext* context, const v1::ListJobsRequest* request,
                         v1::ListJobsResponse* response) override;
   grpc::Status DescribeJob(grpc::ServerContext* context, const v1::DescribeJobRequest* request,

@@ -187,6 +187,19 @@ TEST_F(CliTest, CancellingASweepStopsItsHangingJobAndFreesTheWorker) {
   ASSERT_EQ(cluster_.RunCli({"jobs", "list", "--sweep", "hang", "--state", "waiting"}, &out), 0);
   EXPECT_THAT(out, HasSubstr(" pending "));
   EXPECT_THAT(out, Not(HasSubstr(" leased ")));
+  // `sweep priority` moves the waiting q only (a negative priority is a value, not an option).
+  ASSERT_EQ(cluster_.RunCli({"sweep", "priority", "hang", "-3"}, &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("sweep hang: 1 waiting jobs now at priority -3"));
+  ASSERT_EQ(
+      cluster_.RunCli({"--format", "json", "jobs", "list", "--sweep", "hang", "--state", "waiting"},
+                      &out),
+      0);
+  const size_t id_at = out.find("\"id\": \"");
+  ASSERT_NE(id_at, std::string::npos) << out;
+  ASSERT_EQ(cluster_.RunCli({"jobs", "describe", out.substr(id_at + 7, 16)}, &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("priority  -3"));
+  EXPECT_EQ(cluster_.RunCli({"sweep", "priority", "hang", "2000"}, &out), 1);
+  EXPECT_THAT(out, HasSubstr("priority: must be in [-1000, 1000], got 2000"));
   ASSERT_EQ(cluster_.RunCli({"sweep", "cancel", "hang"}, &out), 0);
   EXPECT_THAT(out, HasSubstr("2 jobs cancelled"));
   // The worker learns of it from its next heartbeat (every 10/3 s) and takes the next sweep.

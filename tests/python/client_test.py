@@ -259,6 +259,14 @@ class ClientTest(unittest.TestCase):
         names = set(self.client.sweeps()["name"])
         self.assertNotIn("bad", names)
 
+    def test_priority_moves_only_waiting_jobs_and_names_a_bad_value(self):
+        # Every job of the finished study keeps its priority.
+        self.assertEqual(self.client.set_priority("python-tiny-study", 5), 0)
+        with self.assertRaises(stitchlab.StitchlabError) as error:
+            self.client.set_priority("python-tiny-study", 5000)
+        self.assertEqual(error.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIn("priority: must be in [-1000, 1000]", error.exception.details)
+
     def test_tokens_are_checked(self):
         with stitchlab.Client(self.coordinator.address, "wrong-token") as wrong:
             with self.assertRaises(stitchlab.StitchlabError) as error:

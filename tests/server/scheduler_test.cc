@@ -202,6 +202,34 @@ TEST_F(SchedulerTest, CancelStopsRunningJobThroughHeartbeatAndRetryRevivesIt) {
   EXPECT_EQ(again.job().attempt(), 1);
 }
 
+// `stitchlab sweep priority`: a later sweep moved ahead of an earlier one, then back behind it;
+// only waiting jobs move.
+TEST_F(SchedulerTest, ASweepsWaitingJobsTakeTheirNewPriority) {
+  ASSERT_TRUE(scheduler_->Submit(Sweep("first", {ProbeStage("a", 1), ProbeStage("b", 2)})).ok());
+  clock_.AdvanceMs(10);
+  ASSERT_TRUE(scheduler_->Submit(Sweep("second", {ProbeStage("c", 3), ProbeStage("d", 4)})).ok());
+  // Seeds 1, 2 are the first sweep's jobs, 3, 4 the second's (a sweep's own jobs lease in id
+  // order).
+  v1::LeasedJob running = MustLease();
+  ASSERT_LE(running.job().spec().probe().probe().seed(), 2u);
+  auto moved = scheduler_->SetSweepPriority("second", 7);
+  ASSERT_TRUE(moved.ok()) << moved.status();
+  EXPECT_EQ(*moved, 2);
+  const uint64_t ahead = MustLease().job().spec().probe().probe().seed();
+  EXPECT_GE(ahead, 3u);
+  auto back = scheduler_->SetSweepPriority("second", -1);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(*back, 1);  // one of the second's jobs runs: the other alone waits
+  EXPECT_LE(MustLease().job().spec().probe().probe().seed(), 2u);
+  EXPECT_EQ(MustLease().job().spec().probe().probe().seed(), 7 - ahead);
+  EXPECT_EQ(Job(running.job().id()).priority(), 0);  // leased before: untouched
+  auto refused = scheduler_->SetSweepPriority("second", 1001);
+  ASSERT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(refused.status().message(), HasSubstr("priority: must be in [-1000, 1000]"));
+  EXPECT_EQ(scheduler_->SetSweepPriority("nonesuch", 1).status().code(),
+            absl::StatusCode::kNotFound);
+}
+
 TEST_F(SchedulerTest, HigherPriorityAndOlderJobsLeaseFirst) {
   v1::StageSpec low = ProbeStage("low", 1), high = ProbeStage("high", 2);
   high.set_priority(5);

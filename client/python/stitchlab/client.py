@@ -160,6 +160,13 @@ class Client:
         request = service_pb2.CancelSweepRequest(sweep=service_pb2.SweepRef(ref=str(sweep)))
         return self._call("CancelSweep", request).jobs_cancelled
 
+    def set_priority(self, sweep, priority):
+        """Sets the priority of a sweep's waiting jobs (higher leases first; running and
+        finished jobs keep theirs); returns how many changed."""
+        request = service_pb2.SetSweepPriorityRequest(
+            sweep=service_pb2.SweepRef(ref=str(sweep)), priority=priority)
+        return self._call("SetSweepPriority", request).jobs_updated
+
     # Jobs -----------------------------------------------------------------------------------
 
     def jobs(self, sweep=None, state=None, limit=0):
