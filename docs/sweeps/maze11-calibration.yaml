@@ -58,7 +58,6 @@ zip:
       - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 2,
                                       fourier_features: 12}}
       - {architecture: unet, unet: {model_dim: 16, fourier_features: 12}}
-    train.priority: [1, 1]
 parameters:
   sample.checkpoint_step: {values: [10000, 20000, 30000]}
   train.train.seed: {values: [0]}
