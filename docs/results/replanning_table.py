@@ -1,8 +1,9 @@
-"""The generated block of docs/replanning.md's comparison: the planners of replanning.csv
-(docs/sweeps/replanning.yaml), each as mean ± 95 % over training seeds, and the comparison the
+"""The generated blocks of docs/replanning.md's comparisons: the planners of replanning.csv
+(docs/sweeps/replanning.yaml), replanning-maze-gc.csv and replanning-manipulation.csv, each as
+mean ± 95 % over training seeds (per task where the sweep has several), and the comparison the
 paper's Figure "replanning" makes, read from the numbers. Once replanning-compdiffuser.csv is
-committed, the CompDiffuser columns are its trials (the same parallel CompDiffuser rerun on the
-fixed loss, and the released code's interleaved form) in place of replanning.csv's."""
+committed, the Maze 5×5 CompDiffuser columns are its trials (the same parallel CompDiffuser rerun
+on the fixed loss, and the released code's interleaved form) in place of replanning.csv's."""
 import os
 import re
 import statistics
@@ -28,11 +29,20 @@ COMPDIFFUSER_RERUN = "replanning-compdiffuser.csv"
 
 # What planner() reads of a trial; a value the sweep does not vary comes from its stored spec.
 PLANNER_KEYS = ("train.model", "train.train.horizon", "train.train.skip")
+TASK_NAMES = {"block_stack": "Block-Stack", "well_plate": "Well-Plate", "lights": "Lights",
+              "maze": "Maze", "maze_gc": "Maze-GC", "didactic": "Didactic"}
 
 
 def planner(stages):
-    """(label, control steps one plan spans) of a trial."""
+    """(label, control steps one plan spans) of a trial; the label starts with its task's name
+    where the sweep varies the task."""
     sample = stages["sample"]
+    task = re.search(r"kind: (\w+)", sample.get("collect.task", ""))
+    label, span = planner_of(sample)
+    return (f"{TASK_NAMES.get(task.group(1), task.group(1))}: {label}" if task else label), span
+
+
+def planner_of(sample):
     model = sample["train.model"]
     net = network(model)
     ta = int(float(sample.get("sample.execution_horizon") or 0))
@@ -51,30 +61,30 @@ def planner(stages):
     return net, (horizon - 1) * skip
 
 
-def trials():
+def trials(csv_name, rerun_name):
     """(label, span, stages) of every finished trial, CompDiffuser's from the rerun if present."""
-    rerun = os.path.exists(os.path.join(HERE, COMPDIFFUSER_RERUN))
+    rerun = rerun_name is not None and os.path.exists(os.path.join(HERE, rerun_name))
     out = []
-    for name in ["replanning.csv"] + ([COMPDIFFUSER_RERUN] if rerun else []):
+    for name in [csv_name] + ([rerun_name] if rerun else []):
         for _, stages in sorted(by_trial(rows_of(name)).items()):
             if not all(stage in stages for stage in ("train", "sample", "analyze")):
                 continue
             stages["sample"] = with_stage_values(name, stages["sample"], PLANNER_KEYS)
             label, span = planner(stages)
-            if rerun and name == "replanning.csv" and label.startswith("CompDiffuser"):
+            if rerun and name == csv_name and label.startswith("CompDiffuser"):
                 continue
             out.append((label, span, stages))
     return out
 
 
-def replanning():
+def replanning(csv_name="replanning.csv", rerun_name=COMPDIFFUSER_RERUN):
     """Per planner: mean ± 95 % over training seeds, the runs in brackets; then the ranking, the
-    verdicts and the comparison with the Eq-Net."""
-    if not os.path.exists(os.path.join(HERE, "replanning.csv")):
-        return "No run `docs/results/replanning.csv` is committed yet."
+    verdicts and the comparison with the Eq-Net of the same task."""
+    if not os.path.exists(os.path.join(HERE, csv_name)):
+        return f"No run `docs/results/{csv_name}` is committed yet."
     data = {}  # planner -> value -> [runs in training-seed order]
     spans = {}  # planner -> control steps one plan spans
-    for net, span, stages in trials():
+    for net, span, stages in trials(csv_name, rerun_name):
         spans[net] = span
         for stage, key, _, _ in REPLANNING_VALUES:
             values = data.setdefault(net, {}).setdefault((stage, key), [])
@@ -83,7 +93,7 @@ def replanning():
                 raw = "1"  # open loop: one plan per rollout
             if raw != "":  # else a value only some planners have
                 values.append(float(raw))
-    nets = list(data)
+    nets = sorted(data, key=lambda n: n.rpartition(": ")[0])  # by task, stable within one
     runs = {n: data[n][("sample", "completion_rate")] for n in nets}
     lines = ["| | " + " | ".join(f"{n} (n = {len(runs[n])})" for n in nets) + " |",
              "|---" * (len(nets) + 1) + "|"]
@@ -97,17 +107,20 @@ def replanning():
                  " | ".join(str(spans[n]) for n in nets) + " |")
     lines.append("")
     both = {n: mean_interval(data[n][("sample", "novel_and_complete_rate")]) for n in nets}
-    ranked = sorted(nets, key=lambda n: -both[n][0])
+    ranked = sorted(nets, key=lambda n: (n.rpartition(": ")[0], -both[n][0]))
     lines.append("Ranked by novel and complete: " + ", ".join(
         f"{n} {fmt(both[n][0], True)}" for n in ranked) + ".")
     for net in nets:
         lines.append(verdict_line(net, [verdict(c, v, b) for c, v, b in zip(
             runs[net], data[net][("sample", "novelty_rate")],
             data[net][("sample", "novel_and_complete_rate")])]))
-    eqnet = [n for n in nets if n.startswith("Eq-Net")]
-    chunked = [n for n in nets if n.startswith(("Diffusion Policy", "CompDiffuser"))]
     lines.append("")
-    for net in chunked:
+    for net in nets:
+        task, _, name = net.rpartition(": ")
+        if not name.startswith(("Diffusion Policy", "CompDiffuser")):
+            continue
+        eqnet = [n for n in nets if n.rpartition(": ")[0] == task and
+                 n.rpartition(": ")[2].startswith("Eq-Net")]
         completion = statistics.mean(runs[net])
         if completion < GROUNDED_COMPLETION:
             lines.append(

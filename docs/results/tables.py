@@ -308,4 +308,6 @@ GENERATORS = {
     "fourier-robustness": fourier_robustness,
     "maze-gc-per-pair": maze_gc_per_pair,
     "replanning": replanning,
+    "replanning-manipulation": lambda: replanning("replanning-manipulation.csv", None),
+    "replanning-maze-gc": lambda: replanning("replanning-maze-gc.csv", None),
 }
