@@ -54,6 +54,25 @@ v1::SampleSet RunStudy(const testing::TempDir& dir, const v1::SweepSpec& spec) {
   return samples;
 }
 
+// A recorded maze plan of 64 states at skip 8, up-sampled to the control rate.
+sim::Trajectory FullRate(const v1::TrajectoryRecord& plan) {
+  const torch::Tensor low =
+      torch::from_blob(const_cast<float*>(plan.states().data()), {1, 64, 2}, torch::kFloat32);
+  const torch::Tensor full = planner::Upsample(low, 8).contiguous();
+  return sim::Trajectory{2, {full.data_ptr<float>(), full.data_ptr<float>() + full.numel()}};
+}
+
+// The rollout a sample job recorded is `executed`: states, primitives and success.
+void ExpectExecutedAs(const v1::TrajectoryRecord& rollout, const sim::Rollout& executed) {
+  ASSERT_EQ(rollout.states_size(), static_cast<int>(executed.executed.states.size()));
+  for (int k = 0; k < rollout.states_size(); ++k) {
+    ASSERT_NEAR(rollout.states(k), executed.executed.states[k], 1e-5) << k;
+  }
+  EXPECT_EQ(std::vector<int32_t>(rollout.primitives().begin(), rollout.primitives().end()),
+            executed.primitives);
+  EXPECT_EQ(rollout.succeeded(), executed.succeeded);
+}
+
 constexpr char kChiUNet[] =
     "model: {architecture: chi_unet, time_embedding_dim: 16, chi_unet: {model_dim: 8, "
     "dim_mults: [1, 2], kernel_size: 3";
@@ -106,20 +125,8 @@ TEST(ClosedLoopTest, OnePlanForTheWholeEpisodeIsExecutedAsAnOpenLoopPlan) {
   for (int i = 0; i < samples.rollouts_size(); ++i) {
     const v1::TrajectoryRecord& rollout = samples.rollouts(i);
     ASSERT_EQ(rollout.replan_steps_size(), 1);  // 63 · 8 = 504 ≥ 500 steps.
-    const v1::TrajectoryRecord& plan = samples.plans(i);
-    ASSERT_EQ(plan.length(), 64);
-    const torch::Tensor low =
-        torch::from_blob(const_cast<float*>(plan.states().data()), {1, 64, 2}, torch::kFloat32);
-    const torch::Tensor full = planner::Upsample(low, 8).contiguous();
-    sim::Trajectory open{2, {full.data_ptr<float>(), full.data_ptr<float>() + full.numel()}};
-    const sim::Rollout executed = maze.Execute(open);
-    ASSERT_EQ(rollout.states_size(), static_cast<int>(executed.executed.states.size()));
-    for (int k = 0; k < rollout.states_size(); ++k) {
-      ASSERT_NEAR(rollout.states(k), executed.executed.states[k], 1e-5) << k;
-    }
-    EXPECT_EQ(std::vector<int32_t>(rollout.primitives().begin(), rollout.primitives().end()),
-              executed.primitives);
-    EXPECT_EQ(rollout.succeeded(), executed.succeeded);
+    ASSERT_EQ(samples.plans(i).length(), 64);
+    ExpectExecutedAs(rollout, maze.Execute(FullRate(samples.plans(i))));
   }
 }
 
@@ -219,19 +226,7 @@ TEST(ClosedLoopTest, AGoalReadingPolicyIsScoredAgainstItsPairsGoal) {
       // One plan covers the episode: executing it open loop toward the pair's goal gives the
       // same rollout, success included (the task's own goal corner would score it otherwise).
       ASSERT_EQ(rollout.replan_steps_size(), 1);
-      const v1::TrajectoryRecord& plan = samples.plans(i);
-      const torch::Tensor low =
-          torch::from_blob(const_cast<float*>(plan.states().data()), {1, 64, 2}, torch::kFloat32);
-      const torch::Tensor full = planner::Upsample(low, 8).contiguous();
-      sim::Trajectory open{2, {full.data_ptr<float>(), full.data_ptr<float>() + full.numel()}};
-      const sim::Rollout executed = (*task)->Execute(open, rollout.goal());
-      ASSERT_EQ(rollout.states_size(), static_cast<int>(executed.executed.states.size()));
-      for (int k = 0; k < rollout.states_size(); ++k) {
-        ASSERT_NEAR(rollout.states(k), executed.executed.states[k], 1e-5) << k;
-      }
-      EXPECT_EQ(std::vector<int32_t>(rollout.primitives().begin(), rollout.primitives().end()),
-                executed.primitives);
-      EXPECT_EQ(rollout.succeeded(), executed.succeeded);
+      ExpectExecutedAs(rollout, (*task)->Execute(FullRate(samples.plans(i)), rollout.goal()));
     }
     if (horizon != 16) continue;
     // What the network reads at every replanning step: its episode's goal state, normalised.
