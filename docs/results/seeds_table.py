@@ -4,6 +4,7 @@ column over all runs of a network where it has several datasets, then each netwo
 per run. The held-out comparisons (fourier-features-heldout, arch-compare-maze-heldout,
 eqnet-grounding-heldout) and the calibration seed's architecture comparison share it."""
 import os
+import statistics
 
 from table_helpers import (HERE, OUTCOME_VALUES, by_trial, interval_text, network, rows_of,
                            verdict, verdict_line, with_stage_values)
@@ -26,6 +27,35 @@ def label(csv_name, stages):
     train = with_stage_values(csv_name, stages["train"], ("train.model",))
     step = stages["sample"].get("sample.checkpoint_step", "")
     return network(train["train.model"], int(step) if step not in ("", "0") else None)
+
+
+def dataset_paths(csv_name, trials):
+    """{collect seed: distinct paths its demonstrations walk}, from the collect jobs' rows."""
+    out = {}
+    for stages in trials.values():
+        collect = stages.get("collect")
+        if collect and collect.get("distinct_paths", "") != "":
+            collect = with_stage_values(csv_name, collect, ("collect.seed",))
+            out[int(collect["collect.seed"])] = int(float(collect["distinct_paths"]))
+    return out
+
+
+def paths_lines(csv_name, data, trials):
+    """Per network and dataset: its distinct successful paths per run beside the paths the
+    dataset's demonstrations walk, and how many of them no demonstration walked."""
+    walked = dataset_paths(csv_name, trials)
+    lines = []
+    for net in data:
+        for seed in sorted(data[net]):
+            v = data[net][seed]
+            if "unique_successful_outcomes" not in v or seed not in walked:
+                continue
+            found = statistics.mean(v["unique_successful_outcomes"].values())
+            new = statistics.mean(v["unique_successful_novel_by_equality"].values())
+            lines.append(f"- {net}, collect seed {seed}: {found:.1f} distinct successful paths a "
+                         f"run, {new:.1f} of them walked by no demonstration; the dataset's "
+                         f"demonstrations walk {walked[seed]} distinct paths.")
+    return lines
 
 
 def seeds_table(csv_name, values=HELDOUT_VALUES):
@@ -73,6 +103,7 @@ def seeds_table(csv_name, values=HELDOUT_VALUES):
                 verdicts.append(verdict(v["completion_rate"][t], v["novelty_rate"][t],
                                         v["novel_and_complete_rate"][t]))
         lines.append(verdict_line(net, verdicts))
+    lines.extend(paths_lines(csv_name, data, trials))
     if len(complete) < len(trials):
         lines.append(f"- {len(trials) - len(complete)} of the CSV's {len(trials)} trials have not "
                      "finished all their jobs; the table holds the others.")
