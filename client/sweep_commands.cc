@@ -237,8 +237,8 @@ int SweepPriority(const CliContext& cli, const std::string& sweep, int priority)
   if (absl::Status s = cli.Call(&UserStub::SetSweepPriority, request, &response); !s.ok()) {
     return ReportError(s);
   }
-  std::printf("sweep %s: %d waiting jobs now at priority %d\n", sweep.c_str(),
-              response.jobs_updated(), priority);
+  std::printf("sweep %s: %d waiting job%s moved to priority %d\n", sweep.c_str(),
+              response.jobs_updated(), response.jobs_updated() == 1 ? "" : "s", priority);
   return 0;
 }
 

@@ -120,6 +120,11 @@ void CheckTrain(const v1::TrainSpec& s, Checker& k) {
   k.Int(t.snapshot_every(), 0, t.steps(), "train.snapshot_every");
   k.Int(t.threads(), 0, 256, "train.threads");
   k.Int(t.goal_states(), 0, 100'000, "train.goal_states");
+  k.Require(t.goal_states() == 0 ||
+                (s.model().neighbour_overlap() == 0 && !s.model().chi_unet().goal_condition()),
+            "train.goal_states",
+            "pins a window's last states to its goal; a network that reads its goal "
+            "(model.chi_unet.goal_condition) or a chunk network pins none");
   k.Real(t.endpoint_conditions(), 0, 1, "train.endpoint_conditions");
   k.Real(t.start_windows(), 0, 1, "train.start_windows");
   k.Require(t.endpoint_conditions() == 0 || s.model().neighbour_overlap() > 0,

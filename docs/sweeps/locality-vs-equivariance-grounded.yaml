@@ -11,9 +11,10 @@
 # (+PosEnc's positional encoding still breaks the Eq-Net's equivariance, the U-Net+Aug learns
 # equivariance from shift augmentation).
 # Trials: 4 variants × 3 training seeds = 12 (1 collect, 12 train, 12 sample, 12 analyze jobs).
-# Cost estimate (fast path, one thread per job): 10,000 steps of these networks take about 8
-# minutes (docs/results/fast-path-equivalence.csv, fast-path-unet.csv), so about 16 per train job
-# and 1–3 per 500-step sample job: about 3.6 hours of one core, 1.8 on two one-thread workers.
+# Cost estimate (fast path, one thread per job): 10,000 steps of the Fourier Eq-Net take 7.6–13.9
+# minutes (docs/results/fast-path-equivalence.csv), of the Fourier U-Net 9–10.5
+# (fourier-features-heldout.csv), so 16–28 per 20,000-step train job and 1–3 per 500-step sample
+# job: about 4–5 hours of one core, 2–2.5 on two one-thread workers.
 name: locality-vs-equivariance-grounded
 stages:
   collect:

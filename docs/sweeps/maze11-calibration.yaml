@@ -20,11 +20,13 @@
 #     --set 'parameters.collect.seed={values: [1, 2]}' \
 #     --set 'parameters.train.train.seed={values: [0, 1, 2]}' \
 #     --set 'parameters.sample.checkpoint_step={values: [STEP]}'
-# Trials: 2 networks × 3 snapshots = 6 (1 collect, 2 train, 6 sample, 6 analyze jobs).
-# Cost estimate (fast path, one thread per job): the 5×5 files' 10,000-step Fourier Eq-Net and
-# U-Net train jobs take about 8 minutes at horizon 64 (docs/results/fast-path-equivalence.csv,
-# fast-path-unet.csv); at horizon 128 a step costs twice, so about 50 minutes per 30,000-step
-# train job, and 3–5 minutes per sample job: about 2.2 hours of one core.
+# Trials: 2 networks × 3 snapshots = 6 (1 collect, 2 train, 6 sample, 2 analyze jobs: the analyses
+# are of the final, 30,000-step weights).
+# Cost estimate (fast path, one thread per job): the 5×5 files' 10,000-step Fourier Eq-Net train
+# jobs take 7.6–13.9 minutes at horizon 64 (docs/results/fast-path-equivalence.csv), the Fourier
+# U-Net's 9–10.5 (fourier-features-heldout.csv, replanning.csv); at horizon 128 a step costs
+# about twice (KER 2's kernels, growing faster, cost more still), so 50–80 minutes per
+# 30,000-step train job, and 3–5 minutes per sample job: 2–3 hours of one core.
 name: maze11-calibration
 stages:
   collect:

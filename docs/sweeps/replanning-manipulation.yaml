@@ -7,9 +7,9 @@
 # Diffusion Policy in the paper's manipulation form (its Table "diffusion_policy_params"):
 #   - To stacked proprioceptive states through an encoder (chi_unet.observation_states, with
 #     train.free_start): Block-Stack To 6, Well-Plate To 2; the table has no Lights column, and
-#     Lights takes Well-Plate's To 2: like Well-Plate it is a short task (500-step episodes, the
-#     demonstrations done by about step 250, 64-state plans here) where Block-Stack is a long
-#     one (1,200 steps, 160 states), and To 2 is Chi et al.'s default for state observations;
+#     Lights takes Well-Plate's To 2: like Well-Plate (600-step episodes) it is a short task
+#     (500-step episodes, 64-state plans here) where Block-Stack is a long one (1,200 steps, 160
+#     states), and To 2 is Chi et al.'s default for state observations;
 #   - Tp 16 planned states, Ta 16 executed before replanning; here every planner plans states
 #     `skip` = 8 environment steps apart, so a plan covers 128 control steps, and an episode
 #     takes 10 plans (Block-Stack), 5 (Well-Plate) or 4 (Lights);

@@ -15,10 +15,11 @@
 # Settings as replanning.yaml's (10,000 steps of batch 64 at lr 1e-3, EMA 0.995; 500 DDPM steps
 # for the whole-plan planners, as maze-gc.yaml, 100 for the chunked ones, the paper's), none tuned
 # on Maze-GC. 200 goal-conditioned plans per trial, spread over the evaluation pairs in turn.
-# Trials: 5 planners × 3 training seeds = 15 on collect seed 1. Cost estimate (fast path, one
-# thread per job; replanning.csv's rates on Maze 5×5): about 8 minutes per Eq-Net or U-Net train
-# job, 10–13 per Diffusion Policy job (no fast path), 14–17 per CompDiffuser job, 1–3 per sample
-# job: about 3.3 hours of one core, 1.7 on two one-thread workers.
+# Trials: 5 planners × 3 training seeds = 15 on collect seed 1; the Eq-Net's train and analyze jobs
+# are maze-gc-per-pair.yaml's. Cost estimate (fast path, one thread per job; replanning.csv's
+# rates on Maze 5×5): 7.5–20 minutes per Eq-Net or U-Net train job, 10–13 per Diffusion Policy
+# job (no fast path), 13–14 per CompDiffuser job, 1–3 per sample job: about 3.3 hours of one
+# core, 1.7 on two one-thread workers.
 name: replanning-maze-gc
 stages:
   collect:

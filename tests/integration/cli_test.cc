@@ -187,9 +187,10 @@ TEST_F(CliTest, CancellingASweepStopsItsHangingJobAndFreesTheWorker) {
   ASSERT_EQ(cluster_.RunCli({"jobs", "list", "--sweep", "hang", "--state", "waiting"}, &out), 0);
   EXPECT_THAT(out, HasSubstr(" pending "));
   EXPECT_THAT(out, Not(HasSubstr(" leased ")));
-  // `sweep priority` moves the waiting q only (a negative priority is a value, not an option).
+  // `sweep priority` moves the waiting job q only (a negative priority is a value, not an
+  // option).
   ASSERT_EQ(cluster_.RunCli({"sweep", "priority", "hang", "-3"}, &out), 0) << out;
-  EXPECT_THAT(out, HasSubstr("sweep hang: 1 waiting jobs now at priority -3"));
+  EXPECT_THAT(out, HasSubstr("sweep hang: 1 waiting job moved to priority -3"));
   ASSERT_EQ(
       cluster_.RunCli({"--format", "json", "jobs", "list", "--sweep", "hang", "--state", "waiting"},
                       &out),

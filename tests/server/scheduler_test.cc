@@ -215,14 +215,15 @@ TEST_F(SchedulerTest, ASweepsWaitingJobsTakeTheirNewPriority) {
   auto moved = scheduler_->SetSweepPriority("second", 7);
   ASSERT_TRUE(moved.ok()) << moved.status();
   EXPECT_EQ(*moved, 2);
-  const uint64_t ahead = MustLease().job().spec().probe().probe().seed();
+  const v1::LeasedJob moved_ahead = MustLease();
+  const uint64_t ahead = moved_ahead.job().spec().probe().probe().seed();
   EXPECT_GE(ahead, 3u);
   auto back = scheduler_->SetSweepPriority("second", -1);
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(*back, 1);  // one of the second's jobs runs: the other alone waits
   EXPECT_LE(MustLease().job().spec().probe().probe().seed(), 2u);
   EXPECT_EQ(MustLease().job().spec().probe().probe().seed(), 7 - ahead);
-  EXPECT_EQ(Job(running.job().id()).priority(), 0);  // leased before: untouched
+  EXPECT_EQ(Job(moved_ahead.job().id()).priority(), 7);  // leased before the second call
   auto refused = scheduler_->SetSweepPriority("second", 1001);
   ASSERT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(refused.status().message(), HasSubstr("priority: must be in [-1000, 1000]"));

@@ -3,6 +3,8 @@
 // what it plans from, and that what is scored is what was executed.
 #include "worker/study/closed_loop.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "absl/strings/str_cat.h"
@@ -147,6 +149,27 @@ TEST(ClosedLoopTest, AnObservationEncoderPlansTheWholeWindowAheadOfThePresent) {
   EXPECT_EQ(samples.rollouts(0).length(), 501);
 }
 
+// Open loop, an encoder's window of future states is executed from the present it read.
+TEST(ClosedLoopTest, AnEncodersOpenLoopPlanRunsFromThePresent) {
+  testing::TempDir dir;
+  absl::StatusOr<v1::SweepSpec> spec =
+      Study(dir,
+            absl::StrCat(kChiUNet,
+                         ", observation_states: 2}}, "
+                         "train: {steps: 3, batch_size: 8, horizon: 64, free_start: true}"),
+            "");
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  const v1::SampleSet samples = RunStudy(dir, *spec);
+  const sim::Maze maze = sim::Maze::Create({}).value();
+  ASSERT_EQ(samples.plans_size(), 3);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_EQ(samples.plans(i).length(), 1 + 64);  // the present, then the window
+    EXPECT_NEAR(samples.plans(i).states(0), maze.IntersectionX(0), 1e-5);
+    EXPECT_NEAR(samples.plans(i).states(1), maze.IntersectionY(0), 1e-5);
+    EXPECT_EQ(samples.rollouts(i).replan_steps_size(), 0);
+  }
+}
+
 // The field measured within one window, reported again over the executed episode's planned
 // states, beside the states one executed state is generated from.
 TEST(ClosedLoopTest, ADiffusionPolicysFieldIsAlsoReportedOverTheExecutedPlan) {
@@ -271,6 +294,45 @@ TEST(ClosedLoopTest, AGoalReadingPolicyIsScoredAgainstItsPairsGoal) {
     }
     // Episodes heading for different goals read different conditions.
     EXPECT_FALSE(torch::equal(recorder->seen[0][0], recorder->seen[0][goals.size() - 1]));
+
+    // A policy that walks from the present straight to the goal it reads succeeds between
+    // intersections of one border corridor: the episodes are scored against their own goals,
+    // none of which is the maze's goal corner.
+    struct GoalSeeker : planner::DenoiserImpl {
+      torch::Tensor forward(const torch::Tensor& x, const torch::Tensor&) override { return x; }
+      torch::Tensor ConditionedForward(const torch::Tensor& x, const torch::Tensor&,
+                                       const torch::Tensor& condition) override {
+        const torch::Tensor present = condition.select(1, 0).unsqueeze(1);
+        const torch::Tensor goal = condition.select(1, 1).unsqueeze(1);
+        const torch::Tensor along = torch::arange(1, x.size(1) + 1, torch::kFloat32) / x.size(1);
+        return present + (goal - present) * along.view({1, -1, 1});
+      }
+      int64_t condition_states() const override { return 1; }
+      bool reads_goal() const override { return true; }
+    };
+    trained->model = std::make_shared<GoalSeeker>();
+    trained->checkpoint.train.fixed_first_states = 0;  // the present is read, not inpainted
+    planner::DiffusionOptions clean = trained->checkpoint.diffusion;
+    clean.prediction = planner::Prediction::kClean;  // the last step returns the prediction
+    planner::SamplerOptions two_steps;
+    two_steps.steps = 2;
+    const planner::Sampler seeker_sampler =
+        *planner::Sampler::Create(*planner::Diffusion::Create(clean), two_steps);
+    // Intersection ids of the 6 × 6 grid, row-major: 1 → 4 and 4 → 1 along the top edge,
+    // 6 → 24 down the left one.
+    std::vector<std::vector<float>> border_starts;
+    const std::vector<int> border_goals = {4, 1, 24};
+    for (int start : {1, 4, 6}) border_starts.push_back((*task)->EndpointState(start));
+    const std::vector<float> corner = (*task)->GoalState(-1);
+    closed = RunClosedLoop(**task, *trained, seeker_sampler, 15, border_starts, border_goals,
+                           generator, 1, nullptr);
+    ASSERT_TRUE(closed.ok()) << closed.status();
+    for (size_t k = 0; k < border_goals.size(); ++k) {
+      const std::vector<float> goal = (*task)->GoalState(border_goals[k]);
+      EXPECT_GT(std::hypot(goal[0] - corner[0], goal[1] - corner[1]), 0.05) << k;
+      EXPECT_TRUE(closed->rollouts[k].survived) << "pair " << k;
+      EXPECT_TRUE(closed->rollouts[k].succeeded) << "pair " << k;
+    }
   }
 }
 
@@ -305,6 +367,10 @@ TEST(ClosedLoopTest, ExecutionHorizonsAPlanCannotServeAreRefusedNamingTheField) 
                                    "train: {steps: 3, horizon: 16, free_start: true}"),
                       "chunks: 3"),
               HasSubstr("drop model.chi_unet.goal_condition"));
+  EXPECT_THAT(refusal("model: {architecture: unet, unet: {model_dim: 8}, neighbour_overlap: 4}, "
+                      "train: {steps: 3, horizon: 16, free_start: true, goal_states: 3}",
+                      "chunks: 3"),
+              HasSubstr("train.goal_states: pins a window's last states to its goal"));
   EXPECT_THAT(refusal(absl::StrCat(kChiUNet, "}}, train: {steps: 3, horizon: 17}"), ""),
               HasSubstr("train.horizon: must be divisible by 2"));
 }

@@ -5,10 +5,12 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "common/status_macros.h"
+#include "proto/dataset_check.h"
 #include "render/png.h"
 #include "stitchlab/v1/dataset.pb.h"
 #include "worker/planner/analysis/heatmap_png.h"
 #include "worker/planner/analysis/receptive_field.h"
+#include "worker/study/closed_loop.h"
 #include "worker/study/parent_checkpoint.h"
 #include "worker/study/planner_config.h"
 
@@ -50,14 +52,20 @@ absl::StatusOr<JobOutcome> AnalyzeRunner::Run(JobContext& context) {
 
   STITCHLAB_ASSIGN_OR_RETURN(planner::Diffusion diffusion,
                              planner::Diffusion::Create(trained.checkpoint.diffusion));
-  // A conditioned network (Diffusion Policy's history, its goal) is measured with a condition,
-  // as it was trained, never with the encoder's half of the embedding left empty: the normalised
-  // origin, the centre of the data's bounds, as every history state and the goal (the chunk
-  // analysis starts its plans there too).
-  const int64_t condition_rows =
-      trained.model->condition_states() + (trained.model->reads_goal() ? 1 : 0);
-  const torch::Tensor condition =
-      condition_rows > 0 ? torch::zeros({1, condition_rows, state_dim}) : torch::Tensor();
+  // A conditioned network (Diffusion Policy's history, its goal) is measured with the condition
+  // of an episode's first plan, as it was trained, never with the encoder's half of the embedding
+  // left empty: the task's start repeated as the history and, on a goal-conditioned task, the
+  // first evaluation pair's goal.
+  torch::Tensor condition;
+  if (trained.model->condition_states() > 0 || trained.model->reads_goal()) {
+    STITCHLAB_ASSIGN_OR_RETURN(const std::string bytes, context.FetchInput("dataset"));
+    STITCHLAB_ASSIGN_OR_RETURN(const v1::Dataset dataset,
+                               ParseDataset(bytes, "analyze: input 'dataset'"));
+    STITCHLAB_ASSIGN_OR_RETURN(std::unique_ptr<TaskRuntime> task, TaskRuntime::Create(dataset));
+    const auto& pairs = task->evaluation_pairs();
+    condition = pairs.empty() ? FirstPlanCondition(*task, trained, 0, -1)
+                              : FirstPlanCondition(*task, trained, pairs[0].first, pairs[0].second);
+  }
   if (config.shift_equivariance()) {
     planner::ShiftProbeOptions probe = ProbeOptions(config, horizon, state_dim);
     probe.condition = condition;

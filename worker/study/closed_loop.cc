@@ -17,6 +17,20 @@ torch::Tensor StateTensor(const float* state, int64_t dim) {
 
 }  // namespace
 
+torch::Tensor FirstPlanCondition(const TaskRuntime& task, const TrainedModel& trained, int start,
+                                 int goal) {
+  const int64_t history = trained.model->condition_states();
+  const int64_t goal_row = trained.model->reads_goal() ? 1 : 0;
+  if (history + goal_row == 0) return {};
+  const int64_t dim = task.state_dim();
+  torch::Tensor condition = torch::zeros({1, history + goal_row, dim});
+  condition[0]
+      .slice(0, 0, history)
+      .copy_(torch::tensor(task.EndpointState(start)).expand({history, dim}));
+  if (goal_row > 0) condition[0][history].copy_(torch::tensor(task.GoalState(goal)));
+  return trained.checkpoint.normalizer.Normalize(condition);
+}
+
 absl::StatusOr<ClosedLoopRollouts> RunClosedLoop(
     const TaskRuntime& task, const TrainedModel& trained, const planner::Sampler& sampler,
     int64_t execution_horizon, const std::vector<std::vector<float>>& starts,

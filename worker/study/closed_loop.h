@@ -20,6 +20,13 @@ struct ClosedLoopRollouts {
   std::vector<sim::Trajectory> plans;  // every plan drawn, back to back, raw units, low rate.
 };
 
+// What a conditioned network (DenoiserImpl::condition_states, reads_goal) reads for an episode's
+// first plan from endpoint `start` toward `goal` (-1: the task's own goal): the start repeated
+// as the history, then the goal state; normalised, [1, rows, state_dim]. Undefined for a network
+// without a condition.
+torch::Tensor FirstPlanCondition(const TaskRuntime& task, const TrainedModel& trained, int start,
+                                 int goal);
+
 // Diffusion Policy's execution (paper §"comp_methods", Chi et al. 2023): each of the batch's
 // episodes starts at its start state; all of them then repeatedly plan a window from the
 // simulated present (its first state inpainted, or the last observation_states states, `skip`

@@ -37,17 +37,12 @@ planner::Inpainting MakeInpainting(const TaskRuntime& task, const TrainedModel& 
   const int64_t horizon = train.horizon;
   const int64_t dim = task.state_dim();
   planner::Inpainting inpainting;
-  const int64_t history = trained.model->condition_states();
-  const int64_t goal_row = trained.model->reads_goal() ? 1 : 0;
-  if (history + goal_row > 0) {
-    torch::Tensor condition = torch::zeros({batch, history + goal_row, dim});
-    for (int64_t b = 0; b < batch; ++b) {
-      condition[b]
-          .slice(0, 0, history)
-          .copy_(torch::tensor(task.EndpointState(targets[b].start)).expand({history, dim}));
-      if (goal_row > 0) condition[b][history].copy_(torch::tensor(task.GoalState(targets[b].goal)));
+  if (trained.model->condition_states() > 0 || trained.model->reads_goal()) {
+    std::vector<torch::Tensor> conditions;
+    for (const PlanTarget& target : targets) {
+      conditions.push_back(FirstPlanCondition(task, trained, target.start, target.goal));
     }
-    inpainting.observations = trained.checkpoint.normalizer.Normalize(condition);
+    inpainting.observations = torch::cat(conditions, 0);
   }
   if (train.fixed_first_states + train.fixed_last_states == 0) return inpainting;
   inpainting.mask = torch::zeros({batch, horizon, dim}, torch::kBool);
@@ -211,6 +206,12 @@ absl::StatusOr<JobOutcome> SampleRunner::Run(JobContext& context) {
         STITCHLAB_ASSIGN_OR_RETURN(
             plans, sampler.Sample(*trained.model, b, horizon, task->state_dim(), inpainting, {},
                                   generator));
+        const int64_t history = trained.model->condition_states();
+        if (history > 0) {
+          // Behind an encoder the window holds future states only; the plan runs from the
+          // present, the history's last state, as closed-loop plans do.
+          plans = torch::cat({inpainting.observations.slice(1, history - 1, history), plans}, 1);
+        }
       }
       const torch::Tensor raw = trained.checkpoint.normalizer.Unnormalize(plans).contiguous();
       const torch::Tensor full = planner::Upsample(raw, skip).contiguous();

@@ -175,7 +175,7 @@ TEST_F(TrainTest, AHistoryReachingBeforeADemonstrationsStartRepeatsItsFirstState
   TrainOptions options = SmallOptions(1);
   options.batch_size = 64;
   options.normalize = false;
-  options.fixed_first_states = 0;  // free_start, as behind an encoder
+  options.fixed_first_states = 1;  // given clean: the window's first planned state is seen
   options.shift_augmentation = false;
   options.start_windows = 1.0;  // every draw a first window
   auto probe = std::make_shared<ConditionProbe>(3, true);
@@ -191,6 +191,8 @@ TEST_F(TrainTest, AHistoryReachingBeforeADemonstrationsStartRepeatsItsFirstState
       EXPECT_FLOAT_EQ(c[j][1].item<float>(), i) << b;
     }
     EXPECT_FLOAT_EQ(c[3][0].item<float>(), 19.0f + 5 * i) << b;  // the goal
+    // The plan begins one skip (2 states) after the present, the history's last state.
+    EXPECT_FLOAT_EQ(probe->seen_x[b][0][0].item<float>(), 2.0f) << b;
   }
 }
 
