@@ -64,10 +64,12 @@ int JobsList(const CliContext& cli, const std::string& sweep, const std::string&
     }
     jobs.insert(jobs.end(), response.jobs().begin(), response.jobs().end());
   }
-  Table table({"id", "kind", "state", "attempt", "worker", "progress", "updated", "error"});
+  Table table(
+      {"id", "kind", "state", "attempt", "priority", "worker", "progress", "updated", "error"});
   for (const v1::Job& job : jobs) {
     table.AddRow({job.id(), KindName(job.kind()), StateName(job.state()),
                   absl::StrCat(job.attempt(), "/", job.max_attempts()),
+                  absl::StrCat(job.priority()),
                   job.state() == v1::JOB_STATE_LEASED ? job.lease().worker_id() : "",
                   ProgressText(job), Time(job.updated_unix_ms()), job.error()});
   }

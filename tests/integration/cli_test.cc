@@ -195,10 +195,7 @@ TEST_F(CliTest, CancellingASweepStopsItsHangingJobAndFreesTheWorker) {
       cluster_.RunCli({"--format", "json", "jobs", "list", "--sweep", "hang", "--state", "waiting"},
                       &out),
       0);
-  const size_t id_at = out.find("\"id\": \"");
-  ASSERT_NE(id_at, std::string::npos) << out;
-  ASSERT_EQ(cluster_.RunCli({"jobs", "describe", out.substr(id_at + 7, 16)}, &out), 0) << out;
-  EXPECT_THAT(out, HasSubstr("priority  -3"));
+  EXPECT_THAT(out, HasSubstr("\"priority\": -3"));
   EXPECT_EQ(cluster_.RunCli({"sweep", "priority", "hang", "2000"}, &out), 1);
   EXPECT_THAT(out, HasSubstr("priority: must be in [-1000, 1000], got 2000"));
   ASSERT_EQ(cluster_.RunCli({"sweep", "cancel", "hang"}, &out), 0);

@@ -190,6 +190,7 @@ class ClientTest(unittest.TestCase):
             self.assertEqual(mine["kind"], row["kind"])
             self.assertEqual(mine["state"], row["state"])
             self.assertEqual(f"{mine['attempt']}/{mine['max_attempts']}", row["attempt"])
+            self.assertEqual(mine["priority"], row["priority"])
             self.assertEqual(mine["error"], row["error"])
         succeeded = self.client.jobs("python-tiny-study", state="succeeded")
         self.assertEqual(len(succeeded), len(ours))

@@ -171,7 +171,8 @@ class Client:
 
     def jobs(self, sweep=None, state=None, limit=0):
         """Jobs of one sweep (id or name) or of all: id, kind, state, attempt, max_attempts,
-        worker, step, total_steps, loss, updated (UTC), error, outputs (name → digest)."""
+        priority, worker, step, total_steps, loss, updated (UTC), error, outputs (name →
+        digest)."""
         request = service_pb2.ListJobsRequest(
             sweep=service_pb2.SweepRef(ref="" if sweep is None else str(sweep)),
             state=_state_number(state), limit=limit)
@@ -180,14 +181,14 @@ class Client:
             rows.append({
                 "id": j.id, "kind": _short(job_pb2.JobKind, j.kind),
                 "state": _short(job_pb2.JobState, j.state), "attempt": j.attempt,
-                "max_attempts": j.max_attempts,
+                "max_attempts": j.max_attempts, "priority": j.priority,
                 "worker": j.lease.worker_id if j.state == job_pb2.JOB_STATE_LEASED else "",
                 "step": j.progress.step, "total_steps": j.progress.total_steps,
                 "loss": j.progress.loss,
                 "updated": pd.Timestamp(j.updated_unix_ms, unit="ms", tz="UTC"),
                 "error": j.error, "outputs": dict(j.outputs),
             })
-        columns = ["id", "kind", "state", "attempt", "max_attempts", "worker", "step",
+        columns = ["id", "kind", "state", "attempt", "max_attempts", "priority", "worker", "step",
                    "total_steps", "loss", "updated", "error", "outputs"]
         return pd.DataFrame(rows, columns=columns)
 
