@@ -67,8 +67,13 @@ def seeds_table(csv_name, values=HELDOUT_VALUES):
                 if all(stage in s for stage in ("train", "sample", "analyze"))}
     if not complete:
         return f"No trial of `docs/results/{csv_name}` has finished all its jobs yet."
+    models = {}  # label -> the train.model specs it stands for: one, or the table would mix them
     for _, stages in sorted(complete.items()):
         net = label(csv_name, stages)
+        model = with_stage_values(csv_name, stages["train"], ("train.model",))["train.model"]
+        models.setdefault(net, set()).add(model)
+        if len(models[net]) > 1:
+            raise ValueError(f"{csv_name}: '{net}' names several networks: {sorted(models[net])}")
         sample = with_stage_values(csv_name, stages["sample"], ("collect.seed",))
         collect_seed, train_seed = int(sample["collect.seed"]), int(sample["train.train.seed"])
         for stage, key, _, _ in values:
