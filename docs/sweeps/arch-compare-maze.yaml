@@ -10,13 +10,13 @@
 #   (the budget at which the plain Eq-Net first composed in docs/calibration.md); horizon 64 × skip
 #   8 (505 states cover the 500-step episode); 200 samples, 100 DDPM steps, temperature 0.5;
 #   receptive-field and shift-equivariance analyses (16 samples of 50 steps) of each model.
-#   A 10,000-step train job takes about 25 minutes on one core for the U-Net, 37 for the
-#   Eq-Net and 83 for the DiT; two workers with --threads 1 run the file in about 3.7 hours
-#   (docs/reproduction.md).
-# Measured (docs/reproduction.md, "Maze 5×5, architecture comparison", seeds 0–2, 10,000 steps;
-#   the DiT with train.bf16): completion U-Net 99.8 %, DiT 34.2 %, Eq-Net 4.2 %; novel and
-#   complete 0 %, 6.0 % and 1.3 %. The U-Net memorizes, as in the paper; unlike the paper's, the
-#   plain Eq-Net is grounded only in part at this scale (most plans die at a turn).
+#   On the fast path a 10,000-step train job takes about 10 minutes on one core for the U-Net and
+#   the Eq-Net and 13 for the DiT (12.5–19 steps/s); two workers with --threads 1 run the file in
+#   about an hour (docs/reproduction.md).
+# Measured (docs/reproduction.md, "Maze 5×5, architecture comparison", docs/results/
+#   arch-compare-maze.csv, 2026-12-25, seeds 0–2): completion U-Net 99.8 %, DiT 37.7 %, Eq-Net
+#   4.3 %; novel and complete 0 %, 7.7 % and 1.5 %. The U-Net memorizes, as in the paper; unlike
+#   the paper's, the plain Eq-Net is not grounded at this scale (most plans die at a turn).
 # Trials: 3 architectures × 3 training seeds = 9 (1 collect, 9 train, 9 sample, 9 analyze jobs).
 # The stages are written the same way in every Maze 5×5 file of this folder, so identical train
 # jobs are shared with them (sampling-steps, temperature, time-form, prediction-target, ...).
