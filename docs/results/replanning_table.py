@@ -16,6 +16,10 @@ REPLANNING_VALUES = OUTCOME_VALUES + [
     ("sample", "plans_per_rollout", "plans per executed rollout", "count"),
     ("analyze", "rf_first_window", "receptive-field window, first step (states)", "count"),
     ("analyze", "equivariance_error", "shift-equivariance error", False),
+    # Diffusion Policy's field over its executed episode (analyze.executed_states).
+    ("analyze", "executed_field_states", "states one executed state is generated from", "count"),
+    ("analyze", "executed_locality_integral", "`locality_integral` over the executed plan",
+     False),
     ("analyze_stitched", "rf_first_window",
      "receptive-field window over the stitched plan, first step (states)", "count"),
     ("sample", "killed_rate", "killed", True),
