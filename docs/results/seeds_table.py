@@ -6,8 +6,8 @@ eqnet-grounding-heldout) and the calibration seed's architecture comparison shar
 import os
 import statistics
 
-from table_helpers import (HERE, OUTCOME_VALUES, by_trial, interval_text, network, rows_of,
-                           verdict, verdict_line, with_stage_values)
+from table_helpers import (HERE, OUTCOME_VALUES, by_trial, fmt, interval_text, mean_interval,
+                           network, rows_of, verdict, verdict_line, with_stage_values)
 
 # Rates, not wall times: a job resumed from a checkpoint ran only part of its steps.
 STEPS_PER_SECOND = ("train", "steps_per_second", "train steps/s (one thread, beside another job)",
@@ -15,6 +15,9 @@ STEPS_PER_SECOND = ("train", "steps_per_second", "train steps/s (one thread, bes
 FIELD_VALUES = [("analyze", "equivariance_error", "shift-equivariance error", False),
                 ("analyze", "locality_integral", "`locality_integral`", False)]
 HELDOUT_VALUES = OUTCOME_VALUES + FIELD_VALUES + [STEPS_PER_SECOND]
+# The paper's own Eq-Net, grounded: completion ≥ 90 % and novel-and-complete ≥ 50 % over seeds.
+GROUNDING_TARGETS = (("completion_rate", "completion", 0.90),
+                     ("novel_and_complete_rate", "novel and complete", 0.50))
 ARCHITECTURE_VALUES = OUTCOME_VALUES + [
     ("sample", "unique_outcomes", "distinct outcomes", "count"),
     ("sample", "unique_successful_outcomes", "distinct successful paths", "count"),
@@ -58,7 +61,25 @@ def paths_lines(csv_name, data, trials):
     return lines
 
 
-def seeds_table(csv_name, values=HELDOUT_VALUES):
+def target_lines(data, targets):
+    """Per network, over all its runs: each (value, bound) of `targets` against its mean and 95 %
+    interval, met or by how many points short."""
+    lines = []
+    for net in data if targets else []:
+        parts = []
+        for key, title, bound in targets:
+            runs = [v for seed in sorted(data[net]) for _, v in sorted(data[net][seed][key].items())]
+            mean, half = mean_interval(runs)
+            gap = 100 * (bound - mean)
+            parts.append(f"{title} {fmt(mean, True)}" + (f" ± {fmt(half, True)}" if half else "") +
+                         (f" against ≥ {fmt(bound, True, 0)}: " +
+                          ("met" if gap <= 0 else f"{gap:.1f} points short")))
+        lines.append(f"- {net}, over its {len(runs)} run{'' if len(runs) == 1 else 's'}: " +
+                     "; ".join(parts) + ".")
+    return lines
+
+
+def seeds_table(csv_name, values=HELDOUT_VALUES, targets=()):
     if not os.path.exists(os.path.join(HERE, csv_name)):
         return f"No run `docs/results/{csv_name}` is committed yet."
     data = {}  # network -> collect seed -> value -> {train seed: value}
@@ -109,6 +130,7 @@ def seeds_table(csv_name, values=HELDOUT_VALUES):
                                         v["novel_and_complete_rate"][t]))
         lines.append(verdict_line(net, verdicts))
     lines.extend(paths_lines(csv_name, data, trials))
+    lines.extend(target_lines(data, targets))
     if len(complete) < len(trials):
         lines.append(f"- {len(trials) - len(complete)} of the CSV's {len(trials)} trials have not "
                      "finished all their jobs; the table holds the others.")

@@ -14,7 +14,7 @@ from conventions_table import conventions
 from grounding_table import eqnet_grounding
 from replanning_table import replanning
 from robustness_table import fourier_robustness
-from seeds_table import ARCHITECTURE_VALUES, seeds_table
+from seeds_table import ARCHITECTURE_VALUES, GROUNDING_TARGETS, seeds_table
 from table_helpers import (HERE, by_trial, fmt, interval_text, mean_interval, network, rows_of,
                            verdict, with_stage_values)
 
@@ -303,7 +303,8 @@ GENERATORS = {
     "arch-compare-maze": lambda: seeds_table("arch-compare-maze.csv", ARCHITECTURE_VALUES),
     "arch-compare-maze-heldout": lambda: seeds_table("arch-compare-maze-heldout.csv",
                                                      ARCHITECTURE_VALUES),
-    "eqnet-grounding-heldout": lambda: seeds_table("eqnet-grounding-heldout.csv"),
+    "eqnet-grounding-heldout": lambda: seeds_table("eqnet-grounding-heldout.csv",
+                                                   targets=GROUNDING_TARGETS),
     "fourier-heldout": lambda: seeds_table("fourier-features-heldout.csv"),
     "fourier-robustness": fourier_robustness,
     "maze-gc-per-pair": maze_gc_per_pair,
