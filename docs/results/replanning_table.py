@@ -139,3 +139,57 @@ def replanning(csv_name="replanning.csv", rerun_name=COMPDIFFUSER_RERUN):
                 f"{'above' if pm > em else 'below'} the Eq-Net's; their 95 % intervals "
                 f"{'do not overlap' if apart else 'overlap'}.")
     return "\n".join(lines)
+
+
+def replanning_calibration(csv_name="replanning-calibration.csv"):
+    """Diffusion Policy's calibration on collect seed 0: per width, snapshot and execution
+    horizon, the sampled rates and the verdict; the analyses per width; then the setting with
+    the most novel-and-complete plans among those that ground, or that none does."""
+    if not os.path.exists(os.path.join(HERE, csv_name)):
+        return f"No run `docs/results/{csv_name}` is committed yet."
+    rows = []
+    fields = {}  # model_dim -> the analyze row
+    for _, stages in sorted(by_trial(rows_of(csv_name)).items()):
+        sample = stages.get("sample")
+        if sample is None:
+            continue
+        width = int(sample["train.model.chi_unet.model_dim"])
+        if "analyze" in stages:
+            fields[width] = stages["analyze"]
+        c, n, b = (float(sample[k]) for k in ("completion_rate", "novelty_rate",
+                                               "novel_and_complete_rate"))
+        rows.append((width, int(sample["sample.checkpoint_step"]),
+                     int(sample["sample.execution_horizon"]), c, n, b,
+                     float(sample.get("plans_per_rollout") or 1)))
+    if not rows:
+        return f"No sample job of `docs/results/{csv_name}` has finished yet."
+    lines = ["| model_dim | training steps | Ta | completion | novelty | novel and complete | "
+             "plans per rollout | verdict |", "|---|---|---|---|---|---|---|---|"]
+    for width, step, ta, c, n, b, plans in sorted(rows):
+        lines.append(f"| {width} | {step:,} | {ta} | {fmt(c, True)} | {fmt(n, True)} | "
+                     f"{fmt(b, True)} | {plans:g} | {verdict(c, n, b)} |")
+    if fields:
+        lines += ["", "| model_dim | receptive-field window, first step (states) | "
+                  "`locality_integral` | over the executed plan | shift-equivariance error |",
+                  "|---|---|---|---|---|"]
+        for width, a in sorted(fields.items()):
+            executed = a.get("executed_locality_integral", "")
+            lines.append(f"| {width} | {fmt(float(a['rf_first_window']), 'count')} | "
+                         f"{fmt(float(a['locality_integral']), False)} | "
+                         f"{fmt(float(executed), False) if executed else '—'} | "
+                         f"{fmt(float(a['equivariance_error']), False)} |")
+    lines.append("")
+    grounded = [r for r in rows if r[3] >= GROUNDED_COMPLETION]
+    if grounded:
+        width, step, ta, c, _, b, _ = max(grounded, key=lambda r: r[5])
+        lines.append(f"- Of the settings completing ≥ {fmt(GROUNDED_COMPLETION, True)} of their "
+                     f"plans, model_dim {width} at {step:,} steps with Ta {ta} has the most novel "
+                     f"and complete ones: {fmt(b, True)} at {fmt(c, True)} completion.")
+    else:
+        best = max(rows, key=lambda r: r[3])
+        lines.append(f"- No setting completes {fmt(GROUNDED_COMPLETION, True)} of its plans; the "
+                     f"most, {fmt(best[3], True)}, model_dim {best[0]} at {best[1]:,} steps with "
+                     f"Ta {best[2]}.")
+    if len(rows) < 12:
+        lines.append(f"- {len(rows)} of the sweep's 12 sample jobs have finished.")
+    return "\n".join(lines)

@@ -12,7 +12,7 @@ from compdiffuser_table import (compdiffuser_backbone, compdiffuser_calibration,
                                 compdiffuser_schedule)
 from conventions_table import conventions
 from grounding_table import eqnet_grounding
-from replanning_table import replanning
+from replanning_table import replanning, replanning_calibration
 from robustness_table import fourier_robustness
 from seeds_table import ARCHITECTURE_VALUES, GROUNDING_TARGETS, seeds_table
 from table_helpers import (HERE, by_trial, fmt, interval_text, mean_interval, network, rows_of,
@@ -309,6 +309,7 @@ GENERATORS = {
     "fourier-robustness": fourier_robustness,
     "maze-gc-per-pair": maze_gc_per_pair,
     "replanning": replanning,
+    "replanning-calibration": replanning_calibration,
     "replanning-manipulation": lambda: replanning("replanning-manipulation.csv", None),
     "replanning-maze-gc": lambda: replanning("replanning-maze-gc.csv", None),
 }
