@@ -14,6 +14,7 @@ from conventions_table import conventions
 from grounding_table import eqnet_grounding
 from replanning_table import replanning, replanning_calibration
 from robustness_table import fourier_robustness
+from sample_sweep_table import sample_sweep_table
 from seeds_table import ARCHITECTURE_VALUES, GROUNDING_TARGETS, seeds_table
 from table_helpers import (HERE, by_trial, fmt, interval_text, mean_interval, network, rows_of,
                            verdict, with_stage_values)
@@ -308,6 +309,12 @@ GENERATORS = {
     "fourier-heldout": lambda: seeds_table("fourier-features-heldout.csv"),
     "fourier-robustness": fourier_robustness,
     "maze-gc-per-pair": maze_gc_per_pair,
+    "sampling-steps": lambda: sample_sweep_table("sampling-steps.csv", "sample.steps",
+                                                 "DDPM steps"),
+    "temperature": lambda: sample_sweep_table("temperature.csv", "sample.temperature",
+                                              "temperature"),
+    "temperature-unclipped": lambda: sample_sweep_table(
+        "temperature-unclipped.csv", "sample.temperature", "temperature (unclipped)"),
     "replanning": replanning,
     "replanning-calibration": replanning_calibration,
     "replanning-manipulation": lambda: replanning("replanning-manipulation.csv", None),
