@@ -314,7 +314,8 @@ GENERATORS = {
     "temperature": lambda: sample_sweep_table("temperature.csv", "sample.temperature",
                                               "temperature"),
     "temperature-unclipped": lambda: sample_sweep_table(
-        "temperature-unclipped.csv", "sample.temperature", "temperature (unclipped)"),
+        "temperature-unclipped.csv", "sample.temperature", "temperature (unclipped)",
+        name="temperature", compare=("temperature.csv", "clipped", "unclipped")),
     "replanning": replanning,
     "replanning-calibration": replanning_calibration,
     "replanning-manipulation": lambda: replanning("replanning-manipulation.csv", None),
