@@ -25,11 +25,19 @@ ARCHITECTURE_VALUES = OUTCOME_VALUES + [
 ] + FIELD_VALUES + [("train", "final_loss", "final loss", "loss"), STEPS_PER_SECOND]
 
 
+# Swept train columns that are not a setting of the network's own (seeds, queue order).
+NOT_SETTINGS = ("train.model", "train.train.seed", "train.priority")
+
+
 def label(csv_name, stages):
-    """The network's name, with the checkpoint sampled when the sweep samples snapshots."""
+    """The network's name, with the checkpoint sampled when the sweep samples snapshots, and
+    any other train setting the sweep varies ('U-Net, prediction clean')."""
     train = with_stage_values(csv_name, stages["train"], ("train.model",))
     step = stages["sample"].get("sample.checkpoint_step", "")
-    return network(train["train.model"], int(step) if step not in ("", "0") else None)
+    name = network(train["train.model"], int(step) if step not in ("", "0") else None)
+    settings = [f"{key.rsplit('.', 1)[1]} {value}" for key, value in train.items()
+                if key.startswith("train.") and key not in NOT_SETTINGS and value != ""]
+    return ", ".join([name] + settings)
 
 
 def dataset_paths(csv_name, trials):
@@ -79,7 +87,32 @@ def target_lines(data, targets):
     return lines
 
 
-def seeds_table(csv_name, values=HELDOUT_VALUES, targets=()):
+def contrast_lines(data, setting, first, second):
+    """Per network swept over `setting` (labels '..., SETTING FIRST' and '..., SETTING SECOND'):
+    completion and novel-and-complete of the second against the first, over all runs, and
+    whether their 95 % intervals overlap."""
+    lines = []
+    for net in data:
+        if not net.endswith(f", {setting} {first}"):
+            continue
+        other = net[:-len(f"{setting} {first}")] + f"{setting} {second}"
+        if other not in data:
+            continue
+        parts = []
+        for key, title in (("completion_rate", "completion"),
+                           ("novel_and_complete_rate", "novel and complete")):
+            (am, ah), (bm, bh) = (mean_interval([v for s in sorted(d) for _, v in
+                                                 sorted(d[s][key].items())])
+                                  for d in (data[net], data[other]))
+            apart = ah is not None and bh is not None and (am - ah > bm + bh or bm - bh > am + ah)
+            parts.append(f"{title} {fmt(bm, True)} against {fmt(am, True)} (95 % intervals "
+                         f"{'apart' if apart else 'overlapping'})")
+        base = net[:-len(f", {setting} {first}")]
+        lines.append(f"- {base}, {setting} {second} against {first}: " + "; ".join(parts) + ".")
+    return lines
+
+
+def seeds_table(csv_name, values=HELDOUT_VALUES, targets=(), contrast=None):
     if not os.path.exists(os.path.join(HERE, csv_name)):
         return f"No run `docs/results/{csv_name}` is committed yet."
     data = {}  # network -> collect seed -> value -> {train seed: value}
@@ -131,6 +164,8 @@ def seeds_table(csv_name, values=HELDOUT_VALUES, targets=()):
         lines.append(verdict_line(net, verdicts))
     lines.extend(paths_lines(csv_name, data, trials))
     lines.extend(target_lines(data, targets))
+    if contrast:
+        lines.extend(contrast_lines(data, *contrast))
     if len(complete) < len(trials):
         lines.append(f"- {len(trials) - len(complete)} of the CSV's {len(trials)} trials have not "
                      "finished all their jobs; the table holds the others.")

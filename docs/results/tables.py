@@ -304,6 +304,8 @@ GENERATORS = {
     "arch-compare-maze": lambda: seeds_table("arch-compare-maze.csv", ARCHITECTURE_VALUES),
     "arch-compare-maze-heldout": lambda: seeds_table("arch-compare-maze-heldout.csv",
                                                      ARCHITECTURE_VALUES),
+    "prediction-target": lambda: seeds_table("prediction-target.csv", ARCHITECTURE_VALUES,
+                                             contrast=("prediction", "noise", "clean")),
     "eqnet-grounding-heldout": lambda: seeds_table("eqnet-grounding-heldout.csv",
                                                    targets=GROUNDING_TARGETS),
     "fourier-heldout": lambda: seeds_table("fourier-features-heldout.csv"),
