@@ -9,7 +9,7 @@ import re
 import statistics
 
 from table_helpers import (GROUNDED_COMPLETION, HERE, OUTCOME_VALUES, by_trial, fmt, interval_text,
-                           mean_interval, network, rows_of, verdict, verdict_line,
+                           mean_interval, network, rates, rows_of, verdict, verdict_line,
                            with_stage_values)
 
 REPLANNING_VALUES = OUTCOME_VALUES + [
@@ -156,8 +156,7 @@ def replanning_calibration(csv_name="replanning-calibration.csv"):
         width = int(sample["train.model.chi_unet.model_dim"])
         if "analyze" in stages:
             fields[width] = stages["analyze"]
-        c, n, b = (float(sample[k]) for k in ("completion_rate", "novelty_rate",
-                                               "novel_and_complete_rate"))
+        c, n, b = rates(sample)
         rows.append((width, int(sample["sample.checkpoint_step"]),
                      int(sample["sample.execution_horizon"]), c, n, b,
                      float(sample.get("plans_per_rollout") or 1)))

@@ -29,11 +29,17 @@ ARCHITECTURE_VALUES = OUTCOME_VALUES + [
 NOT_SETTINGS = ("train.model", "train.train.seed", "train.priority")
 
 
-def label(csv_name, stages):
+def runs_of(datasets, key):
+    """One network's values of `key` over its datasets ({collect seed: {key: {train seed:
+    value}}}), in collect-seed then training-seed order."""
+    return [v for seed in sorted(datasets) for _, v in sorted(datasets[seed][key].items())]
+
+
+def label(train, sample):
     """The network's name, with the checkpoint sampled when the sweep samples snapshots, and
-    any other train setting the sweep varies ('U-Net, prediction clean')."""
-    train = with_stage_values(csv_name, stages["train"], ("train.model",))
-    step = stages["sample"].get("sample.checkpoint_step", "")
+    any other train setting the sweep varies ('U-Net, prediction clean'); `train` holds
+    train.model."""
+    step = sample.get("sample.checkpoint_step", "")
     name = network(train["train.model"], int(step) if step not in ("", "0") else None)
     settings = [f"{key.rsplit('.', 1)[1]} {value}" for key, value in train.items()
                 if key.startswith("train.") and key not in NOT_SETTINGS and value != ""]
@@ -76,7 +82,7 @@ def target_lines(data, targets):
     for net in data if targets else []:
         parts = []
         for key, title, bound in targets:
-            runs = [v for seed in sorted(data[net]) for _, v in sorted(data[net][seed][key].items())]
+            runs = runs_of(data[net], key)
             mean, half = mean_interval(runs)
             gap = 100 * (bound - mean)
             parts.append(f"{title} {fmt(mean, True)}" + (f" ± {fmt(half, True)}" if half else "") +
@@ -101,9 +107,7 @@ def contrast_lines(data, setting, first, second):
         parts = []
         for key, title in (("completion_rate", "completion"),
                            ("novel_and_complete_rate", "novel and complete")):
-            (am, ah), (bm, bh) = (mean_interval([v for s in sorted(d) for _, v in
-                                                 sorted(d[s][key].items())])
-                                  for d in (data[net], data[other]))
+            (am, ah), (bm, bh) = (mean_interval(runs_of(d, key)) for d in (data[net], data[other]))
             apart = ah is not None and bh is not None and (am - ah > bm + bh or bm - bh > am + ah)
             parts.append(f"{title} {fmt(bm, True)} against {fmt(am, True)} (95 % intervals "
                          f"{'apart' if apart else 'overlapping'})")
@@ -123,9 +127,9 @@ def seeds_table(csv_name, values=HELDOUT_VALUES, targets=(), contrast=None):
         return f"No trial of `docs/results/{csv_name}` has finished all its jobs yet."
     models = {}  # label -> the train.model specs it stands for: one, or the table would mix them
     for _, stages in sorted(complete.items()):
-        net = label(csv_name, stages)
-        model = with_stage_values(csv_name, stages["train"], ("train.model",))["train.model"]
-        models.setdefault(net, set()).add(model)
+        train = with_stage_values(csv_name, stages["train"], ("train.model",))
+        net = label(train, stages["sample"])
+        models.setdefault(net, set()).add(train["train.model"])
         if len(models[net]) > 1:
             raise ValueError(f"{csv_name}: '{net}' names several networks: {sorted(models[net])}")
         sample = with_stage_values(csv_name, stages["sample"], ("collect.seed",))
@@ -147,9 +151,7 @@ def seeds_table(csv_name, values=HELDOUT_VALUES, targets=(), contrast=None):
     for _, key, title, rate in values:
         cells = []
         for net, seed in columns:
-            runs = [data[net][seed]] if seed is not None else \
-                [data[net][s] for s in sorted(data[net])]
-            found = [v for run in runs for _, v in sorted(run[key].items())]
+            found = runs_of({seed: data[net][seed]} if seed is not None else data[net], key)
             cells.append(interval_text(found, rate) if seed is not None else
                          interval_text(found, rate, runs=False) + f" (n = {len(found)})")
         lines.append(f"| {title} | " + " | ".join(cells) + " |")

@@ -100,6 +100,12 @@ def verdict_line(net, verdicts):
     return f"- {net}: {text} runs (the demo's thresholds, `report/verdict.h`)."
 
 
+def rates(sample):
+    """A sample row's (completion, novelty, novel and complete), as fractions."""
+    return tuple(float(sample[k]) for k in ("completion_rate", "novelty_rate",
+                                            "novel_and_complete_rate"))
+
+
 def verdict(completion, novelty, both):
     if both >= COMPOSED_NOVEL_AND_COMPLETE:
         return "composed"

@@ -16,8 +16,8 @@ from replanning_table import replanning, replanning_calibration
 from robustness_table import fourier_robustness
 from sample_sweep_table import sample_sweep_table
 from seeds_table import ARCHITECTURE_VALUES, GROUNDING_TARGETS, seeds_table
-from table_helpers import (HERE, by_trial, fmt, interval_text, mean_interval, network, rows_of,
-                           verdict, with_stage_values)
+from table_helpers import (HERE, by_trial, fmt, interval_text, mean_interval, network, rates,
+                           rows_of, verdict, with_stage_values)
 
 
 # ---- generators -------------------------------------------------------------------------------
@@ -33,8 +33,7 @@ def demo_calibration():
         net = network(train["train.model"], train["train.train.steps"])
         for stage, steps in (("sample100", 100), ("sample", 500)):
             s = stages[stage]
-            c, n, b = (float(s[k]) for k in ("completion_rate", "novelty_rate",
-                                              "novel_and_complete_rate"))
+            c, n, b = rates(s)
             lines.append(f"| {t} | {net} | {float(train['steps_per_second']):.1f} | {steps} | "
                          f"{fmt(c, True)} | {fmt(n, True)} | {fmt(b, True)} | "
                          f"{verdict(c, n, b)} |")
@@ -138,8 +137,7 @@ def demo_calibration_seeds():
     lines = ["| network, training steps | training seed | completion | novelty | "
              "novel and complete | verdict | source |", "|---|---|---|---|---|---|---|"]
     for net, seed, train, sample in rows:
-        c, n, b = (float(sample[k]) for k in ("completion_rate", "novelty_rate",
-                                               "novel_and_complete_rate"))
+        c, n, b = rates(sample)
         source = ("`fast-path-equivalence.csv`" if "train.model.kernels" in sample
                   else "`demo-calibration-seeds.csv`")
         lines.append(f"| {net} | {seed} | {fmt(c, True)} | {fmt(n, True)} | {fmt(b, True)} | "
