@@ -79,6 +79,14 @@ constexpr char kChiUNet[] =
     "model: {architecture: chi_unet, time_embedding_dim: 16, chi_unet: {model_dim: 8, "
     "dim_mults: [1, 2], kernel_size: 3";
 
+// The train stage of a Chi U-Net behind an observation encoder of two states, `horizon` future
+// states a window.
+std::string EncoderTraining(int horizon) {
+  return absl::StrCat(
+      kChiUNet, ", observation_states: 2}}, train: {steps: 3, batch_size: 8, horizon: ", horizon,
+      ", free_start: true}");
+}
+
 TEST(ClosedLoopTest, DiffusionPolicyReplansEveryExecutionHorizonFromTheSimulatedState) {
   testing::TempDir dir;
   absl::StatusOr<v1::SweepSpec> spec =
@@ -134,12 +142,7 @@ TEST(ClosedLoopTest, OnePlanForTheWholeEpisodeIsExecutedAsAnOpenLoopPlan) {
 
 TEST(ClosedLoopTest, AnObservationEncoderPlansTheWholeWindowAheadOfThePresent) {
   testing::TempDir dir;
-  absl::StatusOr<v1::SweepSpec> spec =
-      Study(dir,
-            absl::StrCat(kChiUNet,
-                         ", observation_states: 2}}, "
-                         "train: {steps: 3, batch_size: 8, horizon: 16, free_start: true}"),
-            "execution_horizon: 16");
+  absl::StatusOr<v1::SweepSpec> spec = Study(dir, EncoderTraining(16), "execution_horizon: 16");
   ASSERT_TRUE(spec.ok()) << spec.status();
   const v1::SampleSet samples = RunStudy(dir, *spec);
   ASSERT_EQ(samples.rollouts_size(), 3);
@@ -152,12 +155,7 @@ TEST(ClosedLoopTest, AnObservationEncoderPlansTheWholeWindowAheadOfThePresent) {
 // Open loop, an encoder's window of future states is executed from the present it read.
 TEST(ClosedLoopTest, AnEncodersOpenLoopPlanRunsFromThePresent) {
   testing::TempDir dir;
-  absl::StatusOr<v1::SweepSpec> spec =
-      Study(dir,
-            absl::StrCat(kChiUNet,
-                         ", observation_states: 2}}, "
-                         "train: {steps: 3, batch_size: 8, horizon: 64, free_start: true}"),
-            "");
+  absl::StatusOr<v1::SweepSpec> spec = Study(dir, EncoderTraining(64), "");
   ASSERT_TRUE(spec.ok()) << spec.status();
   const v1::SampleSet samples = RunStudy(dir, *spec);
   const sim::Maze maze = sim::Maze::Create({}).value();
@@ -177,9 +175,7 @@ TEST(ClosedLoopTest, ADiffusionPolicysFieldIsAlsoReportedOverTheExecutedPlan) {
   for (const bool encoder : {false, true}) {
     testing::TempDir dir;
     const std::string train =
-        encoder ? absl::StrCat(kChiUNet,
-                               ", observation_states: 2}}, "
-                               "train: {steps: 3, batch_size: 8, horizon: 16, free_start: true}")
+        encoder ? EncoderTraining(16)
                 : absl::StrCat(kChiUNet, "}}, train: {steps: 3, batch_size: 8, horizon: 16}");
     absl::StatusOr<v1::SweepSpec> spec =
         Study(dir, train, encoder ? "execution_horizon: 16" : "execution_horizon: 15", kAnalyze);
