@@ -135,6 +135,29 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{Padding::kReplicate, PositionalEncoding::kReleased, 0},
                       Case{Padding::kCircular, PositionalEncoding::kStandard, 1}));
 
+// The fused passes unroll their rows at the study's channel counts (64, 128, 256); the cases
+// above run the general loop (16 channels). Both forms compute what the reference computes.
+TEST(FastPathTest, UnrolledChannelCountsMatchTheReference) {
+  torch::set_num_threads(1);
+  for (const int64_t channels : {64, 128}) {
+    SCOPED_TRACE(channels);
+    ModelOptions options =
+        EqNetOptionsFor(Padding::kReplicate, PositionalEncoding::kNone, 2, Kernels::kFast);
+    options.eqnet.channels = channels;
+    options.eqnet.depth = 1;
+    auto fast = Build(options);
+    options.kernels = Kernels::kReference;
+    auto reference = Build(options);
+    const Pass f = ForwardBackward(*fast, false), r = ForwardBackward(*reference, false);
+    EXPECT_LT(RelativeError(f.output, r.output), 2e-5);
+    EXPECT_LT(RelativeError(f.x_grad, r.x_grad), 2e-5);
+    const auto names = reference->named_parameters(true);
+    for (size_t i = 0; i < r.grads.size(); ++i) {
+      EXPECT_LT(RelativeError(f.grads[i], r.grads[i]), 5e-5) << names[i].key();
+    }
+  }
+}
+
 TEST(FastPathTest, TwoThreadsComputeWhatOneThreadComputes) {
   ExpectTwoThreadsComputeWhatOneComputes(
       *Build(EqNetOptionsFor(Padding::kReplicate, PositionalEncoding::kNone, 2, Kernels::kFast)),

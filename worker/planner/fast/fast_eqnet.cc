@@ -45,12 +45,13 @@ struct BlockCall {
   int64_t batch, length, out_pad;  // out_pad: the next block's padding (0 after the last).
   bool bf16;
   const float* addend_after;  // [length, out] added after the block (the encoding), or null.
+  bool for_backward;          // keep what the backward reads (Mish's slopes)
 };
 
 // Every buffer of one block's forward that its backward reads.
 struct BlockBuffers {
   torch::Tensor conv1_input;  // x_pad, or its bfloat16 copy
-  torch::Tensor y1, mean1, rstd1, a1, y2, mean2, rstd2, out;
+  torch::Tensor y1, mean1, rstd1, slope1, a1, y2, mean2, rstd2, slope2, out;
 };
 
 ConvShape Shape(const BlockCall& call, int64_t in, int64_t out) {
@@ -85,13 +86,15 @@ BlockBuffers BlockForward(const BlockCall& call, const torch::Tensor& x_pad,
   } else {
     s.mean1 = Empty({b * l});
     s.rstd1 = Empty({b * l});
+    if (call.for_backward) s.slope1 = Empty({b, l, c});
     const float *gain = Data<float>(w[kGain1]), *beta = Data<float>(w[kBeta1]);
+    float* slope = call.for_backward ? Data<float>(s.slope1) : nullptr;
     if (call.bf16) {
       fast::NormMishForward(Data<float>(s.y1), gain, beta, kLayerNormEps, emb, Data<float>(s.mean1),
-                            Data<float>(s.rstd1), Data<Bf16>(s.a1), mid_rows, plan.padding);
+                            Data<float>(s.rstd1), slope, Data<Bf16>(s.a1), mid_rows, plan.padding);
     } else {
       fast::NormMishForward(Data<float>(s.y1), gain, beta, kLayerNormEps, emb, Data<float>(s.mean1),
-                            Data<float>(s.rstd1), Data<float>(s.a1), mid_rows, plan.padding);
+                            Data<float>(s.rstd1), slope, Data<float>(s.a1), mid_rows, plan.padding);
     }
   }
   const Conv1dPrimitives& conv2 = Conv1dPrimitives::Get(Shape(call, c, c));
@@ -111,9 +114,11 @@ BlockBuffers BlockForward(const BlockCall& call, const torch::Tensor& x_pad,
   }
   s.mean2 = Empty({b * l});
   s.rstd2 = Empty({b * l});
+  if (call.for_backward) s.slope2 = Empty({b, l, c});
   fast::NormMishForward(Data<float>(s.y2), Data<float>(w[kGain2]), Data<float>(w[kBeta2]),
                         kLayerNormEps, after, Data<float>(s.mean2), Data<float>(s.rstd2),
-                        Data<float>(s.out), out_rows, plan.padding);
+                        call.for_backward ? Data<float>(s.slope2) : nullptr, Data<float>(s.out),
+                        out_rows, plan.padding);
   return s;
 }
 
@@ -150,8 +155,8 @@ BlockGrads BlockBackwardAs(const BlockCall& call, const BlockBuffers& s,
     folded_out = grad_out.clone();
     fast::FoldEdges(Data<float>(folded_out), out_rows, plan.padding);
     fast::NormMishBackward(Data<float>(folded_out), out_rows, Data<float>(s.y2),
-                           Data<float>(s.mean2), Data<float>(s.rstd2), Data<float>(w[kGain2]),
-                           Data<float>(w[kBeta2]), Data<T>(grad_y2), Data<float>(g.params[kGain2]),
+                           Data<float>(s.mean2), Data<float>(s.rstd2), Data<float>(s.slope2),
+                           Data<float>(w[kGain2]), Data<T>(grad_y2), Data<float>(g.params[kGain2]),
                            Data<float>(g.params[kBeta2]), nullptr);
   }
   conv2.BackwardWeights(s.a1.data_ptr(), grad_y2.data_ptr(), g.params[kW2], g.params[kB2]);
@@ -165,7 +170,7 @@ BlockGrads BlockBackwardAs(const BlockCall& call, const BlockBuffers& s,
     fast::CompactInterior(Data<float>(grad_a1), mid_rows, Data<T>(grad_y1), Data<float>(g.e));
   } else {
     fast::NormMishBackward(Data<float>(grad_a1), mid_rows, Data<float>(s.y1), Data<float>(s.mean1),
-                           Data<float>(s.rstd1), Data<float>(w[kGain1]), Data<float>(w[kBeta1]),
+                           Data<float>(s.rstd1), Data<float>(s.slope1), Data<float>(w[kGain1]),
                            Data<T>(grad_y1), Data<float>(g.params[kGain1]),
                            Data<float>(g.params[kBeta1]), Data<float>(g.e));
   }
@@ -195,7 +200,7 @@ class BlockFunction : public torch::autograd::Function<BlockFunction> {
     ctx->saved_data["n_params"] = static_cast<int64_t>(params.size());
     std::vector<torch::Tensor> kept = {s.conv1_input, s.y1, s.a1, s.y2};
     if (!call->plan->final_block) {
-      kept.insert(kept.end(), {s.mean1, s.rstd1, s.mean2, s.rstd2});
+      kept.insert(kept.end(), {s.mean1, s.rstd1, s.slope1, s.mean2, s.rstd2, s.slope2});
     }
     ctx->saved_data["buffers"] = kept;
     return s.out;
@@ -208,7 +213,8 @@ class BlockFunction : public torch::autograd::Function<BlockFunction> {
                    ctx->saved_data["length"].toInt(),
                    ctx->saved_data["out_pad"].toInt(),
                    ctx->saved_data["bf16"].toBool(),
-                   nullptr};
+                   nullptr,
+                   false};
     const std::vector<torch::Tensor> kept = ctx->saved_data["buffers"].toTensorVector();
     BlockBuffers s;
     s.conv1_input = kept[0];
@@ -218,8 +224,10 @@ class BlockFunction : public torch::autograd::Function<BlockFunction> {
     if (kept.size() > 4) {
       s.mean1 = kept[4];
       s.rstd1 = kept[5];
-      s.mean2 = kept[6];
-      s.rstd2 = kept[7];
+      s.slope1 = kept[6];
+      s.mean2 = kept[7];
+      s.rstd2 = kept[8];
+      s.slope2 = kept[9];
     }
     const torch::Tensor grad_out = grad_outputs[0].contiguous();
     const bool want_x = ctx->needs_input_grad(0);
@@ -303,7 +311,8 @@ torch::Tensor FastEqNetImpl::forward(const torch::Tensor& x, const torch::Tensor
         Float32(torch::linear(emb, plan.emb_weight, plan.emb_bias)).contiguous();
     const BlockCall call{&plan,  batch,
                          length, i + 1 < plans_.size() ? plans_[i + 1]->pad() : 0,
-                         bf16,   i == 0 && encoding.defined() ? Data<float>(encoding) : nullptr};
+                         bf16,   i == 0 && encoding.defined() ? Data<float>(encoding) : nullptr,
+                         record};
     if (record) {
       h = BlockFunction::apply(h, e, torch::TensorList(plan.params), &call);
     } else {

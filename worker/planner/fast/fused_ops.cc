@@ -6,6 +6,7 @@
 #include <cstring>
 #include <vector>
 
+#include "worker/planner/fast/profile_scope.h"
 #include "worker/planner/fast/simd_math.h"
 
 namespace stitchlab::planner::fast {
@@ -24,10 +25,13 @@ STITCHLAB_ROW_KERNEL void StoreRow(const float* src, Bf16* dst, int64_t n) {
   for (int64_t i = 0; i < n; ++i) dst[i] = ToBf16Bits(src[i]);
 }
 
-// out = Mish((y − mean)·rstd·gain + beta) + add (add may be null).
-STITCHLAB_ROW_KERNEL void NormMishRow(const float* y, const float* gain, const float* beta,
-                                      float eps, const float* add, float* out, float* mean_out,
-                                      float* rstd_out, int64_t c) {
+// The row kernels' bodies for a channel count fixed at compile time (kC > 0: the loops unroll
+// into whole vectors, with no remainder) or given at run time (kC = 0).
+template <int64_t kC, bool kSlope>
+STITCHLAB_INLINE void NormMishRowOf(const float* y, const float* gain, const float* beta, float eps,
+                                    const float* add, float* out, float* mean_out, float* rstd_out,
+                                    float* slope, int64_t runtime_c) {
+  const int64_t c = kC > 0 ? kC : runtime_c;
   float sum = 0;
 #pragma omp simd reduction(+ : sum)
   for (int64_t i = 0; i < c; ++i) sum += y[i];
@@ -39,7 +43,9 @@ STITCHLAB_ROW_KERNEL void NormMishRow(const float* y, const float* gain, const f
 #pragma omp simd
   for (int64_t i = 0; i < c; ++i) {
     const float z = (y[i] - mean) * rstd * gain[i] + beta[i];
-    out[i] = z * Mish(z).ratio;
+    const MishTerms mish = Mish(z);
+    out[i] = z * mish.ratio;
+    if constexpr (kSlope) slope[i] = mish.slope;
   }
   // A separate loop: a load under a condition inside the loop above would keep it scalar.
   if (add != nullptr) {
@@ -50,18 +56,17 @@ STITCHLAB_ROW_KERNEL void NormMishRow(const float* y, const float* gain, const f
   *rstd_out = rstd;
 }
 
-// grad_y = LayerNorm backward of grad_z = grad_out·Mish'(z); accumulates the gain and beta
-// gradients into grad_gain, grad_beta.
-STITCHLAB_ROW_KERNEL void NormMishBackwardRow(const float* grad_out, const float* y, float mean,
-                                              float rstd, const float* gain, const float* beta,
-                                              float* grad_y, float* grad_gain, float* grad_beta,
-                                              int64_t c) {
+template <int64_t kC>
+STITCHLAB_INLINE void NormMishBackwardRowOf(const float* grad_out, const float* slope,
+                                            const float* y, float mean, float rstd,
+                                            const float* gain, float* grad_y, float* grad_gain,
+                                            float* grad_beta, int64_t runtime_c) {
+  const int64_t c = kC > 0 ? kC : runtime_c;
   float sum_gx = 0, sum_gx_xhat = 0;
 #pragma omp simd reduction(+ : sum_gx, sum_gx_xhat)
   for (int64_t i = 0; i < c; ++i) {
     const float xhat = (y[i] - mean) * rstd;
-    const float z = xhat * gain[i] + beta[i];
-    const float grad_z = grad_out[i] * Mish(z).slope;
+    const float grad_z = grad_out[i] * slope[i];
     grad_gain[i] += grad_z * xhat;
     grad_beta[i] += grad_z;
     const float grad_xhat = grad_z * gain[i];
@@ -77,6 +82,58 @@ STITCHLAB_ROW_KERNEL void NormMishBackwardRow(const float* grad_out, const float
     grad_y[i] = rstd * (grad_y[i] - mean_gx - xhat * mean_gx_xhat);
   }
 }
+
+// The channel counts of the Eq-Nets the study trains (64: the demo's and the Fourier ones;
+// 128: the grounding network; 256: the reference size) get unrolled rows; others run the
+// general loop. Measured alone at 64 channels, the unrolled forward row takes about 10 % less.
+#define STITCHLAB_BY_CHANNELS(c, BODY) \
+  switch (c) {                         \
+    case 64: {                         \
+      constexpr int64_t kC = 64;       \
+      BODY;                            \
+      break;                           \
+    }                                  \
+    case 128: {                        \
+      constexpr int64_t kC = 128;      \
+      BODY;                            \
+      break;                           \
+    }                                  \
+    case 256: {                        \
+      constexpr int64_t kC = 256;      \
+      BODY;                            \
+      break;                           \
+    }                                  \
+    default: {                         \
+      constexpr int64_t kC = 0;        \
+      BODY;                            \
+      break;                           \
+    }                                  \
+  }
+
+// out = Mish((y − mean)·rstd·gain + beta) + add (add may be null); slope = Mish'(z) when not null.
+STITCHLAB_ROW_KERNEL void NormMishRow(const float* y, const float* gain, const float* beta,
+                                      float eps, const float* add, float* out, float* mean_out,
+                                      float* rstd_out, float* slope, int64_t c) {
+  if (slope != nullptr) {
+    STITCHLAB_BY_CHANNELS(
+        c, (NormMishRowOf<kC, true>(y, gain, beta, eps, add, out, mean_out, rstd_out, slope, c)));
+  } else {
+    STITCHLAB_BY_CHANNELS(c, (NormMishRowOf<kC, false>(y, gain, beta, eps, add, out, mean_out,
+                                                       rstd_out, nullptr, c)));
+  }
+}
+
+// grad_y = LayerNorm backward of grad_z = grad_out·slope (Mish'(z), kept by the forward);
+// accumulates the gain and beta gradients into grad_gain, grad_beta.
+STITCHLAB_ROW_KERNEL void NormMishBackwardRow(const float* grad_out, const float* slope,
+                                              const float* y, float mean, float rstd,
+                                              const float* gain, float* grad_y, float* grad_gain,
+                                              float* grad_beta, int64_t c) {
+  STITCHLAB_BY_CHANNELS(c, (NormMishBackwardRowOf<kC>(grad_out, slope, y, mean, rstd, gain, grad_y,
+                                                      grad_gain, grad_beta, c)));
+}
+
+#undef STITCHLAB_BY_CHANNELS
 
 STITCHLAB_ROW_KERNEL void AccumulateRow(const float* a, float* out, int64_t n) {
 #pragma omp simd
@@ -127,8 +184,9 @@ void FillEdgesOf(T* buffer, const Rows& rows, Padding mode) {
 
 template <typename T>
 void NormMishForwardTo(const float* y, const float* gain, const float* beta, float eps,
-                       const Addend& addend, float* mean, float* rstd, T* out, const Rows& out_rows,
-                       Padding mode) {
+                       const Addend& addend, float* mean, float* rstd, float* slope, T* out,
+                       const Rows& out_rows, Padding mode) {
+  STITCHLAB_PROFILE_SCOPE("fast::norm_mish_forward");
   const int64_t c = out_rows.channels, l = out_rows.length;
   at::parallel_for(0, out_rows.batch, 1, [&](int64_t begin, int64_t end) {
     std::vector<float> row(c);
@@ -136,7 +194,7 @@ void NormMishForwardTo(const float* y, const float* gain, const float* beta, flo
       for (int64_t h = 0; h < l; ++h) {
         const int64_t r = b * l + h;
         NormMishRow(y + r * c, gain, beta, eps, AddendRow(addend, b, h), row.data(), mean + r,
-                    rstd + r, c);
+                    rstd + r, slope ? slope + r * c : nullptr, c);
         StoreRow(row.data(), out + out_rows.interior(b, h), c);
       }
     }
@@ -146,8 +204,9 @@ void NormMishForwardTo(const float* y, const float* gain, const float* beta, flo
 
 template <typename T>
 void NormMishBackwardTo(const float* grad_out, const Rows& grad_rows, const float* y,
-                        const float* mean, const float* rstd, const float* gain, const float* beta,
+                        const float* mean, const float* rstd, const float* slope, const float* gain,
                         T* grad_y, float* grad_gain, float* grad_beta, float* grad_row_sum) {
+  STITCHLAB_PROFILE_SCOPE("fast::norm_mish_backward");
   const int64_t c = grad_rows.channels, l = grad_rows.length;
   // Per-thread partial sums of the gain and beta gradients, added in thread order: the result
   // is the same for a given thread count.
@@ -163,8 +222,8 @@ void NormMishBackwardTo(const float* grad_out, const Rows& grad_rows, const floa
       for (int64_t h = 0; h < l; ++h) {
         const int64_t r = b * l + h;
         const float* g = grad_out + grad_rows.interior(b, h);
-        NormMishBackwardRow(g, y + r * c, mean[r], rstd[r], gain, beta, row.data(), gain_sum,
-                            beta_sum, c);
+        NormMishBackwardRow(g, slope + r * c, y + r * c, mean[r], rstd[r], gain, row.data(),
+                            gain_sum, beta_sum, c);
         StoreRow(row.data(), grad_y + r * c, c);
         if (row_sum) AccumulateRow(g, row_sum, c);
       }
@@ -181,6 +240,7 @@ void NormMishBackwardTo(const float* grad_out, const Rows& grad_rows, const floa
 template <typename T>
 void AddForwardTo(const float* y, const Addend& addend, T* out, const Rows& out_rows,
                   Padding mode) {
+  STITCHLAB_PROFILE_SCOPE("fast::add_forward");
   const int64_t c = out_rows.channels, l = out_rows.length;
   at::parallel_for(0, out_rows.batch, 1, [&](int64_t begin, int64_t end) {
     std::vector<float> row(c);
@@ -196,6 +256,7 @@ void AddForwardTo(const float* y, const Addend& addend, T* out, const Rows& out_
 
 template <typename T>
 void CompactInteriorTo(const float* src, const Rows& src_rows, T* dst, float* row_sum) {
+  STITCHLAB_PROFILE_SCOPE("fast::compact_interior");
   const int64_t c = src_rows.channels, l = src_rows.length;
   at::parallel_for(0, src_rows.batch, 1, [&](int64_t begin, int64_t end) {
     for (int64_t b = begin; b < end; ++b) {
@@ -300,6 +361,7 @@ void FillEdges(float* buffer, const Rows& rows, Padding mode) { FillEdgesOf(buff
 void FillEdges(Bf16* buffer, const Rows& rows, Padding mode) { FillEdgesOf(buffer, rows, mode); }
 
 void FoldEdges(float* gradient, const Rows& rows, Padding mode) {
+  STITCHLAB_PROFILE_SCOPE("fast::fold_edges");
   if (rows.pad == 0 || mode == Padding::kZeros) return;
   const int64_t c = rows.channels, p = rows.pad, l = rows.length;
   at::parallel_for(0, rows.batch, 1, [&](int64_t begin, int64_t end) {
@@ -321,6 +383,7 @@ void FoldEdges(float* gradient, const Rows& rows, Padding mode) {
 }
 
 void ToBf16(const float* src, Bf16* dst, const Rows& rows) {
+  STITCHLAB_PROFILE_SCOPE("fast::to_bf16");
   const int64_t n = rows.sequence_stride();
   at::parallel_for(0, rows.batch, 1, [&](int64_t begin, int64_t end) {
     for (int64_t b = begin; b < end; ++b) StoreRow(src + b * n, dst + b * n, n);
@@ -328,26 +391,26 @@ void ToBf16(const float* src, Bf16* dst, const Rows& rows) {
 }
 
 void NormMishForward(const float* y, const float* gain, const float* beta, float eps,
-                     const Addend& addend, float* mean, float* rstd, float* out,
+                     const Addend& addend, float* mean, float* rstd, float* slope, float* out,
                      const Rows& out_rows, Padding mode) {
-  NormMishForwardTo(y, gain, beta, eps, addend, mean, rstd, out, out_rows, mode);
+  NormMishForwardTo(y, gain, beta, eps, addend, mean, rstd, slope, out, out_rows, mode);
 }
 void NormMishForward(const float* y, const float* gain, const float* beta, float eps,
-                     const Addend& addend, float* mean, float* rstd, Bf16* out,
+                     const Addend& addend, float* mean, float* rstd, float* slope, Bf16* out,
                      const Rows& out_rows, Padding mode) {
-  NormMishForwardTo(y, gain, beta, eps, addend, mean, rstd, out, out_rows, mode);
+  NormMishForwardTo(y, gain, beta, eps, addend, mean, rstd, slope, out, out_rows, mode);
 }
 
 void NormMishBackward(const float* grad_out, const Rows& grad_rows, const float* y,
-                      const float* mean, const float* rstd, const float* gain, const float* beta,
+                      const float* mean, const float* rstd, const float* slope, const float* gain,
                       float* grad_y, float* grad_gain, float* grad_beta, float* grad_row_sum) {
-  NormMishBackwardTo(grad_out, grad_rows, y, mean, rstd, gain, beta, grad_y, grad_gain, grad_beta,
+  NormMishBackwardTo(grad_out, grad_rows, y, mean, rstd, slope, gain, grad_y, grad_gain, grad_beta,
                      grad_row_sum);
 }
 void NormMishBackward(const float* grad_out, const Rows& grad_rows, const float* y,
-                      const float* mean, const float* rstd, const float* gain, const float* beta,
+                      const float* mean, const float* rstd, const float* slope, const float* gain,
                       Bf16* grad_y, float* grad_gain, float* grad_beta, float* grad_row_sum) {
-  NormMishBackwardTo(grad_out, grad_rows, y, mean, rstd, gain, beta, grad_y, grad_gain, grad_beta,
+  NormMishBackwardTo(grad_out, grad_rows, y, mean, rstd, slope, gain, grad_y, grad_gain, grad_beta,
                      grad_row_sum);
 }
 
@@ -368,6 +431,7 @@ void CompactInterior(const float* src, const Rows& src_rows, Bf16* dst, float* r
 }
 
 void AddInterior(const float* src, const Rows& src_rows, float* dst, const Rows& dst_rows) {
+  STITCHLAB_PROFILE_SCOPE("fast::add_interior");
   const int64_t c = src_rows.channels;
   at::parallel_for(0, src_rows.batch, 1, [&](int64_t begin, int64_t end) {
     for (int64_t b = begin; b < end; ++b) {

@@ -42,23 +42,25 @@ void ToBf16(const float* src, Bf16* dst, const Rows& rows);
 
 // For each row of y [B, L, C] (contiguous): mean and 1/sqrt(var + eps) over channels, then
 // out = Mish((y − mean)·rstd·gain + beta) + addend, written into the interior of `out` (geometry
-// `out_rows`, same B, L, C) with the edges filled by `mode`. mean and rstd are [B·L].
+// `out_rows`, same B, L, C) with the edges filled by `mode`. mean and rstd are [B·L]; slope, when
+// not null, gets Mish'(z) [B, L, C], which the backward reads instead of computing Mish again.
 void NormMishForward(const float* y, const float* gain, const float* beta, float eps,
-                     const Addend& addend, float* mean, float* rstd, float* out,
+                     const Addend& addend, float* mean, float* rstd, float* slope, float* out,
                      const Rows& out_rows, Padding mode);
 void NormMishForward(const float* y, const float* gain, const float* beta, float eps,
-                     const Addend& addend, float* mean, float* rstd, Bf16* out,
+                     const Addend& addend, float* mean, float* rstd, float* slope, Bf16* out,
                      const Rows& out_rows, Padding mode);
 
 // The backward of NormMishForward given the gradient of its output in the interior of
-// `grad_out` (geometry `grad_rows`, edges already folded): grad_y [B, L, C] contiguous
-// (overwritten), grad_gain and grad_beta [C] (overwritten), and when grad_row_sum is not null,
-// the gradient of a time-embedding addend, Σ_h grad_out [B, C] (overwritten).
+// `grad_out` (geometry `grad_rows`, edges already folded) and the forward's mean, rstd and
+// slope: grad_y [B, L, C] contiguous (overwritten), grad_gain and grad_beta [C] (overwritten),
+// and when grad_row_sum is not null, the gradient of a time-embedding addend, Σ_h grad_out
+// [B, C] (overwritten).
 void NormMishBackward(const float* grad_out, const Rows& grad_rows, const float* y,
-                      const float* mean, const float* rstd, const float* gain, const float* beta,
+                      const float* mean, const float* rstd, const float* slope, const float* gain,
                       float* grad_y, float* grad_gain, float* grad_beta, float* grad_row_sum);
 void NormMishBackward(const float* grad_out, const Rows& grad_rows, const float* y,
-                      const float* mean, const float* rstd, const float* gain, const float* beta,
+                      const float* mean, const float* rstd, const float* slope, const float* gain,
                       Bf16* grad_y, float* grad_gain, float* grad_beta, float* grad_row_sum);
 
 // out interior = y [B, L, C] + addend, edges filled by `mode` (the final block's first half).

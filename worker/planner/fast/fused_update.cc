@@ -2,6 +2,8 @@
 
 #include <ATen/Parallel.h>
 
+#include "worker/planner/fast/profile_scope.h"
+
 namespace stitchlab::planner::fast {
 namespace {
 
@@ -28,6 +30,7 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
 
 void AdamWEmaUpdate(float* param, const float* grad, float* exp_avg, float* exp_avg_sq, float* ema,
                     int64_t n, const AdamWEmaStep& step) {
+  STITCHLAB_PROFILE_SCOPE("fast::adamw_ema_update");
   // A memory-bound pass: threads pay only on large tensors.
   constexpr int64_t kGrain = 1 << 16;
   at::parallel_for(0, n, kGrain, [&](int64_t begin, int64_t end) {

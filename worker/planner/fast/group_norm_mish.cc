@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "worker/planner/fast/fused_ops.h"
+#include "worker/planner/fast/profile_scope.h"
 #include "worker/planner/fast/simd_math.h"
 
 namespace stitchlab::planner::fast {
@@ -113,6 +114,7 @@ struct SequenceStats {
 void GroupNormMishForward(const float* x, int64_t batch, int64_t length, int64_t channels,
                           int64_t groups, const float* gain, const float* beta, float eps,
                           const float* addend, float* out, float* mean, float* rstd) {
+  STITCHLAB_PROFILE_SCOPE("fast::group_norm_mish_forward");
   const int64_t per_group = channels / groups, n = length * channels;
   const std::vector<float> no_addend(channels, 0.0f);
   at::parallel_for(0, batch, 1, [&](int64_t begin, int64_t end) {
@@ -137,6 +139,7 @@ void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch,
                            int64_t channels, int64_t groups, const float* mean, const float* rstd,
                            const float* gain, const float* beta, float* grad_x, float* grad_gain,
                            float* grad_beta, float* grad_addend) {
+  STITCHLAB_PROFILE_SCOPE("fast::group_norm_mish_backward");
   const int64_t per_group = channels / groups, n = length * channels;
   const float count = static_cast<float>(length * per_group);
   // Each sequence's parameter-gradient sums, added in sequence order afterwards: the result

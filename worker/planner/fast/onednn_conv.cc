@@ -6,6 +6,8 @@
 #include <oneapi/dnnl/dnnl.hpp>
 #include <tuple>
 
+#include "worker/planner/fast/profile_scope.h"
+
 namespace stitchlab::planner::fast {
 namespace {
 
@@ -164,6 +166,7 @@ const Conv1dPrimitives& Conv1dPrimitives::Get(const ConvShape& shape) {
 void Conv1dPrimitives::Forward(const void* input, const torch::Tensor& weight,
                                const torch::Tensor& bias, PackedWeights& packed,
                                float* output) const {
+  STITCHLAB_PROFILE_SCOPE("fast::conv_forward");
   const Impl& p = *impl_;
   const memory& weights = p.Pack(packed.state_->For(*this).forward, p.forward_pd.weights_desc(),
                                  p.pack_forward, weight);
@@ -177,6 +180,7 @@ void Conv1dPrimitives::Forward(const void* input, const torch::Tensor& weight,
 
 void Conv1dPrimitives::BackwardData(const void* grad_output, const torch::Tensor& weight,
                                     PackedWeights& packed, float* grad_input) const {
+  STITCHLAB_PROFILE_SCOPE("fast::conv_backward_data");
   const Impl& p = *impl_;
   PackedWeights::State::Layouts& layouts = packed.state_->For(*this);
   const memory& weights =
@@ -193,6 +197,7 @@ void Conv1dPrimitives::BackwardData(const void* grad_output, const torch::Tensor
 
 void Conv1dPrimitives::BackwardWeights(const void* input, const void* grad_output,
                                        torch::Tensor& grad_weight, torch::Tensor& grad_bias) const {
+  STITCHLAB_PROFILE_SCOPE("fast::conv_backward_weights");
   const Impl& p = *impl_;
   memory src(p.src, Engine(), const_cast<void*>(input));
   memory diff_dst(p.diff_dst, Engine(), const_cast<void*>(grad_output));
