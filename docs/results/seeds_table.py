@@ -27,6 +27,9 @@ ARCHITECTURE_VALUES = OUTCOME_VALUES + [
 
 # Swept train columns that are not a setting of the network's own (seeds, queue order).
 NOT_SETTINGS = ("train.model", "train.train.seed", "train.priority")
+# Settings with the paper's name for them ("" drops the setting from the label).
+SETTING_NAMES = {("train.train.shift_augmentation", "true"): "+ Aug",
+                 ("train.train.shift_augmentation", "false"): ""}
 
 
 def runs_of(datasets, key):
@@ -39,11 +42,16 @@ def label(train, sample):
     """The network's name, with the checkpoint sampled when the sweep samples snapshots, and
     any other train setting the sweep varies ('U-Net, prediction clean'); `train` holds
     train.model."""
-    step = sample.get("sample.checkpoint_step", "")
-    name = network(train["train.model"], int(step) if step not in ("", "0") else None)
-    settings = [f"{key.rsplit('.', 1)[1]} {value}" for key, value in train.items()
+    settings = [SETTING_NAMES.get((key, value), f"{key.rsplit('.', 1)[1]} {value}")
+                for key, value in train.items()
                 if key.startswith("train.") and key not in NOT_SETTINGS and value != ""]
-    return ", ".join([name] + settings)
+    name = network(train["train.model"])
+    name += "".join(f" {setting}" for setting in settings if setting.startswith("+"))
+    step = sample.get("sample.checkpoint_step", "")
+    if step not in ("", "0"):
+        name += f", {int(step):,} steps"
+    return ", ".join([name] + [setting for setting in settings
+                               if setting and not setting.startswith("+")])
 
 
 def dataset_paths(csv_name, trials):

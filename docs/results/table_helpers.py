@@ -59,11 +59,14 @@ def with_stage_values(name, row, keys):
 
 
 def network(model, steps=None):
-    """'{architecture: eqnet, eqnet: {..., fourier_features: 8}}' -> 'Eq-Net + Fourier'."""
+    """'{architecture: eqnet, eqnet: {..., fourier_features: 8}}' -> 'Eq-Net + Fourier'; a
+    positional encoding adds ' + PosEnc'."""
     arch = re.search(r"architecture: (\w+)", model).group(1)
     name = {"eqnet": "Eq-Net", "unet": "U-Net", "dit": "DiT", "chi_unet": "Chi U-Net"}.get(arch, arch)
     if re.search(r"fourier_features: \d+", model):
         name += " + Fourier"
+    if re.search(r"positional_encoding: (released|standard)", model):
+        name += " + PosEnc"
     return f"{name}, {int(steps):,} steps" if steps else name
 
 

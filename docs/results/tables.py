@@ -308,6 +308,7 @@ GENERATORS = {
                                                    targets=GROUNDING_TARGETS),
     "fourier-heldout": lambda: seeds_table("fourier-features-heldout.csv"),
     "fourier-robustness": fourier_robustness,
+    "maze-gc-heldout": lambda: seeds_table("maze-gc-heldout.csv", ARCHITECTURE_VALUES),
     "maze-gc-per-pair": maze_gc_per_pair,
     "sampling-steps": lambda: sample_sweep_table("sampling-steps.csv", "sample.steps",
                                                  "DDPM steps"),
