@@ -124,7 +124,21 @@ def contrast_lines(data, setting, first, second):
     return lines
 
 
-def seeds_table(csv_name, values=HELDOUT_VALUES, targets=(), contrast=None):
+def ranking_lines(data, key, title, paper_order):
+    """The networks ordered by their mean `key` over all runs, against the paper's order (labels,
+    best first), and whether the two orders agree."""
+    means = {net: statistics.mean(runs_of(data[net], key)) for net in paper_order if net in data}
+    if len(means) < 2:
+        return []
+    measured = sorted(means, key=lambda net: -means[net])
+    order = " > ".join(f"{net} ({fmt(means[net], 'count')})" for net in measured)
+    paper = [net for net in paper_order if net in means]
+    agree = "the same order" if measured == paper else "another order"
+    return [f"- By {title} per run, mean over runs: {order}; the paper's order is "
+            f"{' > '.join(paper)}: {agree}."]
+
+
+def seeds_table(csv_name, values=HELDOUT_VALUES, targets=(), contrast=None, ranking=None):
     if not os.path.exists(os.path.join(HERE, csv_name)):
         return f"No run `docs/results/{csv_name}` is committed yet."
     data = {}  # network -> collect seed -> value -> {train seed: value}
@@ -176,6 +190,8 @@ def seeds_table(csv_name, values=HELDOUT_VALUES, targets=(), contrast=None):
     lines.extend(target_lines(data, targets))
     if contrast:
         lines.extend(contrast_lines(data, *contrast))
+    if ranking:
+        lines.extend(ranking_lines(data, *ranking))
     if len(complete) < len(trials):
         lines.append(f"- {len(trials) - len(complete)} of the CSV's {len(trials)} trials have not "
                      "finished all their jobs; the table holds the others.")

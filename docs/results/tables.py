@@ -302,6 +302,14 @@ GENERATORS = {
     "arch-compare-maze": lambda: seeds_table("arch-compare-maze.csv", ARCHITECTURE_VALUES),
     "arch-compare-maze-heldout": lambda: seeds_table("arch-compare-maze-heldout.csv",
                                                      ARCHITECTURE_VALUES),
+    # The paper's Figure comp_strategies: distinct novel successful paths (the equality rule),
+    # Eq-Net 62 > Eq-Net+PosEnc 38 > U-Net+Aug 11 > U-Net 0.
+    "locality-vs-equivariance": lambda: seeds_table(
+        "locality-vs-equivariance.csv", ARCHITECTURE_VALUES,
+        ranking=("unique_successful_novel_by_equality", "novel successful paths (equality rule)",
+                 ("Eq-Net", "Eq-Net + PosEnc", "U-Net + Aug", "U-Net"))),
+    "time-form": lambda: seeds_table("time-form.csv", ARCHITECTURE_VALUES,
+                                     contrast=("form", "continuous", "discrete")),
     "prediction-target": lambda: seeds_table("prediction-target.csv", ARCHITECTURE_VALUES,
                                              contrast=("prediction", "noise", "clean")),
     "eqnet-grounding-heldout": lambda: seeds_table("eqnet-grounding-heldout.csv",

@@ -11,10 +11,8 @@
 #   time, ε-prediction; 10,000 steps, batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8; 200
 #   samples, 100 DDPM steps, temperature 0.5; receptive-field and shift-equivariance analyses
 #   (16 samples of 50 steps).
-# Measured (docs/reproduction.md, "Locality vs shift equivariance", seeds 0–2, 10,000 steps):
-#   distinct successful paths / novel by equality Eq-Net 11.7 / 10, Eq-Net+PosEnc 19.3 / 13.7,
-#   U-Net+Aug 7.3 / 5, U-Net 43.7 / 0.3. Unlike the paper, +PosEnc is not behind the plain
-#   Eq-Net, and neither Eq-Net is grounded (completion 4.2 and 8.8 %; U-Net+Aug 3.8 %).
+# Measured: docs/reproduction.md, "Locality vs shift equivariance", the table generated from
+#   docs/results/locality-vs-equivariance.csv (this file at its default, seeds 0–2).
 # Trials: 4 variants × 3 training seeds = 12 (1 collect, 12 train, 12 sample, 12 analyze jobs; the
 # Eq-Net and U-Net train jobs are the same jobs as in arch-compare-maze.yaml).
 # To compare with the released numbers, also set sample.novelty_rule: equality (a parameter
