@@ -79,17 +79,23 @@ TEST_P(FastEqNetTest, BuildsTheSameParametersAsTheReference) {
   }
 }
 
-TEST_P(FastEqNetTest, Float32OutputsAndGradientsMatchTheReference) {
-  auto fast = Build(Options(Kernels::kFast));
-  auto reference = Build(Options(Kernels::kReference));
-  const Pass f = ForwardBackward(*fast, false), r = ForwardBackward(*reference, false);
-  // Float32 with another summation order: agreement to a few ulps of the values' scale.
+// Float32 with another summation order: outputs and input gradients agree to a few ulps of the
+// values' scale, parameter gradients to a few more. Returns the fast pass.
+Pass ExpectFloat32MatchesTheReference(DenoiserImpl& fast, DenoiserImpl& reference) {
+  const Pass f = ForwardBackward(fast, false), r = ForwardBackward(reference, false);
   EXPECT_LT(RelativeError(f.output, r.output), 2e-5);
   EXPECT_LT(RelativeError(f.x_grad, r.x_grad), 2e-5);
-  const auto names = reference->named_parameters(true);
+  const auto names = reference.named_parameters(true);
   for (size_t i = 0; i < r.grads.size(); ++i) {
     EXPECT_LT(RelativeError(f.grads[i], r.grads[i]), 5e-5) << names[i].key();
   }
+  return f;
+}
+
+TEST_P(FastEqNetTest, Float32OutputsAndGradientsMatchTheReference) {
+  auto fast = Build(Options(Kernels::kFast));
+  auto reference = Build(Options(Kernels::kReference));
+  const Pass f = ExpectFloat32MatchesTheReference(*fast, *reference);
   // Inference (no autograd, no saved buffers) gives the training forward's output exactly.
   torch::manual_seed(11);
   const torch::Tensor x = torch::randn({kBatch, kHorizon, kStateDim});
@@ -148,13 +154,7 @@ TEST(FastPathTest, UnrolledChannelCountsMatchTheReference) {
     auto fast = Build(options);
     options.kernels = Kernels::kReference;
     auto reference = Build(options);
-    const Pass f = ForwardBackward(*fast, false), r = ForwardBackward(*reference, false);
-    EXPECT_LT(RelativeError(f.output, r.output), 2e-5);
-    EXPECT_LT(RelativeError(f.x_grad, r.x_grad), 2e-5);
-    const auto names = reference->named_parameters(true);
-    for (size_t i = 0; i < r.grads.size(); ++i) {
-      EXPECT_LT(RelativeError(f.grads[i], r.grads[i]), 5e-5) << names[i].key();
-    }
+    ExpectFloat32MatchesTheReference(*fast, *reference);
   }
 }
 
