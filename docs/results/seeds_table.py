@@ -127,14 +127,15 @@ def contrast_lines(data, setting, first, second):
 def ranking_lines(data, key, title, paper_order):
     """The networks ordered by their mean `key` over all runs, against the paper's order (labels,
     best first), and whether the two orders agree."""
-    means = {net: statistics.mean(runs_of(data[net], key)) for net in paper_order if net in data}
-    if len(means) < 2:
+    stats = {net: mean_interval(runs_of(data[net], key)) for net in paper_order if net in data}
+    if len(stats) < 2:
         return []
-    measured = sorted(means, key=lambda net: -means[net])
-    order = " > ".join(f"{net} ({fmt(means[net], 'count')})" for net in measured)
-    paper = [net for net in paper_order if net in means]
+    measured = sorted(stats, key=lambda net: -stats[net][0])
+    order = " > ".join(f"{net} ({fmt(m, 'count')}" + (f" ± {fmt(h, 'count')})" if h else ")")
+                       for net, (m, h) in ((n, stats[n]) for n in measured))
+    paper = [net for net in paper_order if net in stats]
     agree = "the same order" if measured == paper else "another order"
-    return [f"- By {title} per run, mean over runs: {order}; the paper's order is "
+    return [f"- By {title} per run, mean ± 95 % over runs: {order}; the paper's order is "
             f"{' > '.join(paper)}: {agree}."]
 
 
