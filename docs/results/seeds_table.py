@@ -45,11 +45,9 @@ def label(train, sample):
     settings = [SETTING_NAMES.get((key, value), f"{key.rsplit('.', 1)[1]} {value}")
                 for key, value in train.items()
                 if key.startswith("train.") and key not in NOT_SETTINGS and value != ""]
-    name = network(train["train.model"])
-    name += "".join(f" {setting}" for setting in settings if setting.startswith("+"))
     step = sample.get("sample.checkpoint_step", "")
-    if step not in ("", "0"):
-        name += f", {int(step):,} steps"
+    name = network(train["train.model"], int(step) if step not in ("", "0") else None,
+                   [setting for setting in settings if setting.startswith("+")])
     return ", ".join([name] + [setting for setting in settings
                                if setting and not setting.startswith("+")])
 
@@ -131,8 +129,11 @@ def ranking_lines(data, key, title, paper_order):
     if len(stats) < 2:
         return []
     measured = sorted(stats, key=lambda net: -stats[net][0])
-    order = " > ".join(f"{net} ({fmt(m, 'count')}" + (f" ± {fmt(h, 'count')})" if h else ")")
-                       for net, (m, h) in ((n, stats[n]) for n in measured))
+    shown = []
+    for net in measured:
+        mean, half = stats[net]
+        shown.append(f"{net} ({fmt(mean, 'count')}" + (f" ± {fmt(half, 'count')})" if half else ")"))
+    order = " > ".join(shown)
     paper = [net for net in paper_order if net in stats]
     agree = "the same order" if measured == paper else "another order"
     return [f"- By {title} per run, mean ± 95 % over runs: {order}; the paper's order is "

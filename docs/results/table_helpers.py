@@ -58,15 +58,17 @@ def with_stage_values(name, row, keys):
     return row
 
 
-def network(model, steps=None):
+def network(model, steps=None, variants=()):
     """'{architecture: eqnet, eqnet: {..., fourier_features: 8}}' -> 'Eq-Net + Fourier'; a
-    positional encoding adds ' + PosEnc'."""
+    positional encoding adds ' + PosEnc', and each of `variants` (a training setting's name,
+    '+ Aug') follows, before the training steps."""
     arch = re.search(r"architecture: (\w+)", model).group(1)
     name = {"eqnet": "Eq-Net", "unet": "U-Net", "dit": "DiT", "chi_unet": "Chi U-Net"}.get(arch, arch)
     if re.search(r"fourier_features: \d+", model):
         name += " + Fourier"
     if re.search(r"positional_encoding: (released|standard)", model):
         name += " + PosEnc"
+    name += "".join(f" {variant}" for variant in variants)
     return f"{name}, {int(steps):,} steps" if steps else name
 
 
