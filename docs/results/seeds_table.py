@@ -132,7 +132,8 @@ def ranking_lines(data, key, title, paper_order):
     shown = []
     for net in measured:
         mean, half = stats[net]
-        shown.append(f"{net} ({fmt(mean, 'count')}" + (f" ± {fmt(half, 'count')})" if half else ")"))
+        spread = f" ± {fmt(half, 'count')}" if half else ""
+        shown.append(f"{net} ({fmt(mean, 'count')}{spread})")
     order = " > ".join(shown)
     paper = [net for net in paper_order if net in stats]
     agree = "the same order" if measured == paper else "another order"
