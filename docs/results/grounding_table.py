@@ -1,4 +1,4 @@
-"""The generated blocks of docs/reproduction.md's "The paper's own Eq-Net, grounded?": the
+"""The generated blocks of docs/reproduction-fourier.md's "The paper's own Eq-Net, grounded?": the
 calibration runs of docs/sweeps/eqnet-grounding.yaml and eqnet-grounding-long.yaml per
 configuration and sampled snapshot."""
 import csv
@@ -61,7 +61,7 @@ def eqnet_grounding(name="eqnet-grounding.csv"):
     for config, steps in configs.items():
         if not steps:
             lines.append(f"- {config}: no snapshot sampled: its train job did not finish in this "
-                         "run (\"Not run yet at CPU scale\").")
+                         "run (`reproduction.md`, \"Not run yet at CPU scale\").")
             continue
         best = max(steps, key=lambda step: float(steps[step]["novel_and_complete_rate"]))
         completion = float(steps[best]["completion_rate"])

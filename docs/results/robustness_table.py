@@ -1,4 +1,4 @@
-"""The generated block of docs/reproduction.md's "Fourier features: robustness": the variants of
+"""The generated block of docs/reproduction-fourier.md's "Fourier features: robustness": the variants of
 docs/sweeps/fourier-robustness.yaml beside the Eq-Net + Fourier K = 8 of
 fourier-features-heldout.yaml on the same held-out dataset (collect seed 1), per training seed."""
 import os

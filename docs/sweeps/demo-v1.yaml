@@ -25,7 +25,7 @@ zip:
   # blocks): receptive field 49 of the 64-state plan, the paper's 97/128 ratio; with sin/cos
   # features of its coordinates (k = 1..8), which ground it in thousands of steps instead of the
   # paper's hundreds of thousands and keep it exactly shift-equivariant and local
-  # (docs/reproduction.md, "Fourier state features"). 7,000 steps.
+  # (docs/reproduction-fourier.md, "Fourier state features"). 7,000 steps.
   # U-Net: model_dim 16, ×(1, 2, 4, 8): 1.0 M parameters, the paper's architecture; 4,000 steps
   # ground it, and at its slower rate per step both train jobs end at about the same time.
   - train.model: [{architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4,

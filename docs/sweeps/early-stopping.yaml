@@ -1,6 +1,6 @@
 # Early stopping (the paper's appendix "Does overfitting impact compositionality?", Figure
 # "overfitting"): novelty, completion and novel-and-complete against training steps, for the
-# demo's two models, from snapshots of one train job per model and seed (docs/reproduction.md,
+# demo's two models, from snapshots of one train job per model and seed (docs/reproduction-fourier.md,
 # "Early stopping").
 # Each train job runs 10,000 steps (the demo's Eq-Net budget; the demo's U-Net memorizes by
 # 6,000) and keeps its checkpoint every 500 steps (train.snapshot_every); a sample job per

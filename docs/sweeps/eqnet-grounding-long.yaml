@@ -6,7 +6,7 @@
 # 30,000-step network of eqnet-grounding.yaml), with a snapshot every 10,000 steps sampled from
 # 30,000 on. Collect seed 0 and training seed 0 only: the calibration dataset. Run 2026-12-25:
 # the snapshot with the most novel-and-complete plans at >= 90 % completion is 50,000 steps
-# (97.5 % and 45.5 %, docs/reproduction.md). It is reported on held-out data:
+# (97.5 % and 45.5 %, docs/reproduction-fourier.md). It is reported on held-out data:
 #   stitchlab sweep submit docs/sweeps/eqnet-grounding-long.yaml --set name=eqnet-grounding-heldout \
 #     --set collect.seed=1 --set 'parameters.train.train.seed={values: [0, 1, 2]}' \
 #     --set 'parameters.sample.checkpoint_step={values: [50000, 60000]}'

@@ -1,7 +1,7 @@
 # The Fourier study (fourier-features.yaml) on held-out demonstrations: its settings (learning
 # rate, steps, time scale, Fourier K = 8, the 500-step sampler) were all chosen on collect seed 0;
 # this file reports the Eq-Net with Fourier features and the U-Net control on new datasets,
-# collect seeds 1 and 2, each with training seeds 0, 1 and 2 (docs/reproduction.md, "Held-out
+# collect seeds 1 and 2, each with training seeds 0, 1 and 2 (docs/reproduction-fourier.md, "Held-out
 # demonstrations"). The plain Eq-Net, which does not ground at this budget on seed 0 (5.5 %
 # completion), is left out.
 # Everything else is fourier-features.yaml's: Maze 5×5, 50 demonstrations, Eq-Net 64 ch, 6

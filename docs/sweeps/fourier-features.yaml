@@ -1,4 +1,4 @@
-# Fourier state features for Eq-Net (beyond the paper; docs/calibration.md, docs/reproduction.md).
+# Fourier state features for Eq-Net (beyond the paper; docs/calibration.md, docs/reproduction-fourier.md).
 # The plain Eq-Net of arch-compare-maze.yaml sees raw (x, y) and has to build the maze's
 # periodic corridor grid out of linear maps and Mish; at CPU scale its plans follow corridors
 # but die turning a little past an intersection. `fourier_features: K` also feeds it
@@ -14,7 +14,7 @@
 # 10,000-step train job takes about 35 minutes on one core for the Eq-Net and 25 for the U-Net,
 # a 500-step sample job about 3; the 6 new trials run in about 2.5 hours on two workers of one
 # thread each.
-# Measured (docs/reproduction.md, "Fourier state features", seeds 0–2, 10,000 steps, 500 DDPM
+# Measured (docs/reproduction-fourier.md, "Fourier state features", seeds 0–2, 10,000 steps, 500 DDPM
 #   steps): Eq-Net + Fourier completion 63.2 %, novel and complete 43.7 %; plain Eq-Net 5.5 % and
 #   0.8 %; the U-Net + Fourier control completes 100 % and 0 % is novel: the features ground a
 #   network without making it compose.

@@ -1,4 +1,4 @@
-# How robust the Fourier state features' effect is (docs/reproduction.md, "Fourier features:
+# How robust the Fourier state features' effect is (docs/reproduction-fourier.md, "Fourier features:
 # robustness"), on held-out demonstrations (collect seed 1, as fourier-features-heldout.yaml,
 # whose Eq-Net + Fourier K = 8 trials on that dataset are the reference: same collect job, same
 # settings, same training seeds). Two variants of that Eq-Net:

@@ -13,7 +13,7 @@
 #   receptive-field and shift-equivariance analyses.
 # Trials: 5 rates × 3 training seeds = 15 (1 collect, 15 train, 15 sample, 15 analyze jobs). Each
 # train step costs about 4–5× one of the 6-block, horizon-64 Eq-Net of the other files.
-# Measured (docs/reproduction.md): at this default no plan of any rate completes after 3,000
+# Measured (docs/reproduction-ablations.md): at this default no plan of any rate completes after 3,000
 #   steps (about 30 minutes per train job on one core), and half the runs blow up in their first
 #   steps, which moves the locality more than the kernels do. For the novelty / completion
 #   trade-off, add train.train.grad_clip: 1.0 (the worst run then recovered fully) and what

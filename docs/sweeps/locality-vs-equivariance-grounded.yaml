@@ -2,7 +2,7 @@
 # distinct / novel paths by equality: Eq-Net 104 / 62, Eq-Net+PosEnc 80 / 38, U-Net+Aug 53 / 11,
 # U-Net 42 / 0) at a budget where the variants ground. At locality-vs-equivariance.yaml's default
 # (10,000 steps, raw coordinates) neither Eq-Net completes more than 9 % of its plans, so the
-# ordering the paper reports cannot show (docs/reproduction.md, "Locality vs shift equivariance").
+# ordering the paper reports cannot show (docs/reproduction-ablations.md, "Locality vs shift equivariance").
 # Here every variant gets Fourier state features K = 8 and 20,000 steps, the recipe chosen on
 # collect seed 0 (training-steps.yaml: the Eq-Net at 94 % completion, 62 % novel and complete;
 # the U-Net with the features memorizes at 100 %, fourier-features.yaml), sampled with 500 DDPM

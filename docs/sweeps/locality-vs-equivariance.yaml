@@ -11,7 +11,7 @@
 #   time, ε-prediction; 10,000 steps, batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8; 200
 #   samples, 100 DDPM steps, temperature 0.5; receptive-field and shift-equivariance analyses
 #   (16 samples of 50 steps).
-# Measured: docs/reproduction.md, "Locality vs shift equivariance", the table generated from
+# Measured: docs/reproduction-ablations.md, "Locality vs shift equivariance", the table generated from
 #   docs/results/locality-vs-equivariance.csv (this file at its default, seeds 0–2).
 # Trials: 4 variants × 3 training seeds = 12 (1 collect, 12 train, 12 sample, 12 analyze jobs; the
 # Eq-Net and U-Net train jobs are the same jobs as in arch-compare-maze.yaml).

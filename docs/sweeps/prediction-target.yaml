@@ -9,7 +9,7 @@
 #   time; 10,000 steps, batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8; 200 samples, 100 DDPM
 #   steps, temperature 0.5; receptive-field and shift-equivariance analyses (16 samples of 50
 #   steps).
-# Measured (docs/reproduction.md, "Noise vs clean-sample prediction", seeds 0–2, 10,000 steps):
+# Measured (docs/reproduction-ablations.md, "Noise vs clean-sample prediction", seeds 0–2, 10,000 steps):
 #   noise / clean completion U-Net 99.8 / 95.2 %, Eq-Net 4.2 / 0.2 %; U-Net novel 0.2 / 0 %.
 #   Composition is unchanged, as in the paper; the paper's clean-target failure shows in the
 #   Eq-Net only, the clean-target U-Net stays grounded.

@@ -9,7 +9,7 @@
 #   batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8; 200 samples, temperature 0.5, DDPM steps
 #   10, 20, 50, 100, 200, 500, 1000; receptive-field and shift-equivariance analyses (16 samples
 #   of 50 steps).
-# Measured (docs/reproduction.md, "Sampling steps", seeds 0–2, 10,000 steps): Eq-Net completion
+# Measured (docs/reproduction-ablations.md, "Sampling steps", seeds 0–2, 10,000 steps): Eq-Net completion
 #   0 / 2.8 / 3.7 / 4.2 / 4.0 / 5.5 / 6.0 % at 10 / 20 / 50 / 100 / 200 / 500 / 1000 steps. As in
 #   the paper it rises with the steps, mostly before 100, but at this training budget from 0 to
 #   6 %, where the paper's rises from 10 to 99 %.

@@ -8,7 +8,7 @@
 #   depth 4, 4 heads; continuous time, ε-prediction; 10,000 steps, batch 64, lr 1e-3, EMA 0.995,
 #   horizon 64 × skip 8; 200 samples, 100 DDPM steps, temperature 0.1, 0.25, 0.5, 1, 2, 4;
 #   receptive-field and shift-equivariance analyses (16 samples of 50 steps).
-# Measured (docs/reproduction.md, "Sampling temperature", seed 0 of the U-Net and of the Fourier
+# Measured (docs/reproduction-ablations.md, "Sampling temperature", seed 0 of the U-Net and of the Fourier
 #   Eq-Net): with the sampler's default clipping of the clean estimate, no temperature up to 4
 #   changes completion (U-Net 99.5-100 %, Eq-Net 55.5-60 %) or novelty; with
 #   sample.unclipped: true both complete 0 % at 4, the paper's collapse, and nothing changes below.

@@ -9,7 +9,7 @@
 #   10,000 steps, batch 64, lr 1e-3, EMA 0.995, horizon 64 × skip 8; 200 samples, 100 DDPM steps
 #   (a discrete-form model samples at most T = 100 steps), temperature 0.5; receptive-field and
 #   shift-equivariance analyses (16 samples of 50 steps).
-# Measured: docs/reproduction.md, "Continuous vs discrete time", the table generated from
+# Measured: docs/reproduction-ablations.md, "Continuous vs discrete time", the table generated from
 #   docs/results/time-form.csv (this file at its default, seeds 0–2).
 # Trials: 2 architectures × 2 forms × 3 training seeds = 12 (1 collect, 12 train, 12 sample,
 # 12 analyze jobs; the continuous-form train jobs are those of arch-compare-maze.yaml).

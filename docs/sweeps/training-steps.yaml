@@ -1,5 +1,5 @@
 # Training budget of the Eq-Net with Fourier state features (beyond the paper;
-# docs/reproduction.md, "Training budget").
+# docs/reproduction-fourier.md, "Training budget").
 # At 10,000 steps (fourier-features.yaml) the Eq-Net + Fourier K = 8 composes (43.7 % novel and
 # complete over three seeds at 500 DDPM steps) but stays short of the issue's target of 50 % with
 # completion of at least 90 %: a fifth of its plans still die cutting a corner into a block, and
