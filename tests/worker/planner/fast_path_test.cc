@@ -298,7 +298,7 @@ TEST_P(FastUNetTest, InferenceFollowsParametersChangedInPlace) {
   }
 }
 
-TEST(FastPathTest, TheEqNetTheUNetAndTheDiTHaveOne) {
+TEST(FastPathTest, EveryArchitectureHasOne) {
   ModelOptions options;
   EXPECT_TRUE(HasFastPath(options, 2));
   options.architecture = Architecture::kUNet;
@@ -306,7 +306,7 @@ TEST(FastPathTest, TheEqNetTheUNetAndTheDiTHaveOne) {
   options.architecture = Architecture::kDiT;
   EXPECT_TRUE(HasFastPath(options, 2));
   options.architecture = Architecture::kChiUNet;
-  EXPECT_FALSE(HasFastPath(options, 2));
+  EXPECT_TRUE(HasFastPath(options, 2));
   // A first block as wide as the network would carry a residual: the reference handles it.
   options.architecture = Architecture::kEqNet;
   options.eqnet.channels = 6;

@@ -1,7 +1,8 @@
 # Sources of worker/planner/fast (the fast path: oneDNN convolutions and fused element-wise
 # passes), added to stitchlab_planner; only the planner library sees these headers.
 target_sources(stitchlab_planner PRIVATE onednn_conv.cc fused_ops.cc group_norm_mish.cc
-  fused_update.cc fast_eqnet.cc fast_unet.cc time_major_conv.cc dense.cc attention.cc fast_dit.cc)
+  fused_update.cc fast_eqnet.cc unet_blocks.cc fast_unet.cc fast_chi_unet.cc time_major_conv.cc dense.cc
+  attention.cc fast_dit.cc)
 # -O3 for the row kernels' vectorisation (the target_clones of simd_math.h pick the ISA);
 # -fopenmp-simd for their `omp simd` reductions, without OpenMP's runtime. Other flags than the
 # precompiled header's, so those files parse their headers themselves.

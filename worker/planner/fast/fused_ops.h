@@ -94,19 +94,22 @@ void GeluTanhBackward(const float* grad, const float* x, float* grad_x, int64_t 
 void SoftmaxRows(float* s, int64_t rows, int64_t cols);
 void SoftmaxBackwardRows(const float* p, float* dp, int64_t rows, int64_t cols);
 
-// GroupNorm over `groups` groups of consecutive channels, then Mish, then (when addend is not
-// null) + a per-(sequence, channel) addend [B, C]: the U-Net's conv block and time-embedding
-// bias, on x [B, L, C] time-major, contiguous. mean and rstd are [B·groups] (biased variance,
-// eps inside the square root, as torch::nn::GroupNorm).
+// GroupNorm over `groups` groups of consecutive channels, then Mish, then (when scale is not
+// null) × a per-(sequence, channel) scale [B, C], then (when addend is not null) + a
+// per-(sequence, channel) addend [B, C]: the U-Net's conv block with its time-embedding bias,
+// or Chi's with its FiLM, on x [B, L, C] time-major, contiguous. mean and rstd are [B·groups]
+// (biased variance, eps inside the square root, as torch::nn::GroupNorm).
 void GroupNormMishForward(const float* x, int64_t batch, int64_t length, int64_t channels,
                           int64_t groups, const float* gain, const float* beta, float eps,
-                          const float* addend, float* out, float* mean, float* rstd);
-// Its backward: grad_x [B, L, C], grad_gain and grad_beta [C], and when grad_addend is not
-// null Σ_l grad_out [B, C]; all overwritten. The parameter sums are added in sequence order,
-// whatever the thread count.
+                          const float* scale, const float* addend, float* out, float* mean,
+                          float* rstd);
+// Its backward: grad_x [B, L, C], grad_gain and grad_beta [C], when grad_addend is not null
+// Σ_l grad_out [B, C], and when scale is not null Σ_l grad_out·Mish [B, C] into grad_scale;
+// all overwritten. The parameter sums are added in sequence order, whatever the thread count.
 void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch, int64_t length,
                            int64_t channels, int64_t groups, const float* mean, const float* rstd,
-                           const float* gain, const float* beta, float* grad_x, float* grad_gain,
-                           float* grad_beta, float* grad_addend);
+                           const float* gain, const float* beta, const float* scale,
+                           float* grad_x, float* grad_gain, float* grad_beta, float* grad_scale,
+                           float* grad_addend);
 
 }  // namespace stitchlab::planner::fast

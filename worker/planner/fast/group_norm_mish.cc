@@ -1,4 +1,4 @@
-// The U-Net's GroupNorm + Mish passes of fused_ops.h (GroupNormMishForward and its backward).
+// The U-Nets' GroupNorm + Mish passes of fused_ops.h (GroupNormMishForward and its backward).
 #include <ATen/Parallel.h>
 
 #include <algorithm>
@@ -29,37 +29,41 @@ STITCHLAB_ROW_KERNEL void AccumulateSquaredDeviationRow(const float* x, const fl
   for (int64_t i = 0; i < c; ++i) acc[i] += (x[i] - mean_at[i]) * (x[i] - mean_at[i]);
 }
 
-// out = Mish((x − mean)·rstd·gain + beta) + add.
+// out = Mish((x − mean)·rstd·gain + beta)·scale + add.
 STITCHLAB_ROW_KERNEL void GroupNormMishRow(const float* x, const float* mean_at,
                                            const float* rstd_at, const float* gain,
-                                           const float* beta, const float* add, float* out,
-                                           int64_t c) {
+                                           const float* beta, const float* scale,
+                                           const float* add, float* out, int64_t c) {
 #pragma omp simd
   for (int64_t i = 0; i < c; ++i) {
     const float z = (x[i] - mean_at[i]) * rstd_at[i] * gain[i] + beta[i];
-    out[i] = z * Mish(z).ratio + add[i];
+    out[i] = z * Mish(z).ratio * scale[i] + add[i];
   }
 }
 
 // The backward's first pass along a row: grad_xhat (into grad_x), and the per-channel sums of
-// grad_z·xhat, grad_z (the parameters' gradients), grad_out (the addend's), grad_xhat and
-// grad_xhat·xhat (the groups' means that the second pass subtracts).
+// grad_z·xhat, grad_z (the parameters' gradients), grad_out (the addend's), grad_out·Mish (the
+// scale's), grad_xhat and grad_xhat·xhat (the groups' means that the second pass subtracts).
 struct ChannelSums {
-  float *gain, *beta, *addend, *grad_xhat, *grad_xhat_xhat;
+  float *gain, *beta, *addend, *scale, *grad_xhat, *grad_xhat_xhat;
 };
 STITCHLAB_ROW_KERNEL void GroupNormMishBackwardRow(const float* grad_out, const float* x,
                                                    const float* mean_at, const float* rstd_at,
                                                    const float* gain, const float* beta,
-                                                   float* grad_x, ChannelSums sums, int64_t c) {
+                                                   const float* scale, float* grad_x,
+                                                   ChannelSums sums, int64_t c) {
 #pragma omp simd
   for (int64_t i = 0; i < c; ++i) {
     const float xhat = (x[i] - mean_at[i]) * rstd_at[i];
-    const float gz = grad_out[i] * Mish(xhat * gain[i] + beta[i]).slope;
+    const float z = xhat * gain[i] + beta[i];
+    const MishTerms mish = Mish(z);
+    const float gz = grad_out[i] * scale[i] * mish.slope;
     const float grad_xhat = gz * gain[i];
     grad_x[i] = grad_xhat;
     sums.gain[i] += gz * xhat;
     sums.beta[i] += gz;
     sums.addend[i] += grad_out[i];
+    sums.scale[i] += grad_out[i] * z * mish.ratio;
     sums.grad_xhat[i] += grad_xhat;
     sums.grad_xhat_xhat[i] += grad_xhat * xhat;
   }
@@ -113,19 +117,21 @@ struct SequenceStats {
 
 void GroupNormMishForward(const float* x, int64_t batch, int64_t length, int64_t channels,
                           int64_t groups, const float* gain, const float* beta, float eps,
-                          const float* addend, float* out, float* mean, float* rstd) {
+                          const float* scale, const float* addend, float* out, float* mean,
+                          float* rstd) {
   STITCHLAB_PROFILE_SCOPE("fast::group_norm_mish_forward");
   const int64_t per_group = channels / groups, n = length * channels;
-  const std::vector<float> no_addend(channels, 0.0f);
+  const std::vector<float> no_addend(channels, 0.0f), no_scale(channels, 1.0f);
   at::parallel_for(0, batch, 1, [&](int64_t begin, int64_t end) {
     SequenceStats s(channels);
     for (int64_t b = begin; b < end; ++b) {
       s.Compute(x + b * n, length, groups, eps);
       const float* add = addend != nullptr ? addend + b * channels : no_addend.data();
+      const float* times = scale != nullptr ? scale + b * channels : no_scale.data();
       for (int64_t h = 0; h < length; ++h) {
         const int64_t row = b * n + h * channels;
-        GroupNormMishRow(x + row, s.mean_at.data(), s.rstd_at.data(), gain, beta, add, out + row,
-                         channels);
+        GroupNormMishRow(x + row, s.mean_at.data(), s.rstd_at.data(), gain, beta, times, add,
+                         out + row, channels);
       }
       for (int64_t g = 0; g < groups; ++g) {
         mean[b * groups + g] = s.mean_at[g * per_group];
@@ -137,32 +143,40 @@ void GroupNormMishForward(const float* x, int64_t batch, int64_t length, int64_t
 
 void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch, int64_t length,
                            int64_t channels, int64_t groups, const float* mean, const float* rstd,
-                           const float* gain, const float* beta, float* grad_x, float* grad_gain,
-                           float* grad_beta, float* grad_addend) {
+                           const float* gain, const float* beta, const float* scale,
+                           float* grad_x, float* grad_gain, float* grad_beta, float* grad_scale,
+                           float* grad_addend) {
   STITCHLAB_PROFILE_SCOPE("fast::group_norm_mish_backward");
   const int64_t per_group = channels / groups, n = length * channels;
   const float count = static_cast<float>(length * per_group);
   // Each sequence's parameter-gradient sums, added in sequence order afterwards: the result
   // does not depend on how the sequences were split over threads.
   std::vector<float> partial(static_cast<size_t>(batch) * 2 * channels, 0.0f);
+  const std::vector<float> no_scale(channels, 1.0f);
   at::parallel_for(0, batch, 1, [&](int64_t begin, int64_t end) {
     std::vector<float> mean_at(channels), rstd_at(channels), addend_sum(channels),
-        grad_xhat(channels), grad_xhat_xhat(channels), m1_at(channels), m2_at(channels);
+        scale_sum(channels), grad_xhat(channels), grad_xhat_xhat(channels), m1_at(channels),
+        m2_at(channels);
     for (int64_t b = begin; b < end; ++b) {
       for (int64_t c = 0; c < channels; ++c) {
         mean_at[c] = mean[b * groups + c / per_group];
         rstd_at[c] = rstd[b * groups + c / per_group];
       }
       std::fill(addend_sum.begin(), addend_sum.end(), 0.0f);
+      std::fill(scale_sum.begin(), scale_sum.end(), 0.0f);
       std::fill(grad_xhat.begin(), grad_xhat.end(), 0.0f);
       std::fill(grad_xhat_xhat.begin(), grad_xhat_xhat.end(), 0.0f);
       const ChannelSums sums{partial.data() + b * 2 * channels,
-                             partial.data() + b * 2 * channels + channels, addend_sum.data(),
-                             grad_xhat.data(), grad_xhat_xhat.data()};
+                             partial.data() + b * 2 * channels + channels,
+                             addend_sum.data(),
+                             scale_sum.data(),
+                             grad_xhat.data(),
+                             grad_xhat_xhat.data()};
+      const float* times = scale != nullptr ? scale + b * channels : no_scale.data();
       for (int64_t h = 0; h < length; ++h) {
         const int64_t row = b * n + h * channels;
         GroupNormMishBackwardRow(grad_out + row, x + row, mean_at.data(), rstd_at.data(), gain,
-                                 beta, grad_x + row, sums, channels);
+                                 beta, times, grad_x + row, sums, channels);
       }
       GroupMeans(grad_xhat.data(), channels, groups, count, m1_at.data());
       GroupMeans(grad_xhat_xhat.data(), channels, groups, count, m2_at.data());
@@ -173,6 +187,9 @@ void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch,
       }
       if (grad_addend != nullptr) {
         std::copy(addend_sum.begin(), addend_sum.end(), grad_addend + b * channels);
+      }
+      if (grad_scale != nullptr) {
+        std::copy(scale_sum.begin(), scale_sum.end(), grad_scale + b * channels);
       }
     }
   });

@@ -61,9 +61,10 @@ class ChiUNetImpl : public DenoiserImpl {
   int64_t condition_states() const override { return options_.observation_states; }
   bool reads_goal() const override { return options_.goal_condition; }
 
- private:
-  torch::Tensor TimeEmbedding(const torch::Tensor& t);
-  torch::Tensor Run(const torch::Tensor& x, const torch::Tensor& emb);
+ protected:
+  // The network from the block embedding emb [batch, E or 2E] on: the levels and the final
+  // block. The fast path (fast/fast_chi_unet.h) overrides it on the same modules.
+  virtual torch::Tensor Run(const torch::Tensor& x, const torch::Tensor& emb);
 
   ChiUNetOptions options_;
   int64_t state_dim_;
@@ -73,6 +74,9 @@ class ChiUNetImpl : public DenoiserImpl {
   std::vector<torch::nn::Conv1d> downsamples_;
   std::vector<torch::nn::ConvTranspose1d> upsamples_;
   torch::nn::Sequential final_{nullptr};
+
+ private:
+  torch::Tensor TimeEmbedding(const torch::Tensor& t);
 };
 TORCH_MODULE(ChiUNet);
 

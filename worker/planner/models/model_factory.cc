@@ -6,6 +6,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "worker/planner/fast/fast_chi_unet.h"
 #include "worker/planner/fast/fast_dit.h"
 #include "worker/planner/fast/fast_eqnet.h"
 #include "worker/planner/fast/fast_unet.h"
@@ -207,6 +208,10 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> BuildBackbone(const ModelOptions& 
               "chi_unet: integer_time_embedding is not offered (its embedding is positional)");
         }
         if (absl::Status s = CheckChiUNet(o, horizon); !s.ok()) return s;
+        if (options.kernels == Kernels::kFast && HasFastPath(options, state_dim)) {
+          return std::static_pointer_cast<DenoiserImpl>(
+              std::make_shared<FastChiUNetImpl>(o, state_dim));
+        }
         return std::static_pointer_cast<DenoiserImpl>(std::make_shared<ChiUNetImpl>(o, state_dim));
       }
       case Architecture::kDiT: {
@@ -230,7 +235,8 @@ absl::StatusOr<std::shared_ptr<DenoiserImpl>> BuildBackbone(const ModelOptions& 
 }  // namespace
 
 bool HasFastPath(const ModelOptions& options, int64_t state_dim) {
-  if (options.architecture == Architecture::kUNet || options.architecture == Architecture::kDiT) {
+  if (options.architecture == Architecture::kUNet || options.architecture == Architecture::kDiT ||
+      options.architecture == Architecture::kChiUNet) {
     return true;
   }
   if (options.architecture != Architecture::kEqNet) return false;
