@@ -293,6 +293,7 @@ GENERATORS = {
     # BF16 compute (fast-path-bf16.csv), and the time-major U-Net in float32 and under BF16
     # (fast-path-unet.csv), against fast-path-equivalence.csv's reference path.
     "fast-path-bf16": lambda: equivalence("fast-path-equivalence.csv", "fast-path-bf16.csv"),
+    "fast-path-chi-unet": lambda: equivalence("fast-path-chi-unet.csv"),
     "fast-path-dit": lambda: equivalence("fast-path-dit.csv"),
     "fast-path-equivalence": lambda: equivalence("fast-path-equivalence.csv"),
     "fast-path-unet": lambda: equivalence("fast-path-equivalence.csv", "fast-path-unet.csv",
