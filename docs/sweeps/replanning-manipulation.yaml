@@ -51,10 +51,12 @@
 # Cost, an estimate from rates measured on other tasks (fast path, one thread per job): the
 #   Eq-Net's and the U-Net's 10,000 steps about 8 minutes at horizon 64 (Maze 5×5,
 #   docs/results/fast-path-equivalence.csv, fast-path-unet.csv), so about 20 at Block-Stack's
-#   160; Diffusion Policy's 10–13 minutes (12.7–16.1 steps/s on Maze 5×5, replanning.csv; the
-#   Chi U-Net has no fast path), CompDiffuser's 14–17 (10–12 steps/s, replanning.csv); sample and
-#   analyze jobs 1–3 minutes a trial. About 2.6 hours of one core per training seed, 8–9 hours
-#   for the file, 4–4.5 on two one-thread workers; Block-Stack is 45 % of it.
+#   160; Diffusion Policy's 10–13 minutes on the reference modules (12.7–16.1 steps/s on Maze
+#   5×5, replanning.csv), about half that on the Chi U-Net's fast path (since 2026-12-25: 44
+#   against 22 steps/s in the planner bench, docs/performance.md), CompDiffuser's 14–17 (10–12
+#   steps/s, replanning.csv); sample and analyze jobs 1–3 minutes a trial. About 2.3 hours of one
+#   core per training seed, 7–8 hours for the file, 3.5–4 on two one-thread workers; Block-Stack
+#   is 45 % of it.
 name: replanning-manipulation
 stages:
   collect:
