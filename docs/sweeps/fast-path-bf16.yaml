@@ -1,5 +1,5 @@
-# BF16 compute against the reference path (docs/performance.md, "The fast path"): the networks
-# of fast-path-equivalence.yaml, trained, sampled and analysed on the fast path with BF16
+# BF16 compute against the reference path (docs/fast-path-equivalence.md, "BF16 compute"): the
+# networks of fast-path-equivalence.yaml, trained, sampled and analysed on the fast path with BF16
 # compute (train.train.bf16 and sample.bf16: bfloat16 convolution inputs, weights and gradients
 # with float32 accumulation; the weights, the optimiser and the sampler state stay float32),
 # over training seeds 0–2. Its means are held against the reference path's seed-to-seed spread

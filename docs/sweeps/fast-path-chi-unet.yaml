@@ -1,4 +1,4 @@
-# Diffusion Policy's Chi U-Net on the fast path (docs/performance.md, "The Chi U-Net on the fast
+# Diffusion Policy's Chi U-Net on the fast path (docs/fast-path.md, "The Chi U-Net on the fast
 # path"; since 2026-12-25 its levels time-major on oneDNN, FiLM fused into the GroupNorm + Mish
 # pass) against the reference path: the Diffusion Policy planner of replanning.yaml with Fourier
 # features exactly as that file trains, samples and analyses it (model_dim 32, widths (1, 2, 4),

@@ -1,4 +1,4 @@
-# The DiT of the fast path (docs/performance.md, "The DiT on the fast path"; since 2026-12-25 its
+# The DiT of the fast path (docs/fast-path.md, "The DiT on the fast path"; since 2026-12-25 its
 # linear layers on oneDNN's sgemm, attention one node) against the reference path: the DiT of
 # arch-compare-maze.yaml exactly as that file trains, samples and analyses it (d_model 64, depth
 # 4, 4 heads; 10,000 steps at lr 1e-3; 100 DDPM steps at temperature 0.5), on the same

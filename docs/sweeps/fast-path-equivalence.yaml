@@ -1,4 +1,4 @@
-# The fast path against the reference path (docs/performance.md, "The fast path"): the same
+# The fast path against the reference path (docs/fast-path-equivalence.md, "The same science on both paths"): the same
 # study trained, sampled and analysed on each, over training seeds 0–2, so that the fast path's
 # means can be held against the reference path's seed-to-seed spread (floating-point summation
 # order differs between the paths, so single runs diverge in detail; distributions must not).

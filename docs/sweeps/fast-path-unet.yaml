@@ -1,4 +1,4 @@
-# The time-major U-Net of the fast path (docs/performance.md, "The fast path"; since 2026-12-25
+# The time-major U-Net of the fast path (docs/fast-path.md, "The fast path"; since 2026-12-25
 # every convolution a oneDNN primitive) against the reference path's U-Net rows of
 # fast-path-equivalence.yaml: the demo's U-Net exactly as that file trains, samples and
 # analyses it, on the same demonstrations (collect seed 0) with the same training seeds 0–2, on

@@ -53,7 +53,7 @@
 #   docs/results/fast-path-equivalence.csv, fast-path-unet.csv), so about 20 at Block-Stack's
 #   160; Diffusion Policy's 10–13 minutes on the reference modules (12.7–16.1 steps/s on Maze
 #   5×5, replanning.csv), about half that on the Chi U-Net's fast path (since 2026-12-25: 44
-#   against 22 steps/s in the planner bench, docs/performance.md), CompDiffuser's 14–17 (10–12
+#   against 22 steps/s in the planner bench, docs/fast-path.md), CompDiffuser's 14–17 (10–12
 #   steps/s, replanning.csv); sample and analyze jobs 1–3 minutes a trial. About 2.3 hours of one
 #   core per training seed, 7–8 hours for the file, 3.5–4 on two one-thread workers; Block-Stack
 #   is 45 % of it.

@@ -7,7 +7,7 @@ namespace stitchlab::planner {
 // OS. A step frees and allocates the same tens of MiB of activations each time; under glibc's
 // defaults each thread of a data-parallel step (TrainOptions::data_parallel) returns its arena's
 // freed pages, so every step page-faults its buffers again: the fast Eq-Net's half-batch shares
-// then took longer than the whole batch on one thread (docs/performance.md, "The fast path").
+// then took longer than the whole batch on one thread (docs/fast-path.md, "The fast path").
 // The arenas stay glibc's, one per thread up to its limit: with all threads on one arena the
 // U-Nets' many small allocations, made by the OpenMP threads of every LibTorch op, wait on its
 // lock, and two threads trained the demo U-Net at 0.7× one thread's rate. The price: the process

@@ -29,7 +29,7 @@ struct Operand {
 
 // C [m, n] f32 (row-major, contiguous) = A · B (+ bias [n]) with bfloat16 A and B, accumulated
 // in float32: oneDNN's matmul on plain strided layouts, which runs as fast at these shapes as
-// its own blocked ones (docs/performance.md). The primitives are made once per shape, thread
+// its own blocked ones (docs/fast-path.md). The primitives are made once per shape, thread
 // and torch thread count (oneDNN partitions a primitive's work for the thread count it is made
 // under).
 void Bf16Product(const Operand& a, const Operand& b, const float* bias, float* c) {

@@ -16,7 +16,7 @@ void Sgemm(bool transpose_a, bool transpose_b, int64_t m, int64_t n, int64_t k, 
 // torch::linear's x [..., in] · weightᵀ [out, in] + bias [out] → [..., out], float32, with every
 // matrix product of the forward and the backward (dL/dx, dL/dweight) through Sgemm, which runs
 // at about twice OpenBLAS's rate (LibTorch's float32 route) at the DiT's shapes on this CPU
-// (docs/performance.md, "The DiT on the fast path"). Under BF16 compute (precision.h) the
+// (docs/fast-path.md, "The DiT on the fast path"). Under BF16 compute (precision.h) the
 // products read bfloat16 (x and the weight converted per call) and accumulate and write float32
 // (oneDNN's matmul), where LibTorch's autocast returns bfloat16; the gradients are float32.
 // One autograd node when grad mode is on; threads may call it side by side. `bias` must be

@@ -59,7 +59,7 @@ bool HasFastPath(const ModelOptions& options, int64_t state_dim);
 
 // Whether the trainer's data-parallel steps (TrainOptions::data_parallel) pay for this network:
 // with kernels: fast, every architecture but an Eq-Net without a fast network. Measured with
-// stitchlab-bench planner on 2 threads against the one-pass step (docs/performance.md, "The
+// stitchlab-bench planner on 2 threads against the one-pass step (docs/fast-path.md, "The
 // fast path"): LibTorch's many small ops barely use a second thread within one call, so two
 // half-batch shares side by side beat one full-batch pass for every network here.
 bool DataParallelPays(const ModelOptions& options, int64_t state_dim);
