@@ -145,7 +145,7 @@ class Bench {
   // Times one case on one row; the model is rebuilt from seed 0 for each kernels choice.
   absl::StatusOr<Figures> Time(const PlannerCase& c, const Row& row);
   // Prints where one thread's train step spends its time, per LibTorch op (self time).
-  absl::Status Profile(const PlannerCase& c, Kernels kernels);
+  absl::Status Profile(const PlannerCase& c, Kernels kernels, bool bf16);
   void Target(const std::string& key, double value) { targets_.emplace_back(key, value); }
 
   PlannerBenchOptions options_;
@@ -177,10 +177,10 @@ absl::StatusOr<Figures> Bench::Time(const PlannerCase& c, const Row& row) {
   return f;
 }
 
-absl::Status Bench::Profile(const PlannerCase& c, Kernels kernels) {
+absl::Status Bench::Profile(const PlannerCase& c, Kernels kernels, bool bf16) {
   torch::set_num_threads(1);
   absl::StatusOr<std::unique_ptr<planner::Trainer>> trainer =
-      BenchTrainer(c, kernels, false, options_.data_parallel);
+      BenchTrainer(c, kernels, bf16, options_.data_parallel);
   if (!trainer.ok()) return trainer.status();
   absl::Status failed;
   const auto step = [&] {
@@ -192,8 +192,8 @@ absl::Status Bench::Profile(const PlannerCase& c, Kernels kernels) {
     for (int i = 0; i < kSteps; ++i) step();
   });
   if (!failed.ok()) return failed;
-  std::printf("  profile, %s path, 1 thread: %.1f ms per train step\n",
-              kernels == Kernels::kFast ? "fast" : "reference",
+  std::printf("  profile, %s path%s, 1 thread: %.1f ms per train step\n",
+              kernels == Kernels::kFast ? "fast" : "reference", bf16 ? ", BF16 compute" : "",
               1e3 * profile.total_seconds / kSteps);
   double shown = 0;
   for (size_t i = 0; i < profile.ops.size() && i < 14; ++i) {
@@ -324,8 +324,11 @@ int Bench::Run() {
       }
     }
     if (options_.profile) {
-      for (Kernels kernels : {Kernels::kReference, Kernels::kFast}) {
-        if (absl::Status status = Profile(c, kernels); !status.ok()) {
+      // The reference and the fast path in float32, and with --bf16 the fast path under BF16.
+      for (const auto& [kernels, bf16] : std::vector<std::pair<Kernels, bool>>{
+               {Kernels::kReference, false}, {Kernels::kFast, false}, {Kernels::kFast, true}}) {
+        if (bf16 && !options_.bf16) continue;
+        if (absl::Status status = Profile(c, kernels, bf16); !status.ok()) {
           std::fprintf(stderr, "bench: %s: %s\n", c.name.c_str(), status.ToString().c_str());
           return 1;
         }
