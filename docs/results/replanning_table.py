@@ -10,7 +10,7 @@ import statistics
 
 from table_helpers import (GROUNDED_COMPLETION, HERE, OUTCOME_VALUES, by_trial, fmt, interval_text,
                            mean_interval, network, rates, rows_of, verdict, verdict_line,
-                           with_stage_values)
+                           trial_count, with_stage_values)
 
 REPLANNING_VALUES = OUTCOME_VALUES + [
     ("sample", "plans_per_rollout", "plans per executed rollout", "count"),
@@ -189,6 +189,7 @@ def replanning_calibration(csv_name="replanning-calibration.csv"):
         lines.append(f"- No setting completes {fmt(GROUNDED_COMPLETION, True)} of its plans; the "
                      f"most, {fmt(best[3], True)}, model_dim {best[0]} at {best[1]:,} steps with "
                      f"Ta {best[2]}.")
-    if len(rows) < 12:
-        lines.append(f"- {len(rows)} of the sweep's 12 sample jobs have finished.")
+    if len(rows) < trial_count(csv_name):
+        lines.append(f"- {len(rows)} of the sweep's {trial_count(csv_name)} sample jobs have "
+                     "finished.")
     return "\n".join(lines)

@@ -41,6 +41,29 @@ def stored_stages(name):
         return yaml.safe_load(f)["stages"]
 
 
+@functools.lru_cache(maxsize=None)
+def trial_count(name):
+    """The number of trials of the stored spec beside a CSV: the product of its grid
+    parameters' value counts, with the `--set 'parameters.KEY=...'` overrides of its
+    `# regenerate:` line applied, and its zip groups' lengths (sweeps with random draws are not
+    counted here)."""
+    with open(os.path.join(HERE, name[:-len(".csv")] + ".sweep.yaml")) as f:
+        text = f.read()
+    spec = yaml.safe_load(text)
+    parameters = dict(spec.get("parameters") or {})
+    regenerate = re.search(r"^# regenerate: (.*)$", text, re.M)
+    for override in re.findall(r"--set '([^']*)'", regenerate.group(1) if regenerate else ""):
+        path, _, value = override.partition("=")
+        if path.startswith("parameters."):
+            parameters[path[len("parameters."):]] = yaml.safe_load(value)
+    count = 1
+    for setting in parameters.values():
+        count *= len(setting["values"])
+    for group in spec.get("zip") or []:
+        count *= len(next(iter(group.values())))
+    return count
+
+
 def with_stage_values(name, row, keys):
     """`row` with each of `keys` ('train.model', 'train.train.horizon': a stage path) that the CSV
     lacks, because the sweep does not vary it, read from its stored spec (stored_stages), in the
