@@ -72,6 +72,7 @@ planner::ModelOptions ModelOptionsFrom(const v1::ModelConfig& model,
   options.dit.d_model = Or<int64_t>(d.d_model(), options.dit.d_model);
   options.dit.depth = Or<int64_t>(d.depth(), options.dit.depth);
   options.dit.heads = Or<int64_t>(d.heads(), options.dit.heads);
+  options.dit.fourier_features = d.fourier_features();
   const v1::ChiUNetConfig& c = model.chi_unet();
   options.chi_unet.model_dim = Or<int64_t>(c.model_dim(), options.chi_unet.model_dim);
   if (c.dim_mults_size() > 0)

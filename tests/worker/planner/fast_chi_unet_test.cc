@@ -4,6 +4,8 @@
 // tolerances and close under BF16 compute; training steps in a row; inference after in-place
 // parameter changes; two threads; checkpoints of either path in the other; and the same
 // network as CompDiffuser's chunk backbone.
+#include "worker/planner/fast/fast_chi_unet.h"
+
 #include <memory>
 #include <ostream>
 #include <string>
@@ -11,7 +13,6 @@
 
 #include "gtest/gtest.h"
 #include "testing/path_comparison.h"
-#include "worker/planner/fast/fast_chi_unet.h"
 #include "worker/planner/models/model_factory.h"
 #include "worker/planner/precision.h"
 #include "worker/planner/torch.h"
@@ -60,8 +61,8 @@ std::shared_ptr<DenoiserImpl> Build(const Case& c, Kernels kernels) {
 // The network's condition for the case, fixed: the history and goal rows, or the neighbours'
 // overlaps; undefined when the network reads none.
 torch::Tensor ConditionOf(const DenoiserImpl& model) {
-  const int64_t rows = model.condition_states() + (model.reads_goal() ? 1 : 0) +
-                       2 * model.neighbour_overlap();
+  const int64_t rows =
+      model.condition_states() + (model.reads_goal() ? 1 : 0) + 2 * model.neighbour_overlap();
   if (rows == 0) return {};
   torch::manual_seed(13);
   return torch::randn({kBatch, rows, kStateDim});

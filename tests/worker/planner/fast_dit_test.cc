@@ -29,11 +29,13 @@ using testing::SmallDiTOptions;
 
 constexpr int64_t kStateDim = 3, kHorizon = 12, kBatch = 3;
 
-// A model of `kernels` whose parameters are all drawn from one seed, N(0, 0.2²): the same
-// values on either path, none of them zero.
-std::shared_ptr<DenoiserImpl> Build(Kernels kernels) {
+// A model of `kernels` (with `fourier` bands of state features on each token) whose parameters
+// are all drawn from one seed, N(0, 0.2²): the same values on either path, none of them zero.
+std::shared_ptr<DenoiserImpl> Build(Kernels kernels, int64_t fourier = 0) {
+  ModelOptions options = SmallDiTOptions(kernels);
+  options.dit.fourier_features = fourier;
   absl::StatusOr<std::shared_ptr<DenoiserImpl>> model =
-      MakeSeededDenoiser(SmallDiTOptions(kernels), kStateDim, kHorizon, 7);
+      MakeSeededDenoiser(options, kStateDim, kHorizon, 7);
   EXPECT_TRUE(model.ok()) << model.status();
   torch::manual_seed(13);
   torch::NoGradGuard no_grad;
@@ -81,6 +83,24 @@ TEST_F(FastDiTTest, Float32OutputsAndGradientsMatchTheReference) {
   const torch::Tensor t = torch::tensor({3.0f, 250.0f, 999.0f});
   torch::InferenceMode inference;
   EXPECT_TRUE(torch::equal(fast->forward(x, t), f.output));
+}
+
+// Fourier state features widen the token projection to D·(1 + 2K) inputs, on both paths.
+TEST_F(FastDiTTest, FourierFeaturesMatchTheReference) {
+  constexpr int64_t kBands = 2;
+  auto fast = Build(Kernels::kFast, kBands);
+  auto reference = Build(Kernels::kReference, kBands);
+  const auto names = reference->named_parameters(true);
+  ASSERT_TRUE(names.contains("x_proj.weight"));
+  EXPECT_EQ(names["x_proj.weight"].size(1), kStateDim * (1 + 2 * kBands));
+  const Pass f = ForwardBackward(*fast, false), r = ForwardBackward(*reference, false);
+  const Pass plain = ForwardBackward(*Build(Kernels::kReference), false);
+  EXPECT_GT(RelativeError(r.output, plain.output), 0.01);  // the features reach the output
+  EXPECT_LT(RelativeError(f.output, r.output), 2e-5);
+  EXPECT_LT(RelativeError(f.x_grad, r.x_grad), 2e-5);
+  for (size_t i = 0; i < r.grads.size(); ++i) {
+    EXPECT_LT(RelativeError(f.grads[i], r.grads[i]), 5e-5) << names[i].key();
+  }
 }
 
 TEST_F(FastDiTTest, OneAdamWStepMatchesTheReference) {

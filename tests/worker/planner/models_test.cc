@@ -155,6 +155,23 @@ TEST_F(ModelsTest, UNetWithFourierFeaturesWidensOnlyItsFirstBlock) {
   EXPECT_EQ(model->forward(x, torch::tensor({0.3f, 0.8f})).sizes(), x.sizes());
 }
 
+TEST_F(ModelsTest, DiTWithFourierFeaturesWidensOnlyItsTokenProjection) {
+  torch::NoGradGuard no_grad;
+  ModelOptions options = SmallDiTOptions(Kernels::kReference);
+  const int64_t plain = CountParameters(*Make(options, 2, 64));
+  const int64_t d_model = options.dit.d_model;
+  options.dit.fourier_features = 4;
+  std::shared_ptr<DenoiserImpl> model = Make(options, 2, 64);
+  // 18 inputs instead of 2 into the token projection.
+  EXPECT_EQ(CountParameters(*model) - plain, (18 - 2) * d_model);
+  const torch::Tensor x = torch::randn({2, 64, 2});
+  EXPECT_EQ(model->forward(x, torch::tensor({0.3f, 0.8f})).sizes(), x.sizes());
+  options.dit.fourier_features = -1;
+  absl::StatusOr<std::shared_ptr<DenoiserImpl>> bad = MakeDenoiser(options, 2, 64);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(std::string(bad.status().message()), HasSubstr("dit: fourier_features -1"));
+}
+
 TEST_F(ModelsTest, EqNetReplicateIsShiftEquivariantAwayFromTheEnds) {
   torch::NoGradGuard no_grad;
   std::shared_ptr<DenoiserImpl> model = Make(SmallEqNet(Padding::kReplicate), 2, 64);

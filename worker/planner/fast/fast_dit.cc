@@ -63,7 +63,8 @@ torch::Tensor FastDiTImpl::forward(const torch::Tensor& x, const torch::Tensor& 
   torch::Tensor c =
       SinusoidalEmbedding(t, options_.time_embedding_dim, options_.integer_time_embedding);
   c = Mish(Linear(Mish(Linear(c, time_first_)), time_second_));
-  torch::Tensor h = Linear(x, x_proj_) + PositionFor(x);  // [batch, horizon, d].
+  torch::Tensor h = Linear(StateFourierFeatures(x, options_.fourier_features), x_proj_) +
+                    PositionFor(x);  // [batch, horizon, d].
   for (const DiTBlock& block : blocks_) h = Block(*block, h, c);
   const std::vector<torch::Tensor> m = Linear(torch::silu(c), final_modulation_).chunk(2, 1);
   return Float32(Linear(NormalizeModulate(h, m[0], m[1]), head_));

@@ -108,8 +108,8 @@ void GroupNormMishForward(const float* x, int64_t batch, int64_t length, int64_t
 // all overwritten. The parameter sums are added in sequence order, whatever the thread count.
 void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch, int64_t length,
                            int64_t channels, int64_t groups, const float* mean, const float* rstd,
-                           const float* gain, const float* beta, const float* scale,
-                           float* grad_x, float* grad_gain, float* grad_beta, float* grad_scale,
+                           const float* gain, const float* beta, const float* scale, float* grad_x,
+                           float* grad_gain, float* grad_beta, float* grad_scale,
                            float* grad_addend);
 
 }  // namespace stitchlab::planner::fast

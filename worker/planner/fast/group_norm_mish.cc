@@ -32,8 +32,8 @@ STITCHLAB_ROW_KERNEL void AccumulateSquaredDeviationRow(const float* x, const fl
 // out = Mish((x − mean)·rstd·gain + beta)·scale + add.
 STITCHLAB_ROW_KERNEL void GroupNormMishRow(const float* x, const float* mean_at,
                                            const float* rstd_at, const float* gain,
-                                           const float* beta, const float* scale,
-                                           const float* add, float* out, int64_t c) {
+                                           const float* beta, const float* scale, const float* add,
+                                           float* out, int64_t c) {
 #pragma omp simd
   for (int64_t i = 0; i < c; ++i) {
     const float z = (x[i] - mean_at[i]) * rstd_at[i] * gain[i] + beta[i];
@@ -143,8 +143,8 @@ void GroupNormMishForward(const float* x, int64_t batch, int64_t length, int64_t
 
 void GroupNormMishBackward(const float* grad_out, const float* x, int64_t batch, int64_t length,
                            int64_t channels, int64_t groups, const float* mean, const float* rstd,
-                           const float* gain, const float* beta, const float* scale,
-                           float* grad_x, float* grad_gain, float* grad_beta, float* grad_scale,
+                           const float* gain, const float* beta, const float* scale, float* grad_x,
+                           float* grad_gain, float* grad_beta, float* grad_scale,
                            float* grad_addend) {
   STITCHLAB_PROFILE_SCOPE("fast::group_norm_mish_backward");
   const int64_t per_group = channels / groups, n = length * channels;

@@ -88,9 +88,9 @@ torch::Tensor GroupNormMish(const torch::Tensor& y, const torch::Tensor& gain,
   const torch::Tensor none = torch::empty({0});
   const torch::Tensor times = scale.defined() ? scale.contiguous() : none;
   const torch::Tensor plus = add.defined() ? add.contiguous() : none;
-  if (torch::GradMode::is_enabled() && (y.requires_grad() || gain.requires_grad() ||
-                                        beta.requires_grad() || times.requires_grad() ||
-                                        plus.requires_grad())) {
+  if (torch::GradMode::is_enabled() &&
+      (y.requires_grad() || gain.requires_grad() || beta.requires_grad() || times.requires_grad() ||
+       plus.requires_grad())) {
     return GroupNormMishFunction::apply(y, gain, beta, times, plus, groups);
   }
   return Forward(y, gain, beta, times, plus, groups).out;
@@ -99,7 +99,11 @@ torch::Tensor GroupNormMish(const torch::Tensor& y, const torch::Tensor& gain,
 ConvBlock ConvBlock::Of(const torch::Tensor& weight, const torch::Tensor& bias,
                         const torch::Tensor& gain, const torch::Tensor& beta) {
   const int64_t k = weight.size(2);
-  return ConvBlock{weight, bias, gain, beta, UNetGroups(weight.size(0)),
+  return ConvBlock{weight,
+                   bias,
+                   gain,
+                   beta,
+                   UNetGroups(weight.size(0)),
                    TimeMajorConv(ConvGeometry{k, 1, k / 2, k / 2})};
 }
 

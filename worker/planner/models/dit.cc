@@ -78,7 +78,8 @@ torch::Tensor DiTBlockImpl::Attend(const torch::Tensor& h) {
 DiTImpl::DiTImpl(const DiTOptions& options, int64_t state_dim, int64_t horizon)
     : options_(options) {
   const int64_t d = options.d_model;
-  x_proj_ = register_module("x_proj", nn::Linear(state_dim, d));
+  x_proj_ =
+      register_module("x_proj", nn::Linear(state_dim * (1 + 2 * options.fourier_features), d));
   time_first_ = register_module("time_first", nn::Linear(options.time_embedding_dim, d));
   time_second_ = register_module("time_second", nn::Linear(d, d));
   for (int64_t i = 0; i < options.depth; ++i) {
@@ -106,7 +107,8 @@ torch::Tensor DiTImpl::forward(const torch::Tensor& x, const torch::Tensor& t) {
   torch::Tensor c =
       SinusoidalEmbedding(t, options_.time_embedding_dim, options_.integer_time_embedding);
   c = Mish(time_second_(Mish(time_first_(c))));
-  torch::Tensor h = x_proj_(x) + PositionFor(x);  // [batch, horizon, d].
+  torch::Tensor h = x_proj_(StateFourierFeatures(x, options_.fourier_features)) +
+                    PositionFor(x);  // [batch, horizon, d].
   for (DiTBlock& block : blocks_) h = block(h, c);
   const std::vector<torch::Tensor> m = final_modulation_(torch::silu(c)).chunk(2, 1);
   return Float32(head_(Modulate(Normalize(h, d), m[0], m[1])));

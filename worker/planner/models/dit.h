@@ -14,6 +14,7 @@ struct DiTOptions {
   int64_t heads = 4;                    // must divide d_model; changes no parameter count.
   int64_t time_embedding_dim = 128;     // E of the sinusoidal embedding, even.
   bool integer_time_embedding = false;  // the reference's defect (docs/spec.md §4).
+  int64_t fourier_features = 0;         // K > 0: each token also reads StateFourierFeatures(x, K).
 };
 
 // One adaLN-Zero transformer block on a batch-first stream x [batch, horizon, d] with a
@@ -42,7 +43,8 @@ class DiTBlockImpl : public torch::nn::Module {
 };
 TORCH_MODULE(DiTBlock);
 
-// DiT-1D (CleanDiffuser DiT1d): one token per time step (Linear(state_dim, d)) plus a fixed
+// DiT-1D (CleanDiffuser DiT1d): one token per time step (Linear(state_dim, d), or with Fourier
+// features Linear(state_dim·(1 + 2K), d) of the state and its features) plus a fixed
 // sinusoidal position embedding over the horizon; time embedding sinusoidal(E) → Linear(E, d) →
 // Mish → Linear(d, d) → Mish; `depth` DiT blocks; final layer: non-affine LN modulated by
 // SiLU → Linear(d, 2d), then Linear(d, state_dim). Initialisation as CleanDiffuser: Xavier-

@@ -80,6 +80,7 @@ absl::Status CheckDiT(const DiTOptions& o) {
   if (o.heads <= 0 || o.d_model % o.heads != 0) {
     return Invalid(absl::StrCat("dit: heads ", o.heads, " must divide d_model ", o.d_model));
   }
+  if (absl::Status s = CheckFourierFeatures("dit", o.fourier_features); !s.ok()) return s;
   return CheckTimeEmbedding("dit", o.time_embedding_dim);
 }
 
