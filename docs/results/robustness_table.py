@@ -1,11 +1,13 @@
-"""The generated block of docs/reproduction-fourier.md's "Fourier features: robustness": the variants of
+"""The generated block of docs/reproduction-fourier.md's "Robustness": the variants of
 docs/sweeps/fourier-robustness.yaml beside the Eq-Net + Fourier K = 8 of
-fourier-features-heldout.yaml on the same held-out dataset (collect seed 1), per training seed."""
+fourier-features-heldout.yaml on the same held-out dataset (collect seed 1), per training seed;
+each Eq-Net variant against that reference, and a control network with the features against
+the same network without them."""
 import os
 import re
 
-from table_helpers import (HERE, by_trial, fmt, interval_text, mean_interval, rows_of, verdict,
-                           verdict_line)
+from table_helpers import (HERE, by_trial, fmt, interval_text, mean_interval, network, rows_of,
+                           verdict, verdict_line)
 
 VALUES = [("sample", "success_rate", "success", True),
           ("sample", "completion_rate", "completion", True),
@@ -19,12 +21,20 @@ REFERENCE = "Eq-Net + Fourier K = 8 (fourier-features-heldout)"
 
 
 def variant(model):
-    """'{architecture: eqnet, eqnet: {..., fourier_features: 4}}' -> 'Eq-Net + Fourier K = 4'."""
+    """network()'s label with the number of bands: '{architecture: eqnet, eqnet: {...,
+    fourier_features: 4}}' -> 'Eq-Net + Fourier K = 4'."""
     k = re.search(r"fourier_features: (\d+)", model)
-    name = "Eq-Net + Fourier K = " + (k.group(1) if k else "0")
-    if "positional_encoding: standard" in model:
-        name += " + PosEnc"
-    return name
+    name = network(model)
+    return name.replace(" + Fourier", f" + Fourier K = {k.group(1)}") if k else name
+
+
+def baseline(net, nets):
+    """What a variant is held against: an Eq-Net's is the reference; another network's with
+    features is the same network without them (None where there is none)."""
+    if net.startswith("Eq-Net"):
+        return REFERENCE
+    plain = re.sub(r" \+ Fourier K = \d+", "", net)
+    return plain if plain != net and plain in nets else None
 
 
 def collect(name, keep, label):
@@ -62,10 +72,12 @@ def fourier_robustness():
         cells = [interval_text([v for _, v in sorted(data[n][key].items())], rate) for n in nets]
         lines.append(f"| {title} | " + " | ".join(cells) + " |")
     lines.append("")
-    ref = data.get(REFERENCE)
     for net in nets:
-        if net == REFERENCE or ref is None:
+        against = baseline(net, nets)
+        if net == REFERENCE or against not in data:
             continue
+        ref = data[against]
+        name = "the reference's" if against == REFERENCE else f"the {against}'s"
         for key, title in (("novel_and_complete_rate", "novel-and-complete rate"),
                            ("completion_rate", "completion"), ("novelty_rate", "novelty")):
             vm, vh = mean_interval(list(data[net][key].values()))
@@ -76,7 +88,7 @@ def fourier_robustness():
                 spread = "the 95 % intervals do not overlap"
             else:
                 spread = "the 95 % intervals overlap"
-            lines.append(f"- {net}: {title} {fmt(vm, True)} against the reference's "
+            lines.append(f"- {net}: {title} {fmt(vm, True)} against {name} "
                          f"{fmt(rm, True)} ({100 * (vm - rm):+.1f} points; {spread}).")
     for net in nets:
         v = data[net]
