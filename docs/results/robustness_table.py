@@ -1,6 +1,7 @@
 """The generated block of docs/reproduction-fourier.md's "Robustness": the variants of
-docs/sweeps/fourier-robustness.yaml beside the Eq-Net + Fourier K = 8 of
-fourier-features-heldout.yaml on the same held-out dataset (collect seed 1), per training seed;
+docs/sweeps/fourier-robustness.yaml and fourier-dit-control.yaml beside the Eq-Net + Fourier
+K = 8 of fourier-features-heldout.yaml on the same held-out dataset (collect seed 1), per
+training seed;
 each Eq-Net variant against that reference, and a control network with the features against
 the same network without them."""
 import os
@@ -63,6 +64,9 @@ def fourier_robustness():
                    "fourier_features: 8" in s["train"]["train.model"],
                    lambda _: REFERENCE)
     data.update(collect("fourier-robustness.csv", lambda _: True, variant))
+    control = os.path.exists(os.path.join(HERE, "fourier-dit-control.csv"))
+    if control:
+        data.update(collect("fourier-dit-control.csv", lambda _: True, variant))
     nets = list(data)
     lines = ["| | " + " | ".join(f"{n} (training seeds "
                                  f"{', '.join(str(s) for s in sorted(data[n]['completion_rate']))})"
@@ -95,4 +99,7 @@ def fourier_robustness():
         lines.append(verdict_line(net, [verdict(v["completion_rate"][t], v["novelty_rate"][t],
                                                 v["novel_and_complete_rate"][t])
                                         for t in sorted(v["completion_rate"])]))
+    if not control:
+        lines.append("- The DiT control (`fourier-dit-control.yaml`): no run "
+                     "`docs/results/fourier-dit-control.csv` is committed yet.")
     return "\n".join(lines)

@@ -1,5 +1,5 @@
-# How robust the Fourier state features' effect is (docs/reproduction-fourier.md, "Fourier features:
-# robustness"), on held-out demonstrations (collect seed 1, as fourier-features-heldout.yaml,
+# How robust the Fourier state features' effect is (docs/reproduction-fourier.md, "Robustness"),
+# on held-out demonstrations (collect seed 1, as fourier-features-heldout.yaml,
 # whose Eq-Net + Fourier K = 8 trials on that dataset are the reference: same collect job, same
 # settings, same training seeds). Two variants of that Eq-Net:
 #   - K = 4: sin(πkx), cos(πkx) for k = 1..4 only, leaving out k = 5, the period of the 5×5
@@ -8,7 +8,8 @@
 #   - K = 8 with the standard positional encoding added to every block (the paper's "+PosEnc"
 #     control, which breaks shift equivariance): if composition needs equivariance, its novelty
 #     should fall while completion holds.
-# (The DiT has no Fourier features; its control is left out.)
+# The DiT with the features, a control with neither locality nor shift equivariance, is
+# fourier-dit-control.yaml, on the same dataset.
 # Everything else is fourier-features-heldout.yaml's: Maze 5×5, 50 demonstrations, Eq-Net 64 ch,
 # 6 hidden blocks, KER 4; 10,000 steps of batch 64 at lr 1e-3, EMA 0.995; 200 plans of 500 DDPM
 # steps at temperature 0.5.
