@@ -9,8 +9,8 @@ import re
 import statistics
 
 from table_helpers import (GROUNDED_COMPLETION, HERE, OUTCOME_VALUES, by_trial, fmt, interval_text,
-                           mean_interval, network, rates, rows_of, verdict, verdict_line,
-                           trial_count, with_stage_values)
+                           mean_interval, network, rates, rows_of, trial_count, verdict,
+                           verdict_line, with_stage_values)
 
 REPLANNING_VALUES = OUTCOME_VALUES + [
     ("sample", "plans_per_rollout", "plans per executed rollout", "count"),
@@ -178,6 +178,15 @@ def replanning_calibration(csv_name="replanning-calibration.csv"):
                          f"{fmt(float(executed), False) if executed else '—'} | "
                          f"{fmt(float(a['equivariance_error']), False)} |")
     lines.append("")
+    # What each budget gives: the most any setting completes, and whether every setting
+    # composes there.
+    for step in sorted({r[1] for r in rows}):
+        at = [r for r in rows if r[1] == step]
+        composed = [r for r in at if verdict(r[3], r[4], r[5]) == "composed"]
+        most = max(at, key=lambda r: r[3])
+        lines.append(f"- At {step:,} steps: {len(composed)} of {len(at)} settings compose; the "
+                     f"most complete, model_dim {most[0]} with Ta {most[2]}, completes "
+                     f"{fmt(most[3], True)} of its plans.")
     grounded = [r for r in rows if r[3] >= GROUNDED_COMPLETION]
     if grounded:
         width, step, ta, c, _, b, _ = max(grounded, key=lambda r: r[5])
