@@ -15,10 +15,12 @@
 #     takes 10 plans (Block-Stack), 5 (Well-Plate) or 4 (Lights);
 #   - noise prediction, 100 sampler steps; state only (the paper's ResNet18 image encoder has no
 #     counterpart: these tasks have no camera);
-#   - the Chi U-Net backbone (FiLM), at replanning.yaml's CPU scale: model_dim 32, widths
-#     (1, 2, 4), kernel 5, E 64 (CleanDiffuser's 256-wide network has 68.9 million parameters
-#     with these encoders, docs/replanning.md; this one 1.22 million). No Fourier features: no
-#     planner of this file has them, as arch-compare-manipulation.yaml's do not.
+#   - the Chi U-Net backbone (FiLM) at the CPU scale replanning-calibration.yaml chose on Maze
+#     5×5's collect seed 0 (docs/replanning.md): model_dim 64, widths (1, 2, 4), kernel 5, E 64,
+#     trained 30,000 steps (at 10,000 it completed under a quarter of its maze plans;
+#     CleanDiffuser's 256-wide network has 68.9 million parameters with these encoders). No
+#     Fourier features: no planner of this file has them, as arch-compare-manipulation.yaml's
+#     do not.
 # CompDiffuser in the paper's manipulation form (its Table "compdiffuser_params"): 5 chunks of
 #   128 states, 512 in all, the U-Net planners' horizon, so neighbours overlap by 32 (5 · 128 −
 #   4 · 32 = 512: a quarter of a chunk). Scaled here to arch-compare-manipulation.yaml's CPU
@@ -40,7 +42,8 @@
 #   EMA 0.995, skip 8, 200 samples of 100 DDPM steps (the paper's Diffusion Policy and
 #   CompDiffuser count; every planner here samples with as many, so that they differ in
 #   chunking alone) at temperature 0.5, receptive-field and shift-equivariance analyses (not
-#   calibrated for the chunked planners: their settings are the paper's, scaled). The Eq-Net
+#   calibrated on these tasks for the chunked planners: their settings are the paper's, scaled,
+#   and Diffusion Policy's budget and width the maze calibration's). The Eq-Net
 #   (64 ch, 6 blocks, KER 4) and U-Net (model_dim 16) train jobs are arch-compare-manipulation.yaml's
 #   with --set collect.seed=1 --set train.train.steps=10000, spec for spec, so a coordinator that
 #   ran that reuses them. The analyze stage also reports Diffusion Policy's field over its
@@ -51,12 +54,11 @@
 # Cost, an estimate from rates measured on other tasks (fast path, one thread per job): the
 #   Eq-Net's and the U-Net's 10,000 steps about 8 minutes at horizon 64 (Maze 5×5,
 #   docs/results/fast-path-equivalence.csv, fast-path-unet.csv), so about 20 at Block-Stack's
-#   160; Diffusion Policy's 10–13 minutes on the reference modules (12.7–16.1 steps/s on Maze
-#   5×5, replanning.csv), about half that on the Chi U-Net's fast path (since 2026-12-25: 44
-#   against 22 steps/s in the planner bench, docs/fast-path.md), CompDiffuser's 14–17 (10–12
-#   steps/s, replanning.csv); sample and analyze jobs 1–3 minutes a trial. About 2.3 hours of one
-#   core per training seed, 7–8 hours for the file, 3.5–4 on two one-thread workers; Block-Stack
-#   is 45 % of it.
+#   160; Diffusion Policy's 30,000 steps of the 64-wide network about 45 minutes on the Chi U-Net's
+#   fast path (replanning-calibration.csv: 31 minutes for 20,000 steps beside other jobs),
+#   CompDiffuser's 14–17 (10–12 steps/s, replanning.csv); sample and analyze jobs 1–3 minutes a
+#   trial. About 3.5 hours of one core per training seed, 10–11 hours for the file, 5–5.5 on two
+#   one-thread workers.
 name: replanning-manipulation
 stages:
   collect:
@@ -94,22 +96,24 @@ zip:
       - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
       - {architecture: unet, unet: {model_dim: 16}}
       - {architecture: chi_unet, time_embedding_dim: 64,
-         chi_unet: {model_dim: 32, dim_mults: [1, 2, 4], kernel_size: 5, observation_states: 6}}
+         chi_unet: {model_dim: 64, dim_mults: [1, 2, 4], kernel_size: 5, observation_states: 6}}
       - {architecture: unet, unet: {model_dim: 16}, neighbour_overlap: 8}
       # Well-Plate
       - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
       - {architecture: unet, unet: {model_dim: 16}}
       - {architecture: chi_unet, time_embedding_dim: 64,
-         chi_unet: {model_dim: 32, dim_mults: [1, 2, 4], kernel_size: 5, observation_states: 2}}
+         chi_unet: {model_dim: 64, dim_mults: [1, 2, 4], kernel_size: 5, observation_states: 2}}
       - {architecture: unet, unet: {model_dim: 16}, neighbour_overlap: 4}
       # Lights
       - {architecture: eqnet, eqnet: {channels: 64, depth: 6, kernel_expansion_rate: 4}}
       - {architecture: unet, unet: {model_dim: 16}}
       - {architecture: chi_unet, time_embedding_dim: 64,
-         chi_unet: {model_dim: 32, dim_mults: [1, 2, 4], kernel_size: 5, observation_states: 2}}
+         chi_unet: {model_dim: 64, dim_mults: [1, 2, 4], kernel_size: 5, observation_states: 2}}
       - {architecture: unet, unet: {model_dim: 16}, neighbour_overlap: 4}
     train.diffusion.prediction: [clean, clean, noise, clean, clean, clean, noise, clean,
                                  clean, clean, noise, clean]
+    train.train.steps: [10000, 10000, 30000, 10000, 10000, 10000, 30000, 10000,
+                        10000, 10000, 30000, 10000]
     train.train.horizon: [160, 160, 16, 40, 64, 64, 16, 16, 64, 64, 16, 16]
     train.train.free_start: [false, false, true, true, false, false, true, true,
                              false, false, true, true]

@@ -14,12 +14,16 @@
 #     inpainted).
 # Settings as replanning.yaml's (10,000 steps of batch 64 at lr 1e-3, EMA 0.995; 500 DDPM steps
 # for the whole-plan planners, as maze-gc.yaml, 100 for the chunked ones, the paper's), none tuned
-# on Maze-GC. 200 goal-conditioned plans per trial, spread over the evaluation pairs in turn.
+# on Maze-GC, but for Diffusion Policy's: the setting replanning-calibration.yaml chose on Maze
+# 5×5's collect seed 0 (docs/replanning.md), model_dim 64 and 30,000 steps, where at 10,000 it
+# completed under a quarter of its plans. 200 goal-conditioned plans per trial, spread over the
+# evaluation pairs in turn.
 # Trials: 5 planners × 3 training seeds = 15 on collect seed 1; the Eq-Net's train and analyze jobs
 # are maze-gc-per-pair.yaml's. Cost estimate (fast path, one thread per job; replanning.csv's
-# rates on Maze 5×5): 7.5–20 minutes per Eq-Net or U-Net train job, 10–13 per Diffusion Policy
-# job (no fast path), 13–14 per CompDiffuser job, 1–3 per sample job: about 3.3 hours of one
-# core, 1.7 on two one-thread workers.
+# rates on Maze 5×5): 7.5–20 minutes per Eq-Net or U-Net train job, about 45 per Diffusion Policy
+# job (replanning-calibration.csv: 31 minutes for 20,000 of its 30,000 steps beside other jobs),
+# 13–14 per CompDiffuser job, 1–3 per sample job: about 6.5 hours of one core, 3.3 on two
+# one-thread workers.
 name: replanning-maze-gc
 stages:
   collect:
@@ -54,12 +58,13 @@ zip:
                                       fourier_features: 8}}
       - {architecture: unet, unet: {model_dim: 16, fourier_features: 8}}
       - {architecture: chi_unet, time_embedding_dim: 64,
-         chi_unet: {model_dim: 32, dim_mults: [1, 2, 4], kernel_size: 5, goal_condition: true}}
+         chi_unet: {model_dim: 64, dim_mults: [1, 2, 4], kernel_size: 5, goal_condition: true}}
       - {architecture: chi_unet, time_embedding_dim: 64,
-         chi_unet: {model_dim: 32, dim_mults: [1, 2, 4], kernel_size: 5, fourier_features: 8,
+         chi_unet: {model_dim: 64, dim_mults: [1, 2, 4], kernel_size: 5, fourier_features: 8,
                     goal_condition: true}}
       - {architecture: unet, unet: {model_dim: 16, fourier_features: 8}, neighbour_overlap: 8}
     train.diffusion.prediction: [noise, noise, noise, noise, clean]
+    train.train.steps: [10000, 10000, 30000, 30000, 10000]
     train.train.horizon: [64, 64, 16, 16, 32]
     train.train.skip: [8, 8, 8, 8, 4]
     train.train.free_start: [false, false, false, false, true]
