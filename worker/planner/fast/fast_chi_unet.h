@@ -8,6 +8,10 @@
 
 namespace stitchlab::planner {
 
+namespace fast {
+class TimeMajorLevels;  // fast/unet_blocks.h
+}  // namespace fast
+
 // Chi's conditional U-Net (Diffusion Policy's backbone) on the fast path: the same module tree,
 // parameters and initialisation as ChiUNetImpl (checkpoints and seeds carry over), with its
 // levels computed time-major [batch, horizon, channels] as FastUNetImpl computes Janner's
@@ -21,13 +25,11 @@ class FastChiUNetImpl : public ChiUNetImpl {
   FastChiUNetImpl(const ChiUNetOptions& options, int64_t state_dim);
   ~FastChiUNetImpl() override;
 
-  struct Layers;  // fast_chi_unet.cc: the parameters, convolution layers and derived weights.
-
  protected:
   torch::Tensor Run(const torch::Tensor& x, const torch::Tensor& emb) override;
 
  private:
-  std::unique_ptr<Layers> layers_;
+  std::unique_ptr<fast::TimeMajorLevels> levels_;  // the levels, on this module's parameters
 };
 TORCH_MODULE(FastChiUNet);
 

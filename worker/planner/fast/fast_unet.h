@@ -8,6 +8,10 @@
 
 namespace stitchlab::planner {
 
+namespace fast {
+class TimeMajorLevels;  // fast/unet_blocks.h
+}  // namespace fast
+
 // Janner's U-Net on the fast path: the same module tree, parameters and initialisation as
 // UNetImpl (checkpoints and seeds carry over), computed time-major [batch, horizon, channels]
 // from input to output:
@@ -29,10 +33,8 @@ class FastUNetImpl : public UNetImpl {
   ~FastUNetImpl() override;
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& t) override;
 
-  struct Layers;  // fast_unet.cc: the parameters, convolution layers and derived weights.
-
  private:
-  std::unique_ptr<Layers> layers_;
+  std::unique_ptr<fast::TimeMajorLevels> levels_;  // the network, on this module's parameters
 };
 TORCH_MODULE(FastUNet);
 

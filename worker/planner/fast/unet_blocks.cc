@@ -1,5 +1,7 @@
 #include "worker/planner/fast/unet_blocks.h"
 
+#include <utility>
+
 #include "worker/planner/fast/buffers.h"
 #include "worker/planner/fast/fused_ops.h"
 #include "worker/planner/models/layers.h"
@@ -117,6 +119,55 @@ torch::Tensor Upsample::operator()(const torch::Tensor& x) {
   });
   const torch::Tensor b = phase_bias.Get({bias}, [this] { return torch::cat({bias, bias}); });
   return conv(x, w, b).view({x.size(0), 2 * x.size(1), weight.size(1)});
+}
+
+torch::Tensor ResidualParts::Skip(const torch::Tensor& x) const {
+  if (!residual_weight.defined()) return x;
+  return Float32(torch::linear(x, residual_weight.squeeze(2), residual_bias));
+}
+
+ResidualParts TimeMajorLevels::Parts(NamedParameters& named, const std::string& projection,
+                                     ConvBlock block1, ConvBlock block2) {
+  int64_t offset = 0;
+  for (const torch::Tensor& w : projection_weights_) offset += w.size(0);
+  ResidualParts p{std::move(block1),
+                  std::move(block2),
+                  named[projection + ".weight"],
+                  named[projection + ".bias"],
+                  torch::Tensor(),
+                  torch::Tensor(),
+                  offset};
+  if (named.contains("residual.weight")) {
+    p.residual_weight = named["residual.weight"];
+    p.residual_bias = named["residual.bias"];
+  }
+  projection_weights_.push_back(p.projection_weight);
+  projection_biases_.push_back(p.projection_bias);
+  return p;
+}
+
+void TimeMajorLevels::TakeResampling(const std::vector<torch::nn::Conv1d>& downsamples,
+                                     const std::vector<torch::nn::ConvTranspose1d>& upsamples) {
+  for (const torch::nn::Conv1d& conv : downsamples) {
+    TORCH_CHECK(conv->weight.size(2) == 3, "the U-Net's downsampling has kernel 3");
+    downsamples_.push_back(Downsample{conv->weight, conv->bias});
+  }
+  for (const torch::nn::ConvTranspose1d& conv : upsamples) {
+    upsamples_.push_back(std::make_unique<Upsample>());
+    upsamples_.back()->weight = conv->weight;
+    upsamples_.back()->bias = conv->bias;
+  }
+}
+
+torch::Tensor TimeMajorLevels::Final(const torch::Tensor& h) {
+  return Float32(torch::linear((*final_block_)(h), final_weight_.squeeze(2), final_bias_));
+}
+
+torch::Tensor TimeMajorLevels::Projections(const torch::Tensor& input) {
+  return Float32(torch::linear(
+      input,
+      joint_weight_.Get(projection_weights_, [&] { return torch::cat(projection_weights_); }),
+      joint_bias_.Get(projection_biases_, [&] { return torch::cat(projection_biases_); })));
 }
 
 }  // namespace stitchlab::planner::fast
