@@ -76,12 +76,20 @@ def fourier_robustness():
         cells = [interval_text([v for _, v in sorted(data[n][key].items())], rate) for n in nets]
         lines.append(f"| {title} | " + " | ".join(cells) + " |")
     lines.append("")
+    # Each variant against its baseline; a control with the features also against the
+    # reference, the Eq-Net with the same features.
+    pairs = []
     for net in nets:
         against = baseline(net, nets)
         if net == REFERENCE or against not in data:
             continue
+        pairs.append((net, against))
+        if against != REFERENCE and REFERENCE in data and " + Fourier K = 8" in net:
+            pairs.append((net, REFERENCE))
+    for net, against in pairs:
         ref = data[against]
-        name = "the reference's" if against == REFERENCE else f"the {against}'s"
+        name = ("the Eq-Net + Fourier K = 8 reference's" if against == REFERENCE
+                else f"the {against}'s")
         for key, title in (("novel_and_complete_rate", "novel-and-complete rate"),
                            ("completion_rate", "completion"), ("novelty_rate", "novelty")):
             vm, vh = mean_interval(list(data[net][key].values()))
