@@ -63,4 +63,53 @@ inline void ExpectTwoThreadsComputeWhatOneComputes(DenoiserImpl& model, int64_t 
   }
 }
 
+// Four training steps one after the other on both networks: `pass(model)` (a forward and
+// backward on fixed inputs, a Pass-like result with output and x_grad) must agree each time,
+// so that each step's forward reads the weights the last step left; the steps update the
+// parameters in place, bumping their versions as the trainer's fused update does.
+template <typename PassOf>
+void ExpectStepsAfterStepsMatch(DenoiserImpl& fast, DenoiserImpl& reference, const PassOf& pass) {
+  for (int step = 0; step < 4; ++step) {
+    const auto f = pass(fast), r = pass(reference);
+    EXPECT_LT(RelativeError(f.output, r.output), 1e-4) << "step " << step;
+    EXPECT_LT(RelativeError(f.x_grad, r.x_grad), 1e-4) << "step " << step;
+    torch::NoGradGuard no_grad;
+    for (DenoiserImpl* model : {&fast, &reference}) {
+      for (torch::Tensor& p : model->parameters()) p.sub_(0.05 * p.grad());
+    }
+  }
+}
+
+// Without grad mode a fast network keeps the weights it derives from its parameters and its
+// packed convolution weights: after each of three in-place changes of the parameters (as
+// sampling with EMA weights loaded in place makes), `predict(model)` on fixed inputs under
+// no-grad and under inference mode must follow the reference's.
+template <typename PredictOf>
+void ExpectInferenceFollowsParametersChangedInPlace(DenoiserImpl& fast, DenoiserImpl& reference,
+                                                    const PredictOf& predict) {
+  for (int change = 0; change < 3; ++change) {
+    if (change > 0) {
+      torch::NoGradGuard no_grad;
+      const auto a = fast.parameters(), b = reference.parameters();
+      for (size_t i = 0; i < a.size(); ++i) {
+        const torch::Tensor delta = 0.1 * torch::randn_like(a[i]);
+        a[i].add_(delta);
+        b[i].add_(delta);
+      }
+    }
+    torch::Tensor expected, no_grad, inference;
+    {
+      torch::NoGradGuard guard;
+      expected = predict(reference);
+      no_grad = predict(fast);
+    }
+    {
+      torch::InferenceMode guard;
+      inference = predict(fast);
+    }
+    EXPECT_LT(RelativeError(no_grad, expected), 2e-5) << "after change " << change;
+    EXPECT_LT(RelativeError(inference, expected), 2e-5) << "after change " << change;
+  }
+}
+
 }  // namespace stitchlab::testing

@@ -21,6 +21,8 @@
 namespace stitchlab::planner {
 namespace {
 
+using testing::ExpectInferenceFollowsParametersChangedInPlace;
+using testing::ExpectStepsAfterStepsMatch;
 using testing::ExpectTwoThreadsComputeWhatOneComputes;
 using testing::RelativeError;
 
@@ -130,22 +132,13 @@ TEST_P(FastChiUNetTest, MatchesTheReferenceInFloat32AndStaysCloseUnderBf16) {
 // Training steps one after the other: each step's forward must read the weights the last step
 // left (the joint FiLM projection and the upsampling phases are made anew under grad mode).
 TEST_P(FastChiUNetTest, StepsAfterStepsMatchTheReference) {
-  auto fast = Build(GetParam(), Kernels::kFast);
-  auto reference = Build(GetParam(), Kernels::kReference);
-  for (int step = 0; step < 4; ++step) {
-    const Pass f = ForwardBackward(*fast, false), r = ForwardBackward(*reference, false);
-    EXPECT_LT(RelativeError(f.output, r.output), 1e-4) << "step " << step;
-    EXPECT_LT(RelativeError(f.x_grad, r.x_grad), 1e-4) << "step " << step;
-    torch::NoGradGuard no_grad;
-    for (auto* model : {fast.get(), reference.get()}) {
-      for (torch::Tensor& p : model->parameters()) p.sub_(0.05 * p.grad());
-    }
-  }
+  ExpectStepsAfterStepsMatch(*Build(GetParam(), Kernels::kFast),
+                             *Build(GetParam(), Kernels::kReference),
+                             [](DenoiserImpl& model) { return ForwardBackward(model, false); });
 }
 
 // Without grad mode the derived weights (the joint FiLM projection, the upsampling phases) and
-// the packed convolution weights are kept: each must follow a change of the parameters, as
-// sampling with EMA weights loaded in place makes.
+// the packed convolution weights are kept: each must follow a change of the parameters.
 TEST_P(FastChiUNetTest, InferenceFollowsParametersChangedInPlace) {
   auto fast = Build(GetParam(), Kernels::kFast);
   auto reference = Build(GetParam(), Kernels::kReference);
@@ -153,27 +146,8 @@ TEST_P(FastChiUNetTest, InferenceFollowsParametersChangedInPlace) {
   const torch::Tensor x = torch::randn({kBatch, kHorizon, kStateDim});
   const torch::Tensor t = torch::tensor({3.0f, 250.0f, 999.0f});
   const torch::Tensor condition = ConditionOf(*reference);
-  for (int change = 0; change < 3; ++change) {
-    if (change > 0) {
-      torch::NoGradGuard no_grad;
-      const auto a = fast->parameters(), b = reference->parameters();
-      for (size_t i = 0; i < a.size(); ++i) {
-        const torch::Tensor delta = 0.1 * torch::randn_like(a[i]);
-        a[i].add_(delta);
-        b[i].add_(delta);
-      }
-    }
-    torch::Tensor expected, inference;
-    {
-      torch::NoGradGuard guard;
-      expected = reference->Predict(x, t, condition);
-    }
-    {
-      torch::InferenceMode guard;
-      inference = fast->Predict(x, t, condition);
-    }
-    EXPECT_LT(RelativeError(inference, expected), 2e-5) << "after change " << change;
-  }
+  ExpectInferenceFollowsParametersChangedInPlace(
+      *fast, *reference, [&](DenoiserImpl& model) { return model.Predict(x, t, condition); });
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -21,6 +21,8 @@
 namespace stitchlab::planner {
 namespace {
 
+using testing::ExpectInferenceFollowsParametersChangedInPlace;
+using testing::ExpectStepsAfterStepsMatch;
 using testing::ExpectTwoThreadsComputeWhatOneComputes;
 using testing::ForwardBackward;
 using testing::MaxAbs;
@@ -251,17 +253,9 @@ TEST_P(FastUNetTest, TwoThreadsComputeWhatOneThreadComputes) {
 // place, as the trainer's fused update does, bumping their versions (torch::optim::SGD writes
 // through .data(), which the version counters that tell the packed weights do not see).
 TEST_P(FastUNetTest, StepsAfterStepsMatchTheReference) {
-  auto fast = Build(UNetOptionsFor(GetParam(), Kernels::kFast));
-  auto reference = Build(UNetOptionsFor(GetParam(), Kernels::kReference));
-  for (int step = 0; step < 4; ++step) {
-    const Pass f = ForwardBackward(*fast, false), r = ForwardBackward(*reference, false);
-    EXPECT_LT(RelativeError(f.output, r.output), 1e-4) << "step " << step;
-    EXPECT_LT(RelativeError(f.x_grad, r.x_grad), 1e-4) << "step " << step;
-    torch::NoGradGuard no_grad;
-    for (auto* model : {fast.get(), reference.get()}) {
-      for (torch::Tensor& p : model->parameters()) p.sub_(0.05 * p.grad());
-    }
-  }
+  ExpectStepsAfterStepsMatch(*Build(UNetOptionsFor(GetParam(), Kernels::kFast)),
+                             *Build(UNetOptionsFor(GetParam(), Kernels::kReference)),
+                             [](DenoiserImpl& model) { return ForwardBackward(model, false); });
 }
 
 // Without grad mode the fast U-Net keeps the weights it derives from its parameters (the
@@ -273,29 +267,8 @@ TEST_P(FastUNetTest, InferenceFollowsParametersChangedInPlace) {
   torch::manual_seed(5);
   const torch::Tensor x = torch::randn({kBatch, kHorizon, kStateDim});
   const torch::Tensor t = torch::tensor({3.0f, 250.0f, 999.0f});
-  for (int change = 0; change < 3; ++change) {
-    if (change > 0) {
-      torch::NoGradGuard no_grad;
-      const auto a = fast->parameters(), b = reference->parameters();
-      for (size_t i = 0; i < a.size(); ++i) {
-        const torch::Tensor delta = 0.1 * torch::randn_like(a[i]);
-        a[i].add_(delta);
-        b[i].add_(delta);
-      }
-    }
-    torch::Tensor expected, no_grad, inference;
-    {
-      torch::NoGradGuard guard;
-      expected = reference->forward(x, t);
-      no_grad = fast->forward(x, t);
-    }
-    {
-      torch::InferenceMode guard;
-      inference = fast->forward(x, t);
-    }
-    EXPECT_LT(RelativeError(no_grad, expected), 2e-5) << "after change " << change;
-    EXPECT_LT(RelativeError(inference, expected), 2e-5) << "after change " << change;
-  }
+  ExpectInferenceFollowsParametersChangedInPlace(
+      *fast, *reference, [&](DenoiserImpl& model) { return model.forward(x, t); });
 }
 
 TEST(FastPathTest, EveryArchitectureHasOne) {
